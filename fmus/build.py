@@ -1,0 +1,182 @@
+"""Build the units into FMI 2.0 Co-Simulation FMUs with pythonfmu.
+
+Each FMU embeds a copy of :mod:`fmus.runtime` under a package name made of the
+unit name and a hash of the sources (``quarter_car_rt_<hash>``) and a script of a
+matching unique name, because all pythonfmu FMUs in one process share one
+``sys.modules``: with shared names the second FMU would silently run the first
+one's code.  The GUID is derived from the same hash, so an unchanged source gives
+the same FMU and a rebuild is skipped.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import html
+import importlib
+import os
+import shutil
+import sys
+import tempfile
+import traceback
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+from xml.etree import ElementTree
+
+from . import FMU_DIR, UNITS
+from .runtime.fmi_slave import build_guid
+
+RUNTIME_DIR = Path(__file__).resolve().parent / "runtime"
+
+#: Slave class name of each unit in :mod:`fmus.runtime.slaves`.
+SLAVE_CLASSES = {
+    "quarter_car": "QuarterCar",
+    "predator_prey": "PredatorPrey",
+    "road_profile": "RoadProfile",
+    "fishing_input": "FishingInput",
+}
+
+
+class BuildError(Exception):
+    """A unit could not be built; the message says which source and why."""
+
+
+@dataclass(frozen=True)
+class BuildResult:
+    """Outcome of building one unit."""
+
+    name: str
+    path: Path
+    rebuilt: bool
+
+
+def source_hash(name: str, runtime_dir: Path = RUNTIME_DIR) -> str:
+    """Hash of everything that goes into unit ``name``: runtime sources and pythonfmu version."""
+    import pythonfmu
+
+    digest = hashlib.sha256(f"{name}\0{pythonfmu.__version__}\0".encode())
+    for path in sorted(runtime_dir.glob("*.py")):
+        digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    return digest.hexdigest()[:12]
+
+
+def package_name(name: str, digest: str) -> str:
+    """Name under which the runtime is embedded in the FMU of ``name``."""
+    return f"{name}_rt_{digest}"
+
+
+def fmu_guid(path: Path) -> str | None:
+    """GUID of an existing FMU, or None if the file is missing or unreadable."""
+    try:
+        with zipfile.ZipFile(path) as archive:
+            root = ElementTree.fromstring(archive.read("modelDescription.xml"))
+    except (OSError, KeyError, zipfile.BadZipFile, ElementTree.ParseError):
+        return None
+    return root.get("guid")
+
+
+def check_sources(runtime_dir: Path = RUNTIME_DIR) -> None:
+    """Compile every runtime source; raise BuildError naming the file and line of an error."""
+    for path in sorted(runtime_dir.glob("*.py")):
+        try:
+            compile(path.read_text(encoding="utf-8"), str(path), "exec")
+        except SyntaxError as error:
+            raise BuildError(
+                f"{path}: line {error.lineno}: {error.msg}; fix the source and build again"
+            ) from None
+
+
+def _documentation(name: str, module) -> str:
+    """documentation/index.html of a unit: module docstring and variable table."""
+    spec = module.SPEC
+    rows = "\n".join(
+        f"<tr><td>{v.name}</td><td>{v.causality}</td><td>{v.type}</td>"
+        f"<td>{html.escape(v.unit or '')}</td><td>{html.escape(str(v.start) if v.start is not None else '')}</td>"
+        f"<td>{html.escape(v.description)}</td></tr>"
+        for v in spec.variables
+    )
+    sets = "\n".join(
+        f"<li><b>{set_name}</b>: {html.escape(', '.join(f'{k} = {v}' for k, v in values.items()))}</li>"
+        for set_name, values in spec.parameter_sets.items()
+    )
+    return (
+        f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{name}</title></head><body>"
+        f"<h1>{name}</h1><p>{html.escape(spec.description)}</p>"
+        f"<pre>{html.escape(module.__doc__ or '')}</pre>"
+        f"<h2>Variables</h2><table border='1'><tr><th>name</th><th>causality</th><th>type</th>"
+        f"<th>unit</th><th>start</th><th>description</th></tr>{rows}</table>"
+        f"<h2>Parameter sets</h2><ul>{sets}</ul></body></html>"
+    )
+
+
+def build_unit(name: str, out_dir: Path = FMU_DIR, force: bool = False,
+               runtime_dir: Path = RUNTIME_DIR) -> BuildResult:
+    """Build one unit into ``out_dir/<name>.fmu``.
+
+    The FMU is written to a temporary file and moved into place only when
+    complete, so a failed build never leaves a broken FMU behind.
+
+    Parameters
+    ----------
+    name : str
+        Unit name, one of :data:`fmus.UNITS`.
+    out_dir : Path
+        Destination folder.
+    force : bool
+        Rebuild even if the existing FMU was built from the same sources.
+    runtime_dir : Path
+        Folder of the runtime sources (a copy with changes builds a different unit).
+
+    Raises
+    ------
+    BuildError
+        If the name is unknown or a source does not compile or import.
+    """
+    if name not in SLAVE_CLASSES:
+        raise BuildError(f"unknown unit {name!r}: choose from {', '.join(UNITS)}")
+    from pythonfmu.builder import FmuBuilder
+
+    check_sources(runtime_dir)
+    digest = source_hash(name, runtime_dir)
+    package = package_name(name, digest)
+    out_dir = Path(out_dir)
+    target = out_dir / f"{name}.fmu"
+    with tempfile.TemporaryDirectory(prefix=f"build_{name}_") as temp:
+        temp_dir = Path(temp)
+        shutil.copytree(runtime_dir, temp_dir / package,
+                        ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+        script = temp_dir / f"{name}_{digest}.py"
+        script.write_text(
+            f'"""FMI entry point of the {name} unit (generated by build_fmus.py)."""\n'
+            f"from {package}.slaves import {SLAVE_CLASSES[name]}  # noqa: F401\n",
+            encoding="utf-8",
+        )
+        sys.path.insert(0, str(temp_dir))
+        try:
+            module = importlib.import_module(f"{package}.{name}")
+            expected_guid = build_guid(package)
+            if not force and fmu_guid(target) == expected_guid:
+                return BuildResult(name, target, rebuilt=False)
+            docs = temp_dir / "documentation"
+            docs.mkdir()
+            (docs / "index.html").write_text(_documentation(name, module), encoding="utf-8")
+            out_dir.mkdir(parents=True, exist_ok=True)
+            partial = out_dir / f".{name}.partial.fmu"
+            FmuBuilder.build_FMU(script, dest=partial, project_files=[temp_dir / package],
+                                 documentation_folder=docs)
+            os.replace(partial, target)
+        except BuildError:
+            raise
+        except Exception as error:
+            where = traceback.extract_tb(error.__traceback__)[-1]
+            raise BuildError(
+                f"{name}: {type(error).__name__}: {error} (in {Path(where.filename).name} "
+                f"line {where.lineno}); fix the source and build again"
+            ) from None
+        finally:
+            sys.path.remove(str(temp_dir))
+            for key in [k for k in sys.modules if k == package or k.startswith(package + ".")]:
+                del sys.modules[key]
+            sys.modules.pop(script.stem, None)
+    return BuildResult(name, target, rebuilt=True)
+

@@ -1,0 +1,265 @@
+"""FMI 2.0 Co-Simulation plumbing shared by all units (pythonfmu).
+
+:class:`UnitSlave` wraps a :class:`~.model.UnitModel`: it registers the model's
+declared variables, writes a complete model description (units, descriptions,
+DefaultExperiment, InitialUnknowns, honest output dependencies), saves and
+restores the full model state, and turns every failure into a logged message
+and an FMI status instead of a Python exception.
+
+pythonfmu 0.7 maps any Python exception to fmi2Fatal and cannot return fmi2Error
+from fmi2ExitInitializationMode.  So parameters that fail their checks are
+reported with log messages of status fmi2Error in fmi2ExitInitializationMode,
+and the instance then refuses to step: every fmi2DoStep returns fmi2Discard with
+``fmi2Terminated`` set, repeating the reason.  The instance stays usable: it can
+be reset, re-parameterized or freed.
+"""
+
+from __future__ import annotations
+
+import uuid
+from functools import partial
+from xml.etree.ElementTree import Element, SubElement
+
+from pythonfmu import Fmi2Slave
+from pythonfmu.enums import Fmi2Causality, Fmi2Initial, Fmi2Status, Fmi2Variability
+from pythonfmu.variables import Boolean, Integer, Real, String
+
+from .model import UnitModel
+from .spec import BOOLEAN, INTEGER, REAL, STRING, UNIT_DEFINITIONS, UnitSpec, Variable
+
+_VARIABLE_CLASSES = {REAL: Real, INTEGER: Integer, BOOLEAN: Boolean, STRING: String}
+
+#: Identifies the build: the name of the top-level package this module was loaded
+#: from, which build_fmus.py makes unique per unit and source version.
+BUILD_ID = __name__.split(".")[0]
+
+VERSION = "0.1.0"
+
+
+def build_guid(build_id: str) -> str:
+    """GUID of the FMU built from the runtime package ``build_id``."""
+    return "{%s}" % uuid.uuid5(uuid.NAMESPACE_URL, f"fmu-course/{build_id}")
+
+
+def _format(value: object, type_name: str) -> str:
+    if type_name == REAL:
+        return repr(float(value))
+    if type_name == BOOLEAN:
+        return "true" if value else "false"
+    return str(value)
+
+
+def model_description(spec: UnitSpec, build_id: str, log_categories: dict[str, str]) -> Element:
+    """The complete modelDescription.xml of a unit, as an XML element tree."""
+    root = Element("fmiModelDescription", {
+        "fmiVersion": "2.0",
+        "modelName": spec.name,
+        "guid": build_guid(build_id),
+        "description": spec.description,
+        "generationTool": f"fmu-course build_fmus.py {VERSION} (pythonfmu)",
+        "version": VERSION,
+        "license": "MIT",
+        "variableNamingConvention": "flat",
+        "numberOfEventIndicators": "0",
+    })
+    SubElement(root, "CoSimulation", {
+        "modelIdentifier": spec.name,
+        "needsExecutionTool": "true",
+        "canHandleVariableCommunicationStepSize": "true",
+        "canInterpolateInputs": "false",
+        "maxOutputDerivativeOrder": "0",
+        "canRunAsynchronuously": "false",
+        "canBeInstantiatedOnlyOncePerProcess": "false",
+        "canNotUseMemoryManagementFunctions": "true",
+        "canGetAndSetFMUstate": "true",
+        "canSerializeFMUstate": "true",
+        "providesDirectionalDerivative": "false",
+    })
+    used_units = sorted({v.unit for v in spec.variables if v.unit} | {spec.time_unit})
+    units = SubElement(root, "UnitDefinitions")
+    for name in used_units:
+        factor, exponents = UNIT_DEFINITIONS[name]
+        unit = SubElement(units, "Unit", {"name": name})
+        base = {k: str(e) for k, e in exponents.items()}
+        if factor != 1.0:
+            base["factor"] = repr(factor)
+        SubElement(unit, "BaseUnit", base)
+    categories = SubElement(root, "LogCategories")
+    for name, text in log_categories.items():
+        SubElement(categories, "Category", {"name": name, "description": text})
+    SubElement(root, "DefaultExperiment", {
+        "startTime": repr(spec.start_time), "stopTime": repr(spec.stop_time),
+        "stepSize": repr(spec.step_size),
+    })
+    variables = SubElement(root, "ModelVariables")
+    for vr, v in enumerate(spec.variables):
+        variables.append(_scalar_variable(v, vr))
+    index = {v.name: i + 1 for i, v in enumerate(spec.variables)}
+    structure = SubElement(root, "ModelStructure")
+    outputs = [v for v in spec.variables if v.causality == "output"]
+    if outputs:
+        node = SubElement(structure, "Outputs")
+        for v in outputs:
+            deps = [str(index[name]) for name in v.depends_on]
+            SubElement(node, "Unknown", {
+                "index": str(index[v.name]),
+                "dependencies": " ".join(deps),
+                "dependenciesKind": " ".join("dependent" for _ in deps),
+            })
+        node = SubElement(structure, "InitialUnknowns")
+        for v in outputs:
+            SubElement(node, "Unknown", {"index": str(index[v.name])})
+    return root
+
+
+def _scalar_variable(v: Variable, vr: int) -> Element:
+    attributes = {"name": v.name, "valueReference": str(vr), "description": v.description,
+                  "causality": v.causality, "variability": v.fmi_variability}
+    if v.causality == "parameter":
+        attributes["initial"] = "exact"
+    elif v.causality == "output":
+        attributes["initial"] = "calculated"
+    node = Element("ScalarVariable", attributes)
+    typed = {}
+    if v.unit:
+        typed["unit"] = v.unit
+    if v.type in (REAL, INTEGER):
+        if v.minimum is not None and not v.exclusive_minimum:
+            typed["min"] = _format(v.minimum, v.type)
+        if v.maximum is not None:
+            typed["max"] = _format(v.maximum, v.type)
+    if v.causality != "output":
+        typed["start"] = _format(v.start, v.type)
+    SubElement(node, v.type, typed)
+    return node
+
+
+class UnitSlave(Fmi2Slave):
+    """An FMI 2.0 Co-Simulation slave around a :class:`UnitModel` (set ``MODEL``)."""
+
+    MODEL: type[UnitModel]
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__(**kwargs)
+        spec = self.MODEL.SPEC
+        self.modelName = spec.name
+        self.description = spec.description
+        self.model = self.MODEL()
+        self.refusal = ""
+        self._getters: dict[str, dict[int, object]] = {t: {} for t in _VARIABLE_CLASSES}
+        self._setters: dict[str, dict[int, object]] = {t: {} for t in _VARIABLE_CLASSES}
+        for vr, v in enumerate(spec.variables):
+            getter = partial(getattr, self.model, v.name)
+            setter = None if v.causality == "output" else partial(setattr, self.model, v.name)
+            variable = _VARIABLE_CLASSES[v.type](
+                v.name,
+                causality=getattr(Fmi2Causality, v.causality),
+                variability=getattr(Fmi2Variability, v.fmi_variability),
+                description=v.description,
+                getter=getter,
+                setter=setter,
+            )
+            self.register_variable(variable, nested=False)
+            self._getters[v.type][vr] = getter
+            if setter is not None:
+                self._setters[v.type][vr] = setter
+
+    def to_xml(self, model_options: dict[str, str] | None = None) -> Element:
+        """The model description; written in full here, not by pythonfmu's default."""
+        return model_description(self.MODEL.SPEC, BUILD_ID, self.log_categories)
+
+    # -- life cycle -----------------------------------------------------------
+    def setup_experiment(self, start_time: float, stop_time: float | None = None,
+                         tolerance: float | None = None) -> None:
+        self.model.start_time = float(start_time)
+
+    def enter_initialization_mode(self) -> None:
+        self.refusal = ""
+
+    def exit_initialization_mode(self) -> None:
+        try:
+            problems = self.model.initialize()
+        except Exception as error:  # an FMU must not raise: report and refuse to step
+            problems = [f"initialization failed: {type(error).__name__}: {error}"]
+        if problems:
+            self.refusal = "; ".join(problems)
+            for problem in problems:
+                self.log(f"{self.instance_name}: {problem}", Fmi2Status.error)
+
+    def do_step(self, current_time: float, step_size: float) -> bool:
+        if self.refusal:
+            self.log(f"{self.instance_name}: cannot step, initialization was refused: "
+                     f"{self.refusal}", Fmi2Status.error)
+            return False
+        try:
+            ok = self.model.step(current_time, step_size)
+        except Exception as error:
+            self.log(f"{self.instance_name}: step from t = {current_time!r} failed: "
+                     f"{type(error).__name__}: {error}", Fmi2Status.error)
+            return False
+        if not ok:
+            self.log(f"{self.instance_name}: {self.model.message}", Fmi2Status.discard)
+        return ok
+
+    # -- variable access (typed tables instead of pythonfmu's isinstance loop) --
+    def _unknown(self, what: str, vrs: list[int], table: dict[int, object]) -> None:
+        bad = [vr for vr in vrs if vr not in table]
+        self.log(f"{self.instance_name}: cannot {what} value reference(s) {bad}: not variables "
+                 f"of that type or not settable", Fmi2Status.error)
+
+    def _get(self, type_name: str, convert, vrs: list[int]) -> list:
+        getters = self._getters[type_name]
+        try:
+            return [convert(getters[vr]()) for vr in vrs]
+        except KeyError:
+            self._unknown(f"get {type_name}", vrs, getters)
+            return [convert(0)] * len(vrs)
+
+    def _set(self, type_name: str, convert, vrs: list[int], values: list) -> None:
+        setters = self._setters[type_name]
+        try:
+            for vr, value in zip(vrs, values):
+                setters[vr](convert(value))
+        except KeyError:
+            self._unknown(f"set {type_name}", vrs, setters)
+
+    def get_real(self, vrs: list[int]) -> list[float]:
+        getters = self._getters[REAL]
+        try:
+            return [float(getters[vr]()) for vr in vrs]
+        except KeyError:
+            return self._get(REAL, float, vrs)
+
+    def set_real(self, vrs: list[int], values: list[float]) -> None:
+        setters = self._setters[REAL]
+        try:
+            for vr, value in zip(vrs, values):
+                setters[vr](value)
+        except KeyError:
+            self._unknown(f"set {REAL}", vrs, setters)
+
+    def get_integer(self, vrs: list[int]) -> list[int]:
+        return self._get(INTEGER, int, vrs)
+
+    def set_integer(self, vrs: list[int], values: list[int]) -> None:
+        self._set(INTEGER, int, vrs, values)
+
+    def get_boolean(self, vrs: list[int]) -> list[bool]:
+        return self._get(BOOLEAN, bool, vrs)
+
+    def set_boolean(self, vrs: list[int], values: list[bool]) -> None:
+        self._set(BOOLEAN, bool, vrs, values)
+
+    def get_string(self, vrs: list[int]) -> list[str]:
+        return self._get(STRING, str, vrs)
+
+    def set_string(self, vrs: list[int], values: list[str]) -> None:
+        self._set(STRING, str, vrs, values)
+
+    # -- FMU state --------------------------------------------------------------
+    def _get_fmu_state(self) -> dict[str, object]:
+        return {"model": self.model.snapshot(), "refusal": self.refusal}
+
+    def _set_fmu_state(self, state: dict[str, object]) -> None:
+        self.model.restore(state["model"])
+        self.refusal = state["refusal"]

@@ -1,0 +1,71 @@
+"""Base class of the stepping models: FMI variables as attributes, checks, state.
+
+A model subclass sets :attr:`UnitModel.SPEC` (its interface) and
+:attr:`UnitModel.STATE` (the names of the attributes that hold its internal
+state besides parameters and inputs), and implements :meth:`reset_state`,
+:meth:`step` and, where a check goes beyond the declared ranges, :meth:`check`.
+Snapshots for FMI get/set state are derived from these declarations, so no
+piece of internal state can be forgotten by hand.
+"""
+
+from __future__ import annotations
+
+import copy
+
+from .spec import UnitSpec
+
+
+class UnitModel:
+    """A unit's behaviour, independent of FMI; the slave class wraps it."""
+
+    SPEC: UnitSpec
+    STATE: tuple[str, ...] = ()
+    #: Start time of the experiment, set by the host before initialization.
+    start_time = 0.0
+
+    def __init__(self) -> None:
+        for v in self.SPEC.variables:
+            if v.causality != "output":
+                setattr(self, v.name, v.start)
+        self.message = ""
+        self.reset_state()
+
+    def parameters(self) -> dict[str, object]:
+        """Current parameter values by name."""
+        return {v.name: getattr(self, v.name) for v in self.SPEC.by_causality("parameter")}
+
+    def check(self) -> list[str]:
+        """Model-specific checks beyond the declared parameter ranges (override)."""
+        return []
+
+    def initialize(self) -> list[str]:
+        """Check the parameters and set the initial state; return every problem found."""
+        problems = self.SPEC.check_parameters(self.parameters())
+        if not problems:
+            problems = self.check()
+        if not problems:
+            self.reset_state()
+        return problems
+
+    def reset_state(self) -> None:
+        """Set the internal state from the parameters (override)."""
+        raise NotImplementedError
+
+    def step(self, t: float, h: float) -> bool:
+        """Advance from t to t + h; return False and set ``message`` to end the run."""
+        raise NotImplementedError
+
+    def snapshot(self) -> dict[str, object]:
+        """Everything that determines future behaviour, as plain JSON-able values."""
+        names = [v.name for v in self.SPEC.variables if v.causality != "output"]
+        names += ["start_time", *self.STATE]
+        return {name: copy.deepcopy(getattr(self, name)) for name in names}
+
+    def restore(self, state: dict[str, object]) -> None:
+        """Restore a :meth:`snapshot` (also one that went through JSON)."""
+        for name, value in state.items():
+            setattr(self, name, copy.deepcopy(value))
+        self.after_restore()
+
+    def after_restore(self) -> None:
+        """Rebuild derived data after :meth:`restore` (override when there is any)."""

@@ -1,0 +1,258 @@
+"""Quarter-car suspension: equations, parameter sets and the exactly discretized model.
+
+Equations (gravity neglected, displacements from the static equilibrium)::
+
+    m_A y_A'' = -c_A (y_A - y_R) - d (y_A' - y_R')
+    m_R y_R'' =  c_A (y_A - y_R) + d (y_A' - y_R') - c_R (y_R - y_S)
+
+With ``fixed_body`` the body is held still (y_A = 0) and the wheel obeys
+``m_R y_R'' + d y_R' + (c_A + c_R) y_R = c_R y_S``.
+
+The system is linear, so each communication step is integrated exactly: the
+road height is taken as ``y_S + dy_S (t - t_n)`` over the step (a first-order hold
+when the road's slope ``dy_S`` is connected, a zero-order hold otherwise) and the
+state is advanced with the exponential of the augmented system matrix.  The
+result does not depend on the communication step size, except through how the
+host samples the road.
+"""
+
+from __future__ import annotations
+
+import math
+
+from .linalg import expm, matvec
+from .model import UnitModel
+from .spec import BOOLEAN, UnitSpec, Variable
+
+#: Body mass used for the report's parameter set in the two-mass case [kg]: a
+#: quarter of a 1000 kg compact-car body (the report analyses a fixed body only).
+REPORT_BODY_MASS = 250.0
+
+_REPORT = {
+    "m_A": REPORT_BODY_MASS, "m_R": 60.0, "c_A": 2000.0, "c_R": 20000.0, "d": 2000.0,
+    "fixed_body": True,
+}
+PARAMETER_SETS: dict[str, dict[str, object]] = {
+    "report": _REPORT,
+    "report_two_mass": {**_REPORT, "fixed_body": False},
+    "osp_quarter_truck": {
+        "m_A": 400.0, "m_R": 40.0, "c_A": 15000.0, "c_R": 150000.0, "d": 1000.0,
+        "fixed_body": False,
+    },
+    "passenger_car": {
+        "m_A": 300.0, "m_R": 60.0, "c_A": 16000.0, "c_R": 190000.0, "d": 1000.0,
+        "fixed_body": False,
+    },
+}
+
+STATE_NAMES_TWO_MASS = ("y_A", "v_A", "y_R", "v_R")
+STATE_NAMES_FIXED_BODY = ("y_R", "v_R")
+OUTPUT_NAMES = ("y_A", "y_R", "v_A", "v_R", "a_A", "deflection", "F_tyre")
+
+SPEC = UnitSpec(
+    name="quarter_car",
+    description="Quarter-car suspension (body and wheel masses, spring, damper, tyre spring)",
+    variables=(
+        Variable("m_A", "parameter", start=_REPORT["m_A"], unit="kg", minimum=0.0,
+                 exclusive_minimum=True, description="Quarter body mass (unused with fixed_body)"),
+        Variable("m_R", "parameter", start=_REPORT["m_R"], unit="kg", minimum=0.0,
+                 exclusive_minimum=True, description="Wheel, axle and suspension mass"),
+        Variable("c_A", "parameter", start=_REPORT["c_A"], unit="N/m", minimum=0.0,
+                 exclusive_minimum=True, description="Suspension spring stiffness"),
+        Variable("c_R", "parameter", start=_REPORT["c_R"], unit="N/m", minimum=0.0,
+                 exclusive_minimum=True, description="Tyre stiffness"),
+        Variable("d", "parameter", start=_REPORT["d"], unit="N.s/m", minimum=0.0,
+                 description="Suspension damping coefficient"),
+        Variable("fixed_body", "parameter", type=BOOLEAN, start=True,
+                 description="Hold the body still (y_A = 0), as the report's analysis does"),
+        Variable("y_A0", "parameter", start=0.0, unit="m", description="Initial body displacement"),
+        Variable("y_R0", "parameter", start=0.0, unit="m", description="Initial wheel displacement"),
+        Variable("v_A0", "parameter", start=0.0, unit="m/s", description="Initial body velocity"),
+        Variable("v_R0", "parameter", start=0.0, unit="m/s", description="Initial wheel velocity"),
+        Variable("y_S", "input", start=0.1, unit="m",
+                 description="Road height under the tyre (start 0.1 m: unconnected, a step at t = 0)"),
+        Variable("dy_S", "input", start=0.0, unit="m/s",
+                 description="Rate of change of the road height (optional; 0 gives a zero-order hold)"),
+        Variable("y_A", "output", unit="m", description="Body displacement"),
+        Variable("y_R", "output", unit="m", description="Wheel (tyre path) displacement"),
+        Variable("v_A", "output", unit="m/s", description="Body velocity"),
+        Variable("v_R", "output", unit="m/s", description="Wheel velocity"),
+        Variable("a_A", "output", unit="m/s2", description="Body acceleration"),
+        Variable("deflection", "output", unit="m", description="Suspension deflection y_A - y_R"),
+        Variable("F_tyre", "output", unit="N", depends_on=("y_S",),
+                 description="Dynamic tyre force c_R (y_S - y_R)"),
+    ),
+    parameter_sets=PARAMETER_SETS,
+    start_time=0.0,
+    stop_time=8.0,
+    step_size=0.001,
+)
+
+
+def derivatives(x: list[float], y_S: float, p: dict[str, object]) -> list[float]:
+    """Time derivative of the state.
+
+    Parameters
+    ----------
+    x : list of float
+        State: ``[y_A, v_A, y_R, v_R]`` [m, m/s, m, m/s], or ``[y_R, v_R]`` with
+        ``p["fixed_body"]``.
+    y_S : float
+        Road height [m].
+    p : dict
+        Parameters ``m_A`` [kg], ``m_R`` [kg], ``c_A`` [N/m], ``c_R`` [N/m],
+        ``d`` [N s/m], ``fixed_body``.
+
+    Returns
+    -------
+    list of float
+        ``dx/dt`` in the units of x per second.
+    """
+    m_A, m_R, c_A, c_R, d = (p[k] for k in ("m_A", "m_R", "c_A", "c_R", "d"))
+    if p["fixed_body"]:
+        y_A = v_A = 0.0
+        y_R, v_R = x
+    else:
+        y_A, v_A, y_R, v_R = x
+    suspension_force = c_A * (y_A - y_R) + d * (v_A - v_R)
+    tyre_force = c_R * (y_S - y_R)
+    a_R = (suspension_force + tyre_force) / m_R
+    if p["fixed_body"]:
+        return [v_R, a_R]
+    return [v_A, -suspension_force / m_A, v_R, a_R]
+
+
+def outputs(x: list[float], y_S: float, p: dict[str, object]) -> dict[str, float]:
+    """Outputs of the unit for state ``x`` and road height ``y_S`` [m] (see :data:`SPEC`)."""
+    if p["fixed_body"]:
+        y_A = v_A = a_A = 0.0
+        y_R, v_R = x
+    else:
+        y_A, v_A, y_R, v_R = x
+        a_A = derivatives(x, y_S, p)[1]
+    return {
+        "y_A": y_A, "y_R": y_R, "v_A": v_A, "v_R": v_R, "a_A": a_A,
+        "deflection": y_A - y_R, "F_tyre": p["c_R"] * (y_S - y_R),
+    }
+
+
+def state_names(p: dict[str, object]) -> tuple[str, ...]:
+    """Names of the state variables for parameters ``p``."""
+    return STATE_NAMES_FIXED_BODY if p["fixed_body"] else STATE_NAMES_TWO_MASS
+
+
+def state_space(p: dict[str, object]) -> tuple[list[list[float]], ...]:
+    """Matrices A, B, C, D of the linear model, read off the equations.
+
+    The equations are linear, so evaluating :func:`derivatives` and :func:`outputs`
+    on unit vectors gives the matrices exactly (no finite differences).
+
+    Returns
+    -------
+    A : n x n, B : n x 1, C : 7 x n, D : 7 x 1
+        Lists of rows; the outputs are ordered as :data:`OUTPUT_NAMES`.
+    """
+    n = len(state_names(p))
+    unit = [[1.0 if i == j else 0.0 for i in range(n)] for j in range(n)]
+    zero = [0.0] * n
+    columns_a = [derivatives(e, 0.0, p) for e in unit]
+    column_b = derivatives(zero, 1.0, p)
+    columns_c = [[outputs(e, 0.0, p)[k] for k in OUTPUT_NAMES] for e in unit]
+    column_d = [outputs(zero, 1.0, p)[k] for k in OUTPUT_NAMES]
+    a = [[columns_a[j][i] for j in range(n)] for i in range(n)]
+    b = [[v] for v in column_b]
+    c = [[columns_c[j][i] for j in range(n)] for i in range(len(OUTPUT_NAMES))]
+    d = [[v] for v in column_d]
+    return a, b, c, d
+
+
+def hold_matrices(p: dict[str, object], h: float) -> tuple[list[list[float]], list[float], list[float]]:
+    """Exact discretization over a step h [s] with a first-order-hold input.
+
+    Returns ``(Phi, gamma0, gamma1)`` such that
+    ``x(t + h) = Phi x(t) + gamma0 y_S + gamma1 dy_S`` when the road height is
+    ``y_S + dy_S (tau - t)`` on the step.
+    """
+    a, b, _, _ = state_space(p)
+    n = len(a)
+    # Augmented state [x, u, du]: x' = A x + B u, u' = du, du' = 0.
+    m = [row + [b[i][0], 0.0] for i, row in enumerate(a)]
+    m.append([0.0] * n + [0.0, 1.0])
+    m.append([0.0] * (n + 2))
+    phi_aug = expm([[v * h for v in row] for row in m])
+    phi = [row[:n] for row in phi_aug[:n]]
+    gamma0 = [row[n] for row in phi_aug[:n]]
+    gamma1 = [row[n + 1] for row in phi_aug[:n]]
+    return phi, gamma0, gamma1
+
+
+class QuarterCarModel(UnitModel):
+    """The quarter car as a stepping model: FMI variables are its attributes.
+
+    Parameters and inputs are plain attributes named as in :data:`SPEC`; outputs are
+    read-only properties computed from the state and the current input.
+    """
+
+    SPEC = SPEC
+    STATE = ("x",)
+    _CACHE_LIMIT = 64
+
+    def reset_state(self) -> None:
+        """Set the state from the initial-state parameters."""
+        if self.fixed_body:
+            self.x = [float(self.y_R0), float(self.v_R0)]
+        else:
+            self.x = [float(self.y_A0), float(self.v_A0), float(self.y_R0), float(self.v_R0)]
+        self.after_restore()
+
+    def after_restore(self) -> None:
+        """Keep the discretization cache only while the parameters are unchanged."""
+        parameters = self.parameters()
+        if parameters != getattr(self, "_p", None):
+            self._p = parameters
+            self._hold_cache: dict[float, tuple] = {}
+
+    def step(self, t: float, h: float) -> bool:
+        """Advance the state from t to t + h [s]; return False (with ``message``) on failure."""
+        matrices = self._hold_cache.get(h)
+        if matrices is None:
+            if len(self._hold_cache) >= self._CACHE_LIMIT:
+                self._hold_cache.clear()
+            matrices = self._hold_cache[h] = hold_matrices(self._p, h)
+        phi, gamma0, gamma1 = matrices
+        u, du = self.y_S, self.dy_S
+        x = [xi + g0 * u + g1 * du for xi, g0, g1 in zip(matvec(phi, self.x), gamma0, gamma1)]
+        if not all(math.isfinite(v) for v in x):
+            self.message = f"state became non-finite at t = {t + h} s (road input y_S = {u} m)"
+            return False
+        self.x = x
+        return True
+
+    # -- outputs --------------------------------------------------------------
+    @property
+    def y_A(self) -> float:
+        return 0.0 if self.fixed_body else self.x[0]
+
+    @property
+    def v_A(self) -> float:
+        return 0.0 if self.fixed_body else self.x[1]
+
+    @property
+    def y_R(self) -> float:
+        return self.x[-2]
+
+    @property
+    def v_R(self) -> float:
+        return self.x[-1]
+
+    @property
+    def a_A(self) -> float:
+        return 0.0 if self.fixed_body else derivatives(self.x, self.y_S, self._p)[1]
+
+    @property
+    def deflection(self) -> float:
+        return self.y_A - self.y_R
+
+    @property
+    def F_tyre(self) -> float:
+        return self.c_R * (self.y_S - self.x[-2])

@@ -1,0 +1,176 @@
+"""Road-profile generator: step, sine, bump, ISO 8608 random road, or a table.
+
+Outputs the road height ``y_S`` [m], its rate ``dy_S`` [m/s] and the next
+breakpoint ``t_next`` [s] (a time where the profile or its slope jumps).
+
+ISO 8608 roads are synthesized as a sum of cosines with random phases
+(Agostinacchio et al. 2014)::
+
+    y(x) = sum_i sqrt(2 Gd(n_i) dn) cos(2 pi n_i x + phi_i),   x = speed t
+
+with the displacement PSD ``Gd(n) = Gd(n0) (n/n0)^-2``, ``n0 = 0.1`` cycle/m and the
+class means ``Gd(n0) = 16e-6 * 4^k`` m3 for classes A, B, C, ... (k = 0, 1, 2, ...).
+The phases come from ``random.Random(seed)``, so a seed always gives the same road.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+
+from .signals import NO_BREAKPOINT, Generator, TableError, interpolate, next_breakpoint, reached, read_table
+from .spec import INTEGER, STRING, UnitSpec, Variable
+
+KINDS = ("step", "sine", "bump", "iso8608", "table")
+BUMP_SHAPES = ("half_sine", "haversine")
+ISO_CLASSES = "ABCDEFGH"
+ISO_N0 = 0.1  # reference spatial frequency [cycle/m]
+
+
+def iso8608_psd(road_class: str, n: float) -> float:
+    """Displacement PSD Gd(n) [m3] of an ISO 8608 class mean at spatial frequency n [cycle/m]."""
+    gd0 = 16e-6 * 4.0 ** ISO_CLASSES.index(road_class)
+    return gd0 * (n / ISO_N0) ** -2
+
+
+def iso8608_components(road_class: str, n_min: float, n_max: float, count: int,
+                       seed: int) -> tuple[list[float], list[float], list[float]]:
+    """Spatial frequencies [cycle/m], amplitudes [m] and phases [rad] of the cosine sum."""
+    dn = (n_max - n_min) / count
+    frequencies = [n_min + (i + 0.5) * dn for i in range(count)]
+    amplitudes = [math.sqrt(2.0 * iso8608_psd(road_class, n) * dn) for n in frequencies]
+    rng = random.Random(seed)
+    phases = [2.0 * math.pi * rng.random() for _ in range(count)]
+    return frequencies, amplitudes, phases
+
+
+SPEC = UnitSpec(
+    name="road_profile",
+    description="Road height under a tyre: step, sine, bump, ISO 8608 random road or table",
+    variables=(
+        Variable("kind", "parameter", type=STRING, start="step", choices=KINDS,
+                 description="Profile: " + ", ".join(KINDS)),
+        Variable("amplitude", "parameter", start=0.1, unit="m",
+                 description="Height of the step or bump, amplitude of the sine"),
+        Variable("offset", "parameter", start=0.0, unit="m", description="Constant added to the profile"),
+        Variable("t_start", "parameter", start=1.0, unit="s",
+                 description="Start of the step, sine or bump"),
+        Variable("t_end", "parameter", start=4.0, unit="s", description="End of the step"),
+        Variable("frequency", "parameter", start=1.0, unit="Hz", minimum=0.0,
+                 exclusive_minimum=True, description="Frequency of the sine"),
+        Variable("bump_shape", "parameter", type=STRING, start="half_sine", choices=BUMP_SHAPES,
+                 description="Bump shape: half_sine or haversine"),
+        Variable("bump_length", "parameter", start=2.0, unit="m", minimum=0.0,
+                 exclusive_minimum=True, description="Length of the bump along the road"),
+        Variable("speed", "parameter", start=20.0, unit="m/s", minimum=0.0, exclusive_minimum=True,
+                 description="Vehicle speed (bump and ISO 8608 roads)"),
+        Variable("iso_class", "parameter", type=STRING, start="C", choices=tuple(ISO_CLASSES),
+                 description="ISO 8608 road class A (best) to H"),
+        Variable("seed", "parameter", type=INTEGER, start=1, minimum=0,
+                 description="Seed of the random phases (ISO 8608)"),
+        Variable("n_min", "parameter", start=0.011, unit="1/m", minimum=0.0, exclusive_minimum=True,
+                 description="Lowest spatial frequency of the ISO 8608 road [cycle/m]"),
+        Variable("n_max", "parameter", start=2.83, unit="1/m", minimum=0.0, exclusive_minimum=True,
+                 description="Highest spatial frequency of the ISO 8608 road [cycle/m]"),
+        Variable("components", "parameter", type=INTEGER, start=200, minimum=1, maximum=100000,
+                 description="Number of cosines of the ISO 8608 road"),
+        Variable("table_file", "parameter", type=STRING, start="",
+                 description="CSV file of time [s], height [m] rows (kind table), linear between rows"),
+        Variable("y_S", "output", unit="m", description="Road height"),
+        Variable("dy_S", "output", unit="m/s", description="Rate of change of the road height"),
+        Variable("t_next", "output", unit="s",
+                 description="Next breakpoint of the profile (largest double if none)"),
+    ),
+    parameter_sets={"report_step": {"kind": "step", "amplitude": 0.1, "t_start": 1.0, "t_end": 4.0}},
+    start_time=0.0,
+    stop_time=8.0,
+    step_size=0.001,
+)
+
+
+class RoadProfileModel(Generator):
+    """Road-profile generator; FMI variables are its attributes."""
+
+    SPEC = SPEC
+
+    def check(self) -> list[str]:
+        if self.kind == "step" and not self.t_end > self.t_start:
+            return [f"parameter t_end = {self.t_end} s must be greater than t_start = {self.t_start} s"]
+        if self.kind == "iso8608" and not self.n_max > self.n_min:
+            return [f"parameter n_max = {self.n_max} must be greater than n_min = {self.n_min} cycle/m"]
+        if self.kind == "table":
+            try:
+                self._table = read_table(self.table_file, "table_file")
+            except TableError as error:
+                return [str(error)]
+        return []
+
+    def after_restore(self) -> None:
+        if self.kind == "iso8608" and getattr(self, "_iso_key", None) != self._iso_parameters():
+            self._iso_key = self._iso_parameters()
+            self._iso = iso8608_components(self.iso_class, self.n_min, self.n_max,
+                                           self.components, self.seed)
+        if self.kind == "table" and not hasattr(self, "_table"):
+            self._table = read_table(self.table_file, "table_file")
+        super().after_restore()
+
+    def _iso_parameters(self) -> tuple:
+        return (self.iso_class, self.n_min, self.n_max, self.components, self.seed)
+
+    def _bump_duration(self) -> float:
+        return self.bump_length / self.speed
+
+    def evaluate(self, t: float) -> tuple[float, float]:
+        value, slope = self._profile(t)
+        return self.offset + value, slope
+
+    def _profile(self, t: float) -> tuple[float, float]:
+        kind = self.kind
+        if kind == "step":
+            inside = reached(t, self.t_start) and not reached(t, self.t_end)
+            return (self.amplitude if inside else 0.0), 0.0
+        if kind == "sine":
+            if not reached(t, self.t_start):
+                return 0.0, 0.0
+            omega = 2.0 * math.pi * self.frequency
+            phase = omega * (t - self.t_start)
+            return self.amplitude * math.sin(phase), self.amplitude * omega * math.cos(phase)
+        if kind == "bump":
+            duration = self._bump_duration()
+            tau = t - self.t_start
+            if not reached(t, self.t_start) or reached(t, self.t_start + duration):
+                return 0.0, 0.0
+            if self.bump_shape == "half_sine":
+                w = math.pi / duration
+                return self.amplitude * math.sin(w * tau), self.amplitude * w * math.cos(w * tau)
+            w = 2.0 * math.pi / duration
+            return 0.5 * self.amplitude * (1.0 - math.cos(w * tau)), 0.5 * self.amplitude * w * math.sin(w * tau)
+        if kind == "iso8608":
+            x = self.speed * t
+            value = slope = 0.0
+            for n, a, phi in zip(*self._iso):
+                k = 2.0 * math.pi * n
+                value += a * math.cos(k * x + phi)
+                slope -= a * k * self.speed * math.sin(k * x + phi)
+            return value, slope
+        return interpolate(*self._table, t)
+
+    def next_after(self, t: float) -> float:
+        kind = self.kind
+        if kind == "step":
+            return next_breakpoint(t, [self.t_start, self.t_end])
+        if kind == "sine":
+            return next_breakpoint(t, [self.t_start])
+        if kind == "bump":
+            return next_breakpoint(t, [self.t_start, self.t_start + self._bump_duration()])
+        if kind == "table":
+            return next_breakpoint(t, self._table[0])
+        return NO_BREAKPOINT
+
+    @property
+    def y_S(self) -> float:
+        return self._value
+
+    @property
+    def dy_S(self) -> float:
+        return self._slope
