@@ -8,11 +8,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
 from . import formatting as fmt
-from .orbits import REPORT_FISHING_RATES, fishing_run
+from .orbits import REPORT_FISHING_RATES, report_fishing_runs
 from .predator_prey import PredatorPreyAnalysis, analyze_predator_prey, fishing_trace
 from .quarter_car import QuarterCarAnalysis, analyze_quarter_car
 
@@ -97,7 +98,8 @@ def predator_prey_errata(text: PredatorPreyAnalysis | None = None,
     printed_j22 = pt["b1"] * co_table.point[0] - pt["c2"]
     fishing = analyze_predator_prey("report_text", fishing=1.0)
     co_fish = fishing.equilibrium("coexistence")
-    runs = [fishing_run(text.parameters, rates, None) for rates in REPORT_FISHING_RATES]
+    all_runs = report_fishing_runs(text.parameters)
+    runs = [all_runs[(rates, "continuous")] for rates in REPORT_FISHING_RATES]
     outcomes = "; ".join(
         f"(v1, v2) = ({r.v1:g}, {r.v2:g}): "
         + (f"{r.extinct} extinct at {fmt.number(r.t_extinct)} months" if r.extinct
@@ -143,14 +145,22 @@ def predator_prey_errata(text: PredatorPreyAnalysis | None = None,
     ]
 
 
+@lru_cache(maxsize=1)
+def report_errata() -> tuple[tuple[Erratum, ...], tuple[Erratum, ...]]:
+    """The errata for the report's own sets, computed once: (quarter car, predator-prey)."""
+    return tuple(quarter_car_errata()), tuple(predator_prey_errata())
+
+
 def all_errata() -> list[Erratum]:
     """Every erratum of the report, quarter car first."""
-    return quarter_car_errata() + predator_prey_errata()
+    quarter_car, predator_prey = report_errata()
+    return [*quarter_car, *predator_prey]
 
 
-def markdown(errata: list[Erratum]) -> str:
-    """The errata as a Markdown table."""
-    rows = [(e.section, e.item, f"`{e.printed}`", e.correct, e.how) for e in errata]
+def markdown(errata: list[Erratum] | list[dict[str, str]]) -> str:
+    """The errata (objects or their :func:`data` records) as a Markdown table."""
+    records = [e if isinstance(e, dict) else e.__dict__ for e in errata]
+    rows = [(e["section"], e["item"], f"`{e['printed']}`", e["correct"], e["how"]) for e in records]
     return fmt.markdown_table(("Section", "Item", "Printed", "Correct (computed)", "How"), rows)
 
 

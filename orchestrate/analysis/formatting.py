@@ -20,7 +20,7 @@ def number(value: float, digits: int = DIGITS) -> str:
 
 def complex_number(value: complex, digits: int = DIGITS) -> str:
     """``a + bi`` with ``digits`` significant digits; a real value without ``i``."""
-    value = complex(value)
+    value = _denoise(complex(value))
     if value.imag == 0.0:
         return number(value.real, digits)
     sign = "-" if value.imag < 0 else "+"
@@ -29,10 +29,30 @@ def complex_number(value: complex, digits: int = DIGITS) -> str:
 
 def conjugate_pair(value: complex, digits: int = DIGITS) -> str:
     """``a ± bi`` for a complex pole pair, the value alone if it is real."""
-    value = complex(value)
+    value = _denoise(complex(value))
     if value.imag == 0.0:
         return number(value.real, digits)
     return f"{number(value.real, digits)} ± {number(abs(value.imag), digits)}i"
+
+
+#: Parts of a complex number, or matrix entries, smaller than this fraction of the
+#: largest magnitude are shown as 0 (they are rounding noise of finite differences).
+NOISE = 1e-9
+
+
+def _denoise(value: complex) -> complex:
+    scale = abs(value)
+    re = 0.0 if abs(value.real) < NOISE * scale else value.real
+    im = 0.0 if abs(value.imag) < NOISE * scale else value.imag
+    return complex(re, im)
+
+
+def rational(num: Sequence[float], den: Sequence[float], digits: int = DIGITS) -> str:
+    """``num/(den)`` on one line from coefficient lists (descending powers of s)."""
+    top = polynomial(num, digits=digits)
+    nonzero = [v for v in num if v != 0.0]
+    top = top if len(nonzero) <= 1 else f"({top})"
+    return f"{top}/({polynomial(den, digits=digits)})"
 
 
 def polynomial(coefficients: Sequence[float], variable: str = "s", digits: int = DIGITS) -> str:
@@ -63,10 +83,7 @@ def transfer_function(tf: control.TransferFunction | None, digits: int = DIGITS)
     """``num/(den)`` on one line, e.g. ``333.3/(s^2 + 33.33 s + 366.7)``; ``0`` for None."""
     if tf is None:
         return "0"
-    num = polynomial(tf.num[0][0], digits=digits)
-    den = polynomial(tf.den[0][0], digits=digits)
-    num = num if len(np.trim_zeros(np.asarray(tf.num[0][0], dtype=float), "f")) <= 1 else f"({num})"
-    return f"{num}/({den})"
+    return rational(tf.num[0][0], tf.den[0][0], digits)
 
 
 def markdown_table(header: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
@@ -79,13 +96,21 @@ def markdown_table(header: Sequence[str], rows: Sequence[Sequence[object]]) -> s
     return "\n".join(lines)
 
 
-def matrix(m: np.ndarray, name: str, digits: int = DIGITS) -> str:
-    """A matrix as an indented text block (Markdown code block) with its name."""
+def matrix(m: np.ndarray, name: str, digits: int = DIGITS,
+           row_labels: Sequence[str] | None = None) -> str:
+    """A matrix as an indented text block (Markdown code block) with its name.
+
+    ``row_labels`` (e.g. output names) are written after each row as a comment.
+    """
     m = np.atleast_2d(np.asarray(m))
+    scale = float(np.max(np.abs(m))) if m.size else 0.0
+    m = np.where(np.abs(m) < NOISE * scale, 0.0, m)
     cells = [[complex_number(v, digits) if np.iscomplexobj(m) else number(v, digits) for v in row]
              for row in m]
     width = max((len(c) for row in cells for c in row), default=1)
     rows = ["[" + "  ".join(c.rjust(width) for c in row) + "]" for row in cells]
+    if row_labels is not None:
+        rows = [f"{r}   # {label}" for r, label in zip(rows, row_labels)]
     pad = " " * (len(name) + 3)
     body = [f"{name} = {rows[0]}"] + [pad + r for r in rows[1:]]
     return "```\n" + "\n".join(body) + "\n```"

@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -38,11 +39,12 @@ def orbit(p: dict, x0: Sequence[float], t_end: float, u: float = 0.0, samples: i
           ) -> tuple[np.ndarray, np.ndarray]:
     """Orbit from ``x0`` [thousand] over ``[0, t_end]`` [month] for constant effort ``u``.
 
-    Stops early if a population reaches zero.  Returns ``(t, x)`` with ``x`` of shape
+    Stops early if a population reaches zero or exceeds ``max_population`` (as the FMU
+    does).  Returns ``(t, x)`` with ``x`` of shape
     (2, samples).
     """
     t_eval = np.linspace(0.0, t_end, samples)
-    events = [_extinction_event(0), _extinction_event(1)]
+    events = [_extinction_event(0), _extinction_event(1), _blow_up_event(p)]
     sol = solve_ivp(_field(p, u), (0.0, t_end), list(x0), method="DOP853", rtol=RTOL,
                     atol=ATOL, t_eval=t_eval, events=events)
     return sol.t, sol.y
@@ -51,6 +53,16 @@ def orbit(p: dict, x0: Sequence[float], t_end: float, u: float = 0.0, samples: i
 def _extinction_event(index: int):
     def event(_t, x):
         return x[index]
+    event.terminal = True
+    event.direction = -1
+    return event
+
+
+def _blow_up_event(p: dict):
+    limit = float(p.get("max_population", 1e6))
+
+    def event(_t, x):
+        return limit - max(x[0], x[1])
     event.terminal = True
     event.direction = -1
     return event
@@ -126,7 +138,7 @@ class FishingRun:
 
 def fishing_run(p: dict, rates: tuple[float, float], window: tuple[float, float] | None,
                 t_end: float = REPORT_DURATION, x0: Sequence[float] | None = None,
-                samples_per_month: int = 4) -> FishingRun:
+                samples_per_month: int = 10) -> FishingRun:
     """Fishing effort 1 always (``window`` None) or only on ``window`` [month].
 
     Starts from ``x0`` or, by default, the unforced coexistence point (as the report
@@ -140,7 +152,8 @@ def fishing_run(p: dict, rates: tuple[float, float], window: tuple[float, float]
     for t0, t1, u in pieces:
         grid = np.linspace(t0, t1, max(2, int((t1 - t0) * samples_per_month) + 1))
         sol = solve_ivp(_field(q, u), (t0, t1), start, method="DOP853", rtol=RTOL, atol=ATOL,
-                        t_eval=grid, events=[_extinction_event(0), _extinction_event(1)])
+                        t_eval=grid, events=[_extinction_event(0), _extinction_event(1),
+                                             _blow_up_event(q)])
         ts.append(sol.t[1:])
         xs.append(sol.y[:, 1:])
         for index, name in enumerate(("prey", "predator")):
@@ -149,3 +162,18 @@ def fishing_run(p: dict, rates: tuple[float, float], window: tuple[float, float]
                                   float(sol.t_events[index][0]))
         start = list(sol.y[:, -1])
     return FishingRun(rates[0], rates[1], np.concatenate(ts), np.hstack(xs), None, None)
+
+
+def report_fishing_runs(p: dict) -> dict[tuple[tuple[float, float], str], FishingRun]:
+    """The report's fishing experiments for parameters ``p``: every rate pair of
+    :data:`REPORT_FISHING_RATES`, continuous and in the window, keyed by
+    ``((v1, v2), "continuous" | "window")``.  Computed once per parameter set."""
+    return dict(_report_fishing_runs(tuple(sorted(p.items()))))
+
+
+@lru_cache(maxsize=8)
+def _report_fishing_runs(key: tuple) -> tuple:
+    p = dict(key)
+    return tuple(((rates, schedule), fishing_run(p, rates, window))
+                 for rates in REPORT_FISHING_RATES
+                 for schedule, window in (("continuous", None), ("window", REPORT_WINDOW)))

@@ -24,6 +24,10 @@ from .jacobian import central_jacobian
 from .parameters import default_set, resolve_parameters
 from .stability import classify
 
+#: Relative step of the Jacobian's central differences.  The right-hand side is a
+#: quadratic polynomial of the state, so central differences have no truncation error
+#: and a large step keeps the rounding error small (about 1e-14 instead of 1e-11).
+JACOBIAN_STEP = 1e-2
 #: Relative agreement required between the finite-difference and analytic Jacobians.
 JACOBIAN_TOLERANCE = 1e-6
 #: Largest |f| [thousand/month] at which a point still counts as an equilibrium.
@@ -57,7 +61,7 @@ def jacobian(x: np.ndarray, parameters: dict, u: float = 0.0) -> np.ndarray:
     AnalysisError
         If it disagrees with :func:`analytic_jacobian` (a bug in one of them).
     """
-    numerical = central_jacobian(rhs(parameters, u), np.asarray(x, dtype=float))
+    numerical = central_jacobian(rhs(parameters, u), np.asarray(x, dtype=float), JACOBIAN_STEP)
     exact = analytic_jacobian(x, parameters)
     scale = max(float(np.max(np.abs(exact))), 1.0)
     if float(np.max(np.abs(numerical - exact))) > JACOBIAN_TOLERANCE * scale:

@@ -22,13 +22,12 @@ from fmus.runtime import quarter_car as qc
 from .errors import AnalysisError
 from .jacobian import central_jacobian
 from .parameters import default_set, resolve_parameters
+from .polynomials import siso_transfer_function
 
 #: Outputs whose transfer function from the road height y_S is analysed.
 TRANSFER_OUTPUTS = ("y_R", "y_A", "a_A")
 #: Unit of every output of the unit, from its declaration.
 OUTPUT_UNITS = {name: qc.SPEC.variable(name).unit for name in qc.OUTPUT_NAMES}
-#: Coefficients smaller than this fraction of a polynomial's largest are rounding noise.
-COEFFICIENT_TOLERANCE = 1e-10
 #: Largest relative difference allowed between state_space() and the numerical linearization.
 LINEARIZATION_TOLERANCE = 1e-6
 
@@ -209,27 +208,16 @@ def linearization_difference(exact: control.StateSpace, numerical: control.State
     return worst
 
 
-def _trim(coefficients: np.ndarray) -> np.ndarray:
-    """Zero rounding noise in polynomial coefficients and drop vanishing leading terms."""
-    c = np.array(coefficients, dtype=float)
-    scale = float(np.max(np.abs(c))) if c.size else 0.0
-    c[np.abs(c) <= COEFFICIENT_TOLERANCE * scale] = 0.0
-    nonzero = np.flatnonzero(c)
-    return c[nonzero[0]:] if nonzero.size else np.zeros(1)
-
-
 def transfer_function(system: control.StateSpace, output: str) -> control.TransferFunction | None:
     """Transfer function from ``y_S`` to ``output``, or None if the output is identically zero.
 
     Computed with ``control.ss2tf``; coefficients that are pure rounding noise
-    (below :data:`COEFFICIENT_TOLERANCE` of the largest) are removed.
+    are removed (:func:`orchestrate.analysis.polynomials.trim`).
     """
     index = _output_index(system, output)
     if not np.any(system.C[index]) and not np.any(system.D[index]):
         return None
-    tf = control.ss2tf(system[index, 0])
-    num, den = _trim(tf.num[0][0]), _trim(tf.den[0][0])
-    return control.tf(num, den, inputs=["y_S"], outputs=[output])
+    return siso_transfer_function(system, index, "y_S", output)
 
 
 def _output_index(system: control.StateSpace, output: str) -> int:
