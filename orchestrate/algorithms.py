@@ -1,0 +1,252 @@
+"""Master algorithms behind one interface, chosen by name.
+
+Every algorithm advances all ports from a time ``t`` towards a limit and returns
+the time reached; fixed-step algorithms keep their grid as ``t0 + n h`` (never
+``t += h``, so the grid does not drift).
+
+=================  ==========================================================
+name               what it does
+=================  ==========================================================
+``jacobi``         fixed step; all instances step in parallel on the inputs of
+                   the step's start (zero-order hold)
+``gauss_seidel``   fixed step; instances step one after another in the
+                   connection order, each on its sources' newest outputs
+``breakpoints``    Jacobi on the fixed grid, plus communication points placed
+                   exactly on the breakpoints the FMUs publish (``t_next``)
+``adaptive``       Jacobi with step-doubling error control: each step is taken
+                   once whole and once in two halves (FMU state saved and
+                   restored), and rejected and retried smaller when the two
+                   differ by more than ``rtol``/``atol``; lands on breakpoints
+=================  ==========================================================
+"""
+
+from __future__ import annotations
+
+import math
+
+from .coupling import Port
+from .fmu import DISCARD
+from .errors import FMUError, OrchestrateError
+
+
+class Terminated(Exception):
+    """An FMU ended the simulation the FMI way (fmi2Discard with fmi2Terminated)."""
+
+    def __init__(self, instance: str, time: float, messages: list) -> None:
+        self.instance, self.time, self.messages = instance, time, messages
+        text = "; ".join(m.message for m in messages[-3:]) or "no message"
+        super().__init__(f"{instance} ended the simulation at t = {time:g}: {text}")
+
+
+def _discarded(port: Port, t: float) -> None:
+    """Handle an fmi2Discard of ``port``'s doStep: termination or an error."""
+    if port.slave.terminated():
+        raise Terminated(port.name, t, port.slave.messages[-5:])
+    raise FMUError(port.name, "fmi2DoStep", t, "discard", port.slave.messages[-20:])
+
+
+class MasterAlgorithm:
+    """Base class: owns the step counts and the grid; subclasses implement :meth:`advance`.
+
+    Parameters
+    ----------
+    step_size : float
+        Communication step h (the initial step for ``adaptive``).
+    """
+
+    name = "base"
+    needs_state = False
+
+    def __init__(self, step_size: float, **options: float) -> None:
+        if not (isinstance(step_size, (int, float)) and math.isfinite(step_size) and step_size > 0):
+            raise OrchestrateError(f"step size {step_size!r} must be a positive number")
+        if options:
+            raise OrchestrateError(f"algorithm {self.name!r} takes no options "
+                                   f"{', '.join(options)}; see orchestrate.algorithms")
+        self.step_size = float(step_size)
+        self.fmu_steps = 0
+        self.rejected = 0
+
+    def setup(self, ports: list[Port], start_time: float) -> None:
+        """Attach the ports (in instance order) and the start of the grid."""
+        self.ports = ports
+        self.start_time = start_time
+        self.n = 0
+        self._breakpoint_ports = [p for p in ports if p.breakpoint_index is not None]
+
+    def grid_point(self, n: int) -> float:
+        """Time of grid point n: ``t0 + n h``."""
+        return self.start_time + n * self.step_size
+
+    def advance(self, t: float, t_limit: float) -> float:
+        """Advance every instance from t, never beyond t_limit; return the time reached."""
+        raise NotImplementedError
+
+    def _next_grid_time(self, t: float, t_limit: float) -> float:
+        """The next grid point after t (snapped to t_limit when within rounding of it)."""
+        while self.grid_point(self.n + 1) <= t + 1e-9 * self.step_size:
+            self.n += 1
+        t_next = self.grid_point(self.n + 1)
+        if t_next >= t_limit - 1e-9 * self.step_size:
+            return t_limit
+        return t_next
+
+    def next_breakpoint(self, t: float) -> float:
+        """The earliest breakpoint published by any instance after t (inf if none)."""
+        best = math.inf
+        for port in self._breakpoint_ports:
+            b = port.next_breakpoint()
+            if t < b < best:
+                best = b
+        return best
+
+    # -- the two coupling schemes --------------------------------------------
+    def jacobi_step(self, t: float, h: float) -> None:
+        """All instances step on the inputs of time t; then values propagate in order."""
+        for port in self.ports:
+            if port.slave.do_step(t, h) == DISCARD:
+                _discarded(port, t)
+        self.fmu_steps += len(self.ports)
+        for port in self.ports:
+            port.pull()
+            port.read()
+
+    def gauss_seidel_step(self, t: float, h: float) -> None:
+        """Instances step one after another, each on its sources' newest outputs."""
+        for port in self.ports:
+            port.pull()
+            if port.slave.do_step(t, h) == DISCARD:
+                _discarded(port, t)
+            port.read()
+        self.fmu_steps += len(self.ports)
+
+
+class Jacobi(MasterAlgorithm):
+    """Fixed-step Jacobi (parallel) coupling."""
+
+    name = "jacobi"
+
+    def advance(self, t: float, t_limit: float) -> float:
+        t_new = self._next_grid_time(t, t_limit)
+        self.jacobi_step(t, t_new - t)
+        return t_new
+
+
+class GaussSeidel(MasterAlgorithm):
+    """Fixed-step Gauss-Seidel (sequential) coupling in connection order."""
+
+    name = "gauss_seidel"
+
+    def advance(self, t: float, t_limit: float) -> float:
+        t_new = self._next_grid_time(t, t_limit)
+        self.gauss_seidel_step(t, t_new - t)
+        return t_new
+
+
+class Breakpoints(MasterAlgorithm):
+    """Fixed-step Jacobi whose communication points also land on published breakpoints."""
+
+    name = "breakpoints"
+
+    def advance(self, t: float, t_limit: float) -> float:
+        t_new = self._next_grid_time(t, t_limit)
+        b = self.next_breakpoint(t)
+        if b < t_new - 1e-9 * self.step_size:
+            t_new = b
+        self.jacobi_step(t, t_new - t)
+        return t_new
+
+
+class Adaptive(MasterAlgorithm):
+    """Jacobi with step-doubling error control; requires FMU get/set state.
+
+    Parameters
+    ----------
+    step_size : float
+        First step to try.
+    rtol, atol : float
+        Relative and absolute tolerance on every recorded or connected Real output.
+    min_step, max_step : float
+        Bounds of the step (defaults: step_size / 1e4 and 1e3 * step_size).
+    """
+
+    name = "adaptive"
+    needs_state = True
+
+    def __init__(self, step_size: float, rtol: float = 1e-4, atol: float = 1e-6,
+                 min_step: float | None = None, max_step: float | None = None) -> None:
+        super().__init__(step_size)
+        self.rtol, self.atol = float(rtol), float(atol)
+        self.min_step = float(min_step) if min_step is not None else self.step_size * 1e-4
+        self.max_step = float(max_step) if max_step is not None else self.step_size * 1e3
+        if not 0 < self.min_step <= self.step_size <= self.max_step:
+            raise OrchestrateError(f"adaptive: need 0 < min_step ({self.min_step:g}) <= step_size "
+                                   f"({self.step_size:g}) <= max_step ({self.max_step:g})")
+        if not (self.rtol >= 0 and self.atol >= 0 and self.rtol + self.atol > 0):
+            raise OrchestrateError("adaptive: rtol and atol must be >= 0, not both 0")
+        self.h = self.step_size
+        self.accepted = 0
+
+    def setup(self, ports: list[Port], start_time: float) -> None:
+        super().setup(ports, start_time)
+        self._arrays = [c.array for p in ports for c in (*p.outputs.values(), *p.inputs.values())]
+        self._compared = [(p.outputs["Real"].array, [i for i, n in enumerate(p.outputs["Real"].names)
+                                                     if n != "t_next"])
+                          for p in ports if "Real" in p.outputs]
+
+    def _values(self) -> list[float]:
+        return [float(a[i]) for a, idx in self._compared for i in idx]
+
+    def advance(self, t: float, t_limit: float) -> float:
+        b = self.next_breakpoint(t)
+        while True:
+            h = min(self.h, t_limit - t, b - t)
+            saved_values = [a.copy() for a in self._arrays]
+            states = [p.slave.get_state() for p in self.ports]
+            try:
+                self.jacobi_step(t, h)
+                whole = self._values()
+                self._restore(states, saved_values)
+                self.jacobi_step(t, h / 2)
+                self.jacobi_step(t + h / 2, h / 2)
+                halves = self._values()
+                error = max((abs(x - y) / (self.atol + self.rtol * max(abs(x), abs(y)))
+                             for x, y in zip(whole, halves)), default=0.0)
+                if error <= 1.0 or h <= self.min_step * (1 + 1e-12):
+                    self.accepted += 1
+                    factor = 2.0 if error == 0 else min(2.0, max(0.2, 0.9 / math.sqrt(error)))
+                    if h == self.h or factor < 1:
+                        self.h = min(self.max_step, max(self.min_step, h * factor))
+                    return t + h
+                self.rejected += 1
+                self._restore(states, saved_values)
+                self.h = max(self.min_step, h * max(0.2, 0.9 / math.sqrt(error)))
+            finally:
+                for p, s in zip(self.ports, states):
+                    p.slave.free_state(s)
+
+    def _restore(self, states: list, saved_values: list) -> None:
+        for p, s in zip(self.ports, states):
+            p.slave.set_state(s)
+        for a, v in zip(self._arrays, saved_values):
+            a[:] = v
+
+
+ALGORITHMS: dict[str, type[MasterAlgorithm]] = {
+    cls.name: cls for cls in (Jacobi, GaussSeidel, Breakpoints, Adaptive)
+}
+
+
+def make_algorithm(algorithm: str | type[MasterAlgorithm] | MasterAlgorithm, step_size: float,
+                   **options: float) -> MasterAlgorithm:
+    """An algorithm instance from a name, a class or an instance."""
+    if isinstance(algorithm, MasterAlgorithm):
+        return algorithm
+    if isinstance(algorithm, type) and issubclass(algorithm, MasterAlgorithm):
+        return algorithm(step_size, **options)
+    try:
+        cls = ALGORITHMS[algorithm]
+    except (KeyError, TypeError):
+        raise OrchestrateError(f"unknown algorithm {algorithm!r}: choose from "
+                               f"{', '.join(ALGORITHMS)}") from None
+    return cls(step_size, **options)

@@ -1,0 +1,136 @@
+"""The prepared data flow of a system: one :class:`Port` per instance, in a derived order.
+
+A port holds an instance's prepared input and output channels and the list of
+values it takes from other ports.  The instance order puts sources before
+sinks (a topological sort of the connection graph, cycles broken by
+declaration order); Gauss-Seidel steps in this order and every master
+propagates values in it.
+"""
+
+from __future__ import annotations
+
+from .fmu import Channel, Slave
+
+#: Name of the output by which an FMU publishes its next breakpoint.
+BREAKPOINT_VARIABLE = "t_next"
+
+
+class Port:
+    """Prepared I/O of one slave.
+
+    Parameters
+    ----------
+    slave : Slave
+        The instance.
+    outputs : dict
+        Output names to read, by type; recorded names come first in each list.
+    inputs : dict
+        Input names that are fed by connections, by type.
+    """
+
+    def __init__(self, slave: Slave, outputs: dict[str, list[str]], inputs: dict[str, list[str]]) -> None:
+        self.slave = slave
+        self.name = slave.name
+        self.outputs = {t: slave.channel(names, t, "get") for t, names in outputs.items() if names}
+        self.inputs = {t: slave.channel(names, t, "set") for t, names in inputs.items() if names}
+        self.feeds: list[tuple] = []
+        self.breakpoint_index: int | None = None
+        real = self.outputs.get("Real")
+        if real is not None and BREAKPOINT_VARIABLE in real.names:
+            self.breakpoint_index = real.names.index(BREAKPOINT_VARIABLE)
+        self._read = tuple(c.transfer for c in self.outputs.values())
+        self._write = tuple(c.transfer for c in self.inputs.values())
+
+    def locate(self, name: str, direction: str) -> tuple[Channel, int]:
+        """The channel and index of variable ``name`` among the outputs or inputs."""
+        channels = self.outputs if direction == "get" else self.inputs
+        for channel in channels.values():
+            if name in channel.names:
+                return channel, channel.names.index(name)
+        raise KeyError(f"{self.name}.{name} is not prepared for {direction}")
+
+    def pull(self) -> None:
+        """Copy the fed values from their sources and set them in the FMU."""
+        for sink, i, source, j in self.feeds:
+            sink[i] = source[j]
+        for write in self._write:
+            write()
+
+    def read(self) -> None:
+        """Get all prepared outputs from the FMU."""
+        for read in self._read:
+            read()
+
+    def next_breakpoint(self) -> float | None:
+        """The breakpoint this instance last published, or None if it publishes none."""
+        if self.breakpoint_index is None:
+            return None
+        return self.outputs["Real"].values[self.breakpoint_index]
+
+
+def instance_order(names: list[str], edges: list[tuple[str, str]]) -> list[str]:
+    """Topological order of instances (sources first); cycles broken by declaration order.
+
+    Parameters
+    ----------
+    names : list of str
+        Instance names in declaration order.
+    edges : list of (str, str)
+        (source instance, sink instance) of each connection.
+    """
+    predecessors = {n: set() for n in names}
+    for a, b in edges:
+        if a != b:
+            predecessors[b].add(a)
+    order: list[str] = []
+    placed: set[str] = set()
+    while len(order) < len(names):
+        ready = [n for n in names if n not in placed and predecessors[n] <= placed]
+        if not ready:  # a cycle: take the first remaining instance in declaration order
+            ready = [next(n for n in names if n not in placed)]
+        for n in ready[:1]:
+            order.append(n)
+            placed.add(n)
+    return order
+
+
+def build_ports(slaves: dict[str, Slave], connections: list[tuple[str, str, str, str]],
+                recorded: dict[str, list[str]]) -> list[Port]:
+    """Ports of all slaves, in instance order, with their feeds wired.
+
+    Parameters
+    ----------
+    slaves : dict
+        Slaves by instance name, in declaration order.
+    connections : list of tuple
+        (source instance, source variable, sink instance, sink variable).
+    recorded : dict
+        Output or input variables to record, by instance.
+    """
+    outputs: dict[str, dict[str, list[str]]] = {n: {} for n in slaves}
+    inputs: dict[str, dict[str, list[str]]] = {n: {} for n in slaves}
+
+    def add(table: dict[str, list[str]], type_name: str, name: str) -> None:
+        names = table.setdefault(type_name, [])
+        if name not in names:
+            names.append(name)
+
+    for instance, names in recorded.items():
+        fmu = slaves[instance].fmu
+        for name in names:
+            add(outputs[instance], fmu.variables[name].type, name)
+    for src, src_var, dst, dst_var in connections:
+        info = slaves[src].fmu.variables[src_var]
+        add(outputs[src], info.type, src_var)
+        add(inputs[dst], info.type, dst_var)
+    for instance, slave in slaves.items():
+        if BREAKPOINT_VARIABLE in slave.fmu.variables and \
+                slave.fmu.variables[BREAKPOINT_VARIABLE].causality == "output":
+            add(outputs[instance], "Real", BREAKPOINT_VARIABLE)
+    ports = {n: Port(s, outputs[n], inputs[n]) for n, s in slaves.items()}
+    for src, src_var, dst, dst_var in connections:
+        source, j = ports[src].locate(src_var, "get")
+        sink, i = ports[dst].locate(dst_var, "set")
+        ports[dst].feeds.append((sink.values, i, source.values, j))
+    order = instance_order(list(slaves), [(c[0], c[2]) for c in connections])
+    return [ports[n] for n in order]

@@ -1,0 +1,83 @@
+"""Exceptions of orchestrate: each names the thing at fault and the fix."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+class OrchestrateError(Exception):
+    """Base class of every error orchestrate reports to a user."""
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One problem found in a system structure.
+
+    Parameters
+    ----------
+    where : str
+        The instance, variable or connection at fault (``"quarter_car.y_S"``).
+    message : str
+        What is wrong and how to fix it.
+    """
+
+    where: str
+    message: str
+
+    def __str__(self) -> str:
+        return f"{self.where}: {self.message}"
+
+
+class ValidationError(OrchestrateError):
+    """A system structure has problems; ``problems`` lists every one of them."""
+
+    def __init__(self, problems: list[Problem]) -> None:
+        self.problems = list(problems)
+        lines = "\n".join(f"  - {p}" for p in self.problems)
+        super().__init__(f"the system has {len(self.problems)} problem(s):\n{lines}")
+
+
+class FMULoadError(OrchestrateError):
+    """An FMU file cannot be used (missing, not a zip, wrong FMI version or kind)."""
+
+
+@dataclass(frozen=True)
+class LogMessage:
+    """A message an FMU sent to its logger callback."""
+
+    instance: str
+    status: str
+    category: str
+    message: str
+
+    def __str__(self) -> str:
+        return f"[{self.status}] {self.instance}: {self.message}"
+
+
+class FMUError(OrchestrateError):
+    """An FMU returned a status worse than warning.
+
+    Parameters
+    ----------
+    instance : str
+        Instance name.
+    call : str
+        FMI function (``fmi2DoStep``).
+    time : float
+        Simulation time of the call [s or the model's time unit].
+    status : str
+        Returned status (``error``, ``fatal``, ``discard``).
+    messages : list of LogMessage
+        The FMU's own log messages around the call.
+    """
+
+    def __init__(self, instance: str, call: str, time: float, status: str,
+                 messages: list[LogMessage]) -> None:
+        self.instance, self.call, self.time, self.status = instance, call, time, status
+        self.messages = list(messages)
+        text = f"{instance}: {call} returned {status} at t = {time:g}"
+        if self.messages:
+            text += "; the FMU said:\n" + "\n".join(f"  {m}" for m in self.messages)
+        else:
+            text += " (the FMU logged no message)"
+        super().__init__(text)

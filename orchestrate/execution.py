@@ -1,0 +1,230 @@
+"""One execution owns the simulation loop: initialize, step, observe, clean up.
+
+    algorithm.advance(t, t_limit) -> t_new;  observers.step_complete(t_new)
+
+Initialization sets parameters, enters initialization mode, propagates initial
+outputs through the connections in instance order (sources first), leaves
+initialization mode and propagates once more, so every input holds its
+source's value at the start time.
+"""
+
+from __future__ import annotations
+
+import math
+import time as wallclock
+from pathlib import Path
+
+from .algorithms import MasterAlgorithm, Terminated, make_algorithm
+from .coupling import build_ports
+from .errors import FMUError, OrchestrateError, ValidationError, Problem
+from .fmu import FMUFile, Slave
+from .observers import ProgressBar, Recorder
+from .parameter_sets import resolve_parameters
+from .results import Result
+from .structure import System
+
+
+def _experiment_defaults(fmus: dict[str, FMUFile], start_time, stop_time, step_size):
+    if start_time is None:
+        start_time = next((f.default_start for f in fmus.values()), 0.0)
+    if stop_time is None:
+        stops = [f.default_stop for f in fmus.values() if f.default_stop is not None]
+        if not stops:
+            raise OrchestrateError("no stop time given and no FMU has a DefaultExperiment stopTime: "
+                                   "pass stop_time")
+        stop_time = max(stops)
+    if step_size is None:
+        steps = [f.default_step for f in fmus.values() if f.default_step is not None]
+        if not steps:
+            raise OrchestrateError("no step size given and no FMU has a DefaultExperiment stepSize: "
+                                   "pass step_size")
+        step_size = min(steps)
+    if not (math.isfinite(start_time) and math.isfinite(stop_time) and stop_time > start_time):
+        raise OrchestrateError(f"stop time {stop_time!r} must be a number greater than the start "
+                               f"time {start_time!r}")
+    return float(start_time), float(stop_time), float(step_size)
+
+
+def _recorded_variables(system: System, fmus: dict[str, FMUFile],
+                        variables: list[str] | None) -> dict[str, list[str]]:
+    if variables is None:
+        return {n: fmus[n].names("output") for n in system.instances}
+    recorded: dict[str, list[str]] = {}
+    problems = []
+    for ref in variables:
+        instance, _, name = ref.partition(".")
+        if instance not in fmus:
+            problems.append(Problem(ref, f"cannot record: no instance {instance!r}; instances are "
+                                         f"{', '.join(fmus)}"))
+        elif name not in fmus[instance].variables:
+            problems.append(Problem(ref, f"cannot record: {fmus[instance].path.name} has no "
+                                         f"variable {name!r}"))
+        elif fmus[instance].variables[name].type == "String":
+            problems.append(Problem(ref, "cannot record a String variable"))
+        else:
+            recorded.setdefault(instance, []).append(name)
+    if problems:
+        raise ValidationError(problems)
+    return recorded
+
+
+class Execution:
+    """A prepared run of a system; use :func:`simulate` unless you need the steps.
+
+    Parameters
+    ----------
+    system : System
+        What to simulate.
+    stop_time, step_size, start_time : float, optional
+        Experiment; defaults come from the FMUs' DefaultExperiment.
+    algorithm : str, class or MasterAlgorithm
+        Master algorithm (see :mod:`orchestrate.algorithms`).
+    output_interval : float, optional
+        Recording interval (None: every communication point).
+    variables : list of str, optional
+        ``instance.variable`` to record (None: every output).
+    progress : bool, optional
+        Show a progress bar (None: only on a terminal).
+    algorithm_options : dict, optional
+        Options of the algorithm (``rtol``, ``atol``, ``min_step``, ``max_step`` for adaptive).
+    """
+
+    def __init__(self, system: System, stop_time: float | None = None, step_size: float | None = None,
+                 start_time: float | None = None, algorithm: str | type | MasterAlgorithm = "jacobi",
+                 output_interval: float | None = None, variables: list[str] | None = None,
+                 progress: bool | None = None, algorithm_options: dict | None = None) -> None:
+        self.system = system
+        self.fmus = system.check()
+        self.start_time, self.stop_time, self.step_size = _experiment_defaults(
+            self.fmus, start_time, stop_time, step_size)
+        self.algorithm = make_algorithm(algorithm, self.step_size, **(algorithm_options or {}))
+        if self.algorithm.needs_state:
+            lacking = [n for n, f in self.fmus.items() if not f.can_get_set_state]
+            if lacking:
+                raise OrchestrateError(f"algorithm {self.algorithm.name!r} saves and restores FMU "
+                                       f"state, which {', '.join(lacking)} cannot do: choose "
+                                       "jacobi, gauss_seidel or breakpoints")
+        self.recorded = _recorded_variables(system, self.fmus, variables)
+        self.recorder = Recorder(self.recorded, output_interval)
+        self.observers = [self.recorder, ProgressBar(progress)]
+        self.slaves: dict[str, Slave] = {}
+
+    def _instantiate(self) -> None:
+        for name, spec in self.system.instances.items():
+            fmu = self.fmus[name]
+            values = resolve_parameters(fmu, spec.parameter_set, spec.parameters)
+            slave = Slave(fmu, name)
+            self.slaves[name] = slave
+            slave.setup_experiment(self.start_time, self.stop_time)
+            slave.set(values)
+            slave.enter_initialization_mode()
+
+    def initialize(self) -> None:
+        """Instantiate, set parameters, propagate initial values, leave initialization mode."""
+        self._instantiate()
+        connections = [c.split() for c in self.system.connections]
+        self.ports = build_ports(self.slaves, connections, self.recorded)
+        for port in self.ports:
+            port.pull()
+            port.read()
+        for port in self.ports:
+            port.slave.exit_initialization_mode()
+        for port in self.ports:
+            port.pull()
+            port.read()
+        self.algorithm.setup(self.ports, self.start_time)
+        for observer in self.observers:
+            observer.setup(self.ports, self.start_time, self.stop_time, self.step_size)
+
+    def run(self) -> Result:
+        """Run to the stop time (or until an FMU ends the run) and return the result."""
+        began = wallclock.perf_counter()
+        status, message, t = "completed", "", self.start_time
+        try:
+            self.initialize()
+            self.recorder.record(t)
+            stop, recorder, observers = self.stop_time, self.recorder, self.observers
+            algorithm = self.algorithm
+            limit_by_samples = algorithm.name == "adaptive"
+            end = stop - 1e-9 * self.step_size
+            while t < end:
+                t_limit = min(stop, recorder.next_sample_time()) if limit_by_samples else stop
+                t = algorithm.advance(t, t_limit)
+                for observer in observers:
+                    observer.step_complete(t)
+        except Terminated as ended:
+            status, message = "terminated", str(ended)
+        except FMUError as error:
+            error.result = self._result(t, "failed", str(error), began)
+            raise
+        finally:
+            for observer in self.observers:
+                observer.finish(t)
+            self.close()
+        return self._result(t, status, message, began)
+
+    def _result(self, t: float, status: str, message: str, began: float) -> Result:
+        if not hasattr(self.recorder, "_buffer"):
+            import numpy as np
+
+            return Result(np.zeros(0), [], np.zeros((0, 0)), status=status, message=message)
+        times, values = self.recorder.data()
+        units = {}
+        for column in self.recorder.columns:
+            instance, _, name = column.partition(".")
+            unit = self.fmus[instance].variables[name].unit
+            if unit:
+                units[column] = unit
+        info = {
+            "algorithm": self.algorithm.name, "step_size": self.step_size,
+            "start_time": self.start_time, "stop_time": self.stop_time, "end_time": t,
+            "fmu_steps": self.algorithm.fmu_steps, "rejected_steps": self.algorithm.rejected,
+            "wall_time_s": wallclock.perf_counter() - began,
+            "instances": {n: str(Path(s.path)) for n, s in self.system.instances.items()},
+        }
+        return Result(times, list(self.recorder.columns), values, units, status, message, info)
+
+    def close(self) -> None:
+        """Terminate and free every instance (safe to call more than once)."""
+        for slave in self.slaves.values():
+            try:
+                slave.terminate()
+            finally:
+                slave.free()
+        self.slaves.clear()
+
+
+def simulate(system: System, stop_time: float | None = None, step_size: float | None = None,
+             start_time: float | None = None, algorithm: str | type | MasterAlgorithm = "jacobi",
+             output_interval: float | None = None, variables: list[str] | None = None,
+             progress: bool | None = None, algorithm_options: dict | None = None) -> Result:
+    """Simulate a system and return its :class:`~orchestrate.results.Result`.
+
+    Parameters
+    ----------
+    system : System
+        Instances and connections.
+    stop_time, step_size, start_time : float, optional
+        Experiment, in the models' time unit (s for the quarter car, months for
+        predator-prey); defaults from the FMUs' DefaultExperiment.
+    algorithm : str
+        ``jacobi`` (default), ``gauss_seidel``, ``breakpoints`` or ``adaptive``.
+    output_interval : float, optional
+        Recording interval; None records every communication point.
+    variables : list of str, optional
+        ``instance.variable`` names to record; None records every output.
+    progress : bool, optional
+        Progress bar; None shows one only on a terminal.
+    algorithm_options : dict, optional
+        ``rtol``, ``atol``, ``min_step``, ``max_step`` of the adaptive algorithm.
+
+    Raises
+    ------
+    ValidationError
+        The system has problems (every one is listed).
+    FMUError
+        An FMU failed; the exception names instance, call, time and the FMU's
+        messages, and carries the partial result as ``.result``.
+    """
+    return Execution(system, stop_time, step_size, start_time, algorithm, output_interval,
+                     variables, progress, algorithm_options).run()

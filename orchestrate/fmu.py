@@ -1,0 +1,363 @@
+"""Access to FMI 2.0 Co-Simulation FMUs: files, instances and fast variable transfer.
+
+Two layers, as in fmpy itself: :class:`FMUFile` reads and checks an FMU once
+(model description, extraction); :class:`Slave` is one instance of it, with
+Pythonic set/get by name for set-up and prepared :class:`Channel` objects
+(value-reference and value arrays built once) for the stepping loop, which call
+the FMI functions of the shared library directly.
+"""
+
+from __future__ import annotations
+
+import atexit
+import ctypes
+import shutil
+import tempfile
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2Boolean,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+    fmi2FMUstate,
+    fmi2Integer,
+    fmi2Real,
+    fmi2Terminated,
+    fmi2True,
+    fmi2ValueReference,
+)
+
+from .errors import FMUError, FMULoadError, LogMessage
+
+STATUS_NAMES = ("ok", "warning", "discard", "error", "fatal", "pending")
+OK, WARNING, DISCARD, ERROR, FATAL = range(5)
+_C_TYPES = {"Real": fmi2Real, "Integer": fmi2Integer, "Boolean": fmi2Boolean}
+
+
+@dataclass(frozen=True)
+class VariableInfo:
+    """What a master needs to know of one FMU variable.
+
+    ``dependencies`` lists the inputs an output depends on directly, or is None
+    when the FMU does not say (then it may depend on every input).
+    """
+
+    name: str
+    value_reference: int
+    type: str
+    causality: str
+    variability: str
+    unit: str | None
+    start: object
+    description: str
+    dependencies: tuple[str, ...] | None = None
+
+
+class FMUFile:
+    """An FMU file, read and checked once; extracted to a folder removed at exit.
+
+    Parameters
+    ----------
+    path : str or Path
+        The ``.fmu`` file.
+
+    Raises
+    ------
+    FMULoadError
+        If the file is missing, is not an FMU, is not FMI 2.0 or has no
+        Co-Simulation interface.
+    """
+
+    _cache: dict[tuple, "FMUFile"] = {}
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path).resolve()
+        if not self.path.is_file():
+            raise FMULoadError(f"FMU file {path} does not exist: check the path, or build "
+                               f"the project's FMUs with `python build_fmus.py`")
+        try:
+            description = read_model_description(str(self.path), validate=False)
+        except (zipfile.BadZipFile, KeyError, OSError) as error:
+            raise FMULoadError(f"{path} is not an FMU (a zip with modelDescription.xml): {error}") from None
+        except Exception as error:
+            raise FMULoadError(f"{path}: cannot read its modelDescription.xml: {error}") from None
+        if description.fmiVersion != "2.0":
+            raise FMULoadError(f"{path} is an FMI {description.fmiVersion} FMU: orchestrate "
+                               f"runs FMI 2.0 Co-Simulation FMUs only")
+        if description.coSimulation is None:
+            raise FMULoadError(f"{path} has no Co-Simulation interface (Model Exchange only): "
+                               f"export it as an FMI 2.0 Co-Simulation FMU")
+        self.description = description
+        self.model_name = description.modelName
+        self.model_identifier = description.coSimulation.modelIdentifier
+        self.can_get_set_state = bool(description.coSimulation.canGetAndSetFMUstate)
+        outputs = {u.variable.name: u for u in description.outputs}
+        self.variables: dict[str, VariableInfo] = {}
+        for v in description.modelVariables:
+            dependencies = None
+            if v.name in outputs and outputs[v.name].dependencies is not None:
+                dependencies = tuple(d.name for d in outputs[v.name].dependencies)
+            self.variables[v.name] = VariableInfo(
+                v.name, v.valueReference, v.type, v.causality, v.variability,
+                v.unit or (v.declaredType.unit if v.declaredType is not None else None),
+                v.start, v.description or "", dependencies,
+            )
+        experiment = description.defaultExperiment
+        self.default_start = float(experiment.startTime) if experiment and experiment.startTime else 0.0
+        self.default_stop = float(experiment.stopTime) if experiment and experiment.stopTime else None
+        self.default_step = float(experiment.stepSize) if experiment and experiment.stepSize else None
+        self._unzip_dir: str | None = None
+
+    @classmethod
+    def open(cls, path: str | Path) -> "FMUFile":
+        """Return the cached FMUFile of ``path`` (re-read if the file changed)."""
+        resolved = Path(path).resolve()
+        try:
+            stat = resolved.stat()
+            key = (str(resolved), stat.st_mtime_ns, stat.st_size)
+        except OSError:
+            key = None
+        if key is not None and key in cls._cache:
+            return cls._cache[key]
+        fmu = cls(path)
+        cls._cache[key] = fmu
+        return fmu
+
+    @property
+    def unzip_dir(self) -> str:
+        """Folder the FMU is extracted to (extracted on first use)."""
+        if self._unzip_dir is None:
+            target = tempfile.mkdtemp(prefix=f"orchestrate_{self.model_identifier}_")
+            atexit.register(shutil.rmtree, target, True)
+            self._unzip_dir = str(extract(str(self.path), target))
+        return self._unzip_dir
+
+    def variable(self, name: str) -> VariableInfo:
+        """The variable called ``name``; KeyError lists the variables of the FMU."""
+        try:
+            return self.variables[name]
+        except KeyError:
+            known = ", ".join(self.variables)
+            raise KeyError(f"{self.path.name} has no variable {name!r}; it has: {known}") from None
+
+    def names(self, causality: str) -> list[str]:
+        """Names of the variables of one causality, in model-description order."""
+        return [v.name for v in self.variables.values() if v.causality == causality]
+
+
+class Channel:
+    """Prepared transfer of a fixed list of variables of one type to or from a slave.
+
+    ``values`` is a ctypes array; ``array`` a numpy view on the same memory.
+    """
+
+    def __init__(self, slave: "Slave", names: list[str], type_name: str, direction: str) -> None:
+        self.slave = slave
+        self.names = list(names)
+        self.type = type_name
+        n = len(self.names)
+        c_type = _C_TYPES[type_name]
+        self.vrs = (fmi2ValueReference * n)(*[slave.fmu.variables[k].value_reference for k in self.names])
+        self.values = (c_type * n)()
+        self.array = np.ctypeslib.as_array(self.values) if n else np.zeros(0)
+        self.size = n
+        dll = slave.dll
+        prefix = "fmi2Get" if direction == "get" else "fmi2Set"
+        self._function = getattr(dll, prefix + type_name)
+        self._call = f"{prefix}{type_name}"
+        self._component = slave.component
+
+    def transfer(self) -> None:
+        """Get (or set) all values in one FMI call; raise FMUError on a bad status."""
+        if self.size:
+            status = self._function(self._component, self.vrs, self.size, self.values)
+            if status > WARNING:
+                self.slave.fail(self._call, status)
+
+
+class Slave:
+    """One instance of an FMU.
+
+    Parameters
+    ----------
+    fmu : FMUFile
+        The FMU.
+    name : str
+        Instance name (used in messages and results).
+    """
+
+    def __init__(self, fmu: FMUFile, name: str) -> None:
+        self.fmu = fmu
+        self.name = name
+        self.messages: list[LogMessage] = []
+        self.time = 0.0
+        self.fatal = False
+        self._fmu2 = FMU2Slave(guid=fmu.description.guid, unzipDirectory=fmu.unzip_dir,
+                               modelIdentifier=fmu.model_identifier, instanceName=name)
+        self.dll = self._fmu2.dll
+        self._logger = fmi2CallbackLoggerTYPE(self._log)
+        callbacks = fmi2CallbackFunctions()
+        callbacks.logger = self._logger
+        callbacks.allocateMemory = self._fmu2_default_callbacks().allocateMemory
+        callbacks.freeMemory = self._fmu2_default_callbacks().freeMemory
+        try:
+            from fmpy.logging import addLoggerProxy
+
+            addLoggerProxy(ctypes.byref(callbacks))
+        except Exception:  # the proxy only formats printf arguments; plain messages still arrive
+            pass
+        self._callbacks = callbacks
+        try:
+            self._fmu2.instantiate(callbacks=callbacks, loggingOn=True)
+        except Exception:
+            raise FMUError(name, "fmi2Instantiate", 0.0, "failed", self.messages) from None
+        self.component = self._fmu2.component
+        self._do_step = self.dll.fmi2DoStep
+        self._state = fmi2FMUstate()
+        self._terminated = fmi2Boolean()
+
+    @staticmethod
+    def _fmu2_default_callbacks():
+        from fmpy.fmi2 import defaultCallbacks
+
+        return defaultCallbacks
+
+    def _log(self, env, instance, status, category, message) -> None:
+        self.messages.append(LogMessage(
+            (instance or b"").decode("utf-8", "replace") or self.name,
+            STATUS_NAMES[status] if 0 <= status < len(STATUS_NAMES) else str(status),
+            (category or b"").decode("utf-8", "replace"),
+            (message or b"").decode("utf-8", "replace"),
+        ))
+
+    def fail(self, call: str, status: int) -> None:
+        """Raise FMUError for ``call`` that returned ``status``, with the FMU's messages."""
+        if status == FATAL:
+            self.fatal = True
+        name = STATUS_NAMES[status] if 0 <= status < len(STATUS_NAMES) else str(status)
+        raise FMUError(self.name, call, self.time, name, self.messages[-20:])
+
+    def errors_logged(self) -> list[LogMessage]:
+        """Messages of status error or fatal logged so far."""
+        return [m for m in self.messages if m.status in ("error", "fatal")]
+
+    def _check(self, call: str, status: int) -> int:
+        if status > WARNING:
+            self.fail(call, status)
+        return status
+
+    # -- life cycle -----------------------------------------------------------
+    def setup_experiment(self, start: float, stop: float | None = None,
+                         tolerance: float | None = None) -> None:
+        """fmi2SetupExperiment."""
+        self.time = start
+        self._check("fmi2SetupExperiment", self.dll.fmi2SetupExperiment(
+            self.component, tolerance is not None, tolerance or 0.0, start,
+            stop is not None, stop if stop is not None else 0.0))
+
+    def enter_initialization_mode(self) -> None:
+        """fmi2EnterInitializationMode."""
+        self._check("fmi2EnterInitializationMode", self.dll.fmi2EnterInitializationMode(self.component))
+
+    def exit_initialization_mode(self) -> None:
+        """fmi2ExitInitializationMode; an error-status log message also counts as failure.
+
+        An FMU that logs an error while leaving initialization (a refused
+        parameter) is treated as having returned fmi2Error, whatever status it
+        returned: some exporters cannot return fmi2Error from this call.
+        """
+        before = len(self.errors_logged())
+        status = self.dll.fmi2ExitInitializationMode(self.component)
+        if status <= WARNING and len(self.errors_logged()) > before:
+            status = ERROR
+        self._check("fmi2ExitInitializationMode", status)
+
+    def terminate(self) -> None:
+        """fmi2Terminate (errors ignored: used while cleaning up)."""
+        if not self.fatal:
+            self.dll.fmi2Terminate(self.component)
+
+    def reset(self) -> None:
+        """fmi2Reset: back to the state right after instantiation."""
+        self._check("fmi2Reset", self.dll.fmi2Reset(self.component))
+        self.messages.clear()
+
+    def free(self) -> None:
+        """fmi2FreeInstance and unload the library.
+
+        An instance that returned fmi2Fatal is not freed: some exporters release
+        their objects on a fatal error, and freeing again would crash the host.
+        """
+        if self.component is not None and not self.fatal:
+            self.dll.fmi2FreeInstance(self.component)
+        self.component = None
+
+    # -- values by name (set-up, not the stepping loop) --------------------------
+    def set(self, values: dict[str, object]) -> None:
+        """Set variables by name; strings, booleans, integers and reals are converted."""
+        for name, value in values.items():
+            info = self.fmu.variable(name)
+            vr = [info.value_reference]
+            if info.type == "Real":
+                self._fmu2.setReal(vr, [float(value)])
+            elif info.type in ("Integer", "Enumeration"):
+                self._fmu2.setInteger(vr, [int(value)])
+            elif info.type == "Boolean":
+                self._fmu2.setBoolean(vr, [bool(value)])
+            else:
+                self._fmu2.setString(vr, [str(value)])
+
+    def get(self, names: list[str]) -> dict[str, object]:
+        """Get variables by name, as Python values."""
+        result = {}
+        for name in names:
+            info = self.fmu.variable(name)
+            vr = [info.value_reference]
+            if info.type == "Real":
+                result[name] = self._fmu2.getReal(vr)[0]
+            elif info.type in ("Integer", "Enumeration"):
+                result[name] = self._fmu2.getInteger(vr)[0]
+            elif info.type == "Boolean":
+                result[name] = bool(self._fmu2.getBoolean(vr)[0])
+            else:
+                result[name] = self._fmu2.getString(vr)[0].decode("utf-8")
+        return result
+
+    def channel(self, names: list[str], type_name: str, direction: str) -> Channel:
+        """A prepared :class:`Channel` to ``get`` or ``set`` ``names`` (all of ``type_name``)."""
+        return Channel(self, names, type_name, direction)
+
+    # -- stepping ---------------------------------------------------------------
+    def do_step(self, t: float, h: float) -> int:
+        """fmi2DoStep from t over h; returns the status (discard is left to the caller)."""
+        self.time = t
+        status = self._do_step(self.component, t, h, fmi2True)
+        if status > DISCARD:
+            self.fail("fmi2DoStep", status)
+        return status
+
+    def terminated(self) -> bool:
+        """fmi2GetBooleanStatus(fmi2Terminated): the FMU asks to end the simulation."""
+        status = self.dll.fmi2GetBooleanStatus(self.component, fmi2Terminated,
+                                               ctypes.byref(self._terminated))
+        return status == OK and bool(self._terminated.value)
+
+    # -- FMU state ----------------------------------------------------------------
+    def get_state(self) -> fmi2FMUstate:
+        """fmi2GetFMUstate into a new state handle (free it with :meth:`free_state`)."""
+        state = fmi2FMUstate()
+        self._check("fmi2GetFMUstate", self.dll.fmi2GetFMUstate(self.component, ctypes.byref(state)))
+        return state
+
+    def set_state(self, state: fmi2FMUstate) -> None:
+        """fmi2SetFMUstate."""
+        self._check("fmi2SetFMUstate", self.dll.fmi2SetFMUstate(self.component, state))
+
+    def free_state(self, state: fmi2FMUstate) -> None:
+        """fmi2FreeFMUstate."""
+        self._check("fmi2FreeFMUstate", self.dll.fmi2FreeFMUstate(self.component, ctypes.byref(state)))

@@ -1,0 +1,122 @@
+"""Observers: they read the simulation, never change it.
+
+:class:`Recorder` samples chosen variables at an output interval independent of
+the step size; :class:`ProgressBar` shows progress on a terminal.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+
+import numpy as np
+
+from .coupling import Port
+
+
+class Recorder:
+    """Time-series recorder.
+
+    Parameters
+    ----------
+    variables : dict
+        Variables to record, by instance (each must be prepared in the instance's port).
+    interval : float, optional
+        Output interval; None records every communication point.  A sample is
+        taken at the first communication point at or after each ``t0 + k interval``.
+    """
+
+    def __init__(self, variables: dict[str, list[str]], interval: float | None = None) -> None:
+        if interval is not None and not (math.isfinite(interval) and interval > 0):
+            from .errors import OrchestrateError
+
+            raise OrchestrateError(f"output interval {interval!r} must be a positive number")
+        self.variables = variables
+        self.interval = interval
+
+    def setup(self, ports: list[Port], start: float, stop: float, step_size: float) -> None:
+        """Prepare the buffer and the mapping from port channels to columns."""
+        by_name = {p.name: p for p in ports}
+        self.columns: list[str] = []
+        self._copies: list[tuple[np.ndarray, int, int]] = []  # (channel array, first column, count)
+        for instance, names in self.variables.items():
+            port = by_name[instance]
+            for channel in port.outputs.values():
+                recorded = [n for n in channel.names if n in names]
+                if recorded:
+                    # recorded names are the first entries of each channel (see build_ports)
+                    assert channel.names[:len(recorded)] == recorded
+                    self._copies.append((channel.array, len(self.columns) + 1, len(recorded)))
+                    self.columns.extend(f"{instance}.{n}" for n in recorded)
+        spacing = self.interval or step_size
+        capacity = int(math.ceil((stop - start) / spacing)) + 3
+        self._buffer = np.empty((capacity, len(self.columns) + 1))
+        self._count = 0
+        self._start = start
+        self._k = 0
+        self._tolerance = 1e-9 * min(spacing, step_size)
+        self._next = start
+
+    def record(self, t: float) -> None:
+        """Take a sample at time t."""
+        if self._count == len(self._buffer):
+            self._buffer = np.concatenate([self._buffer, np.empty_like(self._buffer)])
+        row = self._buffer[self._count]
+        row[0] = t
+        for array, first, count in self._copies:
+            row[first:first + count] = array[:count]
+        self._count += 1
+
+    def step_complete(self, t: float) -> None:
+        """Called after every communication step; samples when a record time is reached."""
+        if self.interval is None:
+            self.record(t)
+        elif t >= self._next - self._tolerance:
+            self.record(t)
+            while self._next <= t + self._tolerance:
+                self._k += 1
+                self._next = self._start + self._k * self.interval
+
+    def next_sample_time(self) -> float:
+        """Next time at which a sample is due (inf when every point is recorded)."""
+        return math.inf if self.interval is None else self._next
+
+    def finish(self, t: float) -> None:
+        """Make sure the last time reached is recorded."""
+        if self._count == 0 or self._buffer[self._count - 1, 0] < t - self._tolerance:
+            self.record(t)
+
+    def data(self) -> tuple[np.ndarray, np.ndarray]:
+        """(time, values) recorded so far."""
+        table = self._buffer[:self._count]
+        return table[:, 0].copy(), table[:, 1:].copy()
+
+
+class ProgressBar:
+    """A tqdm progress bar over simulated time; silent when stderr is not a terminal."""
+
+    def __init__(self, enabled: bool | None = None, label: str = "simulating") -> None:
+        self.enabled = sys.stderr.isatty() if enabled is None else enabled
+        self.label = label
+        self._bar = None
+
+    def setup(self, ports: list[Port], start: float, stop: float, step_size: float) -> None:
+        if not self.enabled:
+            return
+        from tqdm import tqdm
+
+        self._start, self._span = start, stop - start
+        self._bar = tqdm(total=1000, desc=self.label, unit="‰", leave=False)
+        self._shown = 0
+        self._next = start
+
+    def step_complete(self, t: float) -> None:
+        if self._bar is not None and t >= self._next:
+            done = int(1000 * (t - self._start) / self._span)
+            self._bar.update(done - self._shown)
+            self._shown = done
+            self._next = self._start + (done + 1) * self._span / 1000
+
+    def finish(self, t: float) -> None:
+        if self._bar is not None:
+            self._bar.close()

@@ -1,0 +1,219 @@
+"""Declarative system structure: FMU instances, parameters and connections.
+
+A :class:`System` says *what* is coupled; the master algorithms say *how* it is
+stepped.  :meth:`System.validate` returns every problem at once, each naming the
+instance, the variable and the fix.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .errors import FMULoadError, Problem, ValidationError
+from .fmu import FMUFile
+
+
+@dataclass
+class InstanceSpec:
+    """One FMU instance in a system.
+
+    Parameters
+    ----------
+    name : str
+        Instance name, unique in the system.
+    path : Path
+        The ``.fmu`` file.
+    parameters : dict
+        Start values to set before initialization (parameters, inputs), by variable name.
+    parameter_set : str, optional
+        A named parameter set of the unit (see :func:`orchestrate.parameter_sets.lookup`),
+        applied before ``parameters``.
+    """
+
+    name: str
+    path: Path
+    parameters: dict[str, object] = field(default_factory=dict)
+    parameter_set: str | None = None
+
+
+@dataclass(frozen=True)
+class Connection:
+    """A connection from an output to an input: ``source -> sink``, both ``"instance.variable"``."""
+
+    source: str
+    sink: str
+
+    def split(self) -> tuple[str, str, str, str]:
+        """(source instance, source variable, sink instance, sink variable)."""
+        a, b = _split(self.source), _split(self.sink)
+        return a[0], a[1], b[0], b[1]
+
+    def __str__(self) -> str:
+        return f"{self.source} -> {self.sink}"
+
+
+def _split(ref: str) -> tuple[str, str]:
+    instance, dot, variable = ref.partition(".")
+    return (instance, variable) if dot else (ref, "")
+
+
+class System:
+    """A coupled system of FMU instances.
+
+    Examples
+    --------
+    >>> system = System()
+    >>> system.add("road_profile", "fmus/road_profile.fmu")          # doctest: +SKIP
+    >>> system.add("quarter_car", "fmus/quarter_car.fmu", parameter_set="report")  # doctest: +SKIP
+    >>> system.connect("road_profile.y_S", "quarter_car.y_S")        # doctest: +SKIP
+    """
+
+    def __init__(self) -> None:
+        self.instances: dict[str, InstanceSpec] = {}
+        self.connections: list[Connection] = []
+
+    def add(self, name: str, path: str | Path, parameters: dict[str, object] | None = None,
+            parameter_set: str | None = None) -> "System":
+        """Add an FMU instance (returns the system, so calls can be chained)."""
+        if name in self.instances:
+            raise ValidationError([Problem(name, "an instance of this name exists already: "
+                                                 "choose a unique instance name")])
+        self.instances[name] = InstanceSpec(name, Path(path), dict(parameters or {}), parameter_set)
+        return self
+
+    def connect(self, source: str, sink: str) -> "System":
+        """Connect output ``source`` (``"instance.variable"``) to input ``sink``."""
+        self.connections.append(Connection(source, sink))
+        return self
+
+    def set(self, reference: str, value: object) -> "System":
+        """Set a start value, ``reference`` being ``"instance.variable"``."""
+        instance, variable = _split(reference)
+        if instance not in self.instances:
+            raise ValidationError([Problem(reference, f"no instance {instance!r}; instances are "
+                                                      f"{', '.join(self.instances) or 'none'}")])
+        self.instances[instance].parameters[variable] = value
+        return self
+
+    # -- validation ------------------------------------------------------------
+    def load(self) -> dict[str, FMUFile]:
+        """Open every FMU; raise ValidationError listing every file that cannot be used."""
+        fmus, problems = {}, []
+        for spec in self.instances.values():
+            try:
+                fmus[spec.name] = FMUFile.open(spec.path)
+            except FMULoadError as error:
+                problems.append(Problem(spec.name, str(error)))
+        if problems:
+            raise ValidationError(problems)
+        return fmus
+
+    def validate(self) -> list[Problem]:
+        """Every problem of the structure (empty if it can be simulated)."""
+        from .parameter_sets import resolve_parameters
+
+        problems: list[Problem] = []
+        fmus: dict[str, FMUFile] = {}
+        if not self.instances:
+            problems.append(Problem("system", "has no instances: add FMUs with System.add"))
+        for spec in self.instances.values():
+            try:
+                fmus[spec.name] = FMUFile.open(spec.path)
+            except FMULoadError as error:
+                problems.append(Problem(spec.name, str(error)))
+                continue
+            fmu = fmus[spec.name]
+            try:
+                values = resolve_parameters(fmu, spec.parameter_set, spec.parameters)
+            except KeyError as error:
+                problems.append(Problem(spec.name, str(error.args[0])))
+                values = dict(spec.parameters)
+            for name, value in values.items():
+                problems.extend(_check_start_value(fmu, spec.name, name, value))
+        fed: dict[str, Connection] = {}
+        for connection in self.connections:
+            problems.extend(_check_connection(connection, fmus, self.instances, fed))
+        return problems
+
+    def check(self) -> dict[str, FMUFile]:
+        """Validate and open the FMUs; raise ValidationError with every problem."""
+        problems = self.validate()
+        if problems:
+            raise ValidationError(problems)
+        return self.load()
+
+
+def _check_start_value(fmu: FMUFile, instance: str, name: str, value: object) -> list[Problem]:
+    where = f"{instance}.{name}"
+    if name not in fmu.variables:
+        return [Problem(where, f"{fmu.path.name} has no variable {name!r}; its parameters are "
+                               f"{', '.join(fmu.names('parameter')) or 'none'}")]
+    info = fmu.variables[name]
+    if info.causality not in ("parameter", "input"):
+        return [Problem(where, f"is an {info.causality}; only parameters and inputs can be set")]
+    if info.variability == "constant":
+        return [Problem(where, "is a constant and cannot be set")]
+    if info.type == "Real":
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            return [Problem(where, f"needs a number, got {value!r}")]
+        if not math.isfinite(value):
+            return [Problem(where, f"needs a finite number, got {value!r}")]
+    elif info.type in ("Integer", "Enumeration"):
+        if isinstance(value, bool) or not isinstance(value, int) and not (
+                isinstance(value, float) and value.is_integer()):
+            return [Problem(where, f"needs an integer, got {value!r}")]
+    elif info.type == "Boolean" and not isinstance(value, (bool, int)):
+        return [Problem(where, f"needs true or false, got {value!r}")]
+    elif info.type == "String" and not isinstance(value, str):
+        return [Problem(where, f"needs a string, got {value!r}")]
+    return []
+
+
+def _check_connection(connection: Connection, fmus: dict[str, FMUFile],
+                      instances: dict[str, InstanceSpec], fed: dict[str, Connection]) -> list[Problem]:
+    src_i, src_v, dst_i, dst_v = connection.split()
+    where = str(connection)
+    problems = []
+    ends = []
+    for role, inst, var, ref in (("source", src_i, src_v, connection.source),
+                                 ("sink", dst_i, dst_v, connection.sink)):
+        if not var:
+            problems.append(Problem(where, f"{role} {ref!r} must be written 'instance.variable'"))
+            continue
+        if inst not in instances:
+            problems.append(Problem(where, f"unknown instance {inst!r} in {role} {ref!r}; instances "
+                                           f"are {', '.join(instances) or 'none'}"))
+            continue
+        if inst not in fmus:
+            continue  # its FMU could not be opened: reported already
+        fmu = fmus[inst]
+        if var not in fmu.variables:
+            wanted = "output" if role == "source" else "input"
+            problems.append(Problem(where, f"{fmu.path.name} (instance {inst}) has no variable "
+                                           f"{var!r}; its {wanted}s are "
+                                           f"{', '.join(fmu.names(wanted)) or 'none'}"))
+            continue
+        ends.append((role, fmu.variables[var], ref))
+    for role, info, ref in ends:
+        if role == "source" and info.causality != "output":
+            problems.append(Problem(where, f"source {ref} is an {info.causality}, not an output: "
+                                           "connect an output to an input"))
+        if role == "sink" and info.causality != "input":
+            problems.append(Problem(where, f"sink {ref} is an {info.causality}, not an input: "
+                                           "connect an output to an input"))
+    if len(ends) == 2:
+        (_, a, _), (_, b, _) = ends
+        if a.type != b.type:
+            problems.append(Problem(where, f"type mismatch: {connection.source} is {a.type}, "
+                                           f"{connection.sink} is {b.type}"))
+        elif a.unit != b.unit and a.unit and b.unit:
+            problems.append(Problem(where, f"unit mismatch: {connection.source} is in {a.unit}, "
+                                           f"{connection.sink} in {b.unit}: connect variables of "
+                                           "the same unit"))
+    if connection.sink in fed and not any(p.where == where for p in problems):
+        problems.append(Problem(where, f"input {connection.sink} is already fed by "
+                                       f"{fed[connection.sink].source}: an input takes one connection"))
+    fed.setdefault(connection.sink, connection)
+    return problems
