@@ -34,6 +34,8 @@ class Port:
         self.outputs = {t: slave.channel(names, t, "get") for t, names in outputs.items() if names}
         self.inputs = {t: slave.channel(names, t, "set") for t, names in inputs.items() if names}
         self.feeds: list[tuple] = []
+        #: Transformed feeds (sink, i, source, j, factor, offset): sink = factor * source + offset.
+        self.scaled_feeds: list[tuple] = []
         self.breakpoint_index: int | None = None
         real = self.outputs.get("Real")
         if real is not None and BREAKPOINT_VARIABLE in real.names:
@@ -53,6 +55,8 @@ class Port:
         """Copy the fed values from their sources and set them in the FMU."""
         for sink, i, source, j in self.feeds:
             sink[i] = source[j]
+        for sink, i, source, j, factor, offset in self.scaled_feeds:
+            sink[i] = factor * source[j] + offset
         for write in self._write:
             write()
 
@@ -103,10 +107,12 @@ def build_ports(slaves: dict[str, Slave], connections: list[tuple[str, str, str,
     slaves : dict
         Slaves by instance name, in declaration order.
     connections : list of tuple
-        (source instance, source variable, sink instance, sink variable).
+        (source instance, source variable, sink instance, sink variable), optionally
+        followed by (factor, offset) of a transformed connection.
     recorded : dict
         Output or input variables to record, by instance.
     """
+    connections = [tuple(c) if len(c) == 6 else (*c, 1.0, 0.0) for c in connections]
     outputs: dict[str, dict[str, list[str]]] = {n: {} for n in slaves}
     inputs: dict[str, dict[str, list[str]]] = {n: {} for n in slaves}
 
@@ -119,7 +125,7 @@ def build_ports(slaves: dict[str, Slave], connections: list[tuple[str, str, str,
         fmu = slaves[instance].fmu
         for name in names:
             add(outputs[instance], fmu.variables[name].type, name)
-    for src, src_var, dst, dst_var in connections:
+    for src, src_var, dst, dst_var, _, _ in connections:
         info = slaves[src].fmu.variables[src_var]
         add(outputs[src], info.type, src_var)
         add(inputs[dst], info.type, dst_var)
@@ -128,9 +134,12 @@ def build_ports(slaves: dict[str, Slave], connections: list[tuple[str, str, str,
                 slave.fmu.variables[BREAKPOINT_VARIABLE].causality == "output":
             add(outputs[instance], "Real", BREAKPOINT_VARIABLE)
     ports = {n: Port(s, outputs[n], inputs[n]) for n, s in slaves.items()}
-    for src, src_var, dst, dst_var in connections:
+    for src, src_var, dst, dst_var, factor, offset in connections:
         source, j = ports[src].locate(src_var, "get")
         sink, i = ports[dst].locate(dst_var, "set")
-        ports[dst].feeds.append((sink.values, i, source.values, j))
+        if factor == 1.0 and offset == 0.0:
+            ports[dst].feeds.append((sink.values, i, source.values, j))
+        else:  # only transformed connections pay for the arithmetic
+            ports[dst].scaled_feeds.append((sink.values, i, source.values, j, factor, offset))
     order = instance_order(list(slaves), [(c[0], c[2]) for c in connections])
     return [ports[n] for n in order]

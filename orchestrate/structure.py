@@ -40,10 +40,23 @@ class InstanceSpec:
 
 @dataclass(frozen=True)
 class Connection:
-    """A connection from an output to an input: ``source -> sink``, both ``"instance.variable"``."""
+    """A connection from an output to an input: ``source -> sink``, both ``"instance.variable"``.
+
+    ``factor`` and ``offset`` make the sink receive ``factor * source + offset``
+    (a unit conversion or an SSP LinearTransformation, Real connections only);
+    the defaults copy the value unchanged.  A transformed connection states its
+    own conversion, so the units of its two ends are not required to agree.
+    """
 
     source: str
     sink: str
+    factor: float = 1.0
+    offset: float = 0.0
+
+    @property
+    def transformed(self) -> bool:
+        """True if the sink receives anything but a plain copy of the source."""
+        return self.factor != 1.0 or self.offset != 0.0
 
     def split(self) -> tuple[str, str, str, str]:
         """(source instance, source variable, sink instance, sink variable)."""
@@ -51,6 +64,8 @@ class Connection:
         return a[0], a[1], b[0], b[1]
 
     def __str__(self) -> str:
+        if self.transformed:
+            return f"{self.source} -> {self.sink} (x {self.factor:g} + {self.offset:g})"
         return f"{self.source} -> {self.sink}"
 
 
@@ -83,9 +98,12 @@ class System:
         self.instances[name] = InstanceSpec(name, Path(path), dict(parameters or {}), parameter_set)
         return self
 
-    def connect(self, source: str, sink: str) -> "System":
-        """Connect output ``source`` (``"instance.variable"``) to input ``sink``."""
-        self.connections.append(Connection(source, sink))
+    def connect(self, source: str, sink: str, factor: float = 1.0, offset: float = 0.0) -> "System":
+        """Connect output ``source`` (``"instance.variable"``) to input ``sink``.
+
+        The sink receives ``factor * source + offset`` (default: the source's value).
+        """
+        self.connections.append(Connection(source, sink, factor, offset))
         return self
 
     def set(self, reference: str, value: object) -> "System":
@@ -208,6 +226,12 @@ def _check_connection(connection: Connection, fmus: dict[str, FMUFile],
         if a.type != b.type:
             problems.append(Problem(where, f"type mismatch: {connection.source} is {a.type}, "
                                            f"{connection.sink} is {b.type}"))
+        elif connection.transformed:
+            if a.type != "Real":
+                problems.append(Problem(where, f"factor and offset apply to Real connections only; "
+                                               f"{connection.source} is {a.type}"))
+            elif not (math.isfinite(connection.factor) and math.isfinite(connection.offset)):
+                problems.append(Problem(where, "factor and offset must be finite numbers"))
         elif a.unit != b.unit and a.unit and b.unit:
             problems.append(Problem(where, f"unit mismatch: {connection.source} is in {a.unit}, "
                                            f"{connection.sink} in {b.unit}: connect variables of "

@@ -126,14 +126,20 @@ def sweep_frequencies(a: QuarterCarAnalysis, factors: Sequence[float] = (0.6, 0.
     return sorted(f * k for f in natural for k in factors)
 
 
-def frequency_sweep(a: QuarterCarAnalysis, output: str, frequencies_hz: Sequence[float],
-                    amplitude: float = 0.01, settle: float = 6.0, periods: int = 10,
-                    step_size: float = STEP_SIZE, algorithm: str = "jacobi") -> list[SweepPoint]:
-    """Sine roads through the FMUs against G(j omega) of y_S -> ``output``.
+def frequency_sweep(a: QuarterCarAnalysis, outputs: Sequence[str], frequencies_hz: Sequence[float],
+                    amplitude: float = 0.01, settle: float = 6.0, periods: int = 5,
+                    step_size: float = STEP_SIZE, algorithm: str = "jacobi"
+                    ) -> dict[str, list[SweepPoint]]:
+    """Sine roads through the FMUs against G(j omega) of y_S -> each of ``outputs``.
 
     Each frequency gets its own road_profile -> quarter_car pair in one co-simulation
     that lasts ``settle`` [s] (transients decay) plus at least ``periods`` periods of the
     slowest sine; the steady state is fitted over whole periods after ``settle``.
+
+    Returns
+    -------
+    dict
+        Output name -> one :class:`SweepPoint` per frequency.
     """
     from orchestrate import System
 
@@ -148,15 +154,15 @@ def frequency_sweep(a: QuarterCarAnalysis, output: str, frequencies_hz: Sequence
     stop = settle + periods / min(frequencies_hz)
     result = _simulate(system, stop, step_size, algorithm)
     t = result.time
-    points = []
+    points: dict[str, list[SweepPoint]] = {output: [] for output in outputs}
     for i, f in enumerate(frequencies_hz):
         omega = 2.0 * math.pi * f
         whole = math.floor((t[-1] - settle) * f) / f
         window = (t >= t[-1] - whole - 1e-9)
-        y = result[f"car_{i}.{output}"][window]
-        simulated = fit_sine(t[window], y, omega) / amplitude
-        points.append(SweepPoint(float(f), simulated,
-                                 complex(frequency_response(a.system, output, [omega])[0])))
+        for output in outputs:
+            simulated = fit_sine(t[window], result[f"car_{i}.{output}"][window], omega) / amplitude
+            analytic = complex(frequency_response(a.system, output, [omega])[0])
+            points[output].append(SweepPoint(float(f), simulated, analytic))
     return points
 
 
