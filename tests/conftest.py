@@ -71,6 +71,8 @@ class UnitInstance:
         self.variables = {v.name: v for v in self.description.modelVariables}
         #: Every log message as (status name, message text).
         self.messages: list[tuple[str, str]] = []
+        #: The instance name the FMU passed to the logger with each message.
+        self.log_instance_names: list[str] = []
         self._logger = fmi2CallbackLoggerTYPE(self._log)
         callbacks = fmi2CallbackFunctions()
         callbacks.logger = self._logger
@@ -88,6 +90,7 @@ class UnitInstance:
 
     def _log(self, env, instance_name, status, category, message) -> None:
         self.messages.append((STATUS_NAMES[status], message.decode("utf-8", "replace")))
+        self.log_instance_names.append(instance_name.decode("utf-8", "replace") if instance_name else "")
 
     def messages_with(self, status: str) -> list[str]:
         """Texts of the logged messages of one status (``"error"``, ``"discard"``, ...)."""

@@ -209,7 +209,7 @@ def test_bad_parameter_is_refused_then_instance_is_freed(open_unit, tmp_path, na
     errors = unit.messages_with("error")
     assert len(errors) >= 1, unit.messages
     assert all(word in errors[0] for word in words), errors[0]
-    assert errors[0].startswith("bad: ")  # names the instance
+    assert set(unit.log_instance_names) == {"bad"}  # the logger is told which instance
     assert unit.step(0.0, 0.01) == FMI_DISCARD
     assert unit.terminated()
     assert "refused" in unit.messages_with("error")[-1]
