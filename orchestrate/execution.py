@@ -21,7 +21,7 @@ from .fmu import FMUFile, Slave
 from .observers import ProgressBar, Recorder
 from .parameter_sets import resolve_parameters
 from .results import Result
-from .structure import System
+from .structure import System, coerce_value
 
 
 def _experiment_defaults(fmus: dict[str, FMUFile], start_time, stop_time, step_size):
@@ -87,13 +87,21 @@ class Execution:
         Show a progress bar (None: only on a terminal).
     algorithm_options : dict, optional
         Options of the algorithm (``rtol``, ``atol``, ``min_step``, ``max_step`` for adaptive).
+    slave_pool : optional
+        Where instances come from and go back to, for many runs in one process
+        (see :class:`orchestrate.sweep.pool.SlavePool`): an object with
+        ``acquire(fmu, name) -> Slave`` (an instance fresh from fmi2Instantiate or
+        fmi2Reset) and ``release(slave)`` (called once per acquired instance when the
+        run ends). None (default): instantiate every FMU and free it after the run.
     """
 
     def __init__(self, system: System, stop_time: float | None = None, step_size: float | None = None,
                  start_time: float | None = None, algorithm: str | type | MasterAlgorithm = "jacobi",
                  output_interval: float | None = None, variables: list[str] | None = None,
-                 progress: bool | None = None, algorithm_options: dict | None = None) -> None:
+                 progress: bool | None = None, algorithm_options: dict | None = None,
+                 slave_pool=None) -> None:
         self.system = system
+        self.slave_pool = slave_pool
         self.fmus = system.check()
         self.start_time, self.stop_time, self.step_size = _experiment_defaults(
             self.fmus, start_time, stop_time, step_size)
@@ -113,7 +121,8 @@ class Execution:
         for name, spec in self.system.instances.items():
             fmu = self.fmus[name]
             values = resolve_parameters(fmu, spec.parameter_set, spec.parameters)
-            slave = Slave(fmu, name)
+            values = {k: coerce_value(fmu.variables[k], v) for k, v in values.items()}
+            slave = Slave(fmu, name) if self.slave_pool is None else self.slave_pool.acquire(fmu, name)
             self.slaves[name] = slave
             slave.setup_experiment(self.start_time, self.stop_time)
             slave.set(values)
@@ -140,8 +149,10 @@ class Execution:
         """Run to the stop time (or until an FMU ends the run) and return the result."""
         began = wallclock.perf_counter()
         status, message, t = "completed", "", self.start_time
+        initialized = False
         try:
             self.initialize()
+            initialized = True
             self.recorder.record(t)
             stop, recorder, observers = self.stop_time, self.recorder, self.observers
             algorithm = self.algorithm
@@ -158,13 +169,14 @@ class Execution:
             error.result = self._result(t, "failed", str(error), began)
             raise
         finally:
-            for observer in self.observers:
-                observer.finish(t)
+            if initialized:
+                for observer in self.observers:
+                    observer.finish(t)
             self.close()
         return self._result(t, status, message, began)
 
     def _result(self, t: float, status: str, message: str, began: float) -> Result:
-        if not hasattr(self.recorder, "_buffer"):
+        if not hasattr(self.recorder, "columns"):
             import numpy as np
 
             return Result(np.zeros(0), [], np.zeros((0, 0)), status=status, message=message)
@@ -187,6 +199,9 @@ class Execution:
     def close(self) -> None:
         """Terminate and free every instance (safe to call more than once)."""
         for slave in self.slaves.values():
+            if self.slave_pool is not None:
+                self.slave_pool.release(slave)
+                continue
             try:
                 slave.terminate()
             finally:
