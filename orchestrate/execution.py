@@ -21,7 +21,7 @@ from .fmu import FMUFile, Slave
 from .observers import ProgressBar, Recorder
 from .parameter_sets import resolve_parameters
 from .results import Result
-from .structure import System
+from .structure import System, coerce_value
 
 
 def _experiment_defaults(fmus: dict[str, FMUFile], start_time, stop_time, step_size):
@@ -121,6 +121,7 @@ class Execution:
         for name, spec in self.system.instances.items():
             fmu = self.fmus[name]
             values = resolve_parameters(fmu, spec.parameter_set, spec.parameters)
+            values = {k: coerce_value(fmu.variables[k], v) for k, v in values.items()}
             slave = Slave(fmu, name) if self.slave_pool is None else self.slave_pool.acquire(fmu, name)
             self.slaves[name] = slave
             slave.setup_experiment(self.start_time, self.stop_time)
@@ -148,8 +149,10 @@ class Execution:
         """Run to the stop time (or until an FMU ends the run) and return the result."""
         began = wallclock.perf_counter()
         status, message, t = "completed", "", self.start_time
+        initialized = False
         try:
             self.initialize()
+            initialized = True
             self.recorder.record(t)
             stop, recorder, observers = self.stop_time, self.recorder, self.observers
             algorithm = self.algorithm
@@ -166,13 +169,14 @@ class Execution:
             error.result = self._result(t, "failed", str(error), began)
             raise
         finally:
-            for observer in self.observers:
-                observer.finish(t)
+            if initialized:
+                for observer in self.observers:
+                    observer.finish(t)
             self.close()
         return self._result(t, status, message, began)
 
     def _result(self, t: float, status: str, message: str, began: float) -> Result:
-        if not hasattr(self.recorder, "_buffer"):
+        if not hasattr(self.recorder, "columns"):
             import numpy as np
 
             return Result(np.zeros(0), [], np.zeros((0, 0)), status=status, message=message)

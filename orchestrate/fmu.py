@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import atexit
 import ctypes
+import itertools
+import weakref
 import shutil
 import tempfile
 import zipfile
@@ -31,6 +33,8 @@ from fmpy.fmi2 import (
     fmi2True,
     fmi2ValueReference,
 )
+from fmpy.fmi1 import printLogMessage
+from fmpy.fmi2 import defaultCallbacks
 
 from .errors import FMUError, FMULoadError, LogMessage
 
@@ -150,6 +154,34 @@ class FMUFile:
         return [v.name for v in self.variables.values() if v.causality == causality]
 
 
+# -- the logger callback ------------------------------------------------------------
+# fmpy's native proxy formats the printf-style arguments of an FMU's log call and
+# then calls one Python logger that it keeps for the whole process.  So one
+# logger, alive for the whole process, serves every instance: it finds the
+# Slave from the componentEnvironment each instance was given.
+_INSTANCES: "weakref.WeakValueDictionary[int, Slave]" = weakref.WeakValueDictionary()
+_KEYS = itertools.count(1)
+
+
+def _dispatch(env, instance, status, category, message) -> None:
+    slave = _INSTANCES.get(env or 0)
+    if slave is not None:
+        slave.log(instance, status, category, message)
+    else:  # an FMU instantiated by fmpy itself in this process: print as fmpy does
+        printLogMessage(env, instance, status, category, message)
+
+
+_LOGGER = fmi2CallbackLoggerTYPE(_dispatch)
+
+def _install_proxy(callbacks: fmi2CallbackFunctions) -> None:
+    """Route ``callbacks`` through fmpy's formatting proxy (which then calls _dispatch)."""
+    try:
+        from fmpy.logging import addLoggerProxy
+    except Exception:  # no proxy for this platform: messages arrive unformatted
+        return
+    addLoggerProxy(ctypes.byref(callbacks))
+
+
 class Channel:
     """Prepared transfer of a fixed list of variables of one type to or from a slave.
 
@@ -200,17 +232,14 @@ class Slave:
         self._fmu2 = FMU2Slave(guid=fmu.description.guid, unzipDirectory=fmu.unzip_dir,
                                modelIdentifier=fmu.model_identifier, instanceName=name)
         self.dll = self._fmu2.dll
-        self._logger = fmi2CallbackLoggerTYPE(self._log)
         callbacks = fmi2CallbackFunctions()
-        callbacks.logger = self._logger
-        callbacks.allocateMemory = self._fmu2_default_callbacks().allocateMemory
-        callbacks.freeMemory = self._fmu2_default_callbacks().freeMemory
-        try:
-            from fmpy.logging import addLoggerProxy
-
-            addLoggerProxy(ctypes.byref(callbacks))
-        except Exception:  # the proxy only formats printf arguments; plain messages still arrive
-            pass
+        callbacks.logger = _LOGGER
+        callbacks.allocateMemory = defaultCallbacks.allocateMemory
+        callbacks.freeMemory = defaultCallbacks.freeMemory
+        self._key = next(_KEYS)
+        callbacks.componentEnvironment = self._key
+        _INSTANCES[self._key] = self
+        _install_proxy(callbacks)
         self._callbacks = callbacks
         try:
             self._fmu2.instantiate(callbacks=callbacks, loggingOn=True)
@@ -221,13 +250,8 @@ class Slave:
         self._state = fmi2FMUstate()
         self._terminated = fmi2Boolean()
 
-    @staticmethod
-    def _fmu2_default_callbacks():
-        from fmpy.fmi2 import defaultCallbacks
-
-        return defaultCallbacks
-
-    def _log(self, env, instance, status, category, message) -> None:
+    def log(self, instance: bytes, status: int, category: bytes, message: bytes) -> None:
+        """Keep a message the FMU sent to its logger."""
         self.messages.append(LogMessage(
             (instance or b"").decode("utf-8", "replace") or self.name,
             STATUS_NAMES[status] if 0 <= status < len(STATUS_NAMES) else str(status),
@@ -296,6 +320,7 @@ class Slave:
         if self.component is not None and not self.fatal:
             self.dll.fmi2FreeInstance(self.component)
         self.component = None
+        _INSTANCES.pop(self._key, None)
 
     # -- values by name (set-up, not the stepping loop) --------------------------
     def set(self, values: dict[str, object]) -> None:

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .errors import FMULoadError, Problem, ValidationError
-from .fmu import FMUFile
+from .fmu import FMUFile, VariableInfo
 
 
 @dataclass
@@ -163,6 +163,45 @@ class System:
         return self.load()
 
 
+def coerce_value(info: VariableInfo, value: object) -> object:
+    """``value`` converted to the type of variable ``info`` (text from a command line too).
+
+    Raises
+    ------
+    ValueError
+        With a message saying what the variable needs.
+    """
+    if info.type == "Real":
+        if isinstance(value, str):
+            try:
+                value = float(value)
+            except ValueError:
+                raise ValueError(f"needs a number, got {value!r}") from None
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ValueError(f"needs a number, got {value!r}")
+        if not math.isfinite(value):
+            raise ValueError(f"needs a finite number, got {value!r}")
+        return float(value)
+    if info.type in ("Integer", "Enumeration"):
+        if isinstance(value, str):
+            try:
+                value = float(value)
+            except ValueError:
+                raise ValueError(f"needs an integer, got {value!r}") from None
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not float(value).is_integer():
+            raise ValueError(f"needs an integer, got {value!r}")
+        return int(value)
+    if info.type == "Boolean":
+        if isinstance(value, str) and value.lower() in ("true", "false", "1", "0"):
+            return value.lower() in ("true", "1")
+        if isinstance(value, bool) or value in (0, 1):
+            return bool(value)
+        raise ValueError(f"needs true or false, got {value!r}")
+    if not isinstance(value, str):
+        raise ValueError(f"needs a string, got {value!r}")
+    return value
+
+
 def _check_start_value(fmu: FMUFile, instance: str, name: str, value: object) -> list[Problem]:
     where = f"{instance}.{name}"
     if name not in fmu.variables:
@@ -173,19 +212,10 @@ def _check_start_value(fmu: FMUFile, instance: str, name: str, value: object) ->
         return [Problem(where, f"is an {info.causality}; only parameters and inputs can be set")]
     if info.variability == "constant":
         return [Problem(where, "is a constant and cannot be set")]
-    if info.type == "Real":
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            return [Problem(where, f"needs a number, got {value!r}")]
-        if not math.isfinite(value):
-            return [Problem(where, f"needs a finite number, got {value!r}")]
-    elif info.type in ("Integer", "Enumeration"):
-        if isinstance(value, bool) or not isinstance(value, int) and not (
-                isinstance(value, float) and value.is_integer()):
-            return [Problem(where, f"needs an integer, got {value!r}")]
-    elif info.type == "Boolean" and not isinstance(value, (bool, int)):
-        return [Problem(where, f"needs true or false, got {value!r}")]
-    elif info.type == "String" and not isinstance(value, str):
-        return [Problem(where, f"needs a string, got {value!r}")]
+    try:
+        coerce_value(info, value)
+    except ValueError as error:
+        return [Problem(where, str(error))]
     return []
 
 

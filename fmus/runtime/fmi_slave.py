@@ -184,27 +184,27 @@ class UnitSlave(Fmi2Slave):
         if problems:
             self.refusal = "; ".join(problems)
             for problem in problems:
-                self.log(f"{self.instance_name}: {problem}", Fmi2Status.error)
+                self.log(problem, Fmi2Status.error)
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         if self.refusal:
-            self.log(f"{self.instance_name}: cannot step, initialization was refused: "
+            self.log(f"cannot step, initialization was refused: "
                      f"{self.refusal}", Fmi2Status.error)
             return False
         try:
             ok = self.model.step(current_time, step_size)
         except Exception as error:
-            self.log(f"{self.instance_name}: step from t = {current_time!r} failed: "
+            self.log(f"step from t = {current_time!r} failed: "
                      f"{type(error).__name__}: {error}", Fmi2Status.error)
             return False
         if not ok:
-            self.log(f"{self.instance_name}: {self.model.message}", Fmi2Status.discard)
+            self.log(self.model.message, Fmi2Status.discard)
         return ok
 
     # -- variable access (typed tables instead of pythonfmu's isinstance loop) --
     def _unknown(self, what: str, vrs: list[int], table: dict[int, object]) -> None:
         bad = [vr for vr in vrs if vr not in table]
-        self.log(f"{self.instance_name}: cannot {what} value reference(s) {bad}: not variables "
+        self.log(f"cannot {what} value reference(s) {bad}: not variables "
                  f"of that type or not settable", Fmi2Status.error)
 
     def _get(self, type_name: str, convert, vrs: list[int]) -> list:

@@ -93,17 +93,18 @@ class Variable:
         return "continuous" if self.type == REAL else "discrete"
 
     def allowed_range(self) -> str:
-        """Describe the allowed values of a parameter in words, e.g. ``'> 0'``."""
+        """Describe the allowed values of a parameter in words, e.g. ``'> 0 kg'``."""
         if self.choices is not None:
             return "one of " + ", ".join(repr(c) for c in self.choices)
+        unit = f" {self.unit}" if self.unit and self.unit != "1" else ""
         parts = []
         if self.minimum is not None:
-            parts.append(("> " if self.exclusive_minimum else ">= ") + f"{self.minimum:g}")
+            parts.append(("> " if self.exclusive_minimum else ">= ") + f"{self.minimum:g}{unit}")
         if self.maximum is not None:
-            parts.append(f"<= {self.maximum:g}")
-        if self.type == REAL:
-            parts.append("finite")
-        return " and ".join(parts) if parts else "any value"
+            parts.append(f"<= {self.maximum:g}{unit}")
+        text = " and ".join(parts) if parts else "any value"
+        return f"a finite number {text}" if self.type == REAL and parts else (
+            "a finite number" if self.type == REAL else text)
 
     def check(self, value: object) -> str | None:
         """Return a message if ``value`` is not allowed for this parameter, else None."""
@@ -129,10 +130,7 @@ class Variable:
             problem = "is not a known choice"
         if problem is None:
             return None
-        return (
-            f"parameter {self.name} = {value!r}{unit} {problem}: "
-            f"allowed is {self.allowed_range()}{unit}"
-        )
+        return f"parameter {self.name} = {value!r}{unit} {problem}: it must be {self.allowed_range()}"
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,145 @@
+"""The ``orchestrate`` command line.
+
+    orchestrate list
+    orchestrate run <scenario> -o DIR        one scenario of the study
+    orchestrate run all -o DIR               every scenario (the main job)
+    orchestrate run FILE.ssp -o DIR          a system from an SSP file
+
+Bad input ends with a one-line message naming the problem and status 2; an FMU
+that fails during a run ends it with status 1 and the FMU's own messages.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from .algorithms import ALGORITHMS
+from .errors import FMUError, OrchestrateError, ValidationError
+
+PROGRAM = "orchestrate"
+
+
+def _assignment(text: str) -> tuple[str, str]:
+    reference, equals, value = text.partition("=")
+    instance, dot, variable = reference.partition(".")
+    if not equals or not dot or not instance or not variable:
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not instance.variable=VALUE (e.g. road_profile.frequency=2)")
+    return reference, value
+
+
+def _fail(command: str, message: str, status: int = 2) -> int:
+    print(f"{PROGRAM} {command}: error: {message}", file=sys.stderr)
+    return status
+
+
+def _run_ssp(args: argparse.Namespace) -> int:
+    from .execution import simulate
+    from .ssp import load_ssp
+
+    system, experiment = load_ssp(args.target)
+    for reference, value in args.set:
+        system.set(reference, value)
+    result = simulate(system, args.stop if args.stop is not None else experiment.stop_time,
+                      args.step if args.step is not None else experiment.step_size,
+                      start_time=experiment.start_time, algorithm=args.algorithm or "jacobi")
+    path = result.to_csv(Path(args.output) / f"{Path(args.target).stem}.csv")
+    print(f"{args.target}: {result.status} at t = {result.time[-1]:g}, "
+          f"{result.info['fmu_steps']} FMU steps -> {path}")
+    if result.message:
+        print(f"  {result.message}")
+    return 0
+
+
+def _print_case(stem: str, result) -> None:
+    note = f" ({result.message})" if result.status != "completed" else ""
+    print(f"{stem}: {result.status} at t = {result.time[-1]:g}, "
+          f"{result.info['fmu_steps']} FMU steps{note}")
+
+
+def _run(args: argparse.Namespace) -> int:
+    from .scenarios import get_scenario, run_scenario, scenarios
+
+    if args.target.endswith(".ssp"):
+        return _run_ssp(args)
+    ids = list(scenarios()) if args.target == "all" else [args.target]
+    for scenario_id in ids:  # unknown ids fail before anything runs
+        get_scenario(scenario_id)
+    settings = {key: value for key, value in (("algorithm", args.algorithm), ("step_size", args.step),
+                                              ("stop_time", args.stop)) if value is not None}
+    began = time.perf_counter()
+    for scenario_id in ids:
+        run = run_scenario(scenario_id, args.output, dict(args.set), args.progress,
+                           not args.no_figures, settings, _print_case)
+        figures = sum(1 for f in run.files if f.suffix == ".png")
+        print(f"  {scenario_id}: {len(run.results)} CSV, {figures} figure(s) in {args.output} "
+              f"({run.seconds:.1f} s)")
+    print(f"done in {time.perf_counter() - began:.1f} s")
+    return 0
+
+
+def _list(args: argparse.Namespace) -> int:
+    from .scenarios import scenarios
+
+    print("scenarios (orchestrate run <id> -o DIR):")
+    for scenario in scenarios().values():
+        figures = f"  [report figures {scenario.report_figures}]" if scenario.report_figures else ""
+        print(f"  {scenario.id:22s} {scenario.title}{figures}")
+    print("algorithms (--algorithm): " + ", ".join(ALGORITHMS))
+    return 0
+
+
+def _registered_commands() -> list:
+    """Modules that add their own subcommands with ``register(subparsers)``."""
+    from .analysis import command as analysis
+
+    return [analysis]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``orchestrate`` command."""
+    parser = argparse.ArgumentParser(prog=PROGRAM, description=__doc__.split("\n\n")[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    run = sub.add_parser("run", help="run a scenario, every scenario ('all') or an SSP file")
+    run.add_argument("target", help="scenario id (see `orchestrate list`), 'all', or FILE.ssp")
+    run.add_argument("-o", "--output", default="results", help="output folder (default: results)")
+    run.add_argument("--set", type=_assignment, action="append", default=[],
+                     metavar="INSTANCE.VAR=VALUE", help="override a parameter (repeatable)")
+    run.add_argument("--algorithm", choices=list(ALGORITHMS), help="master algorithm")
+    run.add_argument("--step", type=float, help="communication step size")
+    run.add_argument("--stop", type=float, help="stop time")
+    run.add_argument("--no-figures", action="store_true", help="write CSV files only")
+    run.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                     help="progress bar (default: only on a terminal)")
+    run.set_defaults(func=_run)
+    listing = sub.add_parser("list", help="list the scenarios and algorithms")
+    listing.set_defaults(func=_list)
+    for module in _registered_commands():
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``orchestrate`` console script; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except ValidationError as error:
+        return _fail(args.command, str(error))
+    except FMUError as error:  # refused parameters are bad input; failures later are not
+        bad_input = error.call in ("fmi2ExitInitializationMode", "fmi2Instantiate")
+        return _fail(args.command, str(error), status=2 if bad_input else 1)
+    except (OrchestrateError, KeyError, ValueError) as error:
+        message = error.args[0] if isinstance(error, KeyError) and error.args else str(error)
+        return _fail(args.command, str(message))
+    except KeyboardInterrupt:
+        return _fail(args.command, "interrupted", status=130)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,34 @@
+"""Common look of every figure (matplotlib Figure objects, no pyplot state, no display)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from matplotlib.figure import Figure
+
+from .files import atomic_path
+
+DPI = 130
+#: One colour per signal, used in every figure.
+COLORS = {"y_S": "black", "y_R": "tab:green", "y_A": "tab:blue", "v_R": "tab:green",
+          "v_A": "tab:blue", "a_A": "tab:purple", "x1": "tab:green", "x2": "tab:red",
+          "u": "tab:gray", "deflection": "tab:orange", "F_tyre": "tab:brown"}
+
+
+def new_figure(rows: int = 1, cols: int = 1, size: tuple[float, float] = (8.0, 5.0),
+               **kwargs) -> tuple[Figure, object]:
+    """A figure (not registered with pyplot) and its 2-D array of axes."""
+    figure = Figure(figsize=size, dpi=DPI, layout="constrained")
+    axes = figure.subplots(rows, cols, squeeze=False, **kwargs)
+    return figure, axes
+
+
+def save_figure(figure: Figure, path: str | Path) -> Path:
+    """Write ``figure`` as PNG to ``path`` atomically (grid on every axis); return the path."""
+    path = Path(path)
+    for ax in figure.axes:
+        if ax.get_label() != "<colorbar>":
+            ax.grid(True, which="both", alpha=0.3)
+    with atomic_path(path) as tmp:
+        figure.savefig(tmp, format="png")
+    return path
