@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -125,6 +126,9 @@ def run(args: argparse.Namespace) -> int:
     except (AnalysisError, ValueError) as error:
         print(f"orchestrate analyze: error: {error}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader of stdout went away (e.g. `| head`): not an error
+        sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - keep Python from failing at exit
+        return 0
     except OSError as error:
         print(f"orchestrate analyze: error: cannot write the results: {error}", file=sys.stderr)
         return 2
