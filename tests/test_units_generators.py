@@ -118,7 +118,7 @@ def test_road_table_rows_are_exact_and_interpolated(open_unit, tmp_path):
 
 
 def test_iso8608_road_is_reproducible_and_has_the_class_variance(open_unit, grid):
-    """Same seed -> same road; another seed -> another road; variance = sum of Gd(n_i) dn.
+    """Same seed -> same road; another seed -> another road; variance = integral of Gd.
 
     Class C: Gd(n0) = 256e-6 m3 at n0 = 0.1 cycle/m, Gd(n) = Gd(n0) (n/n0)^-2.  The
     road is sampled every 2.5 m over 10 km (speed 100 m/s, h = 25 ms).
@@ -140,8 +140,8 @@ def test_iso8608_road_is_reproducible_and_has_the_class_variance(open_unit, grid
     a, b, c = sample(7), sample(7), sample(8)
     assert np.array_equal(a, b)
     assert not np.allclose(a, c)
-    n_i = 0.02 + (np.arange(60) + 0.5) * (2.0 - 0.02) / 60
-    expected_variance = np.sum(256e-6 * (n_i / 0.1) ** -2 * (2.0 - 0.02) / 60)
+    # integral of Gd(n0) (n/n0)^-2 over [n_min, n_max]
+    expected_variance = 256e-6 * 0.1**2 * (1 / 0.02 - 1 / 2.0)
     assert np.var(a) == pytest.approx(expected_variance, rel=0.1)
     assert np.var(c) == pytest.approx(expected_variance, rel=0.1)
 

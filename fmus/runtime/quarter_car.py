@@ -214,11 +214,15 @@ class QuarterCarModel(UnitModel):
 
     def step(self, t: float, h: float) -> bool:
         """Advance the state from t to t + h [s]; return False (with ``message``) on failure."""
-        matrices = self._hold_cache.get(h)
+        # A master on the grid t0 + n h passes t_{n+1} - t_n, which differs from h
+        # in the last bits from step to step: such steps share one discretization
+        # (the difference changes the result far below rounding of the state).
+        key = float(f"{h:.12e}")
+        matrices = self._hold_cache.get(key)
         if matrices is None:
             if len(self._hold_cache) >= self._CACHE_LIMIT:
                 self._hold_cache.clear()
-            matrices = self._hold_cache[h] = hold_matrices(self._p, h)
+            matrices = self._hold_cache[key] = hold_matrices(self._p, key)
         phi, gamma0, gamma1 = matrices
         u, du = self.y_S, self.dy_S
         x = [xi + g0 * u + g1 * du for xi, g0, g1 in zip(matvec(phi, self.x), gamma0, gamma1)]

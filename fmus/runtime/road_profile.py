@@ -6,7 +6,10 @@ breakpoint ``t_next`` [s] (a time where the profile or its slope jumps).
 ISO 8608 roads are synthesized as a sum of cosines with random phases
 (Agostinacchio et al. 2014)::
 
-    y(x) = sum_i sqrt(2 Gd(n_i) dn) cos(2 pi n_i x + phi_i),   x = speed t
+    y(x) = sum_i A_i cos(2 pi n_i x + phi_i),   x = speed t
+
+over log-spaced bands of [n_min, n_max], ``A_i^2 / 2`` being the integral of the PSD
+over band i (so the variance is exact for any number of components),
 
 with the displacement PSD ``Gd(n) = Gd(n0) (n/n0)^-2``, ``n0 = 0.1`` cycle/m and the
 class means ``Gd(n0) = 16e-6 * 4^k`` m3 for classes A, B, C, ... (k = 0, 1, 2, ...).
@@ -33,12 +36,26 @@ def iso8608_psd(road_class: str, n: float) -> float:
     return gd0 * (n / ISO_N0) ** -2
 
 
+def iso8608_band_variance(road_class: str, a: float, b: float) -> float:
+    """Integral of Gd(n) over the band [a, b] cycle/m [m2] (closed form for n^-2)."""
+    return iso8608_psd(road_class, ISO_N0) * ISO_N0**2 * (1.0 / a - 1.0 / b)
+
+
 def iso8608_components(road_class: str, n_min: float, n_max: float, count: int,
                        seed: int) -> tuple[list[float], list[float], list[float]]:
-    """Spatial frequencies [cycle/m], amplitudes [m] and phases [rad] of the cosine sum."""
-    dn = (n_max - n_min) / count
-    frequencies = [n_min + (i + 0.5) * dn for i in range(count)]
-    amplitudes = [math.sqrt(2.0 * iso8608_psd(road_class, n) * dn) for n in frequencies]
+    """Spatial frequencies [cycle/m], amplitudes [m] and phases [rad] of the cosine sum.
+
+    The range [n_min, n_max] is cut into ``count`` bands of equal width on a log
+    scale (the PSD falls as n^-2, so equal widths in n would sample its steep low
+    end coarsely); each cosine sits at its band's geometric centre and carries the
+    band's exact variance, so the road's variance is the integral of Gd(n) over
+    [n_min, n_max] whatever the number of components.
+    """
+    ratio = (n_max / n_min) ** (1.0 / count)
+    edges = [n_min * ratio**i for i in range(count)] + [n_max]
+    frequencies = [math.sqrt(a * b) for a, b in zip(edges, edges[1:])]
+    amplitudes = [math.sqrt(2.0 * iso8608_band_variance(road_class, a, b))
+                  for a, b in zip(edges, edges[1:])]
     rng = random.Random(seed)
     phases = [2.0 * math.pi * rng.random() for _ in range(count)]
     return frequencies, amplitudes, phases

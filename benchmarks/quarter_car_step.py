@@ -1,0 +1,285 @@
+"""Benchmark: the quarter_car_step scenario with orchestrate and with its peers.
+
+road_profile -> quarter_car (report set, 0.1 m step on [1, 4) s), h = 1 ms, 8 s,
+every output recorded at every step.  All runs use the same FMUs in one process
+(the ecos command line is a child process) and are timed best of --repeat.
+
+Prints the time per step of each, its ratio to orchestrate, and where the time
+of a step goes.  Run:  python benchmarks/quarter_car_step.py [--repeat 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import ctypes
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from fmus import fmu_path  # noqa: E402
+from fmus.runtime import quarter_car as qc  # noqa: E402
+from fmus.runtime.slaves import QuarterCar, RoadProfile  # noqa: E402
+from orchestrate import simulate  # noqa: E402
+from orchestrate.fmu import FMUFile, Slave  # noqa: E402
+from orchestrate.scenarios import get_scenario  # noqa: E402
+
+STEP = 1e-3
+STOP = 8.0
+STEPS = round(STOP / STEP)
+ROAD = {"kind": "step", "amplitude": 0.1, "t_start": 1.0, "t_end": 4.0}
+CAR_OUTPUTS = [v.name for v in qc.SPEC.by_causality("output")]
+ROAD_OUTPUTS = ["y_S", "dy_S", "t_next"]
+
+
+def best(function, repeat: int) -> tuple[float, object]:
+    """Smallest wall time of ``repeat`` calls [s] and the last return value."""
+    times, value = [], None
+    for _ in range(repeat):
+        began = time.perf_counter()
+        value = function()
+        times.append(time.perf_counter() - began)
+    return min(times), value
+
+
+def analytic_y_R(t: np.ndarray) -> np.ndarray:
+    """Closed-form tyre path of the fixed-body car on the report's step road [m]."""
+    p = qc.PARAMETER_SETS["report"]
+    m, c, d, c_R = p["m_R"], p["c_A"] + p["c_R"], p["d"], p["c_R"]
+    wn, zeta = math.sqrt(c / m), d / (2 * math.sqrt(c * m))
+    wd = wn * math.sqrt(1 - zeta**2)
+
+    def unit_step(tau):
+        tau = np.maximum(tau, 0.0)
+        s = 1 - np.exp(-zeta * wn * tau) * (np.cos(wd * tau) + zeta * wn / wd * np.sin(wd * tau))
+        return np.where(tau > 0, s, 0.0)
+
+    return 0.1 * c_R / c * (unit_step(t - 1.0) - unit_step(t - 4.0))
+
+
+# -- the runs ------------------------------------------------------------------------
+def run_orchestrate():
+    case = get_scenario("quarter_car_step").cases()[0]
+    return simulate(case.system, STOP, STEP, algorithm="jacobi", progress=False)
+
+
+class RawPair:
+    """The two FMUs instantiated through orchestrate.fmu, for hand-written loops."""
+
+    def __init__(self) -> None:
+        self.road = Slave(FMUFile.open(fmu_path("road_profile")), "road_profile")
+        self.car = Slave(FMUFile.open(fmu_path("quarter_car")), "quarter_car")
+        for slave, values in ((self.road, ROAD), (self.car, qc.PARAMETER_SETS["report"])):
+            slave.setup_experiment(0.0, STOP)
+            slave.set(values)
+            slave.enter_initialization_mode()
+            slave.exit_initialization_mode()
+
+    def close(self) -> None:
+        for slave in (self.road, self.car):
+            slave.terminate()
+            slave.free()
+
+
+def run_raw_ctypes():
+    """The FMI calls of one Jacobi step issued directly, with prepared ctypes arrays."""
+    pair = RawPair()
+    road_get = pair.road.channel(ROAD_OUTPUTS, "Real", "get")
+    car_get = pair.car.channel(CAR_OUTPUTS, "Real", "get")
+    car_set = pair.car.channel(["y_S", "dy_S"], "Real", "set")
+    do_step, getr, setr = pair.car.dll.fmi2DoStep, pair.car.dll.fmi2GetReal, pair.car.dll.fmi2SetReal
+    rc, cc = pair.road.component, pair.car.component
+    rv, rn, rvals = road_get.vrs, road_get.size, road_get.values
+    cv, cn, cvals = car_get.vrs, car_get.size, car_get.values
+    sv, sn, svals = car_set.vrs, car_set.size, car_set.values
+    out = np.empty((STEPS + 1, len(ROAD_OUTPUTS) + len(CAR_OUTPUTS) + 1))
+    road_arr, car_arr = road_get.array, car_get.array
+    getr(rc, rv, rn, rvals)
+    svals[0], svals[1] = rvals[0], rvals[1]
+    setr(cc, sv, sn, svals)
+    getr(cc, cv, cn, cvals)
+    for n in range(STEPS):
+        t = n * STEP
+        do_step(rc, t, STEP, 1)
+        do_step(cc, t, STEP, 1)
+        getr(rc, rv, rn, rvals)
+        svals[0], svals[1] = rvals[0], rvals[1]
+        setr(cc, sv, sn, svals)
+        getr(cc, cv, cn, cvals)
+        row = out[n + 1]
+        row[0] = t + STEP
+        row[1:4] = road_arr
+        row[4:] = car_arr
+    pair.close()
+    return out
+
+
+def run_fmpy_loop():
+    """A plain fmpy loop: FMU2Slave setReal / doStep / getReal with Python lists."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    slaves = {}
+    for name, values in (("road_profile", ROAD), ("quarter_car", qc.PARAMETER_SETS["report"])):
+        path = str(fmu_path(name))
+        md = read_model_description(path)
+        vrs = {v.name: v.valueReference for v in md.modelVariables}
+        s = FMU2Slave(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=name, instanceName=name)
+        s.instantiate()
+        s.setupExperiment(startTime=0.0, stopTime=STOP)
+        for key, value in values.items():
+            if isinstance(value, bool):
+                s.setBoolean([vrs[key]], [value])
+            elif isinstance(value, str):
+                s.setString([vrs[key]], [value])
+            else:
+                s.setReal([vrs[key]], [float(value)])
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        slaves[name] = (s, vrs)
+    road, rv = slaves["road_profile"]
+    car, cv = slaves["quarter_car"]
+    road_out = [rv[k] for k in ROAD_OUTPUTS]
+    car_out = [cv[k] for k in CAR_OUTPUTS]
+    car_in = [cv["y_S"], cv["dy_S"]]
+    rows = []
+    y = road.getReal(road_out)
+    car.setReal(car_in, y[:2])
+    for n in range(STEPS):
+        t = n * STEP
+        road.doStep(t, STEP)
+        car.doStep(t, STEP)
+        y = road.getReal(road_out)
+        car.setReal(car_in, y[:2])
+        rows.append([t + STEP, *y, *car.getReal(car_out)])
+    for s, _ in slaves.values():
+        s.terminate()
+        s.freeInstance()
+    return np.array(rows)
+
+
+def run_floor():
+    """The same slave classes stepped directly in Python, without FMI."""
+    road = RoadProfile(instance_name="road_profile")
+    car = QuarterCar(instance_name="quarter_car")
+    spec_r, spec_c = road.MODEL.SPEC, car.MODEL.SPEC
+    index_r = {v.name: i for i, v in enumerate(spec_r.variables)}
+    index_c = {v.name: i for i, v in enumerate(spec_c.variables)}
+    for slave, index, values in ((road, index_r, ROAD), (car, index_c, qc.PARAMETER_SETS["report"])):
+        slave.setup_experiment(0.0)
+        for key, value in values.items():
+            if isinstance(value, bool):
+                slave.set_boolean([index[key]], [value])
+            elif isinstance(value, str):
+                slave.set_string([index[key]], [value])
+            else:
+                slave.set_real([index[key]], [float(value)])
+        slave.enter_initialization_mode()
+        slave.exit_initialization_mode()
+    road_out = [index_r[k] for k in ROAD_OUTPUTS]
+    car_out = [index_c[k] for k in CAR_OUTPUTS]
+    car_in = [index_c["y_S"], index_c["dy_S"]]
+    out = np.empty((STEPS + 1, len(road_out) + len(car_out) + 1))
+    y = road.get_real(road_out)
+    car.set_real(car_in, y[:2])
+    for n in range(STEPS):
+        t = n * STEP
+        road.do_step(t, STEP)
+        car.do_step(t, STEP)
+        y = road.get_real(road_out)
+        car.set_real(car_in, y[:2])
+        row = out[n + 1]
+        row[0] = t + STEP
+        row[1:4] = y
+        row[4:] = car.get_real(car_out)
+    return out
+
+
+def run_solve_ivp():
+    """Monolithic reference: scipy solve_ivp of the same equations, piece by piece of the road."""
+    from scipy.integrate import solve_ivp
+
+    p = qc.PARAMETER_SETS["report"]
+    grid = np.arange(STEPS + 1) * STEP
+    pieces, x = [], [0.0, 0.0]
+    for a, b, y_S in ((0.0, 1.0, 0.0), (1.0, 4.0, 0.1), (4.0, STOP, 0.0)):
+        points = grid[(grid >= a) & (grid <= b)]
+        sol = solve_ivp(lambda t, s: qc.derivatives(list(s), y_S, p), (a, b), x, t_eval=points,
+                        method="RK45", rtol=1e-8, atol=1e-11)
+        keep = sol.t < b if b < STOP else np.ones_like(sol.t, bool)
+        pieces.append((sol.t[keep], sol.y[0][keep]))
+        x = sol.y[:, -1]
+    return np.concatenate([t for t, _ in pieces]), np.concatenate([y for _, y in pieces])
+
+
+def run_ecospy(directory: Path):
+    """The Ecos C++ engine in process (ecospy), with its CSV writer on every step."""
+    from ecospy import EcosSimulation, EcosSimulationStructure
+
+    structure = EcosSimulationStructure()
+    structure.add_model("road_profile", str(fmu_path("road_profile")))
+    structure.add_model("quarter_car", str(fmu_path("quarter_car")))
+    structure.make_real_connection("road_profile::y_S", "quarter_car::y_S")
+    structure.make_real_connection("road_profile::dy_S", "quarter_car::dy_S")
+    structure.add_parameter_set("initial", {
+        **{f"road_profile::{k}": v for k, v in ROAD.items()},
+        **{f"quarter_car::{k}": v for k, v in qc.PARAMETER_SETS["report"].items()},
+    })
+    sim = EcosSimulation(structure=structure, step_size=STEP)
+    result = directory / "ecospy.csv"
+    sim.add_csv_writer(str(result))
+    sim.init(parameter_set="initial")
+    sim.step_until(STOP)
+    sim.terminate()
+    sim.free()
+    return result
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--repeat", type=int, default=3, help="timed runs per peer (best is kept)")
+    args = parser.parse_args(argv)
+    grid = np.arange(STEPS + 1) * STEP
+    reference = analytic_y_R(grid)
+    rows: list[tuple[str, float, str]] = []
+
+    t_orch, result = best(run_orchestrate, args.repeat)
+    rows.append(("orchestrate (jacobi)", t_orch, f"max |y_R - analytic| = "
+                 f"{np.max(np.abs(result['quarter_car.y_R'] - reference)):.1e} m"))
+    t_raw, raw = best(run_raw_ctypes, args.repeat)
+    rows.append(("raw ctypes FMI calls, no master", t_raw, "max |y_R - orchestrate's| = "
+                 f"{np.max(np.abs(raw[1:, 5] - result['quarter_car.y_R'][1:])):.1e} m"))
+    t_fmpy, _ = best(run_fmpy_loop, args.repeat)
+    rows.append(("plain fmpy loop (FMU2Slave)", t_fmpy, ""))
+    t_floor, _ = best(run_floor, args.repeat)
+    rows.append(("floor: slave classes, no FMI", t_floor, ""))
+    t_ivp, (t_ivp_grid, y_ivp) = best(run_solve_ivp, args.repeat)
+    rows.append(("scipy solve_ivp, monolithic", t_ivp,
+                 f"max error {np.max(np.abs(y_ivp - analytic_y_R(t_ivp_grid))):.1e} m (rtol 1e-8)"))
+    with tempfile.TemporaryDirectory() as tmp:
+        try:
+            t_ecos, _ = best(lambda: run_ecospy(Path(tmp)), args.repeat)
+            rows.append(("ecospy (Ecos engine, in process)", t_ecos, ""))
+        except Exception as error:  # report a peer that cannot run here instead of stopping
+            rows.append(("ecospy (Ecos engine, in process)", math.nan, f"failed: {error}"))
+
+    print(f"quarter_car_step: h = {STEP:g} s, {STEPS} steps, all outputs recorded every step; "
+          f"best of {args.repeat}\n")
+    print(f"{'run':36s} {'us/step':>9s} {'x orchestrate':>14s}  note")
+    for name, seconds, note in rows:
+        per_step = seconds / STEPS * 1e6
+        print(f"{name:36s} {per_step:9.2f} {seconds / t_orch:14.2f}  {note}")
+    print(f"\norchestrate / raw ctypes loop = {t_orch / t_raw:.2f} (goal <= 1.3)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
