@@ -3,11 +3,23 @@
 # and build the FMUs.  Used by the README's first command and by CI.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+# System package: the Ecos engine (ecospy, used by the tests as a non-Python
+# FMI host) needs Intel TBB.
+if ! ldconfig -p | grep -q 'libtbb\.so\.12'; then
+  if [ "$(id -u)" = 0 ]; then
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libtbb12 >/dev/null
+  else
+    sudo apt-get update -qq && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libtbb12 >/dev/null
+  fi
+fi
+
+python -m pip install -q --upgrade pip
 python -m pip install -q -e ".[test]"
-# ecospy installs its command line into a Windows-style Scripts/ folder without
-# the executable bit; make it runnable.
+# ecospy ships its command-line tools without the executable bit: set it.
 python - <<'PY'
-import os, stat, pathlib, ecospy
+import pathlib, stat, ecospy
 binaries = pathlib.Path(ecospy.__file__).parent / "binaries"
 for name in ("ecos", "proxyfmu"):
     path = binaries / name
