@@ -1,0 +1,20 @@
+"""SSP 1.0 (System Structure and Parameterization) export and import.
+
+>>> from orchestrate.ssp import export_ssp, load_ssp
+>>> export_ssp(system, "quarter_car_step.ssp", 0.0, 8.0, 1e-3)      # doctest: +SKIP
+>>> system, experiment = load_ssp("quarter_car_step.ssp")            # doctest: +SKIP
+>>> result = simulate(system, **experiment.simulate_kwargs())        # doctest: +SKIP
+
+See :mod:`orchestrate.ssp.importer` for what an imported SSP may contain and
+how unit conversions and linear transformations are applied, and
+:mod:`orchestrate.ssp.ecos` to run the same SSP in the Ecos engine.
+"""
+
+from .errors import SSPError, SSPWarning, UnsupportedSSPError
+from .experiment import DefaultExperimentInfo
+from .exporter import PARAMETER_SET_NAME, export_ssp
+from .importer import load_ssp
+from .schema import validate_ssp
+
+__all__ = ["DefaultExperimentInfo", "PARAMETER_SET_NAME", "SSPError", "SSPWarning",
+           "UnsupportedSSPError", "export_ssp", "load_ssp", "validate_ssp"]

@@ -1,0 +1,117 @@
+"""Opening SSP packages safely: a zip archive (``.ssp``), a folder or an ``.ssd`` file.
+
+An archive is refused as a whole when any entry would land outside the
+extraction folder (``../`` components, absolute paths, drive letters: the
+"zip slip"), is a symbolic link, or when it would unpack to more than
+:data:`MAX_UNPACKED_BYTES`.  References from the SSD (component sources,
+parameter files) are resolved with :func:`resolve_reference`, which refuses the
+same escapes.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import stat
+import zipfile
+from pathlib import Path, PurePosixPath
+from urllib.parse import unquote, urlsplit
+
+from .errors import SSPError, UnsupportedSSPError
+
+#: Name of the system structure description at the root of an SSP.
+SSD_NAME = "SystemStructure.ssd"
+#: Largest total size an archive may unpack to.
+MAX_UNPACKED_BYTES = 4 * 1024**3
+
+
+def _unsafe_entry(name: str) -> str | None:
+    """Why the archive entry ``name`` is unsafe to extract, or None."""
+    normalized = name.replace("\\", "/")
+    if normalized.startswith("/") or re.match(r"^[A-Za-z]:", normalized):
+        return "is an absolute path"
+    if ".." in PurePosixPath(normalized).parts:
+        return "climbs out of the archive with '..'"
+    return None
+
+
+def extract_package(archive: Path, target: Path) -> Path:
+    """Extract the SSP ``archive`` into ``target`` (checked first); return ``target``.
+
+    Raises
+    ------
+    SSPError
+        The file is missing or not a zip archive, or an entry is unsafe.
+    """
+    if not archive.is_file():
+        raise SSPError(f"SSP file {archive} does not exist")
+    if not zipfile.is_zipfile(archive):
+        raise SSPError(f"{archive} is not an SSP package: an .ssp file is a zip archive holding "
+                       f"{SSD_NAME} and its resources")
+    try:
+        with zipfile.ZipFile(archive) as package:
+            entries = package.infolist()
+            for info in entries:
+                reason = _unsafe_entry(info.filename)
+                if reason:
+                    raise SSPError(f"{archive}: refused: archive entry {info.filename!r} {reason}; "
+                                   "an SSP must keep every file inside the package")
+                if stat.S_ISLNK(info.external_attr >> 16):
+                    raise SSPError(f"{archive}: refused: archive entry {info.filename!r} is a "
+                                   "symbolic link")
+            if sum(info.file_size for info in entries) > MAX_UNPACKED_BYTES:
+                raise SSPError(f"{archive}: refused: it would unpack to more than "
+                               f"{MAX_UNPACKED_BYTES // 1024**3} GiB")
+            root = target.resolve()
+            for info in entries:
+                destination = (root / info.filename.replace("\\", "/")).resolve()
+                if not destination.is_relative_to(root):
+                    raise SSPError(f"{archive}: refused: archive entry {info.filename!r} would be "
+                                   "written outside the package")
+                if info.is_dir():
+                    destination.mkdir(parents=True, exist_ok=True)
+                    continue
+                destination.parent.mkdir(parents=True, exist_ok=True)
+                with package.open(info) as source, open(destination, "wb") as sink:
+                    shutil.copyfileobj(source, sink)
+    except (zipfile.BadZipFile, zipfile.LargeZipFile, NotImplementedError, OSError) as error:
+        raise SSPError(f"{archive}: cannot unpack the SSP archive: {error}") from None
+    return target
+
+
+def resolve_reference(root: Path, base: Path, reference: str, where: str) -> Path:
+    """The file a relative URI ``reference`` in the SSD names, inside the package ``root``.
+
+    Parameters
+    ----------
+    root : Path
+        The package folder (nothing outside it may be referenced).
+    base : Path
+        Folder the reference is relative to (the SSD's folder).
+    reference : str
+        The ``source`` attribute.
+    where : str
+        What refers to it, for messages.
+
+    Raises
+    ------
+    SSPError
+        The reference escapes the package or the file does not exist.
+    UnsupportedSSPError
+        The reference is an absolute URI (``http:``, ``file:``).
+    """
+    parts = urlsplit(reference)
+    if parts.scheme and len(parts.scheme) > 1 or parts.netloc:
+        raise UnsupportedSSPError(f"{where}: source {reference!r} is an absolute URI; orchestrate "
+                                  "runs SSPs whose files are inside the package (relative URIs)")
+    path_text = unquote(parts.path)
+    reason = _unsafe_entry(path_text)
+    if reason:
+        raise SSPError(f"{where}: refused: source {reference!r} {reason}; it must name a file "
+                       "inside the SSP package")
+    path = (base / path_text).resolve()
+    if not path.is_relative_to(root.resolve()):
+        raise SSPError(f"{where}: refused: source {reference!r} points outside the SSP package")
+    if not path.is_file():
+        raise SSPError(f"{where}: source {reference!r} is missing from the SSP package")
+    return path

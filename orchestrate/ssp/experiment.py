@@ -1,0 +1,48 @@
+"""The experiment an SSP carries (ssd:DefaultExperiment and its annotations)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True)
+class DefaultExperimentInfo:
+    """Start, stop and step of an SSP's DefaultExperiment.
+
+    SSP 1.0's ``ssd:DefaultExperiment`` has only ``startTime`` and ``stopTime``;
+    the step size comes from an annotation: orchestrate's own
+    (``orc:Experiment stepSize``) or the Open Simulation Platform's
+    (``osp:FixedStepAlgorithm baseStepSize``).  Absent values are None and
+    :func:`orchestrate.simulate` then falls back to the FMUs' DefaultExperiment.
+
+    Attributes
+    ----------
+    name : str
+        Name of the SSD.
+    start_time, stop_time, step_size : float or None
+        Experiment [in the models' time unit].
+    algorithm : str or None
+        Master algorithm named by orchestrate's annotation (others tools' SSPs: None).
+    output_interval : float or None
+        Recording interval named by orchestrate's annotation.
+    parameter_set : str or None
+        Name of the ssv:ParameterSet of the bindings (tools such as Ecos select by it).
+    ignored : list of str
+        What the import ignored (unknown annotations, unmatched parameters).
+    """
+
+    name: str = ""
+    start_time: float | None = None
+    stop_time: float | None = None
+    step_size: float | None = None
+    algorithm: str | None = None
+    output_interval: float | None = None
+    parameter_set: str | None = None
+    ignored: tuple[str, ...] = field(default_factory=tuple)
+
+    def simulate_kwargs(self) -> dict[str, object]:
+        """Keyword arguments for :func:`orchestrate.simulate` (only those the SSP states)."""
+        kwargs = {"start_time": self.start_time, "stop_time": self.stop_time,
+                  "step_size": self.step_size, "algorithm": self.algorithm,
+                  "output_interval": self.output_interval}
+        return {k: v for k, v in kwargs.items() if v is not None}

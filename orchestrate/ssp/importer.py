@@ -1,0 +1,569 @@
+"""Import an SSP 1.0 package as a :class:`~orchestrate.structure.System`.
+
+What is read
+    ``ssd:Component`` (FMI 2.0 Co-Simulation FMUs inside the package), nested
+    ``ssd:System`` elements (flattened: the instance ``wheel`` of the subsystem
+    ``axle`` becomes ``axle/wheel``), ``ssd:Connection`` chains through system
+    connectors, ``ssd:ParameterBinding`` (external ``.ssv`` files and inline
+    ``ssv:ParameterSet``, with ``prefix``; later bindings win over earlier ones
+    and system bindings over those of their elements), ``ssd:Units`` and
+    ``ssv:Units``, ``ssd:DefaultExperiment``.
+
+How conversions are applied
+    Along each connection chain the value is converted from the unit of each
+    connector to the next one's (``ssc:Unit`` factor/offset; the FMU's unit
+    definitions where the SSD has none), unless ``suppressUnitConversion``, and
+    then ``ssc:LinearTransformation`` (``factor * value + offset``) is applied.
+    The composition is one affine map, stored on the resulting
+    :class:`~orchestrate.structure.Connection` as ``factor``/``offset`` and
+    applied by the master at every exchange.  A parameter value with a ``unit``
+    is converted to the unit of the variable it sets.
+
+What is refused (UnsupportedSSPError naming the element)
+    signal dictionaries, parameter mappings, mapping transformations
+    (Boolean/Integer/Enumeration), components that are not FMUs (nested SSPs
+    or SSDs, Model Exchange), binary values, connections into parameters, and
+    annotations whose meaning orchestrate cannot honour (an Ecos scenario).
+    Other annotations are ignored with an :class:`SSPWarning` (``strict=True``
+    turns that into an error).
+"""
+
+from __future__ import annotations
+
+import atexit
+import math
+import shutil
+import tempfile
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+from xml.etree.ElementTree import Element
+
+from ..errors import FMULoadError
+from ..fmu import FMUFile
+from ..structure import System
+from .archive import SSD_NAME, extract_package, resolve_reference
+from .errors import SSPError, SSPWarning, UnsupportedSSPError
+from .experiment import DefaultExperimentInfo
+from .exporter import ANNOTATION_TYPE, OSP_ANNOTATION_TYPE
+from .units import Unit, conversion, fmu_units, read_ssc_units
+from .xmlutil import boolean, child, children, parse_xml, pretty, q, real
+
+#: Separator of flattened instance names (``subsystem/component``); '.' separates the variable.
+SEPARATOR = "/"
+#: Annotation types that change what a simulation does and that orchestrate cannot honour.
+UNHONOURED_ANNOTATIONS = {"com.github.ecos-platform.scenario": "an Ecos scenario (timed actions)"}
+_TYPES = ("Real", "Integer", "Boolean", "String", "Enumeration", "Binary")
+_TRANSFORMATIONS = ("BooleanMappingTransformation", "IntegerMappingTransformation",
+                    "EnumerationMappingTransformation")
+
+
+@dataclass
+class _Connector:
+    name: str
+    kind: str
+    type: str | None
+    unit: str | None
+
+
+@dataclass
+class _Node:
+    """A component or a system of the SSD, with its hierarchical path."""
+
+    name: str
+    path: tuple[str, ...]
+    connectors: dict[str, _Connector]
+    bindings: list[tuple[str, list[tuple[str, object, str | None, str]]]] = field(default_factory=list)
+    # component only
+    fmu: FMUFile | None = None
+    # system only
+    elements: dict[str, "_Node"] = field(default_factory=dict)
+    connections: list[Element] = field(default_factory=list)
+
+    @property
+    def is_system(self) -> bool:
+        return self.fmu is None
+
+    @property
+    def label(self) -> str:
+        return ".".join(self.path) or self.name
+
+
+class _Loader:
+    def __init__(self, root: Path, ssd: Path, strict: bool) -> None:
+        self.root, self.ssd, self.strict = root, ssd, strict
+        self.where = ssd.name
+        self.ignored: list[str] = []
+        self.units: dict[str, Unit] = {}
+        self.parameter_set_names: list[str] = []
+
+    # -- messages ---------------------------------------------------------------
+    def ignore(self, message: str) -> None:
+        if self.strict:
+            raise UnsupportedSSPError(f"{self.where}: {message} (strict import)")
+        self.ignored.append(message)
+        warnings.warn(f"{self.where}: {message}", SSPWarning, stacklevel=4)
+
+    def check_annotations(self, element: Element, owner: str, honoured: tuple[str, ...] = ()) -> None:
+        annotations = child(element, "ssd", "Annotations")
+        if annotations is None:
+            return
+        for annotation in children(annotations, "ssc", "Annotation"):
+            kind = annotation.get("type", "")
+            if kind in UNHONOURED_ANNOTATIONS:
+                raise UnsupportedSSPError(
+                    f"{self.where}: {owner}: ssc:Annotation type={kind!r} ({UNHONOURED_ANNOTATIONS[kind]}) "
+                    "cannot be honoured by orchestrate; remove it or run the SSP in its own tool")
+            if kind not in honoured:
+                self.ignore(f"{owner}: ssc:Annotation type={kind!r} is not understood and was ignored")
+
+    def unsupported(self, element: Element, owner: str, what: str) -> None:
+        raise UnsupportedSSPError(f"{self.where}: {owner}: {pretty(element.tag)} ({what}) is not "
+                                  "supported by orchestrate")
+
+    # -- reading ------------------------------------------------------------------
+    def read(self) -> tuple[_Node, DefaultExperimentInfo]:
+        document = parse_xml(self.ssd.read_bytes(), self.where)
+        if document.tag != q("ssd", "SystemStructureDescription"):
+            raise SSPError(f"{self.where}: the root element is {pretty(document.tag)}, not "
+                           "ssd:SystemStructureDescription (SSP 1.0)")
+        version = document.get("version")
+        if version != "1.0":
+            raise UnsupportedSSPError(f"{self.where}: SSP version {version!r}: orchestrate reads SSP 1.0")
+        self.units = read_ssc_units(child(document, "ssd", "Units"), self.where)
+        if child(document, "ssd", "Enumerations") is not None:
+            pass  # enumeration names are only needed for ssc:Enumeration connectors
+        system_element = child(document, "ssd", "System")
+        if system_element is None:
+            raise SSPError(f"{self.where}: has no ssd:System")
+        system = self.read_system(system_element, ())
+        self.check_annotations(document, "ssd:SystemStructureDescription")
+        experiment = self.read_experiment(document)
+        return system, experiment
+
+    def read_experiment(self, document: Element) -> DefaultExperimentInfo:
+        element = child(document, "ssd", "DefaultExperiment")
+        name = document.get("name", "")
+        names = list(dict.fromkeys(self.parameter_set_names))
+        parameter_set = names[0] if len(names) == 1 else None
+        if element is None:
+            return DefaultExperimentInfo(name=name, parameter_set=parameter_set,
+                                         ignored=tuple(self.ignored))
+        where = f"{self.where}: ssd:DefaultExperiment"
+        start = real(element, "startTime", where)
+        stop = real(element, "stopTime", where)
+        step = algorithm = interval = None
+        annotations = child(element, "ssd", "Annotations")
+        for annotation in children(annotations, "ssc", "Annotation") if annotations is not None else []:
+            kind = annotation.get("type", "")
+            if kind == ANNOTATION_TYPE:
+                settings = child(annotation, "orc", "Experiment")
+                if settings is not None:
+                    step = real(settings, "stepSize", where, step)
+                    algorithm = settings.get("algorithm") or algorithm
+                    interval = real(settings, "outputInterval", where)
+            elif kind == OSP_ANNOTATION_TYPE:
+                fixed = annotation.find(f"{q('osp', 'Algorithm')}/{q('osp', 'FixedStepAlgorithm')}")
+                if fixed is not None and step is None:
+                    step = real(fixed, "baseStepSize", where)
+                elif fixed is None:
+                    self.ignore(f"ssd:DefaultExperiment: OSP annotation without "
+                                "osp:FixedStepAlgorithm was ignored")
+            elif kind in UNHONOURED_ANNOTATIONS:
+                raise UnsupportedSSPError(
+                    f"{where}: ssc:Annotation type={kind!r} ({UNHONOURED_ANNOTATIONS[kind]}) cannot be "
+                    "honoured by orchestrate; remove it or run the SSP in its own tool")
+            else:
+                self.ignore(f"ssd:DefaultExperiment: ssc:Annotation type={kind!r} is not understood "
+                            "and was ignored")
+        for label, value in (("startTime", start), ("stopTime", stop), ("step size", step)):
+            if value is not None and not math.isfinite(value):
+                raise SSPError(f"{where}: {label} {value!r} is not a finite number")
+        if step is not None and step <= 0:
+            raise SSPError(f"{where}: step size {step!r} must be positive")
+        if start is not None and stop is not None and stop <= start:
+            raise SSPError(f"{where}: stopTime {stop!r} must be greater than startTime {start!r}")
+        return DefaultExperimentInfo(name, start, stop, step, algorithm, interval, parameter_set,
+                                     tuple(self.ignored))
+
+    def read_connectors(self, element: Element, owner: str) -> dict[str, _Connector]:
+        result: dict[str, _Connector] = {}
+        connectors = child(element, "ssd", "Connectors")
+        for connector in children(connectors, "ssd", "Connector") if connectors is not None else []:
+            name = connector.get("name")
+            if not name:
+                raise SSPError(f"{self.where}: {owner}: an ssd:Connector has no name")
+            type_name = unit = None
+            for candidate in _TYPES:
+                type_element = child(connector, "ssc", candidate)
+                if type_element is not None:
+                    type_name, unit = candidate, type_element.get("unit")
+                    if candidate == "Binary":
+                        self.unsupported(type_element, f"{owner} connector {name!r}", "binary values")
+            self.check_annotations(connector, f"{owner} connector {name!r}")
+            result[name] = _Connector(name, connector.get("kind", ""), type_name, unit)
+        return result
+
+    def read_system(self, element: Element, path: tuple[str, ...]) -> _Node:
+        name = element.get("name", "")
+        label = ".".join(path) or name
+        owner = f"system {label!r}"
+        node = _Node(name, path, self.read_connectors(element, owner))
+        for tag in ("SignalDictionaries",):
+            found = child(element, "ssd", tag)
+            if found is not None:
+                self.unsupported(found, owner, "signal dictionaries")
+        self.check_annotations(element, owner)
+        elements = child(element, "ssd", "Elements")
+        for item in list(elements) if elements is not None else []:
+            item_name = item.get("name", "")
+            if item.tag == q("ssd", "SignalDictionaryReference"):
+                self.unsupported(item, owner, "signal dictionaries")
+            if item.tag not in (q("ssd", "Component"), q("ssd", "System")):
+                raise SSPError(f"{self.where}: {owner}: unexpected element {pretty(item.tag)} in ssd:Elements")
+            if not item_name:
+                raise SSPError(f"{self.where}: {owner}: an {pretty(item.tag)} has no name")
+            if "." in item_name or SEPARATOR in item_name:
+                raise SSPError(f"{self.where}: {owner}: element name {item_name!r} contains '.' or "
+                               f"'{SEPARATOR}', which orchestrate uses in hierarchical names")
+            if item_name in node.elements:
+                raise SSPError(f"{self.where}: {owner}: two elements are named {item_name!r}")
+            if item.tag == q("ssd", "System"):
+                node.elements[item_name] = self.read_system(item, path + (item_name,))
+            else:
+                node.elements[item_name] = self.read_component(item, path + (item_name,))
+        connections = child(element, "ssd", "Connections")
+        node.connections = children(connections, "ssd", "Connection") if connections is not None else []
+        node.bindings = self.read_bindings(element, owner)
+        return node
+
+    def read_component(self, element: Element, path: tuple[str, ...]) -> _Node:
+        name = element.get("name", "")
+        owner = f"component {'.'.join(path)!r}"
+        kind = element.get("type", "application/x-fmu-sharedlibrary")
+        if kind != "application/x-fmu-sharedlibrary":
+            self.unsupported(element, owner, f"type {kind!r}: only FMUs (application/x-fmu-sharedlibrary) "
+                                             "can be components")
+        if element.get("implementation", "any") == "ModelExchange":
+            self.unsupported(element, owner, "implementation='ModelExchange': orchestrate runs "
+                                             "Co-Simulation FMUs")
+        source = element.get("source")
+        if not source:
+            raise SSPError(f"{self.where}: {owner} has no source")
+        fmu_path = resolve_reference(self.root, self.ssd.parent, source, f"{self.where}: {owner}")
+        try:
+            fmu = FMUFile.open(fmu_path)
+        except FMULoadError as error:
+            raise SSPError(f"{self.where}: {owner}: {error}") from None
+        node = _Node(name, path, self.read_connectors(element, owner), fmu=fmu)
+        for connector in node.connectors.values():
+            variable = fmu.variables.get(connector.name)
+            if variable is None:
+                raise SSPError(f"{self.where}: {owner}: connector {connector.name!r} is not a variable "
+                               f"of {fmu_path.name}; its variables are {', '.join(fmu.variables)}")
+            declared = "Integer" if variable.type == "Enumeration" else variable.type
+            if connector.type and connector.type not in (variable.type, declared):
+                raise SSPError(f"{self.where}: {owner}: connector {connector.name!r} is declared "
+                               f"{connector.type} but the FMU variable is {variable.type}")
+        self.check_annotations(element, owner)
+        node.bindings = self.read_bindings(element, owner)
+        return node
+
+    def read_bindings(self, element: Element, owner: str):
+        bindings = child(element, "ssd", "ParameterBindings")
+        result = []
+        for binding in children(bindings, "ssd", "ParameterBinding") if bindings is not None else []:
+            where = f"{self.where}: {owner} ssd:ParameterBinding"
+            kind = binding.get("type", "application/x-ssp-parameter-set")
+            if kind != "application/x-ssp-parameter-set":
+                self.unsupported(binding, owner, f"type {kind!r}: only ssv parameter sets are read")
+            mapping = child(binding, "ssd", "ParameterMapping")
+            if mapping is not None:
+                self.unsupported(mapping, owner, "parameter mappings")
+            if binding.get("sourceBase", "SSD") != "SSD":
+                self.unsupported(binding, owner, "sourceBase='component'")
+            self.check_annotations(binding, f"{owner} ssd:ParameterBinding")
+            source = binding.get("source")
+            inline = child(binding, "ssd", "ParameterValues")
+            if source:
+                file = resolve_reference(self.root, self.ssd.parent, source, where)
+                parameter_set = parse_xml(file.read_bytes(), str(file.relative_to(self.root)))
+                file_label = str(file.relative_to(self.root))
+            elif inline is not None:
+                parameter_set = child(inline, "ssv", "ParameterSet")
+                file_label = f"{self.where} (inline in {owner})"
+                if parameter_set is None:
+                    raise SSPError(f"{where}: ssd:ParameterValues holds no ssv:ParameterSet")
+            else:
+                raise SSPError(f"{where}: has neither a source nor inline ssd:ParameterValues")
+            result.append((binding.get("prefix", ""), self.read_parameter_set(parameter_set, file_label)))
+        return result
+
+    def read_parameter_set(self, element: Element, where: str) -> list[tuple[str, object, str | None, str]]:
+        if element.tag != q("ssv", "ParameterSet"):
+            raise SSPError(f"{where}: the root element is {pretty(element.tag)}, not ssv:ParameterSet")
+        self.parameter_set_names.append(element.get("name", ""))
+        units = read_ssc_units(child(element, "ssv", "Units"), where)
+        self.units = {**units, **self.units}
+        values = []
+        parameters = child(element, "ssv", "Parameters")
+        for parameter in children(parameters, "ssv", "Parameter") if parameters is not None else []:
+            name = parameter.get("name", "")
+            for type_name in _TYPES:
+                typed = child(parameter, "ssv", type_name)
+                if typed is not None:
+                    break
+            else:
+                raise SSPError(f"{where}: ssv:Parameter {name!r} has no value element (ssv:Real, ...)")
+            if type_name == "Binary":
+                self.unsupported(typed, f"parameter {name!r}", "binary values")
+            text = typed.get("value")
+            if text is None:
+                raise SSPError(f"{where}: ssv:Parameter {name!r}: {pretty(typed.tag)} has no value")
+            try:
+                value = {"Real": float, "Integer": int, "String": str, "Enumeration": str,
+                         "Boolean": lambda t: {"true": True, "1": True, "false": False,
+                                               "0": False}[t.strip()]}[type_name](text)
+            except (ValueError, KeyError):
+                raise SSPError(f"{where}: ssv:Parameter {name!r}: {text!r} is not a valid "
+                               f"{type_name}") from None
+            values.append((name, value, typed.get("unit"), type_name))
+        return values
+
+
+def _apply(loader: _Loader, node: _Node, name: str, value: object, unit: str | None,
+           type_name: str, params: dict[str, dict[str, object]], where: str) -> bool:
+    """Apply a hierarchical parameter ``name`` at ``node``; False if nothing matches."""
+    if not node.is_system:
+        variable = node.fmu.variables.get(name)
+        if variable is None:
+            return False
+        if type_name == "Enumeration":
+            value = _enumeration_value(node.fmu, name, value, where)
+        if unit and variable.type == "Real" and variable.unit and unit != variable.unit:
+            factor, offset = conversion(unit, variable.unit, loader.units, fmu_units(node.fmu.description),
+                                        where=f"{where}: parameter {name!r}")
+            value = factor * value + offset
+        params[SEPARATOR.join(node.path)][name] = value
+        return True
+    head, dot, rest = name.partition(".")
+    if dot and head in node.elements:
+        return _apply(loader, node.elements[head], rest, value, unit, type_name, params, where)
+    if name in node.connectors:  # a system connector: parameterize what it feeds inside
+        applied = False
+        for connection in node.connections:
+            if not connection.get("startElement") and connection.get("startConnector") == name:
+                target = node.elements.get(connection.get("endElement", ""))
+                if target is not None:
+                    applied |= _apply(loader, target, connection.get("endConnector", ""), value, unit,
+                                      type_name, params, where)
+        return applied
+    return False
+
+
+def _enumeration_value(fmu: FMUFile, name: str, value: object, where: str) -> int:
+    variable = next(v for v in fmu.description.modelVariables if v.name == name)
+    items = getattr(variable.declaredType, "items", None) or []
+    for item in items:
+        if item.name == value:
+            return int(item.value)
+    raise SSPError(f"{where}: parameter {name!r}: {value!r} is not an item of its enumeration")
+
+
+def _collect_parameters(loader: _Loader, node: _Node, params: dict[str, dict[str, object]]) -> None:
+    """Bottom-up: elements first, then this node's bindings (which take precedence)."""
+    if node.is_system:
+        for element in node.elements.values():
+            _collect_parameters(loader, element, params)
+    else:
+        params.setdefault(SEPARATOR.join(node.path), {})
+    for prefix, values in node.bindings:
+        for name, value, unit, type_name in values:
+            if not _apply(loader, node, prefix + name, value, unit, type_name, params, loader.where):
+                loader.ignore(f"parameter {prefix + name!r} bound to {node.label!r} matches no variable "
+                              "and was ignored")
+
+
+def _endpoint(loader: _Loader, system: _Node, connection: Element, end: str):
+    """(node, connector, is_component) of one end of a connection in ``system``."""
+    element_name = connection.get(f"{end}Element") or ""
+    connector_name = connection.get(f"{end}Connector") or ""
+    where = (f"{loader.where}: system {system.label!r}: ssd:Connection "
+             f"{connection.get('startElement', '')}.{connection.get('startConnector', '')} -> "
+             f"{connection.get('endElement', '')}.{connection.get('endConnector', '')}")
+    if not element_name:
+        target = system
+    elif element_name in system.elements:
+        target = system.elements[element_name]
+    else:
+        raise SSPError(f"{where}: connects unknown element {element_name!r}; the elements are "
+                       f"{', '.join(system.elements) or 'none'}")
+    if connector_name not in target.connectors:
+        raise SSPError(f"{where}: {target.label!r} has no connector {connector_name!r}; its "
+                       f"connectors are {', '.join(target.connectors) or 'none'}")
+    return target, connector_name, where
+
+
+def _unit_of(node: _Node, connector: str) -> str | None:
+    declared = node.connectors[connector].unit
+    if declared or node.is_system:
+        return declared
+    return node.fmu.variables[connector].unit
+
+
+def _flatten(loader: _Loader, root: _Node) -> System:
+    systems: list[_Node] = []
+    components: list[_Node] = []
+
+    def walk(node: _Node) -> None:
+        (systems if node.is_system else components).append(node)
+        for element in node.elements.values():
+            walk(element)
+
+    walk(root)
+    # edges: (end node path, connector) -> list of (start key, connection element, where)
+    incoming: dict[tuple, list[tuple]] = {}
+    nodes: dict[tuple, _Node] = {}
+    for system in systems:
+        for connection in system.connections:
+            for tag in _TRANSFORMATIONS:
+                found = child(connection, "ssc", tag)
+                if found is not None:
+                    loader.unsupported(found, f"system {system.label!r}", "mapping transformations")
+            start, start_connector, where = _endpoint(loader, system, connection, "start")
+            end, end_connector, _ = _endpoint(loader, system, connection, "end")
+            loader.check_annotations(connection, where.partition(": ")[2])
+            nodes[(start.path, start_connector)] = start
+            nodes[(end.path, end_connector)] = end
+            incoming.setdefault((end.path, end_connector), []).append(
+                ((start.path, start_connector), connection, where))
+    params: dict[str, dict[str, object]] = {}
+    _collect_parameters(loader, root, params)
+    system = System()
+    for component in components:
+        name = SEPARATOR.join(component.path)
+        system.add(name, component.fmu.path, params.get(name, {}))
+    for component in components:
+        for connector_name, connector in component.connectors.items():
+            key = (component.path, connector_name)
+            if key not in incoming:
+                continue
+            if connector.kind in ("parameter", "calculatedParameter"):
+                raise UnsupportedSSPError(
+                    f"{incoming[key][0][2]}: feeds the {connector.kind} {connector_name!r}; connections "
+                    "into parameters are not supported (bind its value with a ParameterBinding)")
+            chain = _trace(key, incoming, nodes)
+            if chain is None:
+                continue  # fed only by an unconnected system connector: keeps its start value
+            source_key = chain[0][0]
+            source_node = nodes[source_key]
+            variable = source_node.fmu.variables[source_key[1]]
+            if variable.causality != "output":
+                raise SSPError(f"{chain[0][2]}: its source {'.'.join(source_node.path)}.{source_key[1]} is an "
+                               f"{variable.causality} of the FMU, not an output")
+            factor, offset = _chain_transform(loader, chain, nodes)
+            system.connect(f"{SEPARATOR.join(source_node.path)}.{source_key[1]}",
+                           f"{SEPARATOR.join(component.path)}.{connector_name}", factor, offset)
+    return system
+
+
+def _trace(key, incoming, nodes):
+    """The chain of connections (start key, element, where) from a component output to ``key``."""
+    chain = []
+    seen = {key}
+    while True:
+        edges = incoming.get(key, [])
+        if not edges:
+            return None  # reached a system connector nothing feeds
+        if len(edges) > 1:
+            raise SSPError(f"{edges[1][2]}: the connector is already fed by another connection "
+                           f"({edges[0][2].rpartition(': ')[2]}); an input takes one connection")
+        start_key, connection, where = edges[0]
+        chain.append((start_key, connection, where, key))
+        if not nodes[start_key].is_system:
+            chain.reverse()
+            return chain
+        if start_key in seen:
+            raise SSPError(f"{where}: the connections through system connectors form a loop")
+        seen.add(start_key)
+        key = start_key
+
+
+def _chain_transform(loader: _Loader, chain, nodes) -> tuple[float, float]:
+    """The affine map of a connection chain: unit conversions and LinearTransformations composed."""
+    factor, offset = 1.0, 0.0
+    first = chain[0][0]
+    current_unit = _unit_of(nodes[first], first[1])
+    for start_key, connection, where, end_key in chain:
+        end_node = nodes[end_key]
+        target_unit = _unit_of(end_node, end_key[1]) or current_unit
+        a, b = 1.0, 0.0
+        if current_unit and target_unit and current_unit != target_unit and \
+                not boolean(connection.get("suppressUnitConversion")):
+            tables = [loader.units] + [fmu_units(n.fmu.description) for n in
+                                       (nodes[start_key], end_node) if not n.is_system]
+            a, b = conversion(current_unit, target_unit, *tables, where=where)
+        linear = child(connection, "ssc", "LinearTransformation")
+        if linear is not None:
+            lf = real(linear, "factor", where, 1.0)
+            lo = real(linear, "offset", where, 0.0)
+            a, b = lf * a, lf * b + lo
+        factor, offset = a * factor, a * offset + b
+        current_unit = target_unit
+    return factor, offset
+
+
+def load_ssp(path: str | Path, workdir: str | Path | None = None,
+             strict: bool = False) -> tuple[System, DefaultExperimentInfo]:
+    """Read an SSP 1.0 package into a System and its default experiment.
+
+    Parameters
+    ----------
+    path : str or Path
+        An ``.ssp`` archive, an unpacked package folder, or its ``.ssd`` file.
+    workdir : str or Path, optional
+        Folder to unpack the archive into (default: a temporary folder removed
+        at exit; the System's FMU paths point into it).
+    strict : bool
+        Refuse anything that would be ignored (unknown annotations, parameters
+        that match no variable) instead of warning.
+
+    Returns
+    -------
+    (System, DefaultExperimentInfo)
+        Run it with ``simulate(system, **experiment.simulate_kwargs())``.
+
+    Raises
+    ------
+    SSPError
+        Not a zip, no SystemStructure.ssd, malformed or unsafe XML, unsafe archive
+        entries, missing FMUs, unknown elements or connectors.
+    UnsupportedSSPError
+        A feature orchestrate cannot honour, named in the message.
+
+    Examples
+    --------
+    >>> system, experiment = load_ssp("quarter_car_step.ssp")      # doctest: +SKIP
+    >>> result = simulate(system, **experiment.simulate_kwargs())   # doctest: +SKIP
+    """
+    path = Path(path)
+    if path.is_dir():
+        root, ssd = path, path / SSD_NAME
+    elif path.suffix.lower() == ".ssd":
+        root, ssd = path.parent, path
+    else:
+        if workdir is None:
+            workdir = tempfile.mkdtemp(prefix=f"orchestrate_ssp_{path.stem}_")
+            atexit.register(shutil.rmtree, workdir, True)
+        root = extract_package(path, Path(workdir))
+        ssd = root / SSD_NAME
+    if not ssd.is_file():
+        listing = sorted(str(p.relative_to(root)) for p in root.rglob("*") if p.is_file())[:10]
+        raise SSPError(f"{path}: has no {SSD_NAME} at its root (it holds: "
+                       f"{', '.join(listing) or 'nothing'})")
+    loader = _Loader(root.resolve(), ssd.resolve(), strict)
+    tree, experiment = loader.read()
+    system = _flatten(loader, tree)
+    if not system.instances:
+        raise SSPError(f"{ssd.name}: the system has no components")
+    return system, DefaultExperimentInfo(**{**experiment.__dict__, "ignored": tuple(loader.ignored)})
