@@ -1,0 +1,23 @@
+"""Parameter studies at scale: grids and random samples of runs, on Dask.
+
+>>> from orchestrate.sweep import BaseCase, Sweep, run_sweep          # doctest: +SKIP
+>>> sweep = Sweep(BaseCase(system, stop_time=10, step_size=1e-3),
+...               axes=["quarter_car.c_A=8000:40000:5", "quarter_car.d=500:4000:5"],
+...               metrics=["rms:quarter_car.a_A@5", "rms_wk:quarter_car.a_A@5"])
+>>> outcome = run_sweep(sweep, "out/sweep")                           # doctest: +SKIP
+>>> outcome.table                                                     # doctest: +SKIP
+
+See docs/sweeps.md.  :mod:`.params` (axes), :mod:`.metrics` (reducers),
+:mod:`.engine` (runs, executors), :mod:`.store` (output folder, resume),
+:mod:`.pool` (instance reuse), :mod:`.studies` (the fishing map and the
+suspension design), :mod:`.command` (``orchestrate sweep``).
+"""
+
+from .engine import BaseCase, Run, Sweep, SweepError, SweepOutcome, execute_run, run_sweep
+from .metrics import Metric, MetricError, parse_metric
+from .params import Axis, ParameterError, parse_axis
+from .pool import SlavePool
+
+__all__ = ["Axis", "BaseCase", "Metric", "MetricError", "ParameterError", "Run", "SlavePool",
+           "Sweep", "SweepError", "SweepOutcome", "execute_run", "parse_axis", "parse_metric",
+           "run_sweep"]

@@ -1,0 +1,475 @@
+"""The sweep engine: a base case, runs, one task per run, rows in a durable table.
+
+    sweep = Sweep(base, axes=["quarter_car.c_A=8000:40000:5"], metrics=["rms:quarter_car.a_A"])
+    outcome = run_sweep(sweep, "out/", scheduler="local")     # or "serial", "tcp://host:port"
+    outcome.table                                             # pandas DataFrame, one row per run
+
+A *base case* is a System plus its experiment (start, stop, step, algorithm,
+output interval); it can come from a scenario case, an SSP file or code.  Each
+run sets its parameters on a copy of the base system, runs it with the
+process's :class:`~orchestrate.sweep.pool.SlavePool` (FMUs extracted once per
+process, instances reused with fmi2Reset) and reduces the trajectory to the
+metrics.  A run that fails is a row with ``status`` ``failed`` and its error in
+``message``; the sweep goes on.  Rows do not depend on where a run ran: a
+serial sweep and a Dask sweep give identical tables.
+"""
+
+from __future__ import annotations
+
+import copy
+import logging
+import math
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+from ..errors import OrchestrateError
+from ..execution import Execution
+from ..fmu import FMUFile
+from ..results import Result
+from ..structure import System
+from .metrics import Metric, as_metric
+from .params import Axis, ParameterError, as_axis, check_axes, grid, random_sample
+from .pool import process_pool
+from .store import SweepStore, clean_value
+
+#: Run-level columns after the parameters and metrics.
+STATUS_COLUMNS = ("status", "end_time", "message")
+
+
+class SweepError(OrchestrateError):
+    """A sweep that cannot start (bad definition, unreachable scheduler); nothing was run."""
+
+
+@dataclass
+class BaseCase:
+    """A system and its experiment: what every run of a sweep starts from.
+
+    Has the attributes of a scenario case (``name``, ``system``, ``start_time``,
+    ``stop_time``, ``step_size``, ``algorithm``, ``output_interval``), so a case of
+    :mod:`orchestrate.scenarios` can be used directly, and :meth:`from_case` copies one.
+    """
+
+    system: System
+    stop_time: float | None = None
+    step_size: float | None = None
+    start_time: float | None = None
+    algorithm: str = "jacobi"
+    output_interval: float | None = None
+    algorithm_options: dict = field(default_factory=dict)
+    name: str = "case"
+
+    @classmethod
+    def from_case(cls, case) -> "BaseCase":
+        """A base case from any object with a scenario case's attributes."""
+        return cls(system=case.system, stop_time=getattr(case, "stop_time", None),
+                   step_size=getattr(case, "step_size", None),
+                   start_time=getattr(case, "start_time", None),
+                   algorithm=getattr(case, "algorithm", None) or "jacobi",
+                   output_interval=getattr(case, "output_interval", None),
+                   algorithm_options=dict(getattr(case, "algorithm_options", None) or {}),
+                   name=getattr(case, "name", "case"))
+
+    @classmethod
+    def from_ssp(cls, path: str | Path) -> "BaseCase":
+        """A base case from an SSP file (needs :mod:`orchestrate.ssp`)."""
+        try:
+            from ..ssp import load_ssp
+        except ImportError:
+            raise SweepError("SSP files need orchestrate.ssp, which this installation does "
+                             "not have yet") from None
+        system, experiment = load_ssp(path)
+        get = (experiment.get if isinstance(experiment, dict)
+               else lambda k, d=None: getattr(experiment, k, d))
+        return cls(system=system, start_time=get("start_time", None), stop_time=get("stop_time", None),
+                   step_size=get("step_size", None), algorithm=get("algorithm", None) or "jacobi",
+                   output_interval=get("output_interval", None), name=Path(path).stem)
+
+    def describe(self) -> dict:
+        """JSON-able description (also fingerprints the FMU builds by GUID)."""
+        instances = {}
+        for name, spec in self.system.instances.items():
+            fmu = FMUFile.open(spec.path)
+            instances[name] = {"path": str(Path(spec.path).resolve()), "guid": fmu.description.guid,
+                               "parameter_set": spec.parameter_set,
+                               "parameters": {k: clean_value(v) for k, v in spec.parameters.items()}}
+        return {"name": self.name, "instances": instances,
+                "connections": [[c.source, c.sink] for c in self.system.connections],
+                "start_time": self.start_time, "stop_time": self.stop_time,
+                "step_size": self.step_size, "algorithm": str(self.algorithm),
+                "output_interval": self.output_interval,
+                "algorithm_options": dict(self.algorithm_options)}
+
+
+@dataclass(frozen=True)
+class Run:
+    """One run of a sweep: its index and the parameter values it sets."""
+
+    index: int
+    parameters: dict
+
+
+@dataclass
+class Sweep:
+    """What to sweep: a base case, parameter axes, metrics and a plan.
+
+    Parameters
+    ----------
+    base : BaseCase
+        The case every run starts from.
+    axes : list of Axis or str
+        Swept parameters (``"quarter_car.c_A=8000:40000:5"``, see :mod:`.params`).
+    metrics : list of Metric or str
+        Reducers (``"rms:quarter_car.a_A"``, see :mod:`.metrics`).
+    samples : int, optional
+        Random sample of this many runs instead of the grid.
+    seed : int
+        Seed of the random sample.
+    sampling : str
+        ``uniform`` (independent draws) or ``lhs`` (Latin hypercube), for ``samples``.
+    trajectories : bool or list of str
+        Keep each run's full trajectory (every output, or the listed variables).
+    """
+
+    base: BaseCase
+    axes: list = field(default_factory=list)
+    metrics: list = field(default_factory=list)
+    samples: int | None = None
+    seed: int = 0
+    sampling: str = "uniform"
+    trajectories: bool | list = False
+
+    def __post_init__(self) -> None:
+        self.axes = [as_axis(a) for a in self.axes]
+        self.metrics = [as_metric(m) for m in self.metrics]
+        self._runs: list[Run] | None = None
+
+    # -- checking ----------------------------------------------------------------
+    def check(self) -> list[Run]:
+        """Check everything against the FMUs and return the runs; raise SweepError."""
+        if self._runs is not None:
+            return self._runs
+        system = self.base.system
+        try:
+            problems = system.validate()
+        except OrchestrateError as error:
+            raise SweepError(str(error)) from None
+        if problems:
+            raise SweepError("the base case has problems: " + "; ".join(str(p) for p in problems))
+        try:
+            infos = check_axes(self.axes, system)
+            if self.samples is not None:
+                points = random_sample(self.axes, infos, self.samples, self.seed, self.sampling)
+            else:
+                points = grid(self.axes, infos)
+        except ParameterError as error:
+            raise SweepError(str(error)) from None
+        columns = [a.reference for a in self.axes]
+        seen = set(columns) | {"run", *STATUS_COLUMNS}
+        for metric in self.metrics:
+            if metric.column in seen:
+                raise SweepError(f"metric column {metric.column!r} is used twice: name one, "
+                                 f"e.g. other={metric.text}")
+            seen.add(metric.column)
+            self._check_variable(metric.variable, f"metric {metric.text!r}")
+        if isinstance(self.trajectories, (list, tuple)):
+            for ref in self.trajectories:
+                self._check_variable(ref, "trajectory variable")
+        self._runs = [Run(i, p) for i, p in enumerate(points)]
+        return self._runs
+
+    def _check_variable(self, ref: str, what: str) -> None:
+        instance, _, name = ref.partition(".")
+        system = self.base.system
+        if instance not in system.instances:
+            raise SweepError(f"{what}: no instance {instance!r}; instances are "
+                             f"{', '.join(system.instances)}")
+        fmu = FMUFile.open(system.instances[instance].path)
+        if name not in fmu.variables:
+            outputs = fmu.names("output")
+            raise SweepError(f"{what}: {fmu.path.name} has no variable {name!r}; its outputs "
+                             f"are {', '.join(outputs)}")
+        if fmu.variables[name].type == "String":
+            raise SweepError(f"{what}: {ref} is a String and cannot be reduced or recorded")
+
+    @property
+    def runs(self) -> list[Run]:
+        return self.check()
+
+    def columns(self) -> list[str]:
+        """Columns of the results table, in order."""
+        return ["run", *(a.reference for a in self.axes), *(m.column for m in self.metrics),
+                *STATUS_COLUMNS]
+
+    def recorded_variables(self) -> list[str] | None:
+        """Variables every run records (None: every output)."""
+        if self.trajectories is True:
+            return None
+        wanted = [m.variable for m in self.metrics]
+        if isinstance(self.trajectories, (list, tuple)):
+            wanted += list(self.trajectories)
+        return list(dict.fromkeys(wanted))
+
+    def definition(self) -> dict:
+        """JSON-able definition, stored in ``sweep.json`` and compared on resume."""
+        return {"base": self.base.describe(), "axes": [a.describe() for a in self.axes],
+                "metrics": [{"column": m.column, "metric": m.text} for m in self.metrics],
+                "samples": self.samples, "seed": self.seed if self.samples else None,
+                "sampling": self.sampling if self.samples else "grid",
+                "trajectories": self.trajectories,
+                "runs": [{k: clean_value(v) for k, v in r.parameters.items()} for r in self.runs]}
+
+    def job(self) -> "Job":
+        """What a worker needs to execute runs (small and picklable)."""
+        return Job(self.base, self.metrics, self.recorded_variables(), bool(self.trajectories))
+
+
+@dataclass(frozen=True)
+class Job:
+    """The part of a sweep shipped to the workers."""
+
+    base: BaseCase
+    metrics: list
+    variables: list | None
+    keep_trajectory: bool
+
+
+def _one_line(text: str) -> str:
+    return " | ".join(line.strip() for line in str(text).splitlines() if line.strip())
+
+
+def execute_run(job: Job, run: Run) -> dict:
+    """Execute one run where this is called (a worker process or here); never raises.
+
+    Returns ``{"row": {...}, "wall_time_s": float, "result": Result or None}``.
+    """
+    began = time.perf_counter()
+    row: dict = {"run": run.index, **run.parameters}
+    for metric in job.metrics:
+        row[metric.column] = math.nan
+    result = None
+    try:
+        system = copy.deepcopy(job.base.system)
+        for reference, value in run.parameters.items():
+            system.set(reference, value)
+        base = job.base
+        execution = Execution(system, stop_time=base.stop_time, step_size=base.step_size,
+                              start_time=base.start_time, algorithm=base.algorithm,
+                              output_interval=base.output_interval, variables=job.variables,
+                              progress=False, algorithm_options=base.algorithm_options or None,
+                              slave_pool=process_pool())
+        result = execution.run()
+        status, message = result.status, _one_line(result.message)
+        errors = []
+        for metric in job.metrics:
+            try:
+                row[metric.column] = metric.evaluate(result)
+            except Exception as error:  # a metric that cannot be computed for this run
+                errors.append(f"{metric.column}: {error}")
+        if errors:
+            status, message = "failed", _one_line("; ".join(errors))
+        end_time = float(result.info.get("end_time", result.time[-1] if len(result.time) else math.nan))
+    except Exception as error:  # recorded in the table; the sweep goes on
+        partial = getattr(error, "result", None)
+        status, message = "failed", _one_line(f"{type(error).__name__}: {error}")
+        end_time = float(partial.time[-1]) if partial is not None and len(partial.time) else math.nan
+        result = partial
+    row.update(status=status, end_time=end_time, message=message)
+    row = {k: clean_value(v) for k, v in row.items()}
+    return {"row": row, "wall_time_s": time.perf_counter() - began,
+            "pid": os.getpid(), "result": result if job.keep_trajectory else None}
+
+
+def lost_record(run: Run, job: Job, reason: str) -> dict:
+    """The record of a run whose worker died (or was cancelled): status ``lost``, retried on resume."""
+    row = {"run": run.index, **run.parameters, **{m.column: math.nan for m in job.metrics},
+           "status": "lost", "end_time": math.nan, "message": _one_line(reason)}
+    return {"row": {k: clean_value(v) for k, v in row.items()}, "wall_time_s": math.nan,
+            "pid": None, "result": None}
+
+
+# -- executors ------------------------------------------------------------------------
+def _serial(job: Job, runs: list[Run]):
+    for run in runs:
+        yield execute_run(job, run)
+
+
+def connect(scheduler: str, timeout: float = 5.0):
+    """A distributed Client for ``scheduler`` (an address); SweepError if unreachable."""
+    from distributed import Client
+
+    try:
+        client = Client(scheduler, timeout=f"{timeout}s", set_as_default=False)
+    except (OSError, TimeoutError, ValueError) as error:
+        reason = _one_line(str(error)) or type(error).__name__
+        raise SweepError(f"cannot reach the Dask scheduler at {scheduler} within {timeout:g} s "
+                         f"({reason[:160]})") from None
+    try:
+        client.wait_for_workers(1, timeout=timeout)
+    except (TimeoutError, OSError):
+        client.close()
+        raise SweepError(f"the Dask scheduler at {scheduler} has no workers (waited "
+                         f"{timeout:g} s): start some with `dask worker {scheduler}`") from None
+    return client
+
+
+def local_cluster(workers: int = 2):
+    """LocalCluster of ``workers`` worker processes, one thread each, on this machine."""
+    from distributed import LocalCluster
+
+    return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                        dashboard_address=None, silence_logs=logging.ERROR)
+
+
+def _dask(job: Job, runs: list[Run], client):
+    from distributed import as_completed
+
+    futures = {}
+    for run in runs:
+        future = client.submit(execute_run, job, run, pure=False, key=f"sweep-run-{run.index}-{os.urandom(4).hex()}")
+        futures[future] = run
+    try:
+        for future in as_completed(list(futures), loop=client.loop):
+            run = futures[future]
+            if future.status == "finished":
+                yield future.result()
+            else:
+                try:
+                    error = future.exception()
+                except Exception as raised:  # cancelled
+                    error = raised
+                yield lost_record(run, job, f"{type(error).__name__}: {error}")
+            future.release()
+    finally:
+        for future in futures:
+            if not future.done():
+                future.cancel()
+
+
+@dataclass
+class SweepOutcome:
+    """What :func:`run_sweep` did."""
+
+    table: object
+    executed: int
+    skipped: int
+    failed: int
+    lost: int
+    wall_time_s: float
+    csv: Path | None = None
+    parquet: Path | None = None
+    run_wall_times: list = field(default_factory=list)
+
+
+def _progress_bar(total: int, enabled: bool | None):
+    from tqdm import tqdm
+
+    enabled = sys.stderr.isatty() if enabled is None else enabled
+    return tqdm(total=total, desc="sweep", unit="run", disable=not enabled, leave=False)
+
+
+def assemble(sweep: Sweep, rows: dict[int, dict]):
+    """The results table (pandas DataFrame) from rows by run index."""
+    import pandas as pd
+
+    columns = sweep.columns()
+    frame = pd.DataFrame([rows[i] for i in sorted(rows)], columns=columns)
+    for column in ("status", "message"):
+        frame[column] = frame[column].astype(str)
+    return frame
+
+
+def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, workers: int = 2,
+              progress: bool | None = None, timeout: float = 5.0,
+              on_record: Callable[[dict], None] | None = None) -> SweepOutcome:
+    """Run a sweep and return its table; with ``out_dir``, durably and resumably.
+
+    Parameters
+    ----------
+    sweep : Sweep
+        What to run.
+    out_dir : path, optional
+        Folder for ``sweep.json``, ``runs/``, ``results.csv``, ``results.parquet``
+        (and ``trajectories/``).  A folder holding the same sweep is resumed.
+    scheduler : None, "local", "serial", str or distributed.Client
+        None or ``"local"``: a LocalCluster of ``workers`` processes on this machine;
+        ``"serial"``: in this process; an address (``tcp://host:port``): that Dask
+        cluster; a Client: use it as is.
+    workers : int
+        Worker processes of the local cluster.
+    progress : bool, optional
+        Progress bar over finished runs (None: only when stderr is a terminal).
+    timeout : float
+        Seconds to wait for a remote scheduler and its first worker.
+    on_record : callable, optional
+        Called with each finished run's record (``{"row", "wall_time_s", ...}``).
+
+    Raises
+    ------
+    SweepError
+        Bad definition, a folder holding another sweep, unreachable scheduler:
+        raised before anything is written or run.
+    """
+    began = time.perf_counter()
+    runs = sweep.check()
+    store = SweepStore(out_dir) if out_dir is not None else None
+    definition = sweep.definition() if store is not None else None
+    if store is not None:
+        store.check(definition)
+    client = cluster = None
+    owned = False
+    if scheduler not in ("serial",):
+        if scheduler is None or scheduler == "local":
+            cluster = local_cluster(workers)
+            from distributed import Client
+
+            client, owned = Client(cluster, set_as_default=False), True
+        elif isinstance(scheduler, str):
+            client, owned = connect(scheduler, timeout), True
+        else:
+            client = scheduler
+    rows: dict[int, dict] = {}
+    wall_times: list = []
+    skipped = 0
+    try:
+        if store is not None:
+            store.begin(definition)
+            for index, record in store.finished().items():
+                if index < len(runs) and record["row"].get("status") != "lost":
+                    rows[index] = record["row"]
+            skipped = len(rows)
+        todo = [r for r in runs if r.index not in rows]
+        job = sweep.job()
+        records = _serial(job, todo) if client is None else _dask(job, todo, client)
+        bar = _progress_bar(len(todo), progress)
+        try:
+            for record in records:
+                result = record.pop("result", None)
+                if store is not None:
+                    if result is not None and len(getattr(result, "time", ())):
+                        store.trajectories_dir.mkdir(parents=True, exist_ok=True)
+                        result.to_csv(store.trajectories_dir / f"run_{record['row']['run']:06d}.csv")
+                    store.write_run({k: v for k, v in record.items()})
+                rows[record["row"]["run"]] = record["row"]
+                wall_times.append(record["wall_time_s"])
+                bar.update(1)
+                if on_record is not None:
+                    on_record(record)
+        finally:
+            bar.close()
+    finally:
+        if owned:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+    table = assemble(sweep, rows)
+    csv_path = parquet_path = None
+    if store is not None:
+        csv_path, parquet_path = store.write_tables(table)
+    statuses = table["status"]
+    return SweepOutcome(table, len(wall_times), skipped, int((statuses == "failed").sum()),
+                        int((statuses == "lost").sum()), time.perf_counter() - began,
+                        csv_path, parquet_path, wall_times)

@@ -1,0 +1,218 @@
+"""Reducers: one number per run from its recorded trajectory.
+
+A metric is written ::
+
+    [NAME=]REDUCER:INSTANCE.VARIABLE[OP VALUE][@FROM[:TO]]
+
+=============  ==============================================================
+reducer        value
+=============  ==============================================================
+``final``      last recorded value (at the end of the run, also a run an FMU ended)
+``initial``    first recorded value
+``min``        smallest value;  ``max``: largest value
+``peak``       largest absolute value
+``mean``       time average (trapezoidal rule over the window)
+``rms``        root mean square, sqrt of the time average of the square
+``std``        standard deviation about the time average
+``integral``   time integral (trapezoidal rule)
+``time_of_min`` / ``time_of_max``   time of the smallest / largest value
+``first_time`` first time the condition ``OP VALUE`` holds (OP one of ``<= < >= >``),
+               linearly interpolated between the two samples around the crossing;
+               NaN if it never holds
+``rms_wk``     RMS of the ISO 2631-1 Wk-weighted signal (vertical whole-body
+               vibration, :mod:`orchestrate.sweep.comfort`); the filter runs from the
+               start of the run, the window only limits the average; needs evenly
+               spaced samples (a fixed-step algorithm)
+=============  ==============================================================
+
+``@FROM`` keeps the samples at times ``t >= FROM``; ``@FROM:TO`` those with
+``FROM <= t <= TO`` (e.g. skip a start-up transient: ``rms:quarter_car.a_A@5``).
+The column is called NAME, or the metric text itself when no NAME is given.
+
+Examples: ``rms:quarter_car.a_A``, ``first_time:predator_prey.x2<=0``,
+``t_dead=first_time:predator_prey.x2<0.001``, ``rms_wk:quarter_car.a_A@5``.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..results import Result
+
+_REDUCERS = ("final", "initial", "min", "max", "peak", "mean", "rms", "std", "integral",
+             "time_of_min", "time_of_max", "first_time", "rms_wk")
+_OPERATORS = {"<=": np.less_equal, "<": np.less, ">=": np.greater_equal, ">": np.greater}
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_PATTERN = re.compile(
+    rf"^(?:(?P<name>[A-Za-z_][A-Za-z0-9_]*)=)?(?P<reducer>[a-z_]+):"
+    rf"(?P<variable>[A-Za-z_][\w]*\.[A-Za-z_][\w.\[\]]*?)"
+    rf"(?:(?P<op><=|>=|<|>)(?P<value>{_NUMBER}))?"
+    rf"(?:@(?P<start>{_NUMBER})(?::(?P<stop>{_NUMBER}))?)?$")
+
+SYNTAX = "[NAME=]REDUCER:INSTANCE.VARIABLE[OP VALUE][@FROM[:TO]]"
+
+
+class MetricError(ValueError):
+    """A metric that cannot be parsed or evaluated; the message says why."""
+
+
+@dataclass(frozen=True)
+class Metric:
+    """One reducer applied to one recorded variable.
+
+    Parameters
+    ----------
+    reducer : str
+        One of the reducers of this module.
+    variable : str
+        ``instance.variable`` to reduce.
+    operator, threshold : str, float, optional
+        Condition of ``first_time`` (``"<="``, ``0.0``).
+    start, stop : float, optional
+        Time window (inclusive); None: from the start / to the end of the run.
+    name : str, optional
+        Column name; defaults to the metric's text.
+    """
+
+    reducer: str
+    variable: str
+    operator: str | None = None
+    threshold: float | None = None
+    start: float | None = None
+    stop: float | None = None
+    name: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.reducer not in _REDUCERS:
+            raise MetricError(f"unknown reducer {self.reducer!r} in metric {self.text!r}; "
+                              f"reducers: {', '.join(_REDUCERS)}")
+        if (self.reducer == "first_time") != (self.operator is not None):
+            raise MetricError(
+                f"metric {self.text!r}: " + ("first_time needs a condition, e.g. "
+                                              f"first_time:{self.variable}<=0"
+                                              if self.reducer == "first_time" else
+                                              f"only first_time takes a condition ({self.operator})"))
+        if self.operator is not None and self.operator not in _OPERATORS:
+            raise MetricError(f"metric {self.text!r}: operator {self.operator!r} is not one of "
+                              f"{', '.join(_OPERATORS)}")
+        if self.start is not None and self.stop is not None and not self.stop > self.start:
+            raise MetricError(f"metric {self.text!r}: the window @{self.start:g}:{self.stop:g} "
+                              "is empty: TO must be greater than FROM")
+
+    @property
+    def text(self) -> str:
+        """The metric in its written form (without NAME=)."""
+        text = f"{self.reducer}:{self.variable}"
+        if self.operator is not None:
+            text += f"{self.operator}{self.threshold:g}"
+        if self.start is not None:
+            text += f"@{self.start:g}" + (f":{self.stop:g}" if self.stop is not None else "")
+        return text
+
+    @property
+    def column(self) -> str:
+        """Column name in the results table."""
+        return self.name or self.text
+
+    @property
+    def instance(self) -> str:
+        return self.variable.partition(".")[0]
+
+    def evaluate(self, result: Result) -> float:
+        """The metric's value for one run (NaN when the window holds no sample)."""
+        t = np.asarray(result.time, dtype=float)
+        x = np.asarray(result[self.variable], dtype=float)
+        if self.reducer == "rms_wk":
+            from .comfort import wk_filter
+
+            if len(t) < 3:
+                return math.nan
+            steps = np.diff(t)
+            h = float(np.median(steps))
+            if np.max(np.abs(steps - h)) > 1e-6 * h:
+                raise MetricError(f"metric {self.text!r} needs evenly spaced samples; choose a "
+                                  "fixed-step algorithm (or an output interval)")
+            x = wk_filter(x, h)
+        keep = np.ones(len(t), dtype=bool)
+        tolerance = 1e-9 * max(1.0, abs(t[-1])) if len(t) else 0.0
+        if self.start is not None:
+            keep &= t >= self.start - tolerance
+        if self.stop is not None:
+            keep &= t <= self.stop + tolerance
+        t, x = t[keep], x[keep]
+        if len(t) == 0:
+            return math.nan
+        return float(_reduce(self, t, x))
+
+
+def _time_average(t: np.ndarray, y: np.ndarray) -> float:
+    if len(t) == 1 or t[-1] == t[0]:
+        return float(np.mean(y))
+    return float(np.trapezoid(y, t) / (t[-1] - t[0]))
+
+
+def _reduce(metric: Metric, t: np.ndarray, x: np.ndarray) -> float:
+    r = metric.reducer
+    if r == "final":
+        return x[-1]
+    if r == "initial":
+        return x[0]
+    if r == "min":
+        return np.min(x)
+    if r == "max":
+        return np.max(x)
+    if r == "peak":
+        return np.max(np.abs(x))
+    if r == "mean":
+        return _time_average(t, x)
+    if r in ("rms", "rms_wk"):
+        return math.sqrt(_time_average(t, x * x))
+    if r == "std":
+        mean = _time_average(t, x)
+        return math.sqrt(max(_time_average(t, (x - mean) ** 2), 0.0))
+    if r == "integral":
+        return float(np.trapezoid(x, t)) if len(t) > 1 else 0.0
+    if r == "time_of_min":
+        return t[int(np.argmin(x))]
+    if r == "time_of_max":
+        return t[int(np.argmax(x))]
+    # first_time
+    holds = _OPERATORS[metric.operator](x, metric.threshold)
+    if not holds.any():
+        return math.nan
+    i = int(np.argmax(holds))
+    if i == 0 or x[i] == x[i - 1]:
+        return t[i]
+    fraction = (metric.threshold - x[i - 1]) / (x[i] - x[i - 1])
+    return t[i - 1] + min(max(fraction, 0.0), 1.0) * (t[i] - t[i - 1])
+
+
+def parse_metric(text: str) -> Metric:
+    """Parse ``[NAME=]REDUCER:INSTANCE.VARIABLE[OP VALUE][@FROM[:TO]]``.
+
+    Raises
+    ------
+    MetricError
+        With the expected syntax and, for an unknown reducer, the known ones.
+    """
+    match = _PATTERN.match(text.replace(" ", ""))
+    if match is None:
+        reducer = text.partition(":")[0].partition("=")[2] or text.partition(":")[0]
+        hint = (f"; reducers: {', '.join(_REDUCERS)}" if reducer not in _REDUCERS else "")
+        raise MetricError(f"malformed metric {text!r}: write {SYNTAX}, e.g. "
+                          f"rms:quarter_car.a_A or first_time:predator_prey.x2<=0{hint}")
+    g = match.groupdict()
+    return Metric(
+        reducer=g["reducer"], variable=g["variable"], operator=g["op"],
+        threshold=float(g["value"]) if g["value"] is not None else None,
+        start=float(g["start"]) if g["start"] is not None else None,
+        stop=float(g["stop"]) if g["stop"] is not None else None, name=g["name"])
+
+
+def as_metric(metric: Metric | str) -> Metric:
+    """A Metric from a Metric or its text."""
+    return metric if isinstance(metric, Metric) else parse_metric(metric)

@@ -1,0 +1,111 @@
+"""A sweep's output folder: durable per-run rows, resumable, tables assembled atomically.
+
+::
+
+    DIR/sweep.json                 what is swept: base case, axes, metrics, every run's
+                                   parameters, FMU GUIDs (written before the first run)
+    DIR/runs/run_000012.json       one finished run (its table row and wall time),
+                                   written atomically as soon as the run ends
+    DIR/trajectories/run_000012.csv   full trajectory (optional; with a .json sidecar)
+    DIR/results.csv, results.parquet  one row per run, written atomically at the end
+
+A sweep started again on the same DIR with the same definition skips every run
+that has a file in ``runs/`` (except runs lost with a worker, status ``lost``);
+another definition is refused, so rows of two different sweeps never mix.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+from ..errors import OrchestrateError
+from ..files import atomic_path
+
+DEFINITION = "sweep.json"
+TABLE_CSV = "results.csv"
+TABLE_PARQUET = "results.parquet"
+
+
+class SweepDirectoryError(OrchestrateError):
+    """The output folder holds something this sweep must not overwrite."""
+
+
+def _canonical(data) -> object:
+    return json.loads(json.dumps(data, default=str))
+
+
+class SweepStore:
+    """The files of one sweep in ``root``."""
+
+    def __init__(self, root: str | Path) -> None:
+        self.root = Path(root)
+        self.runs_dir = self.root / "runs"
+        self.trajectories_dir = self.root / "trajectories"
+
+    def run_file(self, index: int) -> Path:
+        return self.runs_dir / f"run_{index:06d}.json"
+
+    def check(self, definition: dict) -> None:
+        """Refuse a folder that holds another sweep or other files (nothing is written)."""
+        if self.root.exists() and not self.root.is_dir():
+            raise SweepDirectoryError(f"output {self.root} is a file: give a folder with -o DIR")
+        existing = self.root / DEFINITION
+        if existing.exists():
+            try:
+                stored = json.loads(existing.read_text())
+            except (OSError, ValueError) as error:
+                raise SweepDirectoryError(f"{existing} cannot be read ({error}): remove it or "
+                                          "choose another folder") from None
+            if stored != _canonical(definition):
+                raise SweepDirectoryError(
+                    f"{self.root} holds a different sweep (its {DEFINITION} differs): choose "
+                    "another folder, or remove it to start over")
+        elif self.root.is_dir() and any(p for p in self.root.iterdir() if p.name != "figures"):
+            raise SweepDirectoryError(f"{self.root} is not empty and holds no {DEFINITION}: "
+                                      "choose an empty or new folder")
+
+    def begin(self, definition: dict) -> None:
+        """Create the folder and write the definition (once)."""
+        self.runs_dir.mkdir(parents=True, exist_ok=True)
+        target = self.root / DEFINITION
+        if not target.exists():
+            with atomic_path(target) as tmp:
+                tmp.write_text(json.dumps(_canonical(definition), indent=1))
+
+    def finished(self) -> dict[int, dict]:
+        """Records of the runs already finished, by index (unreadable files are ignored)."""
+        done = {}
+        if not self.runs_dir.is_dir():
+            return done
+        for path in self.runs_dir.glob("run_*.json"):
+            try:
+                record = json.loads(path.read_text())
+                done[int(record["row"]["run"])] = record
+            except (OSError, ValueError, KeyError, TypeError):
+                continue
+        return done
+
+    def write_run(self, record: dict) -> None:
+        """Write one finished run durably (atomic rename)."""
+        with atomic_path(self.run_file(record["row"]["run"])) as tmp:
+            tmp.write_text(json.dumps(record, allow_nan=True))
+
+    def write_tables(self, frame) -> tuple[Path, Path]:
+        """Write the results table as CSV and Parquet, each atomically."""
+        csv_path, parquet_path = self.root / TABLE_CSV, self.root / TABLE_PARQUET
+        with atomic_path(parquet_path) as tmp:
+            frame.to_parquet(tmp, index=False)
+        with atomic_path(csv_path) as tmp:
+            frame.to_csv(tmp, index=False)
+        return csv_path, parquet_path
+
+
+def clean_value(value):
+    """A JSON-able scalar (numpy scalars to Python; NaN kept)."""
+    if hasattr(value, "item"):
+        value = value.item()
+    if isinstance(value, float) and math.isnan(value):
+        return math.nan
+    return value
