@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from .signals import NO_BREAKPOINT, Generator, TableError, hold, next_breakpoint, reached, read_table, snap
+from .signals import NO_BREAKPOINT, Generator, hold, next_breakpoint, reached, snap
 from .spec import STRING, UnitSpec, Variable
 
 KINDS = ("constant", "window", "periodic", "table")
@@ -56,17 +56,7 @@ class FishingInputModel(Generator):
         if self.kind == "window" and not self.t_end > self.t_start:
             return [f"parameter t_end = {self.t_end} month must be greater than "
                     f"t_start = {self.t_start} month"]
-        if self.kind == "table":
-            try:
-                self._table = read_table(self.table_file, "table_file")
-            except TableError as error:
-                return [str(error)]
-        return []
-
-    def after_restore(self) -> None:
-        if self.kind == "table" and not hasattr(self, "_table"):
-            self._table = read_table(self.table_file, "table_file")
-        super().after_restore()
+        return self.check_table()
 
     def _period_index(self, t: float) -> tuple[int, float]:
         """Index of the period containing t and the time since its start."""

@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 import random
 
-from .signals import NO_BREAKPOINT, Generator, TableError, interpolate, next_breakpoint, reached, read_table
+from .signals import NO_BREAKPOINT, Generator, interpolate, next_breakpoint, reached
 from .spec import INTEGER, STRING, UnitSpec, Variable
 
 KINDS = ("step", "sine", "bump", "iso8608", "table")
@@ -115,20 +115,13 @@ class RoadProfileModel(Generator):
             return [f"parameter t_end = {self.t_end} s must be greater than t_start = {self.t_start} s"]
         if self.kind == "iso8608" and not self.n_max > self.n_min:
             return [f"parameter n_max = {self.n_max} must be greater than n_min = {self.n_min} cycle/m"]
-        if self.kind == "table":
-            try:
-                self._table = read_table(self.table_file, "table_file")
-            except TableError as error:
-                return [str(error)]
-        return []
+        return self.check_table()
 
     def after_restore(self) -> None:
         if self.kind == "iso8608" and getattr(self, "_iso_key", None) != self._iso_parameters():
             self._iso_key = self._iso_parameters()
             self._iso = iso8608_components(self.iso_class, self.n_min, self.n_max,
                                            self.components, self.seed)
-        if self.kind == "table" and not hasattr(self, "_table"):
-            self._table = read_table(self.table_file, "table_file")
         super().after_restore()
 
     def _iso_parameters(self) -> tuple:

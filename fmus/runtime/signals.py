@@ -130,12 +130,25 @@ class Generator(UnitModel):
     """
 
     STATE = ("time",)
+    #: Value of the ``kind`` parameter that reads ``table_file``.
+    TABLE_KIND = "table"
+
+    def check_table(self) -> list[str]:
+        """Read the table file when the kind needs one; return the problem if it is unusable."""
+        if self.kind == self.TABLE_KIND:
+            try:
+                self._table = read_table(self.table_file, "table_file")
+            except TableError as error:
+                return [str(error)]
+        return []
 
     def reset_state(self) -> None:
         self.time = self.start_time
         self.after_restore()
 
     def after_restore(self) -> None:
+        if self.kind == self.TABLE_KIND and not hasattr(self, "_table"):
+            self._table = read_table(self.table_file, "table_file")
         self._value, self._slope = self.evaluate(self.time)
         self._next = self.next_after(self.time)
 
