@@ -32,12 +32,16 @@ class Case:
     algorithm: str = "breakpoints"
     output_interval: float | None = None
     label: str = ""
+    #: Unit of the models' time (FMI 2.0 cannot say it): written to the result's sidecar.
+    time_unit: str = "s"
 
     def run(self, progress: bool | None = None) -> Result:
         """Simulate this case."""
-        return simulate(self.system, self.stop_time, self.step_size, start_time=self.start_time,
-                        algorithm=self.algorithm, output_interval=self.output_interval,
-                        progress=progress)
+        result = simulate(self.system, self.stop_time, self.step_size, start_time=self.start_time,
+                          algorithm=self.algorithm, output_interval=self.output_interval,
+                          progress=progress)
+        result.info["time_unit"] = self.time_unit
+        return result
 
 
 @dataclass
