@@ -1,0 +1,180 @@
+"""``orchestrate sweep``: parameter studies from the command line.
+
+    orchestrate sweep TARGET [--param instance.name=START:STOP:N ...] [--random N --seed S]
+                      [--metric [NAME=]REDUCER:instance.variable[OP VALUE][@FROM[:TO]] ...]
+                      [--scheduler ADDRESS | --serial] [--workers N] -o DIR
+
+TARGET is a study (``fishing_map``, ``suspension_design``: default axes and
+metrics, figures), a scenario of :mod:`orchestrate.scenarios` (``--case NAME``
+when it has several cases) or an SSP file (``FILE.ssp``).  Bad input gives one
+line ``orchestrate sweep: error: ...`` on stderr and exit status 2, before
+anything is written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..errors import OrchestrateError
+from .engine import BaseCase, Sweep, SweepError, run_sweep
+from .metrics import SYNTAX as METRIC_SYNTAX, MetricError, parse_metric
+from .params import SYNTAX as PARAM_SYNTAX, ParameterError, parse_axis
+
+PROG = "orchestrate sweep"
+
+
+class UsageError(Exception):
+    """Bad input from the command line: reported in one line, exit status 2."""
+
+
+def register(subparsers) -> argparse.ArgumentParser:
+    """Add the ``sweep`` subcommand to an argparse ``subparsers`` object."""
+    parser = subparsers.add_parser(
+        "sweep", help="parameter study: grid or random sample of runs, on Dask",
+        description="Run a system many times over a grid or random sample of parameters, reduce "
+                    "each run to metrics and write one row per run (results.csv, results.parquet).",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=f"--param: {PARAM_SYNTAX}\n--metric: {METRIC_SYNTAX}\n"
+               "reducers: final initial min max peak mean rms std integral time_of_min "
+               "time_of_max first_time rms_wk\n"
+               "examples:\n"
+               "  orchestrate sweep suspension_design -o out/suspension\n"
+               "  orchestrate sweep fishing_map --param predator_prey.v1=0:0.1:11 "
+               "--param predator_prey.v2=0:0.1:11 -o out/fish\n"
+               "  orchestrate sweep suspension_design --param quarter_car.d=500:5000 --random 20 "
+               "--seed 1 --metric rms:quarter_car.a_A@6 -o out/random")
+    parser.add_argument("target", help="study (fishing_map, suspension_design), scenario name, or FILE.ssp")
+    parser.add_argument("--case", help="case of a scenario that has several")
+    parser.add_argument("--param", action="append", default=[], metavar="REF=SPEC",
+                        help="swept parameter, instance.name=START:STOP:N (repeatable)")
+    parser.add_argument("--metric", action="append", default=[], metavar="METRIC",
+                        help="reducer, e.g. rms:quarter_car.a_A or first_time:predator_prey.x2<=0")
+    parser.add_argument("--random", type=str, default=None, metavar="N",
+                        help="random sample of N runs over the parameter ranges instead of a grid")
+    parser.add_argument("--seed", type=str, default="0", help="seed of the random sample (default 0)")
+    parser.add_argument("--lhs", action="store_true", help="Latin hypercube instead of independent draws")
+    parser.add_argument("--stop-time", type=str, default=None, help="override the stop time")
+    parser.add_argument("--step-size", type=str, default=None, help="override the step size")
+    parser.add_argument("--trajectories", action="store_true",
+                        help="also keep every run's full trajectory (DIR/trajectories/)")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--scheduler", metavar="ADDRESS",
+                       help="existing Dask scheduler, e.g. tcp://127.0.0.1:8786 (default: a local "
+                            "cluster of --workers processes)")
+    where.add_argument("--serial", action="store_true", help="run in this process, no Dask")
+    parser.add_argument("--workers", type=str, default="2", help="local cluster size (default 2)")
+    parser.add_argument("--timeout", type=str, default="5",
+                        help="seconds to wait for a --scheduler and its first worker (default 5)")
+    parser.add_argument("--progress", dest="progress", action="store_true", default=None,
+                        help="progress bar even when stderr is not a terminal")
+    parser.add_argument("--no-progress", dest="progress", action="store_false")
+    parser.add_argument("-o", "--output", required=True, metavar="DIR", help="output folder")
+    parser.set_defaults(func=main)
+    return parser
+
+
+def _number(text: str | None, what: str, kind=float, minimum=None):
+    if text is None:
+        return None
+    try:
+        value = kind(text)
+    except ValueError:
+        raise UsageError(f"{what} {text!r} is not a{' whole' if kind is int else ''} number") from None
+    if minimum is not None and value < minimum:
+        raise UsageError(f"{what} {text!r} must be at least {minimum}")
+    return value
+
+
+def _base_and_study(args):
+    from .studies import get_study
+
+    target = args.target
+    study = get_study(target)
+    if study is not None:
+        return study.base, study
+    if target.lower().endswith(".ssp"):
+        if not Path(target).is_file():
+            raise UsageError(f"SSP file {target} does not exist")
+        return BaseCase.from_ssp(target), None
+    try:
+        from ..scenarios import get_scenario
+    except ImportError:
+        raise UsageError(f"unknown target {target!r}: give a study (fishing_map, suspension_design) "
+                         "or an SSP file (orchestrate.scenarios is not available)") from None
+    try:
+        scenario = get_scenario(target)
+    except (KeyError, LookupError, ValueError) as error:
+        message = error.args[0] if error.args else str(error)
+        raise UsageError(f"unknown target {target!r}: {message}; studies: fishing_map, "
+                         "suspension_design") from None
+    cases = list(scenario.cases())
+    if args.case is not None:
+        chosen = [c for c in cases if c.name == args.case]
+        if not chosen:
+            raise UsageError(f"scenario {target} has no case {args.case!r}; its cases: "
+                             f"{', '.join(c.name for c in cases)}")
+        return BaseCase.from_case(chosen[0]), None
+    if len(cases) != 1:
+        raise UsageError(f"scenario {target} has {len(cases)} cases: choose one with --case "
+                         f"({', '.join(c.name for c in cases)})")
+    return BaseCase.from_case(cases[0]), None
+
+
+def build(args) -> tuple[Sweep, object]:
+    """The Sweep (and the study, if any) described by parsed arguments; UsageError if bad."""
+    axes = [parse_axis(text) for text in args.param]
+    metrics = [parse_metric(text) for text in args.metric]
+    samples = _number(args.random, "--random", int, 1)
+    seed = _number(args.seed, "--seed", int, 0)
+    base, study = _base_and_study(args)
+    if study is not None:
+        axes = axes or [parse_axis(a) for a in study.axes]
+        metrics = metrics or [parse_metric(m) for m in study.metrics]
+    if not metrics:
+        raise UsageError("no metric: give at least one --metric, e.g. --metric "
+                         "final:predator_prey.x1 (or use a study)")
+    stop, step = _number(args.stop_time, "--stop-time"), _number(args.step_size, "--step-size")
+    if stop is not None:
+        base.stop_time = stop
+    if step is not None:
+        base.step_size = step
+    if samples is not None:
+        for axis in axes:
+            if axis.count is not None and axis.count > 1:
+                raise UsageError(f"--param {axis.describe()}: with --random give a range "
+                                 f"START:STOP (without :N)")
+    sweep = Sweep(base, axes=axes, metrics=metrics, samples=samples, seed=seed,
+                  sampling="lhs" if args.lhs else "uniform", trajectories=bool(args.trajectories))
+    sweep.check()
+    return sweep, study
+
+
+def main(args) -> int:
+    """Run ``orchestrate sweep``; return the exit status (0 ok, 1 runs failed, 2 bad input)."""
+    try:
+        workers = _number(args.workers, "--workers", int, 1)
+        timeout = _number(args.timeout, "--timeout", float, 0.1)
+        sweep, study = build(args)
+        scheduler = "serial" if args.serial else (args.scheduler or "local")
+        outcome = run_sweep(sweep, args.output, scheduler=scheduler, workers=workers,
+                            progress=args.progress, timeout=timeout)
+    except (UsageError, SweepError, ParameterError, MetricError, OrchestrateError) as error:
+        text = " ".join(str(error).split())
+        print(f"{PROG}: error: {text}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted; finished runs are kept in {args.output}/runs: run the same "
+              "command again to resume", file=sys.stderr)
+        return 130
+    out = Path(args.output)
+    written = [outcome.csv, outcome.parquet]
+    if study is not None and study.report is not None:
+        written += study.report(outcome.table, out)
+    total = len(outcome.table)
+    print(f"{total} runs ({outcome.executed} executed, {outcome.skipped} already in {out}), "
+          f"{outcome.failed} failed, {outcome.lost} lost, {outcome.wall_time_s:.1f} s")
+    for path in written:
+        print(f"  {path}")
+    return 1 if outcome.failed or outcome.lost else 0
