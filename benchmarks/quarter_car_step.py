@@ -2,7 +2,9 @@
 
 road_profile -> quarter_car (report set, 0.1 m step on [1, 4) s), h = 1 ms, 8 s,
 every output recorded at every step.  All runs use the same FMUs in one process
-(the ecos command line is a child process) and are timed best of --repeat.
+(the ecos command line is a child process); each is timed in CPU time (this
+process and its children), best of --repeat, so a busy machine does not skew
+the ratios.
 
 Prints the time per step of each, its ratio to orchestrate, and where the time
 of a step goes.  Run:  python benchmarks/quarter_car_step.py [--repeat 3]
@@ -14,6 +16,7 @@ import argparse
 import ctypes
 import math
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -40,13 +43,23 @@ CAR_OUTPUTS = [v.name for v in qc.SPEC.by_causality("output")]
 ROAD_OUTPUTS = ["y_S", "dy_S", "t_next"]
 
 
+def cpu_seconds() -> float:
+    """CPU time used so far by this process and its finished children [s].
+
+    CPU time, not wall time: the figures stay comparable on a busy machine.
+    """
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
 def best(function, repeat: int) -> tuple[float, object]:
-    """Smallest wall time of ``repeat`` calls [s] and the last return value."""
+    """Smallest CPU time of ``repeat`` calls [s] and the last return value."""
     times, value = [], None
     for _ in range(repeat):
-        began = time.perf_counter()
+        began = cpu_seconds()
         value = function()
-        times.append(time.perf_counter() - began)
+        times.append(cpu_seconds() - began)
     return min(times), value
 
 
@@ -243,41 +256,96 @@ def run_ecospy(directory: Path):
     return result
 
 
+def export_case_ssp(directory: Path) -> Path:
+    """The scenario's system as an SSP package (for the peers that read SSP)."""
+    from orchestrate.ssp import export_ssp
+
+    case = get_scenario("quarter_car_step").cases()[0]
+    return export_ssp(case.system, directory / "quarter_car_step.ssp", 0.0, STOP, STEP)
+
+
+def run_ecos_cli(ssp: Path, directory: Path, stop: float) -> None:
+    """`ecos simulate --noParallel` (a child process) up to ``stop``."""
+    from orchestrate.ssp.ecos import run_ecos_cli as ecos
+
+    variables = [f"road_profile.{k}" for k in ROAD_OUTPUTS[:2]] + [f"quarter_car.{k}" for k in CAR_OUTPUTS]
+    ecos(ssp, STEP, stop, variables, directory / f"ecos_{stop:g}")
+
+
+def run_fmpy_ssp(ssp: Path):
+    """fmpy's own (experimental) SSP master."""
+    from fmpy.ssp.simulation import simulate_ssp
+
+    return simulate_ssp(str(ssp), start_time=0.0, stop_time=STOP, step_size=STEP)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--repeat", type=int, default=3, help="timed runs per peer (best is kept)")
+    parser.add_argument("--repeat", type=int, default=5, help="rounds (the best of each peer is kept)")
     args = parser.parse_args(argv)
     grid = np.arange(STEPS + 1) * STEP
     reference = analytic_y_R(grid)
-    rows: list[tuple[str, float, str]] = []
-
-    t_orch, result = best(run_orchestrate, args.repeat)
-    rows.append(("orchestrate (jacobi)", t_orch, f"max |y_R - analytic| = "
-                 f"{np.max(np.abs(result['quarter_car.y_R'] - reference)):.1e} m"))
-    t_raw, raw = best(run_raw_ctypes, args.repeat)
-    rows.append(("raw ctypes FMI calls, no master", t_raw, "max |y_R - orchestrate's| = "
-                 f"{np.max(np.abs(raw[1:, 5] - result['quarter_car.y_R'][1:])):.1e} m"))
-    t_fmpy, _ = best(run_fmpy_loop, args.repeat)
-    rows.append(("plain fmpy loop (FMU2Slave)", t_fmpy, ""))
-    t_floor, _ = best(run_floor, args.repeat)
-    rows.append(("floor: slave classes, no FMI", t_floor, ""))
-    t_ivp, (t_ivp_grid, y_ivp) = best(run_solve_ivp, args.repeat)
-    rows.append(("scipy solve_ivp, monolithic", t_ivp,
-                 f"max error {np.max(np.abs(y_ivp - analytic_y_R(t_ivp_grid))):.1e} m (rtol 1e-8)"))
     with tempfile.TemporaryDirectory() as tmp:
-        try:
-            t_ecos, _ = best(lambda: run_ecospy(Path(tmp)), args.repeat)
-            rows.append(("ecospy (Ecos engine, in process)", t_ecos, ""))
-        except Exception as error:  # report a peer that cannot run here instead of stopping
-            rows.append(("ecospy (Ecos engine, in process)", math.nan, f"failed: {error}"))
-
+        directory = Path(tmp)
+        ssp = export_case_ssp(directory)
+        peers = {
+            "orchestrate (jacobi)": run_orchestrate,
+            "raw ctypes FMI calls, no master": run_raw_ctypes,
+            "plain fmpy loop (FMU2Slave)": run_fmpy_loop,
+            "floor: slave classes, no FMI": run_floor,
+            "scipy solve_ivp, monolithic": run_solve_ivp,
+            "ecospy (Ecos engine, in process)": lambda: run_ecospy(directory),
+            "ecos simulate --noParallel (process)": lambda: run_ecos_cli(ssp, directory, STOP),
+            "ecos start-up (10 steps)": lambda: run_ecos_cli(ssp, directory, 10 * STEP),
+            "fmpy.ssp.simulate_ssp": lambda: run_fmpy_ssp(ssp),
+        }
+        times = {name: [] for name in peers}
+        values: dict[str, object] = {}
+        failures: dict[str, str] = {}
+        for _ in range(args.repeat):  # rounds interleave the peers: load changes hit all alike
+            for name, function in peers.items():
+                if name in failures:
+                    continue
+                began = cpu_seconds()
+                try:
+                    values[name] = function()
+                except Exception as error:  # a peer that cannot run here is reported, not fatal
+                    failures[name] = f"does not run: {type(error).__name__}: {str(error)[:70]}"
+                    continue
+                times[name].append(cpu_seconds() - began)
+    best_time = {name: min(t) if t else math.nan for name, t in times.items()}
+    result = values["orchestrate (jacobi)"]
+    raw = values["raw ctypes FMI calls, no master"]
+    t_ivp_grid, y_ivp = values["scipy solve_ivp, monolithic"]
+    startup = best_time.pop("ecos start-up (10 steps)")
+    notes = {
+        "orchestrate (jacobi)": "max |y_R - analytic| = "
+                                f"{np.max(np.abs(result['quarter_car.y_R'] - reference)):.1e} m",
+        "raw ctypes FMI calls, no master": "max |y_R - orchestrate's| = "
+                                           f"{np.max(np.abs(raw[1:, 5] - result['quarter_car.y_R'][1:])):.1e} m",
+        "scipy solve_ivp, monolithic": f"max error {np.max(np.abs(y_ivp - analytic_y_R(t_ivp_grid))):.1e} m "
+                                       "(rtol 1e-8)",
+        "ecos simulate --noParallel (process)":
+            f"incl. {startup:.2f} s start-up; "
+            f"{(best_time['ecos simulate --noParallel (process)'] - startup) / (STEPS - 10) * 1e6:.1f} "
+            "us/step without",
+        **failures,
+    }
+    t_orch = best_time["orchestrate (jacobi)"]
     print(f"quarter_car_step: h = {STEP:g} s, {STEPS} steps, all outputs recorded every step; "
-          f"best of {args.repeat}\n")
-    print(f"{'run':36s} {'us/step':>9s} {'x orchestrate':>14s}  note")
-    for name, seconds, note in rows:
-        per_step = seconds / STEPS * 1e6
-        print(f"{name:36s} {per_step:9.2f} {seconds / t_orch:14.2f}  {note}")
+          f"CPU time, best of {args.repeat} interleaved rounds\n")
+    print(f"{'run':38s} {'us/step':>9s} {'x orchestrate':>14s}  note")
+    for name, seconds in best_time.items():
+        print(f"{name:38s} {seconds / STEPS * 1e6:9.2f} {seconds / t_orch:14.2f}  {notes.get(name, '')}")
+    t_raw = best_time["raw ctypes FMI calls, no master"]
+    t_floor = best_time["floor: slave classes, no FMI"]
+    per = 1e6 / STEPS
     print(f"\norchestrate / raw ctypes loop = {t_orch / t_raw:.2f} (goal <= 1.3)")
+    print("where a step's time goes (5 FMI calls a step: 2 doStep, 2 getReal, 1 setReal):")
+    print(f"  models and slave classes in Python (floor)        {t_floor * per:6.2f} us")
+    print(f"  crossing FMI: ctypes, pythonfmu's C++, the GIL    {(t_raw - t_floor) * per:6.2f} us "
+          f"({(t_raw - t_floor) * per / 5:.2f} us a call)")
+    print(f"  orchestrate: propagation, grid, recorder          {(t_orch - t_raw) * per:6.2f} us")
     return 0
 
 

@@ -25,7 +25,9 @@ from __future__ import annotations
 import math
 
 from .coupling import Port
-from .fmu import DISCARD
+from fmpy.fmi2 import fmi2True
+
+from .fmu import DISCARD, WARNING
 from .errors import FMUError, OrchestrateError
 
 
@@ -38,11 +40,16 @@ class Terminated(Exception):
         super().__init__(f"{instance} ended the simulation at t = {time:g}: {text}")
 
 
-def _discarded(port: Port, t: float) -> None:
-    """Handle an fmi2Discard of ``port``'s doStep: termination or an error."""
-    if port.slave.terminated():
-        raise Terminated(port.name, t, port.slave.messages[-5:])
-    raise FMUError(port.name, "fmi2DoStep", t, "discard", port.slave.messages[-20:])
+def _status(port: Port, status: int, t: float) -> None:
+    """Handle a non-OK fmi2DoStep of ``port``: warnings pass, discard may end the run."""
+    port.slave.time = t
+    if status == WARNING:
+        return
+    if status == DISCARD:
+        if port.slave.terminated():
+            raise Terminated(port.name, t, port.slave.messages[-5:])
+        raise FMUError(port.name, "fmi2DoStep", t, "discard", port.slave.messages[-20:])
+    port.slave.fail("fmi2DoStep", status)
 
 
 class MasterAlgorithm:
@@ -73,6 +80,8 @@ class MasterAlgorithm:
         self.start_time = start_time
         self.n = 0
         self._breakpoint_ports = [p for p in ports if p.breakpoint_index is not None]
+        # The raw fmi2DoStep of each port, prepared once for the stepping loop.
+        self._steppers = [(p.slave.do_step_function, p.slave.component, p) for p in ports]
 
     def grid_point(self, n: int) -> float:
         """Time of grid point n: ``t0 + n h``."""
@@ -84,9 +93,11 @@ class MasterAlgorithm:
 
     def _next_grid_time(self, t: float, t_limit: float) -> float:
         """The next grid point after t (snapped to t_limit when within rounding of it)."""
-        while self.grid_point(self.n + 1) <= t + 1e-9 * self.step_size:
-            self.n += 1
-        t_next = self.grid_point(self.n + 1)
+        n, h, t0 = self.n, self.step_size, self.start_time
+        while t0 + (n + 1) * h <= t + 1e-9 * h:
+            n += 1
+        self.n = n
+        t_next = t0 + (n + 1) * h
         if t_next >= t_limit - 1e-9 * self.step_size:
             return t_limit
         return t_next
@@ -103,22 +114,24 @@ class MasterAlgorithm:
     # -- the two coupling schemes --------------------------------------------
     def jacobi_step(self, t: float, h: float) -> None:
         """All instances step on the inputs of time t; then values propagate in order."""
-        for port in self.ports:
-            if port.slave.do_step(t, h) == DISCARD:
-                _discarded(port, t)
-        self.fmu_steps += len(self.ports)
+        for do_step, component, port in self._steppers:
+            status = do_step(component, t, h, fmi2True)
+            if status:
+                _status(port, status, t)
+        self.fmu_steps += len(self._steppers)
         for port in self.ports:
             port.pull()
             port.read()
 
     def gauss_seidel_step(self, t: float, h: float) -> None:
         """Instances step one after another, each on its sources' newest outputs."""
-        for port in self.ports:
+        for do_step, component, port in self._steppers:
             port.pull()
-            if port.slave.do_step(t, h) == DISCARD:
-                _discarded(port, t)
+            status = do_step(component, t, h, fmi2True)
+            if status:
+                _status(port, status, t)
             port.read()
-        self.fmu_steps += len(self.ports)
+        self.fmu_steps += len(self._steppers)
 
 
 class Jacobi(MasterAlgorithm):

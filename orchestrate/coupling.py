@@ -9,7 +9,7 @@ propagates values in it.
 
 from __future__ import annotations
 
-from .fmu import Channel, Slave
+from .fmu import WARNING, Channel, Slave
 
 #: Name of the output by which an FMU publishes its next breakpoint.
 BREAKPOINT_VARIABLE = "t_next"
@@ -40,8 +40,9 @@ class Port:
         real = self.outputs.get("Real")
         if real is not None and BREAKPOINT_VARIABLE in real.names:
             self.breakpoint_index = real.names.index(BREAKPOINT_VARIABLE)
-        self._read = tuple(c.transfer for c in self.outputs.values())
-        self._write = tuple(c.transfer for c in self.inputs.values())
+        # The raw calls, prepared once: (function, component, vrs, n, values, channel).
+        self._reads = tuple(c.call for c in self.outputs.values() if c.size)
+        self._writes = tuple(c.call for c in self.inputs.values() if c.size)
 
     def locate(self, name: str, direction: str) -> tuple[Channel, int]:
         """The channel and index of variable ``name`` among the outputs or inputs."""
@@ -57,13 +58,17 @@ class Port:
             sink[i] = source[j]
         for sink, i, source, j, factor, offset in self.scaled_feeds:
             sink[i] = factor * source[j] + offset
-        for write in self._write:
-            write()
+        for function, component, vrs, n, values, channel in self._writes:
+            status = function(component, vrs, n, values)
+            if status > WARNING:
+                channel.failed(status)
 
     def read(self) -> None:
         """Get all prepared outputs from the FMU."""
-        for read in self._read:
-            read()
+        for function, component, vrs, n, values, channel in self._reads:
+            status = function(component, vrs, n, values)
+            if status > WARNING:
+                channel.failed(status)
 
     def next_breakpoint(self) -> float | None:
         """The breakpoint this instance last published, or None if it publishes none."""

@@ -198,18 +198,22 @@ class Channel:
         self.values = (c_type * n)()
         self.array = np.ctypeslib.as_array(self.values) if n else np.zeros(0)
         self.size = n
-        dll = slave.dll
         prefix = "fmi2Get" if direction == "get" else "fmi2Set"
-        self._function = getattr(dll, prefix + type_name)
+        self._function = getattr(slave.dll, prefix + type_name)
         self._call = f"{prefix}{type_name}"
-        self._component = slave.component
+        #: The prepared raw call: (function, component, vrs, n, values, channel).
+        self.call = (self._function, slave.component, self.vrs, n, self.values, self)
 
     def transfer(self) -> None:
         """Get (or set) all values in one FMI call; raise FMUError on a bad status."""
         if self.size:
-            status = self._function(self._component, self.vrs, self.size, self.values)
+            status = self._function(self.slave.component, self.vrs, self.size, self.values)
             if status > WARNING:
-                self.slave.fail(self._call, status)
+                self.failed(status)
+
+    def failed(self, status: int) -> None:
+        """Raise the FMUError of this channel's call having returned ``status``."""
+        self.slave.fail(self._call, status)
 
 
 class Slave:
@@ -246,7 +250,8 @@ class Slave:
         except Exception:
             raise FMUError(name, "fmi2Instantiate", 0.0, "failed", self.messages) from None
         self.component = self._fmu2.component
-        self._do_step = self.dll.fmi2DoStep
+        #: The raw fmi2DoStep(component, t, h, noSetFMUStatePriorToCurrentPoint).
+        self.do_step_function = self.dll.fmi2DoStep
         self._state = fmi2FMUstate()
         self._terminated = fmi2Boolean()
 
@@ -361,7 +366,7 @@ class Slave:
     def do_step(self, t: float, h: float) -> int:
         """fmi2DoStep from t over h; returns the status (discard is left to the caller)."""
         self.time = t
-        status = self._do_step(self.component, t, h, fmi2True)
+        status = self.do_step_function(self.component, t, h, fmi2True)
         if status > DISCARD:
             self.fail("fmi2DoStep", status)
         return status
