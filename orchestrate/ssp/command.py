@@ -77,20 +77,38 @@ def format_environment(environment: dict[str, str], shell: str) -> list[str]:
     return [f"export {key}={shlex.quote(value)}" for key, value in environment.items()]
 
 
+def _windows_environment(environment: dict[str, str]) -> dict[str, str]:
+    """The variables for a Windows host: no LD_PRELOAD; python3.dll's folder first on PATH.
+
+    The pythonfmu DLL links ``python3.dll`` (Windows allows no undefined symbols), which
+    Windows finds on PATH; it lives in ``sys.base_prefix``, the venv's python.exe beside it.
+    """
+    import os
+    import site
+
+    packages = [p for p in site.getsitepackages() if Path(p).is_dir()]
+    path = [sys.base_prefix, str(Path(sys.executable).parent)]
+    rest = environment.get("PATH", os.environ.get("PATH", "")).split(os.pathsep)
+    return {
+        "PYTHONHOME": environment.get("PYTHONHOME", sys.base_prefix),
+        "PYTHONPATH": environment.get("PYTHONPATH", os.pathsep.join(packages)),
+        "PATH": os.pathsep.join(dict.fromkeys(p for p in path + rest if p)),
+    }
+
+
 def host_env_command(args: argparse.Namespace) -> int:
     """``orchestrate host-env [--shell sh|powershell]``."""
+    shell = args.shell
     try:
         from fmus.host_env import host_environment
-    except ImportError as error:
-        return _fail("host-env", f"fmus.host_env is not available: {error}")
-    try:
+
         environment = host_environment()
-    except Exception as error:  # HostEnvironmentError: no shared libpython, ...
-        return _fail("host-env", str(error))
-    shell = args.shell
+    except Exception as error:  # ImportError, HostEnvironmentError (no shared libpython)
+        if shell != "powershell":
+            return _fail("host-env", str(error))
+        environment = {}  # Windows needs no shared-library preload: build the rest here
     if shell == "powershell":
-        # Windows loads python3X.dll from PATH; there is no LD_PRELOAD.
-        environment = {k: v for k, v in environment.items() if k != "LD_PRELOAD"}
+        environment = _windows_environment(environment)
     print("# environment for a non-Python FMI host (ecos, OMSimulator, ...) to run pythonfmu FMUs")
     for line in format_environment(environment, shell):
         print(line)
