@@ -34,14 +34,10 @@ from ..structure import System
 from .metrics import Metric, as_metric
 from .params import Axis, ParameterError, as_axis, check_axes, grid, random_sample
 from .pool import process_pool
-from .store import SweepStore, clean_value
+from .store import SweepError, SweepStore, clean_value
 
 #: Run-level columns after the parameters and metrics.
 STATUS_COLUMNS = ("status", "end_time", "message")
-
-
-class SweepError(OrchestrateError):
-    """A sweep that cannot start (bad definition, unreachable scheduler); nothing was run."""
 
 
 @dataclass

@@ -41,8 +41,7 @@ def fishing_map_figure(table, path: str | Path, cases) -> Path:
             j = int(np.argmin(abs(v1 - row["predator_prey.v1"])))
             value = row[column]
             grid[i, j] = value if value >= 0 else np.nan
-        cmap = plt.get_cmap("viridis").copy()
-        cmap.set_bad("#d9d9d9")
+        cmap = plt.get_cmap("viridis").with_extremes(bad="#d9d9d9")
         dv1 = (v1[1] - v1[0]) if len(v1) > 1 else 0.01
         dv2 = (v2[1] - v2[0]) if len(v2) > 1 else 0.01
         image = ax.imshow(grid, origin="lower", aspect="auto", cmap=cmap, vmin=0, vmax=stop,

@@ -28,7 +28,11 @@ TABLE_CSV = "results.csv"
 TABLE_PARQUET = "results.parquet"
 
 
-class SweepDirectoryError(OrchestrateError):
+class SweepError(OrchestrateError):
+    """A sweep that cannot start (bad definition, unreachable scheduler); nothing was run."""
+
+
+class SweepDirectoryError(SweepError):
     """The output folder holds something this sweep must not overwrite."""
 
 

@@ -1,0 +1,210 @@
+"""Sweeps without Dask: axes, metrics, the Wk filter, instance reuse, failures, resume, CLI errors."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from orchestrate import System
+from orchestrate.results import Result
+from orchestrate.sweep import BaseCase, Sweep, SweepError, run_sweep
+from orchestrate.sweep.command import register
+from orchestrate.sweep.comfort import WK_TABLE, wk_filter, wk_gain
+from orchestrate.sweep.metrics import MetricError, parse_metric
+from orchestrate.sweep.params import ParameterError, parse_axis
+from orchestrate.sweep.pool import SlavePool
+
+
+def quarter_car_case(paths, stop_time=0.5) -> BaseCase:
+    system = System()
+    system.add("road_profile", paths["road_profile"], {"kind": "iso8608", "iso_class": "C",
+                                                       "speed": 20.0, "seed": 1})
+    system.add("quarter_car", paths["quarter_car"], parameter_set="passenger_car")
+    system.connect("road_profile.y_S", "quarter_car.y_S")
+    system.connect("road_profile.dy_S", "quarter_car.dy_S")
+    return BaseCase(system, stop_time=stop_time, step_size=0.001)
+
+
+METRICS = ["rms:quarter_car.a_A", "peak=peak:quarter_car.F_tyre", "rms_wk:quarter_car.a_A@0.2"]
+
+
+# -- axes ----------------------------------------------------------------------------------
+def test_axis_grammar():
+    assert parse_axis("quarter_car.c_A=1:3:3").grid_values() == [1.0, 2.0, 3.0]
+    assert np.allclose(parse_axis("quarter_car.c_A=1:100:3:log").grid_values(), [1, 10, 100])
+    assert parse_axis("road_profile.iso_class=A,C").values == ("A", "C")
+    assert parse_axis("quarter_car.d=500").grid_values() == [500]
+    for bad in ("quarter_car.c_A", "c_A=1:2:3", "quarter_car.c_A=1:x:3", "quarter_car.c_A=3:1:3",
+                "quarter_car.c_A=1:2:0", "quarter_car.c_A=0:1:3:log", "quarter_car.c_A=1:2:3:4"):
+        with pytest.raises(ParameterError):
+            parse_axis(bad)
+
+
+def test_grid_and_random_plans(fmu_paths):
+    base = quarter_car_case(fmu_paths)
+    grid = Sweep(base, ["quarter_car.c_A=10000:20000:3", "quarter_car.d=500,1500"], METRICS)
+    assert [r.parameters for r in grid.runs][:3] == [
+        {"quarter_car.c_A": 10000.0, "quarter_car.d": 500.0},
+        {"quarter_car.c_A": 10000.0, "quarter_car.d": 1500.0},
+        {"quarter_car.c_A": 15000.0, "quarter_car.d": 500.0}]
+    assert len(grid.runs) == 6
+    sample = Sweep(base, ["quarter_car.c_A=10000:20000", "road_profile.seed=1:5"], METRICS,
+                   samples=20, seed=3)
+    again = Sweep(base, ["quarter_car.c_A=10000:20000", "road_profile.seed=1:5"], METRICS,
+                  samples=20, seed=3)
+    assert [r.parameters for r in sample.runs] == [r.parameters for r in again.runs]
+    seeds = {r.parameters["road_profile.seed"] for r in sample.runs}
+    assert seeds <= {1, 2, 3, 4, 5} and all(isinstance(s, int) for s in seeds)
+    assert all(10000 <= r.parameters["quarter_car.c_A"] <= 20000 for r in sample.runs)
+    lhs = Sweep(base, ["quarter_car.c_A=10000:20000"], METRICS, samples=10, seed=1, sampling="lhs")
+    bins = sorted(int((r.parameters["quarter_car.c_A"] - 10000) / 1000) for r in lhs.runs)
+    assert bins == list(range(10))  # one sample per stratum
+
+
+def test_unknown_or_wrong_parameters_are_refused(fmu_paths):
+    base = quarter_car_case(fmu_paths)
+    cases = {"quarter_car.nope=1:2:2": "no variable 'nope'",
+             "car.c_A=1:2:2": "no instance 'car'",
+             "quarter_car.a_A=1:2:2": "not a parameter",
+             "road_profile.seed=1:2:3": "not a whole number",
+             "road_profile.iso_class=1:2:2": "list its values"}
+    for text, message in cases.items():
+        with pytest.raises(SweepError, match=message):
+            Sweep(base, [text], METRICS).check()
+    with pytest.raises(SweepError, match="needs the number of points"):
+        Sweep(base, ["quarter_car.c_A=1:2"], METRICS).check()
+    with pytest.raises(SweepError, match="has no variable 'zz'"):
+        Sweep(base, ["quarter_car.d=1000"], ["rms:quarter_car.zz"]).check()
+
+
+# -- metrics ---------------------------------------------------------------------------------
+def _result(t, x):
+    return Result(np.asarray(t, float), ["m.x"], np.asarray(x, float)[:, None])
+
+
+def test_reducers_on_a_known_signal():
+    t = np.linspace(0.0, 2.0, 20001)
+    x = np.sin(2 * np.pi * t)
+    r = _result(t, x)
+    value = lambda text: parse_metric(text).evaluate(r)  # noqa: E731
+    assert value("rms:m.x") == pytest.approx(1 / math.sqrt(2), rel=1e-6)
+    assert value("mean:m.x") == pytest.approx(0.0, abs=1e-9)
+    assert value("final:m.x") == pytest.approx(0.0, abs=1e-9)
+    assert value("max:m.x") == pytest.approx(1.0)
+    assert value("time_of_max:m.x") == pytest.approx(0.25)
+    assert value("first_time:m.x<=-0.5") == pytest.approx(7 / 12, abs=1e-6)
+    assert value("first_time:m.x>2") != value("first_time:m.x>2")  # NaN: never
+    assert value("integral:m.x@0:0.5") == pytest.approx(1 / math.pi, rel=1e-6)
+    assert value("rms:m.x@0.25:0.75") == pytest.approx(1 / math.sqrt(2), rel=1e-6)
+    assert parse_metric("t=first_time:predator_prey.x2<=0").column == "t"
+    for bad in ("rms", "rms:x", "bogus:a.b", "first_time:a.b", "rms:a.b<=0", "rms:a.b@2:1"):
+        with pytest.raises(MetricError):
+            parse_metric(bad)
+
+
+def test_wk_weighting_matches_iso_2631_table_and_filters_a_sine():
+    f = np.array(list(WK_TABLE))
+    assert np.max(np.abs(wk_gain(f) / np.array(list(WK_TABLE.values())) - 1)) < 0.004
+    h = 0.001
+    t = np.arange(0, 20, h)
+    for frequency in (1.0, 6.3, 16.0):
+        weighted = wk_filter(np.sin(2 * np.pi * frequency * t), h)
+        rms = math.sqrt(np.mean(weighted[t > 10] ** 2))
+        assert rms == pytest.approx(WK_TABLE[frequency] / math.sqrt(2), rel=0.01)
+
+
+# -- runs ----------------------------------------------------------------------------------
+def test_instances_are_reused_and_results_unchanged(fmu_paths):
+    from orchestrate import Execution
+
+    base = quarter_car_case(fmu_paths, stop_time=0.2)
+    pool = SlavePool()
+    first = [Execution(base.system, stop_time=0.2, step_size=0.001, slave_pool=pool).run()
+             for _ in range(3)]
+    assert pool.instantiated == 2 and pool.reused == 4 and len(pool) == 2
+    fresh = Execution(base.system, stop_time=0.2, step_size=0.001).run()
+    for result in first:
+        assert np.array_equal(result.values, fresh.values)
+    pool.close()
+
+
+def test_failed_run_is_a_row_and_the_sweep_goes_on(fmu_paths, tmp_path):
+    sweep = Sweep(quarter_car_case(fmu_paths, 0.3), ["quarter_car.c_A=0,16000"], METRICS)
+    outcome = run_sweep(sweep, tmp_path / "out", scheduler="serial", progress=False)
+    table = outcome.table
+    assert list(table["status"]) == ["failed", "completed"]
+    assert "c_A = 0.0 N/m is below the allowed range" in table["message"][0]
+    assert "\n" not in table["message"][0]
+    assert math.isnan(table["rms:quarter_car.a_A"][0]) and table["rms:quarter_car.a_A"][1] > 0
+    assert outcome.failed == 1
+    csv = pd.read_csv(tmp_path / "out" / "results.csv")
+    parquet = pd.read_parquet(tmp_path / "out" / "results.parquet")
+    assert list(csv.columns) == sweep.columns() == list(parquet.columns)
+    assert np.allclose(csv["peak"], parquet["peak"], equal_nan=True)
+
+
+def test_interrupted_sweep_resumes_without_redoing_runs(fmu_paths, tmp_path):
+    sweep = Sweep(quarter_car_case(fmu_paths, 0.2), ["quarter_car.d=600:2400:4"], METRICS)
+    out = tmp_path / "out"
+
+    def interrupt(record):
+        if record["row"]["run"] == 1:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(sweep, out, scheduler="serial", progress=False, on_record=interrupt)
+    assert sorted(p.name for p in (out / "runs").iterdir()) == ["run_000000.json", "run_000001.json"]
+    assert not (out / "results.csv").exists() and not (out / "results.parquet").exists()
+    resumed = run_sweep(sweep, out, scheduler="serial", progress=False)
+    assert (resumed.executed, resumed.skipped) == (2, 2)
+    whole = run_sweep(sweep, None, scheduler="serial", progress=False)
+    pd.testing.assert_frame_equal(resumed.table, whole.table)
+    again = run_sweep(sweep, out, scheduler="serial", progress=False)
+    assert (again.executed, again.skipped) == (0, 4)
+    other = Sweep(quarter_car_case(fmu_paths, 0.2), ["quarter_car.d=600:2400:3"], METRICS)
+    with pytest.raises(SweepError, match="different sweep"):
+        run_sweep(other, out, scheduler="serial", progress=False)
+    assert json.loads((out / "sweep.json").read_text())["axes"] == ["quarter_car.d=600.0:2400.0:4"]
+
+
+# -- command line --------------------------------------------------------------------------
+def _cli(argv):
+    parser = argparse.ArgumentParser(prog="orchestrate")
+    register(parser.add_subparsers(dest="command"))
+    args = parser.parse_args(["sweep", *argv])
+    return args.func(args)
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--param", "predator_prey.v1=0:0.1"], "needs the number of points"),
+    (["--param", "predator_prey.v1=0:0.1:x"], "malformed --param"),
+    (["--param", "predator_prey.nope=0:0.1:2"], "unknown parameter predator_prey.nope"),
+    (["--metric", "rms:predator_prey"], "malformed metric"),
+    (["--param", "predator_prey.v1=0:0.1:2", "--random", "3"], "with --random give a range"),
+    (["--param", "predator_prey.v1=0:0.1:2", "--scheduler", "tcp://127.0.0.1:9",
+      "--timeout", "0.5"], "cannot reach the Dask scheduler at tcp://127.0.0.1:9"),
+])
+def test_bad_input_gives_one_line_and_status_2(fmu_paths, tmp_path, capsys, argv, message):
+    out = tmp_path / "out"
+    status = _cli(["fishing_map", *argv, "-o", str(out)])
+    err = capsys.readouterr().err
+    assert status == 2
+    assert err.startswith("orchestrate sweep: error: ") and err.count("\n") == 1, err
+    assert message in err and "Traceback" not in err
+    assert not out.exists()
+
+
+def test_cli_serial_sweep_writes_the_table(fmu_paths, tmp_path, capsys):
+    out = tmp_path / "out"
+    status = _cli(["fishing_map", "--param", "predator_prey.v1=0.1", "--param",
+                   "predator_prey.v2=0,0.1", "--stop-time", "120", "--serial", "-o", str(out)])
+    assert status == 0, capsys.readouterr().err
+    table = pd.read_csv(out / "results.csv")
+    assert list(table["status"]) == ["completed", "terminated"]
+    assert table["t_predator_extinct"][1] == pytest.approx(67.8784, abs=1e-3)
+    assert (out / "figures" / "fishing_map.png").exists()
