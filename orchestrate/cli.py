@@ -95,8 +95,10 @@ def _list(args: argparse.Namespace) -> int:
 def _registered_commands() -> list:
     """Modules that add their own subcommands with ``register(subparsers)``."""
     from .analysis import command as analysis
+    from .ssp import command as ssp
+    from .sweep import command as sweep
 
-    return [analysis]
+    return [analysis, ssp, sweep]
 
 
 def build_parser() -> argparse.ArgumentParser:
