@@ -219,6 +219,10 @@ def _check_start_value(fmu: FMUFile, instance: str, name: str, value: object) ->
     return []
 
 
+def _article(word: str) -> str:
+    return f"an {word}" if word[:1] in "aeiou" else f"a {word}"
+
+
 def _check_connection(connection: Connection, fmus: dict[str, FMUFile],
                       instances: dict[str, InstanceSpec], fed: dict[str, Connection]) -> list[Problem]:
     src_i, src_v, dst_i, dst_v = connection.split()
@@ -246,16 +250,17 @@ def _check_connection(connection: Connection, fmus: dict[str, FMUFile],
         ends.append((role, fmu.variables[var], ref))
     for role, info, ref in ends:
         if role == "source" and info.causality != "output":
-            problems.append(Problem(where, f"source {ref} is an {info.causality}, not an output: "
+            problems.append(Problem(where, f"source {ref} is {_article(info.causality)}, not an output: "
                                            "connect an output to an input"))
         if role == "sink" and info.causality != "input":
-            problems.append(Problem(where, f"sink {ref} is an {info.causality}, not an input: "
+            problems.append(Problem(where, f"sink {ref} is {_article(info.causality)}, not an input: "
                                            "connect an output to an input"))
     if len(ends) == 2:
         (_, a, _), (_, b, _) = ends
         if a.type != b.type:
             problems.append(Problem(where, f"type mismatch: {connection.source} is {a.type}, "
-                                           f"{connection.sink} is {b.type}"))
+                                           f"{connection.sink} is {b.type}: connect variables "
+                                           "of the same type"))
         elif connection.transformed:
             if a.type != "Real":
                 problems.append(Problem(where, f"factor and offset apply to Real connections only; "
