@@ -190,3 +190,14 @@ def test_format_environment_quotes():
 
 def test_errors_are_orchestrate_errors():
     assert issubclass(SSPError, OrchestrateError)
+
+
+def test_export_ssp_command_all_cases(fmu_paths, tmp_path, capsys):
+    pytest.importorskip("orchestrate.scenarios")
+    from orchestrate.scenarios import get_scenario
+
+    names = [c.name for c in get_scenario("fishing_continuous").cases()]
+    assert _run(["export-ssp", "fishing_continuous", "--case", "all", "-o", str(tmp_path / "f.ssp")]) == 0
+    written = sorted(p.name for p in tmp_path.glob("*.ssp"))
+    assert written == sorted(f"f_{n}.ssp" for n in names)
+    assert validate_ssp(tmp_path / written[0], schema_dir()) == []

@@ -43,30 +43,34 @@ def export_ssp_command(args: argparse.Namespace) -> int:
     if not cases:
         return _fail("export-ssp", f"scenario {args.scenario!r} has no cases")
     if args.case is None:
-        case = cases[0]
+        chosen = cases[:1]
+    elif args.case == "all":
+        chosen = cases
     else:
-        matches = [c for c in cases if c.name == args.case]
-        if not matches:
+        chosen = [c for c in cases if c.name == args.case]
+        if not chosen:
             return _fail("export-ssp", f"scenario {args.scenario!r} has no case {args.case!r}; its "
-                                       f"cases are {', '.join(c.name for c in cases)}")
-        case = matches[0]
+                                       f"cases are {', '.join(c.name for c in cases)} (or 'all')")
     output = Path(args.output)
     if output.suffix.lower() != ".ssp":
         return _fail("export-ssp", f"output {output} must end in .ssp")
-    try:
-        path = export_ssp(case.system, output, case.start_time, case.stop_time, case.step_size,
-                          parameter_values="inline" if args.inline else "ssv",
-                          algorithm=case.algorithm, output_interval=case.output_interval,
-                          name=args.scenario if len(cases) == 1 else f"{args.scenario}_{case.name}")
-    except OrchestrateError as error:
-        message = str(error)
-        problems = getattr(error, "problems", None)
-        if problems:
-            message = f"{problems[0]}" + (f" (and {len(problems) - 1} more)" if len(problems) > 1 else "")
-        return _fail("export-ssp", message)
-    others = [c.name for c in cases if c is not case]
-    note = f" (case {case.name}; other cases: {', '.join(others)})" if others else ""
-    print(f"wrote {path}{note}")
+    for case in chosen:
+        target = output if args.case != "all" or len(cases) == 1 else \
+            output.with_name(f"{output.stem}_{case.name}{output.suffix}")
+        try:
+            path = export_ssp(case.system, target, case.start_time, case.stop_time, case.step_size,
+                              parameter_values="inline" if args.inline else "ssv",
+                              algorithm=case.algorithm, output_interval=case.output_interval,
+                              name=args.scenario if len(cases) == 1 else f"{args.scenario}_{case.name}")
+        except OrchestrateError as error:
+            message = str(error)
+            problems = getattr(error, "problems", None)
+            if problems:
+                message = f"{problems[0]}" + (f" (and {len(problems) - 1} more)" if len(problems) > 1 else "")
+            return _fail("export-ssp", message)
+        others = [c.name for c in cases if c is not case] if args.case is None else []
+        note = f" (case {case.name}; other cases: {', '.join(others)}; --case NAME or all)" if others else ""
+        print(f"wrote {path}{note}")
     return 0
 
 
@@ -123,7 +127,8 @@ def register(subparsers) -> None:
                     "package: SystemStructure.ssd, the FMUs under resources/, start values as .ssv.")
     export.add_argument("scenario", help="scenario id (see `orchestrate list`)")
     export.add_argument("-o", "--output", required=True, help="the .ssp file to write")
-    export.add_argument("--case", help="case of the scenario to export (default: the first)")
+    export.add_argument("--case", help="case of the scenario to export (default: the first); 'all' "
+                                       "writes FILE_<case>.ssp for every case")
     export.add_argument("--inline", action="store_true",
                         help="write start values inline in the SSD instead of .ssv files")
     export.set_defaults(func=export_ssp_command)

@@ -90,8 +90,9 @@ class _Node:
 
 
 class _Loader:
-    def __init__(self, root: Path, ssd: Path, strict: bool) -> None:
+    def __init__(self, root: Path, ssd: Path, strict: bool, origin: str = "") -> None:
         self.root, self.ssd, self.strict = root, ssd, strict
+        self.origin = origin or str(ssd)
         self.where = ssd.name
         self.ignored: list[str] = []
         self.units: dict[str, Unit] = {}
@@ -102,7 +103,8 @@ class _Loader:
         if self.strict:
             raise UnsupportedSSPError(f"{self.where}: {message} (strict import)")
         self.ignored.append(message)
-        warnings.warn(f"{self.where}: {message}", SSPWarning, stacklevel=4)
+        # attributed to the SSP file, not to this module (no source line is shown)
+        warnings.warn_explicit(f"{self.where}: {message}", SSPWarning, self.origin, 0)
 
     def check_annotations(self, element: Element, owner: str, honoured: tuple[str, ...] = ()) -> None:
         annotations = child(element, "ssd", "Annotations")
@@ -561,7 +563,7 @@ def load_ssp(path: str | Path, workdir: str | Path | None = None,
         listing = sorted(str(p.relative_to(root)) for p in root.rglob("*") if p.is_file())[:10]
         raise SSPError(f"{path}: has no {SSD_NAME} at its root (it holds: "
                        f"{', '.join(listing) or 'nothing'})")
-    loader = _Loader(root.resolve(), ssd.resolve(), strict)
+    loader = _Loader(root.resolve(), ssd.resolve(), strict, str(path))
     tree, experiment = loader.read()
     system = _flatten(loader, tree)
     if not system.instances:

@@ -65,8 +65,9 @@ def parse_xml(data: bytes, where: str) -> Element:
                 except (DefusedXmlException, ParseError):
                     pass
                 else:
-                    warnings.warn(f"{where}: uses SSP prefixes without declaring their namespaces; "
-                                  "read with the standard SSP 1.0 namespaces", SSPWarning, stacklevel=3)
+                    warnings.warn_explicit(f"{where}: uses SSP prefixes without declaring their "
+                                           "namespaces; read with the standard SSP 1.0 namespaces",
+                                           SSPWarning, where, 0)
                     return root
         raise SSPError(f"{where}: malformed XML: {error}") from None
 
