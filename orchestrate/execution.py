@@ -153,7 +153,7 @@ class Execution:
         try:
             self.initialize()
             initialized = True
-            self.recorder.record(t)
+            self.recorder.step_complete(t)  # the first sample, through the sampling rule
             stop, recorder, observers = self.stop_time, self.recorder, self.observers
             algorithm = self.algorithm
             limit_by_samples = algorithm.name == "adaptive"
