@@ -1,0 +1,22 @@
+"""An interactive explorer and animations of the units, like the report's Unity tool.
+
+* :class:`~.model.ExplorerModel`: the state (parameter values, input kind, last
+  result) and ``update(name, value)``, which re-simulates through the FMUs; no
+  matplotlib, so it is testable headless and shared by both front ends.
+* :class:`~.view.ExplorerView`: the matplotlib window (sliders, input radio
+  buttons, animated drawing, live plots).
+* :func:`~.animation.render`: the same drawing written to a GIF or MP4.
+* :mod:`.command`: ``orchestrate explore`` and ``orchestrate animate``.
+
+>>> from orchestrate.explore import ExplorerModel, render
+>>> model = ExplorerModel("quarter_car")                 # doctest: +SKIP
+>>> model.update("d", 1500.0)                            # doctest: +SKIP
+>>> render(model, "quarter_car.gif")                     # doctest: +SKIP
+"""
+
+from .animation import AnimationError, Rendered, render
+from .model import Control, ExploreError, ExplorerModel
+from .setups import SETUPS, Setup, get_setup
+
+__all__ = ["AnimationError", "Control", "ExploreError", "ExplorerModel", "Rendered", "SETUPS",
+           "Setup", "get_setup", "render"]
