@@ -43,14 +43,14 @@ def _run_ssp(args: argparse.Namespace) -> int:
     system, experiment = load_ssp(args.target)
     for reference, value in args.set:
         system.set(reference, value)
-    result = simulate(system, args.stop if args.stop is not None else experiment.stop_time,
-                      args.step if args.step is not None else experiment.step_size,
-                      start_time=experiment.start_time, algorithm=args.algorithm or "jacobi")
+    settings = experiment.simulate_kwargs()  # what the SSP states; the command line wins
+    settings.update({key: value for key, value in (("algorithm", args.algorithm),
+                                                   ("step_size", args.step),
+                                                   ("stop_time", args.stop)) if value is not None})
+    result = simulate(system, progress=args.progress, **settings)
     path = result.to_csv(Path(args.output) / f"{Path(args.target).stem}.csv")
-    print(f"{args.target}: {result.status} at t = {result.time[-1]:g}, "
-          f"{result.info['fmu_steps']} FMU steps -> {path}")
-    if result.message:
-        print(f"  {result.message}")
+    _print_case(Path(args.target).name, result)
+    print(f"  -> {path}")
     return 0
 
 
@@ -68,6 +68,12 @@ def _run(args: argparse.Namespace) -> int:
     ids = list(scenarios()) if args.target == "all" else [args.target]
     for scenario_id in ids:  # unknown ids fail before anything runs
         get_scenario(scenario_id)
+    instances = {name for scenario_id in ids for case in get_scenario(scenario_id).cases()
+                 for name in case.system.instances}
+    for reference, _ in args.set:  # so does a --set that no case would receive
+        if reference.partition(".")[0] not in instances:
+            return _fail("run", f"--set {reference}: no instance {reference.partition('.')[0]!r} "
+                                f"in {args.target}; its instances are {', '.join(sorted(instances))}")
     settings = {key: value for key, value in (("algorithm", args.algorithm), ("step_size", args.step),
                                               ("stop_time", args.stop)) if value is not None}
     began = time.perf_counter()
