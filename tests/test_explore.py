@@ -276,3 +276,17 @@ def test_model_errors_are_value_errors():
         ExplorerModel("bicycle")
     with pytest.raises(ValueError, match="parameter set"):
         ExplorerModel("quarter_car", parameter_set="tractor")
+
+
+def test_debounced_slider_resimulates_once_it_rests():
+    view = make_view(ExplorerModel("quarter_car"), draw=False)
+    view.debounce = 0.05  # as on screen: drag events only move the handle
+    before = np.array(view.lines["quarter_car.y_R"].get_ydata())
+    for value in (3000.0, 3500.0, 4000.0):
+        view.sliders["c_A"].set_val(value)
+    assert view.model.value("c_A") == 2000.0 and view.model.simulations == 1
+    np.testing.assert_array_equal(view.lines["quarter_car.y_R"].get_ydata(), before)
+    view._flush()  # what the single-shot timer calls
+    assert view.model.simulations == 2
+    np.testing.assert_array_equal(view.lines["quarter_car.y_R"].get_ydata(),
+                                  car_run({"kind": "step"}, {"c_A": 4000.0})["quarter_car.y_R"])

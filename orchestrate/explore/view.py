@@ -218,7 +218,14 @@ class ExplorerView:
         self._apply(lambda: self.model.update("fixed_body", wanted), revert=None)
 
     def _on_pause(self, event) -> None:
+        """Pause or resume the drawing.  While paused nothing is blitted, so the
+        toolbar's save button writes the whole picture, moving parts included."""
         self._playing = not self._playing
+        if self._player is not None:
+            if self._playing:
+                self._player.resume()
+            else:
+                self._player.pause()
         self.pause_button.label.set_text("pause" if self._playing else "play")
         self.figure.canvas.draw_idle()
 
@@ -268,7 +275,8 @@ class ExplorerView:
         """Start the animated drawing (interactive canvases): blitted, one pass per 8 s.
 
         Only the moving parts are redrawn each frame; a slider move redraws the
-        whole window once.
+        whole window once.  Blitted artists are left out of saved pictures:
+        press pause before saving from the toolbar.
         """
         if self._player is None:
             self._player = _Player(self.figure, self._frame, interval=FRAME_MS, blit=True,
