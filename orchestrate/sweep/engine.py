@@ -128,6 +128,9 @@ class Sweep:
         ``uniform`` (independent draws) or ``lhs`` (Latin hypercube), for ``samples``.
     trajectories : bool or list of str
         Keep each run's full trajectory (every output, or the listed variables).
+    points : list of dict, optional
+        Explicit runs (``{"predator_prey.v1": 0.1, "predator_prey.v2": 0.0}``, all with
+        the same keys) instead of a grid or sample of ``axes``.
     """
 
     base: BaseCase
@@ -137,8 +140,16 @@ class Sweep:
     seed: int = 0
     sampling: str = "uniform"
     trajectories: bool | list = False
+    points: list | None = None
 
     def __post_init__(self) -> None:
+        if self.points is not None:
+            if self.axes or self.samples is not None:
+                raise SweepError("give either points or axes (and samples), not both")
+            keys = list(self.points[0]) if self.points else []
+            if any(list(p) != keys for p in self.points):
+                raise SweepError("every point must set the same parameters, in the same order")
+            self.axes = [Axis(k, values=tuple(p[k] for p in self.points)) for k in keys]
         self.axes = [as_axis(a) for a in self.axes]
         self.metrics = [as_metric(m) for m in self.metrics]
         self._runs: list[Run] | None = None
@@ -157,7 +168,11 @@ class Sweep:
             raise SweepError("the base case has problems: " + "; ".join(str(p) for p in problems))
         try:
             infos = check_axes(self.axes, system)
-            if self.samples is not None:
+            if self.points is not None:
+                points = [{a.reference: v for a, v in zip(self.axes, values)}
+                          for values in zip(*(grid([a], infos) for a in self.axes))]
+                points = [{k: v for d in p.values() for k, v in d.items()} for p in points]
+            elif self.samples is not None:
                 points = random_sample(self.axes, infos, self.samples, self.seed, self.sampling)
             else:
                 points = grid(self.axes, infos)
@@ -214,7 +229,8 @@ class Sweep:
         return {"base": self.base.describe(), "axes": [a.describe() for a in self.axes],
                 "metrics": [{"column": m.column, "metric": m.text} for m in self.metrics],
                 "samples": self.samples, "seed": self.seed if self.samples else None,
-                "sampling": self.sampling if self.samples else "grid",
+                "sampling": ("points" if self.points is not None else
+                             self.sampling if self.samples else "grid"),
                 "trajectories": self.trajectories,
                 "runs": [{k: clean_value(v) for k, v in r.parameters.items()} for r in self.runs]}
 
@@ -317,7 +333,7 @@ def local_cluster(workers: int = 2):
     from distributed import LocalCluster
 
     return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                        dashboard_address=None, silence_logs=logging.ERROR)
+                        dashboard_address=":0", silence_logs=logging.ERROR)
 
 
 def _dask(job: Job, runs: list[Run], client):

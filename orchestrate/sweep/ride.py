@@ -166,43 +166,49 @@ def line_rms(parameters: dict, road: dict | None = None) -> dict[str, float]:
     return {k: math.sqrt(0.5 * np.sum((amplitude * np.abs(h)) ** 2)) for k, h in responses.items()}
 
 
-def _window_mean_square(c: np.ndarray, omega: np.ndarray, t1: float, t2: float) -> float:
-    """Time average over [t1, t2] of (Re sum c_i e^{i omega_i t})^2, exactly."""
+def _window_matrices(omega: np.ndarray, t1: float, t2: float) -> tuple[np.ndarray, np.ndarray]:
+    """Time averages over [t1, t2] of e^{i (w_i - w_j) t} and e^{i (w_i + w_j) t}."""
     span = t2 - t1
 
-    def average(big_omega, coefficient):
-        with np.errstate(invalid="ignore", divide="ignore"):
-            value = (np.exp(1j * big_omega * t2) - np.exp(1j * big_omega * t1)) / (1j * big_omega * span)
-        value = np.where(np.abs(big_omega) * span < 1e-12, 1.0, value)
-        return np.real(np.sum(coefficient * value))
+    def average(big_omega):
+        small = np.abs(big_omega) * span < 1e-12
+        safe = np.where(small, 1.0, big_omega)
+        value = (np.exp(1j * safe * t2) - np.exp(1j * safe * t1)) / (1j * safe * span)
+        return np.where(small, 1.0, value)
 
-    difference = average(omega[:, None] - omega[None, :], np.outer(c, np.conj(c)))
-    total = average(omega[:, None] + omega[None, :], np.outer(c, c))
-    return 0.5 * (difference + total)
+    return average(omega[:, None] - omega[None, :]), average(omega[:, None] + omega[None, :])
+
+
+def _mean_squares(c: np.ndarray, matrices) -> np.ndarray:
+    """Time averages of (Re sum_i c_i e^{i w_i t})^2 for rows c of complex amplitudes, exactly."""
+    difference, total = matrices
+    c = np.atleast_2d(c)
+    d = np.einsum("si,ij,sj->s", c, difference, np.conj(c))
+    s = np.einsum("si,ij,sj->s", c, total, c)
+    return 0.5 * np.real(d + s)
 
 
 def window_rms(parameters: dict, road: dict | None, t1: float, t2: float) -> dict[str, float]:
     """Exact RMS over [t1, t2] of the stationary response to the road of the given seed."""
     r = _road(road)
     f, amplitude, phase, responses = _lines(parameters, r)
-    omega = 2.0 * math.pi * f
-    return {k: math.sqrt(_window_mean_square(amplitude * h * np.exp(1j * phase), omega, t1, t2))
+    matrices = _window_matrices(2.0 * math.pi * f, t1, t2)
+    return {k: math.sqrt(_mean_squares(amplitude * h * np.exp(1j * phase), matrices)[0])
             for k, h in responses.items()}
 
 
-def window_spread(parameters: dict, road: dict | None, t1: float, t2: float, samples: int = 200, seed: int = 0) -> dict[str, float]:
+def window_spread(parameters: dict, road: dict | None, t1: float, t2: float, samples: int = 200,
+                  seed: int = 0) -> dict[str, float]:
     """Relative standard deviation, over random phases, of the RMS over [t1, t2]."""
     r = _road(road)
     f, amplitude, _, responses = _lines(parameters, r)
-    omega = 2.0 * math.pi * f
-    rng = np.random.default_rng(seed)
-    phases = rng.uniform(0.0, 2.0 * math.pi, (samples, len(f)))
+    matrices = _window_matrices(2.0 * math.pi * f, t1, t2)
+    phases = np.random.default_rng(seed).uniform(0.0, 2.0 * math.pi, (samples, len(f)))
     out = {}
     for k, h in responses.items():
-        values = [math.sqrt(_window_mean_square(amplitude * h * np.exp(1j * ph), omega, t1, t2))
-                  for ph in phases]
+        values = np.sqrt(_mean_squares(amplitude * h * np.exp(1j * phases), matrices))
         expected = math.sqrt(0.5 * np.sum((amplitude * np.abs(h)) ** 2))
-        out[k] = float(np.std(np.array(values) / expected))
+        out[k] = float(np.std(values / expected))
     return out
 
 

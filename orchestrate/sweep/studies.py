@@ -50,9 +50,12 @@ class Study:
     report: Callable = field(repr=False, default=None)
 
     def sweep(self, axes: list | None = None, metrics: list | None = None, **options) -> Sweep:
-        """The study's sweep (default axes and metrics unless given)."""
-        return Sweep(self.base, axes=list(axes or self.axes), metrics=list(metrics or self.metrics),
-                     **options)
+        """The study's sweep (default axes and metrics unless given; ``points=`` for explicit runs)."""
+        if options.get("points") is not None:
+            axes = []
+        else:
+            axes = list(axes or self.axes)
+        return Sweep(self.base, axes=axes, metrics=list(metrics or self.metrics), **options)
 
 
 # -- fishing map -----------------------------------------------------------------------
