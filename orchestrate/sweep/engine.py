@@ -431,29 +431,29 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, w
     definition = sweep.definition() if store is not None else None
     if store is not None:
         store.check(definition)
+    rows: dict[int, dict] = {}
+    if store is not None:
+        for index, record in store.finished().items():
+            if index < len(runs) and record["row"].get("status") != "lost":
+                rows[index] = record["row"]
+    skipped = len(rows)
+    todo = [r for r in runs if r.index not in rows]
     client = cluster = None
     owned = False
-    if scheduler not in ("serial",):
+    if todo and scheduler != "serial":
         if scheduler is None or scheduler == "local":
-            cluster = local_cluster(workers)
             from distributed import Client
 
+            cluster = local_cluster(workers)
             client, owned = Client(cluster, set_as_default=False), True
         elif isinstance(scheduler, str):
             client, owned = connect(scheduler, timeout), True
         else:
             client = scheduler
-    rows: dict[int, dict] = {}
     wall_times: list = []
-    skipped = 0
     try:
         if store is not None:
             store.begin(definition)
-            for index, record in store.finished().items():
-                if index < len(runs) and record["row"].get("status") != "lost":
-                    rows[index] = record["row"]
-            skipped = len(rows)
-        todo = [r for r in runs if r.index not in rows]
         job = sweep.job()
         records = _serial(job, todo) if client is None else _dask(job, todo, client)
         bar = _progress_bar(len(todo), progress)
@@ -464,7 +464,7 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, w
                     if result is not None and len(getattr(result, "time", ())):
                         store.trajectories_dir.mkdir(parents=True, exist_ok=True)
                         result.to_csv(store.trajectories_dir / f"run_{record['row']['run']:06d}.csv")
-                    store.write_run({k: v for k, v in record.items()})
+                    store.write_run(record)
                 rows[record["row"]["run"]] = record["row"]
                 wall_times.append(record["wall_time_s"])
                 bar.update(1)
