@@ -150,8 +150,16 @@ def register(subparsers: argparse._SubParsersAction) -> tuple[argparse.ArgumentP
     return explore, animate
 
 
-def build_model(args: argparse.Namespace, simulate_now: bool = True) -> ExplorerModel:
-    """The ExplorerModel the arguments ask for (a unit with the explorer's defaults, or a case)."""
+def build_model(args: argparse.Namespace, simulate_now: bool = True,
+                live: bool = False) -> ExplorerModel:
+    """The ExplorerModel the arguments ask for (a unit with the explorer's defaults, or a case).
+
+    With ``live`` (the explorer) a scenario case runs at the explorer's coarse step
+    when its own is finer, unless --step-size says otherwise, so that a slider
+    move re-simulates quickly; ``animate`` keeps the case's experiment.
+    """
+    if not math.isfinite(args.exaggerate) or args.exaggerate <= 0:
+        raise CommandError(f"--exaggerate {args.exaggerate:g} must be a positive number")
     values = parse_params(args.param)
     options = {"parameter_set": args.parameter_set, "kind": args.kind, "values": values,
                "stop_time": args.stop_time, "step_size": args.step_size}
@@ -174,6 +182,9 @@ def build_model(args: argparse.Namespace, simulate_now: bool = True) -> Explorer
             raise CommandError(f"scenario {scenario.id} has no case {args.case!r}; its cases: "
                                f"{', '.join(by_name)}")
         case = by_name[args.case]
+    if live and args.step_size is None:
+        setup = SETUPS["quarter_car" if "quarter_car" in case.system.instances else "predator_prey"]
+        options["step_size"] = max(case.step_size, setup.step_size)
     return ExplorerModel.from_case(case, simulate_now=simulate_now, **options)
 
 
@@ -243,11 +254,11 @@ def run_explore(args: argparse.Namespace) -> int:
         if args.benchmark is not None:
             if not 1 <= args.benchmark <= 1000:
                 raise CommandError(f"--benchmark {args.benchmark} must be from 1 to 1000 moves")
-            benchmark(build_model(args), args.benchmark)
+            benchmark(build_model(args, live=True), args.benchmark)
             return 0
         problem = display_problem()
         if problem is None:
-            model = build_model(args)
+            model = build_model(args, live=True)
             import matplotlib.pyplot as plt
 
             from .view import ExplorerView
@@ -276,8 +287,6 @@ def run_animate(args: argparse.Namespace) -> int:
         if args.output is None:
             raise CommandError(f"give the output file: -o FILE.gif or -o FILE.mp4 "
                                f"(e.g. `{EXAMPLE_ANIMATION}`)")
-        if not math.isfinite(args.exaggerate) or args.exaggerate <= 0:
-            raise CommandError(f"--exaggerate {args.exaggerate:g} must be a positive number")
         size = parse_size(args.size)
         make_writer(args.output, args.fps if args.fps > 0 else 1)  # fail before simulating
         model = build_model(args)
