@@ -20,9 +20,11 @@ import pandas as pd
 import pytest
 from fmpy.util import read_csv
 
+from fmus import fmu_path
+from orchestrate import System, simulate
 from orchestrate.scenarios import run_scenario, scenarios
 from test_orchestrate_references import (
-    REPORT_CAR, REPORT_SYSTEM, REPORT_TEXT, lv_first_integral, lv_reference,
+    REPORT_CAR, REPORT_SYSTEM, REPORT_TEXT, lv_first_integral, lv_period, lv_reference,
 )
 
 FISHING_RATES = ((0.01, 0.01), (0.1, 0.1), (0.1, 0.0), (0.0, 0.1))  # the report's four cases
@@ -222,3 +224,43 @@ def test_fishing_window_closes_the_orbit_again(exported, rates):
                        [(0.0, 100.0, 0.0), (100.0, 150.0, 1.0), (150.0, 160.0, 0.0)])
     check = (t >= 150.0) & (t <= 160.0)
     np.testing.assert_allclose(np.column_stack([x1, x2])[check], ref(t[check]), atol=1e-6)
+
+
+def test_unforced_orbit_period_and_first_integral(fmu_paths, tmp_path, capsys):
+    """Our own system, u = 0 from (6, 2), exported and read back with fmpy: V is conserved
+    and the orbit's period (returns to x1 = 6 going down, located by cubic Hermite
+    interpolation with the exported rates dx1) equals solve_ivp's event period."""
+    system = System()
+    system.add("fishing_input", fmu_path("fishing_input"), parameters={"kind": "constant", "value": 0.0})
+    system.add("predator_prey", fmu_path("predator_prey"), parameter_set="report_text",
+               parameters={"x1_0": 6.0, "x2_0": 2.0})
+    system.connect("fishing_input.u", "predator_prey.u")
+    path = simulate(system, 12.0, 0.01).to_csv(tmp_path / "orbit.csv")
+    traj = read_csv(str(path))
+    t, x1, x2, dx1 = (traj[c] for c in ("time", "predator_prey.x1", "predator_prey.x2",
+                                        "predator_prey.dx1"))
+    v0 = lv_first_integral(6.0, 2.0, REPORT_TEXT)
+    v = lv_first_integral(x1, x2, REPORT_TEXT)
+    assert np.max(np.abs(v - v0)) < 1e-9 * abs(v0)
+    np.testing.assert_allclose(traj["predator_prey.V"], v, rtol=1e-13)
+    crossings = []
+    for i in np.flatnonzero((x1[:-1] > 6.0) & (x1[1:] <= 6.0)):
+        if t[i] < 0.5:
+            continue
+        h = t[i + 1] - t[i]
+        lo, hi = 0.0, 1.0
+        for _ in range(60):  # bisection on the Hermite cubic of x1 over the step
+            s_ = 0.5 * (lo + hi)
+            h00, h10 = 2 * s_**3 - 3 * s_**2 + 1, s_**3 - 2 * s_**2 + s_
+            h01, h11 = -2 * s_**3 + 3 * s_**2, s_**3 - s_**2
+            value = h00 * x1[i] + h10 * h * dx1[i] + h01 * x1[i + 1] + h11 * h * dx1[i + 1]
+            lo, hi = (s_, hi) if value > 6.0 else (lo, s_)
+        crossings.append(t[i] + lo * h)
+    assert len(crossings) == 3  # three returns in 12 months
+    periods = np.diff([0.0, *crossings])
+    reference = lv_period(REPORT_TEXT, (6.0, 2.0))
+    with capsys.disabled():
+        print(f"\n  unforced orbit from (6, 2): periods {', '.join(f'{p:.9f}' for p in periods)} "
+              f"months, solve_ivp {reference:.9f}; max |V - V0| / V0 = "
+              f"{np.max(np.abs(v - v0)) / abs(v0):.1e}")
+    np.testing.assert_allclose(periods, reference, rtol=0, atol=1e-7)
