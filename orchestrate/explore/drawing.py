@@ -187,7 +187,7 @@ class PredatorPreyDrawing:
         self.start, = ax.plot([], [], "s", color="black", ms=5, label="initial point")
         self.equilibrium, = ax.plot([], [], "x", color="black", ms=8, mew=2,
                                     label="equilibrium (u = 0)")
-        ax.legend(loc="lower right", fontsize=7, framealpha=0.6)
+        ax.legend(loc="upper right", fontsize=6, framealpha=0.6)
         self.clock = ax.text(0.02, 0.98, "", transform=ax.transAxes, va="top", fontsize=9,
                              family="monospace")
 

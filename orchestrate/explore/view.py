@@ -117,7 +117,9 @@ class ExplorerView:
             pass
         figure.suptitle(f"{model.unit} ({model.parameter_set}) driven by {model.generator}: "
                         "move a slider to re-simulate through the FMUs", fontsize=11)
-        self.scene = Scene(figure, model, (0.02, 0.42, 0.26, 0.50),
+        drawing_rect = ((0.02, 0.42, 0.26, 0.50) if model.unit == "quarter_car"
+                        else (0.055, 0.47, 0.225, 0.45))  # room for the phase plane's labels
+        self.scene = Scene(figure, model, drawing_rect,
                            [(0.34, 0.70, 0.63, 0.22), (0.34, 0.42, 0.63, 0.22)],
                            exaggeration=exaggeration)
         self.lines = self.scene.lines
