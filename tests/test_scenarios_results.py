@@ -25,6 +25,7 @@ from orchestrate import System, simulate
 from orchestrate.scenarios import run_scenario, scenarios
 from test_orchestrate_references import (
     REPORT_CAR, REPORT_SYSTEM, REPORT_TEXT, lv_first_integral, lv_period, lv_reference,
+    quarter_car_matrices,
 )
 
 FISHING_RATES = ((0.01, 0.01), (0.1, 0.1), (0.1, 0.0), (0.0, 0.1))  # the report's four cases
@@ -143,6 +144,34 @@ def test_quarter_car_sine_road(exported):
     late = t > 5.0
     amplitude = np.max(np.abs(frame["quarter_car.y_R"][late]))
     assert amplitude == pytest.approx(0.05 * gain, rel=1e-3)
+
+
+def test_two_mass_passenger_car_matches_the_exact_solution(exported):
+    """passenger_car (SPEC: m_A 300, m_R 60, c_A 16000, d 1000, c_R 190000) on the step road:
+    the jumps are on the 1 ms grid, so x(t_n) is exactly exp(A h)-propagated (scipy expm)."""
+    from scipy.linalg import expm
+
+    p = {"m_A": 300.0, "m_R": 60.0, "c_A": 16000.0, "d": 1000.0, "c_R": 190000.0}
+    frame = _frame(exported, "quarter_car_two_mass_passenger_car")
+    t = frame["time"].to_numpy()
+    h = 1e-3
+    np.testing.assert_allclose(np.diff(t), h, rtol=1e-9)
+    a, b = quarter_car_matrices(**p, fixed_body=False)
+    m = np.zeros((5, 5))
+    m[:4, :4], m[:4, 4] = a * h, b * h
+    e = expm(m)
+    x = np.zeros((len(t), 4))
+    u = np.where((t >= 1.0 - 1e-9) & (t < 4.0 - 1e-9), 0.1, 0.0)
+    for k in range(len(t) - 1):
+        x[k + 1] = e[:4, :4] @ x[k] + e[:4, 4] * u[k]
+    for i, name in enumerate(("y_A", "v_A", "y_R", "v_R")):
+        scale = np.max(np.abs(x[:, i]))
+        assert np.max(np.abs(frame[f"quarter_car.{name}"] - x[:, i])) < 1e-9 * scale, name
+    a_body = (-p["c_A"] * (x[:, 0] - x[:, 2]) - p["d"] * (x[:, 1] - x[:, 3])) / p["m_A"]
+    assert np.max(np.abs(frame["quarter_car.a_A"] - a_body)) < 1e-9 * np.max(np.abs(a_body))
+    # the body settles at the road height (both springs in series carry no static load)
+    late = (t > 3.5) & (t < 4.0)
+    assert np.max(np.abs(frame["quarter_car.y_A"][late] - 0.1)) < 5e-3
 
 
 # -- predator-prey ---------------------------------------------------------------------------
