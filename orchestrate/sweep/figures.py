@@ -49,13 +49,14 @@ def fishing_map_figure(table, path: str | Path, cases) -> Path:
         fig.colorbar(image, ax=ax, label=f"{title} [month]")
         for c1, c2 in cases:
             row = table[(abs(table["predator_prey.v1"] - c1) < 1e-12) & (abs(table["predator_prey.v2"] - c2) < 1e-12)]
-            text = "survives" if not len(row) or row.iloc[0][column] < 0 else f"{row.iloc[0][column]:.0f}"
+            text = "no extinction" if not len(row) or row.iloc[0][column] < 0 else f"{row.iloc[0][column]:.1f}"
             ax.plot(c1, c2, marker="o", mfc="none", mec="red", ms=11, mew=2)
             ax.annotate(f"({c1:g}, {c2:g}): {text}", (c1, c2), textcoords="offset points",
-                        xytext=(6, 6) if c1 < 0.05 else (-100, 8), color="red", fontsize=8)
+                        xytext=(8 if c1 < 0.05 else -110, -14 if c2 > 0.05 else 8),
+                        color="red", fontsize=8)
         ax.set_xlabel("v1, prey fishing rate [thousand/month]")
         ax.set_ylabel("v2, predator fishing rate [thousand/month]")
-        ax.set_title(f"{title}; grey: alive after 600 months or until the prey explodes")
+        ax.set_title(f"{title} (grey: never zero, within 600 months or until the prey explodes)")
         ax.title.set_fontsize(9)
     fig.suptitle("Continuous fishing u = 1 from the equilibrium (3, 1.4): when do the species die out?")
     return _save(fig, Path(path))
