@@ -465,5 +465,14 @@ class ExplorerModel:
     def describe(self) -> str:
         """One line: unit, set, input kind and experiment."""
         return (f"{self.unit} ({self.parameter_set}) driven by {self.generator} ({self.kind}), "
-                f"{self.stop_time - self.start_time:g} {self.setup.time_unit} at steps of "
-                f"{self.step_size:g} {self.setup.time_unit}")
+                f"{self.experiment()}")
+
+    def experiment(self) -> str:
+        """The experiment in words: ``8 s at steps of 0.005 s``, ``60 months at ...``."""
+        unit = self.setup.time_unit
+
+        def amount(x: float) -> str:
+            return f"{x:g} {unit}" + ("s" if unit == "month" and x != 1 else "")
+
+        return (f"{amount(self.stop_time - self.start_time)} at steps of "
+                f"{amount(self.step_size)}")
