@@ -120,7 +120,7 @@ def test_breakpoints_land_exactly_on_off_grid_jumps(fmu_paths):
     t_on, t_off = 1.0005, 4.0005
     result = simulate(car_system(step_road(t_on, t_off)), 6.0, h, algorithm="breakpoints",
                       variables=CAR)
-    assert max_error(result, t_on, t_off) < 1e-11
+    assert max_error(result, t_on, t_off) < 1e-12
     t = result.time
     assert t_on in t and t_off in t
     extra = (t == t_on) | (t == t_off)
