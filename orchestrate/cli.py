@@ -101,10 +101,11 @@ def _list(args: argparse.Namespace) -> int:
 def _registered_commands() -> list:
     """Modules that add their own subcommands with ``register(subparsers)``."""
     from .analysis import command as analysis
+    from .explore import command as explore
     from .ssp import command as ssp
     from .sweep import command as sweep
 
-    return [analysis, ssp, sweep]
+    return [analysis, ssp, sweep, explore]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -263,11 +263,15 @@ def test_mp4_without_ffmpeg_says_so(tmp_path, monkeypatch):
     assert not list(tmp_path.iterdir())
 
 
-@pytest.mark.skipif(not explore_animation.ffmpeg_available(), reason="ffmpeg is not installed")
 def test_mp4_with_ffmpeg(tmp_path):
+    import imageio_ffmpeg
+
+    assert explore_animation.ffmpeg_available()  # the ffmpeg bundled with imageio-ffmpeg
     rendered = render(ExplorerModel("quarter_car"), tmp_path / "car.mp4", frames=4,
                       size=(320, 180), dpi=40)
     assert rendered.bytes > 0
+    frames, _ = imageio_ffmpeg.count_frames_and_secs(str(tmp_path / "car.mp4"))
+    assert frames == 4
 
 
 def test_model_errors_are_value_errors():

@@ -69,7 +69,19 @@ class CompactGifWriter(animation.PillowWriter):
 
 
 def ffmpeg_available() -> bool:
-    """Whether matplotlib can find ffmpeg (for MP4)."""
+    """Whether matplotlib can find ffmpeg (for MP4).
+
+    Without an ffmpeg on PATH, the one bundled in the ``imageio-ffmpeg`` wheel (a
+    project dependency) is used.
+    """
+    if not animation.writers.is_available("ffmpeg"):
+        try:
+            import imageio_ffmpeg
+        except ImportError:
+            return False
+        import matplotlib
+
+        matplotlib.rcParams["animation.ffmpeg_path"] = imageio_ffmpeg.get_ffmpeg_exe()
     return animation.writers.is_available("ffmpeg")
 
 
