@@ -90,9 +90,9 @@ def test_csv_is_read_alike_by_pandas_and_fmpy(exported, stem):
     assert np.all(np.diff(frame["time"].to_numpy()) > 0)
     meta = _sidecar(exported, stem)
     assert meta["columns"] == list(frame.columns)
+    booleans = {"predator_prey.prey_extinct", "predator_prey.predator_extinct"}  # no unit
     for column in frame.columns[1:]:
-        if not column.endswith("_extinct") or column.split(".")[1].startswith("t_"):
-            assert column in meta["units"], f"{column} has no unit in the sidecar"
+        assert (column in meta["units"]) != (column in booleans), column
 
 
 def test_sidecar_units_are_the_models(exported):
@@ -100,24 +100,26 @@ def test_sidecar_units_are_the_models(exported):
     assert car["time"] == "s"
     assert car["quarter_car.y_R"] == "m" and car["quarter_car.v_R"] == "m/s"
     assert car["quarter_car.F_tyre"] == "N" and car["road_profile.y_S"] == "m"
-    fish = _sidecar(exported, "predator_prey")["units"]
-    assert fish["time"] == "month"  # the predator-prey model's time unit is the month
-    assert fish["predator_prey.x1"] == "thousand" and fish["predator_prey.dx1"] == "thousand/month"
+    for stem in EXPECTED_STEMS[2:]:  # the predator-prey model's time unit is the month
+        fish = _sidecar(exported, stem)["units"]
+        assert fish["time"] == "month", stem
+        assert fish["predator_prey.x1"] == "thousand" and fish["predator_prey.dx1"] == "thousand/month"
+        assert fish["predator_prey.t_prey_extinct"] == "month"
 
 
 # -- quarter car ---------------------------------------------------------------------------
 
 def test_quarter_car_step_matches_the_closed_form(exported):
-    for frame in (_frame(exported, "quarter_car_step"),):
-        t = frame["time"].to_numpy()
-        y, v = REPORT_SYSTEM.pulse(t, 0.1, 1.0, 4.0)
-        assert np.max(np.abs(frame["quarter_car.y_R"] - y)) < 1e-9
-        assert np.max(np.abs(frame["quarter_car.v_R"] - v)) < 1e-8
-        y_s = np.where((t >= 1.0) & (t < 4.0), 0.1, 0.0)
-        np.testing.assert_array_equal(frame["road_profile.y_S"], y_s)
-        force = REPORT_CAR["c_R"] * (y_s - y)
-        assert np.max(np.abs(frame["quarter_car.F_tyre"] - force)) < 1e-9 * REPORT_CAR["c_R"]
-        assert np.all(frame["quarter_car.y_A"] == 0.0)  # fixed body
+    frame = _frame(exported, "quarter_car_step")
+    t = frame["time"].to_numpy()
+    y, v = REPORT_SYSTEM.pulse(t, 0.1, 1.0, 4.0)
+    assert np.max(np.abs(frame["quarter_car.y_R"] - y)) < 1e-9
+    assert np.max(np.abs(frame["quarter_car.v_R"] - v)) < 1e-8
+    y_s = np.where((t >= 1.0) & (t < 4.0), 0.1, 0.0)
+    np.testing.assert_array_equal(frame["road_profile.y_S"], y_s)
+    force = REPORT_CAR["c_R"] * (y_s - y)
+    assert np.max(np.abs(frame["quarter_car.F_tyre"] - force)) < 1e-9 * REPORT_CAR["c_R"]
+    assert np.all(frame["quarter_car.y_A"] == 0.0)  # fixed body
     traj = read_csv(str(exported["dir"] / "quarter_car_step.csv"))
     y, _ = REPORT_SYSTEM.pulse(traj["time"], 0.1, 1.0, 4.0)
     assert np.max(np.abs(traj["quarter_car.y_R"] - y)) < 1e-9
