@@ -208,3 +208,18 @@ def test_cli_serial_sweep_writes_the_table(fmu_paths, tmp_path, capsys):
     assert list(table["status"]) == ["completed", "terminated"]
     assert table["t_predator_extinct"][1] == pytest.approx(67.8784, abs=1e-3)
     assert (out / "figures" / "fishing_map.png").exists()
+
+
+def test_sweep_of_an_ssp_file_resumes_across_loads(fmu_paths, tmp_path):
+    ssp = pytest.importorskip("orchestrate.ssp")
+    base = quarter_car_case(fmu_paths, stop_time=0.2)
+    package = ssp.export_ssp(base.system, tmp_path / "car.ssp", stop_time=0.2, step_size=0.001)
+    out = tmp_path / "out"
+    first = run_sweep(Sweep(BaseCase.from_ssp(package), ["quarter_car.d=800,1600"], METRICS), out,
+                      scheduler="serial", progress=False)
+    again = run_sweep(Sweep(BaseCase.from_ssp(package), ["quarter_car.d=800,1600"], METRICS), out,
+                      scheduler="serial", progress=False)
+    assert (first.executed, again.executed, again.skipped) == (2, 0, 2)
+    direct = run_sweep(Sweep(base, ["quarter_car.d=800,1600"], METRICS), scheduler="serial",
+                       progress=False)
+    pd.testing.assert_frame_equal(first.table, direct.table)

@@ -89,7 +89,9 @@ class BaseCase:
         instances = {}
         for name, spec in self.system.instances.items():
             fmu = FMUFile.open(spec.path)
-            instances[name] = {"path": str(Path(spec.path).resolve()), "guid": fmu.description.guid,
+            # the file name and GUID, not the folder: an SSP file unpacks to a new temporary
+            # folder each time it is loaded, and a resumed sweep must still match
+            instances[name] = {"fmu": Path(spec.path).name, "guid": fmu.description.guid,
                                "parameter_set": spec.parameter_set,
                                "parameters": {k: clean_value(v) for k, v in spec.parameters.items()}}
         return {"name": self.name, "instances": instances,
@@ -336,6 +338,16 @@ def local_cluster(workers: int = 2):
                         dashboard_address=":0", silence_logs=logging.ERROR)
 
 
+def _free_worker_instances(client) -> None:
+    """Free the FMU instances on every worker of a cluster about to stop."""
+    from .pool import close_process_pool
+
+    try:
+        client.run(close_process_pool)
+    except Exception:  # a worker that is gone has nothing left to free
+        pass
+
+
 def _dask(job: Job, runs: list[Run], client):
     from distributed import as_completed
 
@@ -473,6 +485,8 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, w
         finally:
             bar.close()
     finally:
+        if cluster is not None:
+            _free_worker_instances(client)
         if owned:
             client.close()
         if cluster is not None:

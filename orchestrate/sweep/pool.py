@@ -93,3 +93,14 @@ def process_pool() -> SlavePool:
         # free the instances before the interpreter shuts down, not during its finalization
         atexit.register(_PROCESS_POOL.close)
     return _PROCESS_POOL
+
+
+def close_process_pool() -> int:
+    """Free this process's idle instances (run on each worker before a local cluster stops)."""
+    global _PROCESS_POOL
+    pool, _PROCESS_POOL = _PROCESS_POOL, None
+    if pool is None:
+        return 0
+    count = len(pool)
+    pool.close()
+    return count
