@@ -130,9 +130,21 @@ def test_poles_are_roots_of_hand_polynomial_and_stable(mA, mR, cA, cR, d):
     den = [1.0, d * (mA + mR) / k, (cA * mA + cA * mR + cR * mA) / k, d * cR / k, cA * cR / k]
     char = np.poly(a.system.A)
     assert np.allclose(char, den, rtol=1e-8, atol=1e-8 * max(abs(v) for v in den))
-    if d > 1e-3:  # any positive damping gives an asymptotically stable car (a subnormal d
-        # gives real parts that round to 0)
-        assert np.all(a.poles.real < 0)
+    if d > 1e-3:  # any positive damping gives an asymptotically stable car
+        # Hurwitz test on the hand-written polynomial s^4 + a1 s^3 + a2 s^2 + a3 s + a4,
+        # in exact rational arithmetic, unlike eigenvalues of an ill-conditioned A
+        # (mass ratios up to 1e6).
+        from fractions import Fraction
+
+        fm_A, fm_R, fc_A, fc_R, fd = (Fraction(v) for v in (mA, mR, cA, cR, d))
+        fk = fm_A * fm_R
+        a1, a2 = fd * (fm_A + fm_R) / fk, (fc_A * fm_A + fc_A * fm_R + fc_R * fm_A) / fk
+        a3, a4 = fd * fc_R / fk, fc_A * fc_R / fk
+        assert min(a1, a2, a3, a4) > 0
+        assert a1 * a2 - a3 > 0
+        assert a3 * (a1 * a2 - a3) - a1**2 * a4 > 0
+        # The computed poles agree up to the rounding of the eigenvalue problem.
+        assert np.all(a.poles.real < 1e-12 * np.abs(a.poles).max())
 
 
 @pytest.mark.parametrize("kwargs, message", [
