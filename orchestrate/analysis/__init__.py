@@ -8,12 +8,22 @@ first integral, periods of small and large orbits.  :mod:`.errata` computes the
 corrections of the report; :mod:`.command` is the ``orchestrate analyze`` command.
 """
 
-from .errata import Erratum, all_errata
-from .errors import AnalysisError
-from .predator_prey import PredatorPreyAnalysis, analyze_predator_prey
-from .quarter_car import QuarterCarAnalysis, analyze_quarter_car
+import importlib
 
-__all__ = [
-    "AnalysisError", "Erratum", "PredatorPreyAnalysis", "QuarterCarAnalysis", "all_errata",
-    "analyze_predator_prey", "analyze_quarter_car",
-]
+from .errors import AnalysisError
+
+#: Public names and the module that defines each; imported on first use, so that
+#: the command line does not load python-control and scipy just to start.
+_LAZY = {
+    "Erratum": "errata", "all_errata": "errata",
+    "PredatorPreyAnalysis": "predator_prey", "analyze_predator_prey": "predator_prey",
+    "QuarterCarAnalysis": "quarter_car", "analyze_quarter_car": "quarter_car",
+}
+
+__all__ = ["AnalysisError", *_LAZY]
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -14,9 +14,19 @@
 >>> render(model, "quarter_car.gif")                     # doctest: +SKIP
 """
 
-from .animation import AnimationError, Rendered, render
+import importlib
+
 from .model import Control, ExploreError, ExplorerModel
 from .setups import SETUPS, Setup, get_setup
 
-__all__ = ["AnimationError", "Control", "ExploreError", "ExplorerModel", "Rendered", "SETUPS",
-           "Setup", "get_setup", "render"]
+#: Names whose module loads matplotlib: imported on first use, so that the
+#: command line starts fast.
+_LAZY = {"AnimationError": "animation", "Rendered": "animation", "render": "animation"}
+
+__all__ = ["Control", "ExploreError", "ExplorerModel", "SETUPS", "Setup", "get_setup", *_LAZY]
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
