@@ -82,6 +82,9 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=24)
     parser.add_argument("--stop-time", type=float, default=2.0)
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--repeat", type=int, default=3,
+                        help="rounds of serial and parallel sweeps; the best of each is reported "
+                             "(other processes on the machine only ever slow a round down)")
     args = parser.parse_args()
 
     from distributed import Client
@@ -102,23 +105,34 @@ def main() -> None:
 
     run_sweep(Sweep(base, ["quarter_car.c_A=8000:40000:2"], sweep.metrics), scheduler="serial",
               progress=False)  # warm-up: extraction, first instantiation
-    plain, plain_results = plain_loop(c_values, args.stop_time, base.step_size)
-    serial = run_sweep(sweep, scheduler="serial", progress=False)
-    check = np.array(serial.table[["rms:quarter_car.a_A", "rms:quarter_car.F_tyre"]])
-    assert np.allclose(check, np.array(plain_results), rtol=1e-9), "plain loop and sweep disagree"
+    plain, plain_results = min((plain_loop(c_values, args.stop_time, base.step_size)
+                                for _ in range(args.repeat)), key=lambda x: x[0])
 
     began = time.perf_counter()
     cluster = local_cluster(args.workers)
     client = Client(cluster, set_as_default=False)
     startup = time.perf_counter() - began
+    serial_rounds, parallel_rounds = [], []
     try:
         run_sweep(Sweep(base, ["quarter_car.c_A=8000:40000:4"], sweep.metrics), scheduler=client,
                   progress=False)  # warm the workers (import, extraction, instances)
-        parallel = run_sweep(sweep, scheduler=client, progress=False)
+        for _ in range(args.repeat):
+            serial_rounds.append(run_sweep(sweep, scheduler="serial", progress=False))
+            parallel_rounds.append(run_sweep(sweep, scheduler=client, progress=False))
     finally:
         client.close()
         cluster.close()
+    serial = min(serial_rounds, key=lambda o: o.wall_time_s)
+    parallel = min(parallel_rounds, key=lambda o: o.wall_time_s)
+    check = np.array(serial.table[["rms:quarter_car.a_A", "rms:quarter_car.F_tyre"]])
+    assert np.allclose(check, np.array(plain_results), rtol=1e-9), "plain loop and sweep disagree"
     assert parallel.table.equals(serial.table)
+    print("rounds (s): serial " + " ".join(f"{o.wall_time_s:.2f}" for o in serial_rounds)
+          + " | parallel " + " ".join(f"{o.wall_time_s:.2f}" for o in parallel_rounds))
+    busy = sum(parallel.run_wall_times)
+    print(f"parallel: mean run time in a worker {busy / len(parallel.run_wall_times) * 1e3:.1f} ms "
+          f"(serial {sum(serial.run_wall_times) / len(serial.run_wall_times) * 1e3:.1f} ms); "
+          f"worker busy time / wall time = {busy / parallel.wall_time_s:.2f} of {args.workers}")
 
     n = args.runs
     print(f"load average after: {os.getloadavg()[0]:.2f}")
