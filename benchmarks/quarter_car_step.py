@@ -300,20 +300,23 @@ def main(argv: list[str] | None = None) -> int:
             "fmpy.ssp.simulate_ssp": lambda: run_fmpy_ssp(ssp),
         }
         times = {name: [] for name in peers}
+        walls = {name: [] for name in peers}
         values: dict[str, object] = {}
         failures: dict[str, str] = {}
         for _ in range(args.repeat):  # rounds interleave the peers: load changes hit all alike
             for name, function in peers.items():
                 if name in failures:
                     continue
-                began = cpu_seconds()
+                began, wall = cpu_seconds(), time.perf_counter()
                 try:
                     values[name] = function()
                 except Exception as error:  # a peer that cannot run here is reported, not fatal
                     failures[name] = f"does not run: {type(error).__name__}: {str(error)[:70]}"
                     continue
                 times[name].append(cpu_seconds() - began)
+                walls[name].append(time.perf_counter() - wall)
     best_time = {name: min(t) if t else math.nan for name, t in times.items()}
+    best_wall = {name: min(t) if t else math.nan for name, t in walls.items()}
     result = values["orchestrate (jacobi)"]
     raw = values["raw ctypes FMI calls, no master"]
     t_ivp_grid, y_ivp = values["scipy solve_ivp, monolithic"]
@@ -333,10 +336,12 @@ def main(argv: list[str] | None = None) -> int:
     }
     t_orch = best_time["orchestrate (jacobi)"]
     print(f"quarter_car_step: h = {STEP:g} s, {STEPS} steps, all outputs recorded every step; "
-          f"CPU time, best of {args.repeat} interleaved rounds\n")
-    print(f"{'run':38s} {'us/step':>9s} {'x orchestrate':>14s}  note")
+          f"best of {args.repeat} interleaved rounds (CPU time: this process and its children, "
+          f"all threads)\n")
+    print(f"{'run':38s} {'CPU us/step':>11s} {'x orchestrate':>13s} {'wall us/step':>12s}  note")
     for name, seconds in best_time.items():
-        print(f"{name:38s} {seconds / STEPS * 1e6:9.2f} {seconds / t_orch:14.2f}  {notes.get(name, '')}")
+        print(f"{name:38s} {seconds / STEPS * 1e6:11.2f} {seconds / t_orch:13.2f} "
+              f"{best_wall[name] / STEPS * 1e6:12.2f}  {notes.get(name, '')}")
     t_raw = best_time["raw ctypes FMI calls, no master"]
     t_floor = best_time["floor: slave classes, no FMI"]
     per = 1e6 / STEPS
