@@ -13,11 +13,8 @@ of a step goes.  Run:  python benchmarks/quarter_car_step.py [--repeat 3]
 from __future__ import annotations
 
 import argparse
-import ctypes
 import math
-import os
 import resource
-import subprocess
 import sys
 import tempfile
 import time

@@ -36,7 +36,10 @@ from fmpy.fmi2 import (
 from fmpy.fmi1 import printLogMessage
 from fmpy.fmi2 import defaultCallbacks
 
+from . import pythonfmu_exit
 from .errors import FMUError, FMULoadError, LogMessage
+
+pythonfmu_exit.install()
 
 STATUS_NAMES = ("ok", "warning", "discard", "error", "fatal", "pending")
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)

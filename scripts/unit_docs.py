@@ -107,8 +107,8 @@ def render(name: str) -> str:
         "",
         "## Parameter sets",
         "",
-        f"The first set is the default (the variables' start values). "
-        f"Select one by name in orchestrate.",
+        "The first set is the default (the variables' start values). "
+        "Select one by name in orchestrate.",
         "",
     ]
     for set_name, values in spec.parameter_sets.items():

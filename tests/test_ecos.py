@@ -19,7 +19,8 @@ from orchestrate import simulate
 from orchestrate.ssp import export_ssp, load_ssp
 from ssp_helpers import pack_fixture, predator_prey_system, quarter_car_system
 
-ecospy = pytest.importorskip("ecospy")
+import ecospy  # noqa: E402,F401  (a test dependency: the Ecos engine must be here)
+from fmus.host_env import host_environment  # noqa: E402
 from orchestrate.ssp.ecos import CSV_RESOLUTION, ecos_executable, run_ecos, run_ecos_cli  # noqa: E402
 
 CASES = {
@@ -55,19 +56,10 @@ def test_ecospy_in_process_agrees_with_jacobi(ssps, name):
     assert np.ptp(ours[variables[1]]) > 0.01
 
 
-def _host_environment():
-    host_env = pytest.importorskip("fmus.host_env")
-    try:
-        return host_env.host_environment()
-    except Exception as error:  # no shared libpython on this machine
-        pytest.skip(f"no environment for a non-Python host: {error}")
-
-
 @pytest.mark.parametrize("name", list(CASES))
 def test_ecos_command_line_agrees_with_jacobi(ssps, name, tmp_path):
-    if ecos_executable() is None:
-        pytest.skip("the ecos command line is not installed")
-    environment = _host_environment()
+    assert ecos_executable() is not None, "the ecos command line of ecospy is missing"
+    environment = host_environment()
     _, step, stop, variables = CASES[name]
     ours = _orchestrate(ssps[name], step, stop, variables)
     theirs = run_ecos_cli(ssps[name], step, stop, variables, tmp_path, environment=environment)
@@ -81,8 +73,7 @@ def test_ecos_command_line_agrees_with_jacobi(ssps, name, tmp_path):
 def test_ecos_command_line_needs_libpython_preloaded(ssps, tmp_path):
     """Without LD_PRELOAD the non-Python host cannot run a pythonfmu FMU (it crashes)."""
     executable = ecos_executable()
-    if executable is None or os.name == "nt":
-        pytest.skip("the ecos command line is not installed, or this is Windows (no LD_PRELOAD)")
+    assert executable is not None, "the ecos command line of ecospy is missing"
     environment = {k: v for k, v in os.environ.items() if k != "LD_PRELOAD"}
     completed = subprocess.run([str(executable), "simulate", "--path", str(ssps["predator_prey"]),
                                 "--stepSize", "0.01", "--stopTime", "0.05", "--noCsv",

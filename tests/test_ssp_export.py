@@ -148,7 +148,6 @@ def _run(argv):
 
 
 def test_export_ssp_command(fmu_paths, tmp_path, capsys):
-    pytest.importorskip("orchestrate.scenarios")
     target = tmp_path / "quarter_car_step.ssp"
     assert _run(["export-ssp", "quarter_car_step", "-o", str(target)]) == 0
     assert validate_ssp(target, schema_dir()) == []
@@ -164,7 +163,6 @@ def test_export_ssp_command(fmu_paths, tmp_path, capsys):
     (["export-ssp", "predator_prey", "-o", "x.csv"], "must end in .ssp"),
 ])
 def test_export_ssp_command_bad_input(fmu_paths, tmp_path, capsys, monkeypatch, argv, message):
-    pytest.importorskip("orchestrate.scenarios")
     monkeypatch.chdir(tmp_path)
     assert _run(argv) == 2
     err = capsys.readouterr().err
@@ -173,7 +171,6 @@ def test_export_ssp_command_bad_input(fmu_paths, tmp_path, capsys, monkeypatch, 
 
 
 def test_host_env_command(capsys):
-    pytest.importorskip("fmus.host_env")
     assert _run(["host-env"]) == 0
     out = capsys.readouterr().out
     assert "export LD_PRELOAD=" in out and "libpython" in out and "export PYTHONHOME=" in out
@@ -193,7 +190,6 @@ def test_errors_are_orchestrate_errors():
 
 
 def test_export_ssp_command_all_cases(fmu_paths, tmp_path, capsys):
-    pytest.importorskip("orchestrate.scenarios")
     from orchestrate.scenarios import get_scenario
 
     names = [c.name for c in get_scenario("fishing_continuous").cases()]

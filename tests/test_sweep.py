@@ -211,7 +211,7 @@ def test_cli_serial_sweep_writes_the_table(fmu_paths, tmp_path, capsys):
 
 
 def test_sweep_of_an_ssp_file_resumes_across_loads(fmu_paths, tmp_path):
-    ssp = pytest.importorskip("orchestrate.ssp")
+    from orchestrate import ssp
     base = quarter_car_case(fmu_paths, stop_time=0.2)
     package = ssp.export_ssp(base.system, tmp_path / "car.ssp", stop_time=0.2, step_size=0.001)
     out = tmp_path / "out"

@@ -169,7 +169,7 @@ class _Loader:
                 if fixed is not None and step is None:
                     step = real(fixed, "baseStepSize", where)
                 elif fixed is None:
-                    self.ignore(f"ssd:DefaultExperiment: OSP annotation without "
+                    self.ignore("ssd:DefaultExperiment: OSP annotation without "
                                 "osp:FixedStepAlgorithm was ignored")
             elif kind in UNHONOURED_ANNOTATIONS:
                 raise UnsupportedSSPError(

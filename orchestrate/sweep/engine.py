@@ -29,9 +29,8 @@ from typing import Callable
 from ..errors import OrchestrateError
 from ..execution import Execution
 from ..fmu import FMUFile
-from ..results import Result
 from ..structure import System
-from .metrics import Metric, as_metric
+from .metrics import as_metric
 from .params import Axis, ParameterError, as_axis, check_axes, grid, random_sample
 from .pool import process_pool
 from .store import SweepError, SweepStore, clean_value
