@@ -47,8 +47,9 @@ def _experiment_defaults(fmus: dict[str, FMUFile], start_time, stop_time, step_s
 
 def _recorded_variables(system: System, fmus: dict[str, FMUFile],
                         variables: list[str] | None) -> dict[str, list[str]]:
-    if variables is None:
-        return {n: fmus[n].names("output") for n in system.instances}
+    if variables is None:  # every output that has a number type
+        return {n: [v for v in fmus[n].names("output") if fmus[n].variables[v].type != "String"]
+                for n in system.instances}
     recorded: dict[str, list[str]] = {}
     problems = []
     for ref in variables:
@@ -113,6 +114,7 @@ class Execution:
                                        f"state, which {', '.join(lacking)} cannot do: choose "
                                        "jacobi, gauss_seidel or breakpoints")
         self.recorded = _recorded_variables(system, self.fmus, variables)
+        self.requested = list(variables) if variables else None
         self.recorder = Recorder(self.recorded, output_interval)
         self.observers = [self.recorder, ProgressBar(progress)]
         self.slaves: dict[str, Slave] = {}
@@ -181,8 +183,13 @@ class Execution:
 
             return Result(np.zeros(0), [], np.zeros((0, 0)), status=status, message=message)
         times, values = self.recorder.data()
+        # The recorder groups columns by instance and type for speed; a result lists
+        # them as requested (or in each FMU's model-description order).
+        wanted = self.requested or [f"{i}.{n}" for i, names in self.recorded.items() for n in names]
+        columns = list(dict.fromkeys(c for c in wanted if c in self.recorder.columns))
+        values = values[:, [self.recorder.columns.index(c) for c in columns]]
         units = {}
-        for column in self.recorder.columns:
+        for column in columns:
             instance, _, name = column.partition(".")
             unit = self.fmus[instance].variables[name].unit
             if unit:
@@ -194,7 +201,7 @@ class Execution:
             "wall_time_s": wallclock.perf_counter() - began,
             "instances": {n: str(Path(s.path)) for n, s in self.system.instances.items()},
         }
-        return Result(times, list(self.recorder.columns), values, units, status, message, info)
+        return Result(times, columns, values, units, status, message, info)
 
     def close(self) -> None:
         """Terminate and free every instance (safe to call more than once)."""

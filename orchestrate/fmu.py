@@ -12,6 +12,7 @@ from __future__ import annotations
 import atexit
 import ctypes
 import itertools
+import sys
 import weakref
 import shutil
 import tempfile
@@ -185,6 +186,16 @@ def _install_proxy(callbacks: fmi2CallbackFunctions) -> None:
     addLoggerProxy(ctypes.byref(callbacks))
 
 
+def _drop_repeated_path_entries() -> None:
+    """Remove repeated entries of ``sys.path`` (keeping the first of each).
+
+    pythonfmu inserts its FMU's resources folder in ``sys.path`` at every
+    fmi2Instantiate, so a long study would make ``sys.path`` grow by one entry a run.
+    """
+    if len(sys.path) != len(set(sys.path)):
+        sys.path[:] = list(dict.fromkeys(sys.path))
+
+
 class Channel:
     """Prepared transfer of a fixed list of variables of one type to or from a slave.
 
@@ -252,6 +263,8 @@ class Slave:
             self._fmu2.instantiate(callbacks=callbacks, loggingOn=True)
         except Exception:
             raise FMUError(name, "fmi2Instantiate", 0.0, "failed", self.messages) from None
+        finally:
+            _drop_repeated_path_entries()
         self.component = self._fmu2.component
         #: The raw fmi2DoStep(component, t, h, noSetFMUStatePriorToCurrentPoint).
         self.do_step_function = self.dll.fmi2DoStep

@@ -177,3 +177,22 @@ def test_a_scenario_whose_write_fails_leaves_no_csv(fmu_paths, tmp_path, monkeyp
     with pytest.raises(OSError):
         run_scenario("predator_prey", tmp_path, progress=False, figures=False)
     assert [p.name for p in tmp_path.iterdir()] == []
+
+
+def test_columns_come_in_the_requested_order_and_sys_path_does_not_grow(fmu_paths):
+    import sys
+
+    from orchestrate import System, simulate
+
+    system = System()
+    system.add("road_profile", fmu_paths["road_profile"])
+    system.add("quarter_car", fmu_paths["quarter_car"], parameter_set="report")
+    system.connect("road_profile.y_S", "quarter_car.y_S")
+    wanted = ["quarter_car.y_R", "road_profile.y_S", "quarter_car.F_tyre", "road_profile.t_next"]
+    simulate(system, 0.01, 0.001, variables=wanted, progress=False)
+    entries = len(sys.path)
+    result = simulate(system, 0.01, 0.001, variables=wanted, progress=False)
+    assert result.columns == wanted
+    assert len(sys.path) == entries
+    everything = simulate(system, 0.01, 0.001, progress=False)
+    assert everything.columns[:3] == ["road_profile.y_S", "road_profile.dy_S", "road_profile.t_next"]
