@@ -24,6 +24,7 @@ from pathlib import Path
 from xml.etree import ElementTree
 
 from . import FMU_DIR, UNITS
+from . import shim
 from .runtime.fmi_slave import build_guid
 
 RUNTIME_DIR = Path(__file__).resolve().parent / "runtime"
@@ -59,6 +60,8 @@ def source_hash(name: str, runtime_dir: Path = RUNTIME_DIR) -> str:
     digest.update(_entry_point(name, "PACKAGE").encode() + b"\0")
     for path in sorted(runtime_dir.glob("*.py")):
         digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    if shim.available():  # the Linux front end is part of the FMU where it can be built
+        digest.update(shim.SOURCE.read_bytes())
     return digest.hexdigest()[:12]
 
 
@@ -184,6 +187,8 @@ def build_unit(name: str, out_dir: Path = FMU_DIR, force: bool = False,
             partial = out_dir / f".{name}.partial.fmu"
             FmuBuilder.build_FMU(script, dest=partial, project_files=[temp_dir / package],
                                  documentation_folder=docs)
+            if shim.available():
+                shim.install_shim(partial, name)
             os.replace(partial, target)
         except BuildError:
             raise

@@ -140,13 +140,20 @@ class UnitInstance:
 
     # -- life cycle -------------------------------------------------------------
     def initialize(self, start_time: float = 0.0, stop_time: float | None = None,
-                   **parameters: object) -> None:
-        """setupExperiment, enterInitializationMode, set parameters, exitInitializationMode."""
+                   **parameters: object) -> int:
+        """setupExperiment, enterInitializationMode, set parameters, exitInitializationMode.
+
+        Returns the status of fmi2ExitInitializationMode instead of raising.
+        """
         self.fmu.setupExperiment(startTime=start_time, stopTime=stop_time)
         self.fmu.enterInitializationMode()
         if parameters:
             self.set(**parameters)
-        self.fmu.exitInitializationMode()
+        try:
+            self.fmu.exitInitializationMode()
+        except FMICallException as error:
+            return error.status
+        return fmi2OK
 
     def step(self, t: float, h: float) -> int:
         """fmi2DoStep from t over h; return the FMI status instead of raising."""

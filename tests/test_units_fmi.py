@@ -27,6 +27,7 @@ from fmus.build import build_unit
 
 ROOT = Path(__file__).resolve().parents[1]
 FMI_DISCARD = 2
+FMI_ERROR = 3
 
 
 # -- model description ------------------------------------------------------------------
@@ -205,22 +206,23 @@ BAD_PARAMETERS = [
 def test_bad_parameter_is_refused_then_instance_is_freed(open_unit, tmp_path, name, parameters, words):
     parameters = {k: (_malformed(tmp_path) if v == "MALFORMED" else v) for k, v in parameters.items()}
     unit = open_unit(name, instance_name="bad")
-    unit.initialize(**parameters)  # returns fmi2OK: pythonfmu 0.7 cannot return fmi2Error here
+    # fmi2Error: the FMU's Linux front end (fmus/shim) turns the logged error into the status
+    assert unit.initialize(**parameters) == FMI_ERROR
     errors = unit.messages_with("error")
     assert len(errors) >= 1, unit.messages
     assert all(word in errors[0] for word in words), errors[0]
     assert set(unit.log_instance_names) == {"bad"}  # the logger is told which instance
-    assert unit.step(0.0, 0.01) == FMI_DISCARD
+    assert unit.step(0.0, 0.01) == FMI_ERROR
     assert unit.terminated()
     assert "refused" in unit.messages_with("error")[-1]
-    assert unit.step(0.0, 0.01) == FMI_DISCARD  # still refuses, no crash
+    assert unit.step(0.0, 0.01) == FMI_ERROR  # still refuses, no crash
     unit.free()  # fmi2Terminate + fmi2FreeInstance after the failure
 
 
 def test_reset_after_refusal_then_good_parameters_simulate_normally(open_unit):
     unit = open_unit("quarter_car")
-    unit.initialize(m_R=-1.0)
-    assert unit.step(0.0, 0.1) == FMI_DISCARD
+    assert unit.initialize(m_R=-1.0) == FMI_ERROR
+    assert unit.step(0.0, 0.1) == FMI_ERROR
     unit.fmu.reset()
     unit.initialize(c_R=40000.0)
     unit.set(y_S=0.1)

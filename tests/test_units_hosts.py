@@ -155,9 +155,18 @@ def test_ecos_runs_road_and_car_from_an_ssp(ecos, fmu_paths, tmp_path):
 
 
 def test_ecos_without_the_host_environment_cannot_load_the_fmu(ecos, fmu_paths, tmp_path):
-    """Why host_env exists: without libpython preloaded the host fails (here it crashes)."""
+    """Why host_env exists: without libpython preloaded the FMU cannot be instantiated.
+
+    fmi2Instantiate returns NULL with an fmi2Fatal message that names the cause and
+    the fix (ecos prints FMU messages at debug level; it then goes on with the
+    failed instance and writes zeros, which is its own doing).
+    """
     clean = {k: v for k, v in os.environ.items()
              if k not in ("LD_PRELOAD", "PYTHONHOME", "PYTHONPATH")}
-    run = run_ecos(ecos, fmu_paths["quarter_car"], tmp_path, stop=0.1, step=0.01, env=clean)
-    assert run.returncode != 0
-    assert not (tmp_path / "quarter_car.csv").exists()
+    run = subprocess.run([str(ecos), "simulate", "--path", str(fmu_paths["quarter_car"]),
+                          "--stopTime", "0.1", "--stepSize", "0.01", "--noParallel",
+                          "--logLevel", "debug"],
+                         cwd=tmp_path, env=clean, capture_output=True, text=True, timeout=120)
+    output = run.stdout + run.stderr
+    assert "fmi2Fatal cannot load the pythonfmu binary" in output
+    assert "undefined symbol" in output and "orchestrate host-env" in output

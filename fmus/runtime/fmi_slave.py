@@ -7,11 +7,12 @@ restores the full model state, and turns every failure into a logged message
 and an FMI status instead of a Python exception.
 
 pythonfmu 0.7 maps any Python exception to fmi2Fatal and cannot return fmi2Error
-from fmi2ExitInitializationMode.  So parameters that fail their checks are
-reported with log messages of status fmi2Error in fmi2ExitInitializationMode,
-and the instance then refuses to step: every fmi2DoStep returns fmi2Discard with
-``fmi2Terminated`` set, repeating the reason.  The instance stays usable: it can
-be reset, re-parameterized or freed.
+itself.  So parameters that fail their checks are reported with log messages of
+status fmi2Error in fmi2ExitInitializationMode, and the instance then refuses to
+step, repeating the reason.  The FMU's Linux front end (``fmus/shim``) turns a call
+that logged an error into fmi2Error; pythonfmu's own binary (Windows) returns
+fmi2OK and then fmi2Discard with ``fmi2Terminated`` set.  The instance stays
+usable: it can be reset, re-parameterized or freed.
 """
 
 from __future__ import annotations
