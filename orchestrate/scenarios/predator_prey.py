@@ -18,6 +18,7 @@ from . import Case, Scenario
 FISHING_RATES = ((0.01, 0.01), (0.1, 0.1), (0.1, 0.0), (0.0, 0.1))
 LONG_RUN = 600.0  # months
 LONG_STEP = 0.1  # month
+WINDOW = (100.0, 150.0)  # the report's fishing window [month]
 
 
 def fishing_system(fishing: dict[str, object], model: dict[str, object] | None = None,
@@ -64,7 +65,7 @@ def _continuous_cases() -> list[Case]:
 
 
 def _window_cases() -> list[Case]:
-    return _fishing_cases({"kind": "window", "value": 1.0, "t_start": 100.0, "t_end": 150.0})
+    return _fishing_cases({"kind": "window", "value": 1.0, "t_start": WINDOW[0], "t_end": WINDOW[1]})
 
 
 def _populations(ax, result: Result, title: str) -> None:
@@ -155,9 +156,12 @@ def draw_steady(results: dict[str, Result], directory: Path, stem: str) -> list[
     return [save_figure(fig, directory / f"{stem}_populations.png")]
 
 
-def _grid(results: dict[str, Result], path: Path, title: str) -> Path:
+def _grid(results: dict[str, Result], path: Path, title: str,
+          window: tuple[float, float] | None = None) -> Path:
     fig, axes = new_figure(2, 2, (12.0, 8.0))
     for ax, (v1, v2) in zip(axes.flat, FISHING_RATES):
+        if window is not None:
+            ax.axvspan(*window, color=COLORS["u"], alpha=0.15, label="fishing window")
         _populations(ax, results[_case_name(v1, v2)], f"v1 = {v1:g}, v2 = {v2:g}")
     fig.suptitle(title)
     return save_figure(fig, path)
@@ -181,7 +185,8 @@ def draw_window(results: dict[str, Result], directory: Path, stem: str) -> list[
     ax.legend()
     files = [save_figure(fig, directory / f"{stem}_input.png")]
     files.append(_grid(results, directory / f"{stem}_grid.png",
-                       "Fishing u = 1 on [100, 150) months, from the equilibrium (3, 1.4)"))
+                       "Fishing u = 1 on [100, 150) months, from the equilibrium (3, 1.4)",
+                       window=WINDOW))
     return files
 
 
