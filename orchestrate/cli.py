@@ -146,6 +146,9 @@ def main(argv: list[str] | None = None) -> int:
     except (OrchestrateError, KeyError, ValueError) as error:
         message = error.args[0] if isinstance(error, KeyError) and error.args else str(error)
         return _fail(args.command, str(message))
+    except OSError as error:  # an output folder that cannot be written, a file that cannot be read
+        where = f" {error.filename}" if error.filename else ""
+        return _fail(args.command, f"cannot use{where}: {error.strerror or error}")
     except KeyboardInterrupt:
         return _fail(args.command, "interrupted", status=130)
 

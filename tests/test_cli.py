@@ -139,3 +139,12 @@ def test_bad_input_exits_2_with_a_message(fmu_paths, tmp_path, capsys, case):
     assert len(lines) <= 8  # short: at most argparse's usage, then the error
     assert any(line.startswith("orchestrate") and "error: " in line for line in lines)
     assert not out.exists() or not list(out.iterdir())  # nothing written
+
+
+def test_an_output_folder_that_cannot_be_made_is_a_clear_error(fmu_paths, tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    status = cli.main(["run", "quarter_car_step", "-o", str(blocker / "results"), "--stop", "0.01"])
+    assert status == 2
+    err = capsys.readouterr().err
+    assert "orchestrate run: error: cannot use" in err and "Traceback" not in err
