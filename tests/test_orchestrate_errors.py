@@ -1,24 +1,28 @@
 """Errors a user meets: every validation problem at once, missing and unusable FMU files,
 an FMU that fails mid-run, an FMU that ends the run the FMI way, refused parameters.
 
-The broken FMU files are in tests/data (see tests/data/make_broken_fmus.py); the FMU
+The broken FMU files are written by tests/broken_fmus.py; the FMU
 that fails mid-run is built here from a copy of the runtime whose fmi2DoStep logs an
 error and raises from t = 2 s on.
 """
 
 from __future__ import annotations
 
+import atexit
 import shutil
+import tempfile
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from broken_fmus import write_broken_fmus
 from fmus import fmu_path
 from fmus.build import RUNTIME_DIR, build_unit
 from orchestrate import FMUError, Problem, System, ValidationError, simulate
 
-DATA = Path(__file__).resolve().parent / "data"
+DATA = write_broken_fmus(Path(tempfile.mkdtemp(prefix="broken_fmus_")))
+atexit.register(shutil.rmtree, DATA, True)
 FAIL_AT = 2.0  # s
 
 

@@ -1,4 +1,4 @@
-"""Write the deliberately broken FMU files of tests/data (run once; the files are committed).
+"""Deliberately broken FMU files for the tests, written into a folder at test time.
 
 ``fmi1_cosimulation.fmu``
     A zip whose modelDescription.xml is FMI 1.0 (Co-Simulation stand-alone).
@@ -9,16 +9,12 @@
 
 Each has one Real output ``y`` [m] and one Real input ``u`` [m], so a connection to
 it is well formed and only the file itself is at fault.
-
-    python tests/data/make_broken_fmus.py
 """
 
 from __future__ import annotations
 
 import zipfile
 from pathlib import Path
-
-HERE = Path(__file__).resolve().parent
 
 FMI1 = """<?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="1.0" modelName="old_unit" modelIdentifier="old_unit"
@@ -64,11 +60,10 @@ def _zip(path: Path, text: str) -> None:
         archive.writestr(info, text)
 
 
-def main() -> None:
-    _zip(HERE / "fmi1_cosimulation.fmu", FMI1)
-    _zip(HERE / "model_exchange_only.fmu", ME_ONLY)
-    (HERE / "not_a_zip.fmu").write_text("this is a text file, not an FMU\n", encoding="utf-8")
-
-
-if __name__ == "__main__":
-    main()
+def write_broken_fmus(directory: Path) -> Path:
+    """Write the three broken files into ``directory``; return it."""
+    directory.mkdir(parents=True, exist_ok=True)
+    _zip(directory / "fmi1_cosimulation.fmu", FMI1)
+    _zip(directory / "model_exchange_only.fmu", ME_ONLY)
+    (directory / "not_a_zip.fmu").write_text("this is a text file, not an FMU\n", encoding="utf-8")
+    return directory
