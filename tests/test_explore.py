@@ -26,6 +26,7 @@ from orchestrate.explore import animation as explore_animation  # noqa: E402
 from orchestrate.explore.setups import SETUPS  # noqa: E402
 from orchestrate.explore.view import ExplorerView  # noqa: E402
 from orchestrate.scenarios import get_scenario  # noqa: E402
+from orchestrate.scenarios.quarter_car import road_and_car  # noqa: E402
 
 
 @pytest.fixture(autouse=True)
@@ -34,13 +35,7 @@ def _built(fmu_paths):
 
 
 def car_system(road: dict, car: dict | None = None, parameter_set: str = "report") -> System:
-    system = System()
-    system.add("road_profile", fmu_path("road_profile"), parameters=road)
-    system.add("quarter_car", fmu_path("quarter_car"), parameters=car or {},
-               parameter_set=parameter_set)
-    system.connect("road_profile.y_S", "quarter_car.y_S")
-    system.connect("road_profile.dy_S", "quarter_car.dy_S")
-    return system
+    return road_and_car(road, parameter_set, car)
 
 
 def fishing_system(fishing: dict, model: dict | None = None) -> System:
