@@ -61,7 +61,7 @@ def source_hash(name: str, runtime_dir: Path = RUNTIME_DIR) -> str:
     for path in sorted(runtime_dir.glob("*.py")):
         digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
     if shim.available():  # the Linux front end is part of the FMU where it can be built
-        digest.update(shim.SOURCE.read_bytes())
+        digest.update(shim.SOURCE.read_bytes() + "\0".join(shim.libpython()).encode())
     return digest.hexdigest()[:12]
 
 

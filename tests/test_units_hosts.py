@@ -154,19 +154,39 @@ def test_ecos_runs_road_and_car_from_an_ssp(ecos, fmu_paths, tmp_path):
     assert np.max(np.abs(data["quarter_car::y_R[REAL]"] - y)) <= CSV_RESOLUTION + 1e-9
 
 
-def test_ecos_without_the_host_environment_cannot_load_the_fmu(ecos, fmu_paths, tmp_path):
-    """Why host_env exists: without libpython preloaded the FMU cannot be instantiated.
-
-    fmi2Instantiate returns NULL with an fmi2Fatal message that names the cause and
-    the fix (ecos prints FMU messages at debug level; it then goes on with the
-    failed instance and writes zeros, which is its own doing).
-    """
+def _ecos_without_environment(ecos: Path, fmu: Path, cwd: Path, stop: float = 0.1,
+                              extra: dict[str, str] | None = None) -> subprocess.CompletedProcess:
     clean = {k: v for k, v in os.environ.items()
              if k not in ("LD_PRELOAD", "PYTHONHOME", "PYTHONPATH")}
-    run = subprocess.run([str(ecos), "simulate", "--path", str(fmu_paths["quarter_car"]),
-                          "--stopTime", "0.1", "--stepSize", "0.01", "--noParallel",
-                          "--logLevel", "debug"],
-                         cwd=tmp_path, env=clean, capture_output=True, text=True, timeout=120)
+    return subprocess.run([str(ecos), "simulate", "--path", str(fmu), "--stopTime", str(stop),
+                           "--stepSize", "0.01", "--noParallel", "--logLevel", "debug"],
+                          cwd=cwd, env={**clean, **(extra or {})}, capture_output=True, text=True,
+                          timeout=120)
+
+
+def test_ecos_runs_the_fmu_without_any_environment(ecos, fmu_paths, tmp_path):
+    """The FMU's Linux front end loads the building Python's libpython when the host has none."""
+    run = _ecos_without_environment(ecos, fmu_paths["quarter_car"], tmp_path, stop=2.0,
+                                    extra={"PYTHONFMU_LIBPYTHON": "/nonexistent/libpython.so"})
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+    with open(tmp_path / "quarter_car.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle, skipinitialspace=True))
+    # unconnected y_S starts at 0.1 m: the step response settles at c_R/(c_A+c_R) of it
+    assert float(rows[-1]["instance::y_R[REAL]"]) == pytest.approx(0.1 * 20000 / 22000, abs=1e-6)
+
+
+def test_without_a_libpython_to_load_the_fmu_says_how_to_fix_it(ecos, tmp_path, monkeypatch):
+    """fmi2Instantiate returns NULL with an fmi2Fatal message naming the cause and the fix.
+
+    (ecos prints FMU messages at debug level, then goes on with the failed instance and
+    writes zeros, which is its own doing.)
+    """
+    from fmus import shim
+    from fmus.build import build_unit
+
+    monkeypatch.setattr(shim, "libpython", lambda: ("/nonexistent/libpython3.so", "libpython-none.so"))
+    fmu = build_unit("quarter_car", tmp_path / "out", force=True).path
+    run = _ecos_without_environment(ecos, fmu, tmp_path)
     output = run.stdout + run.stderr
     assert "fmi2Fatal cannot load the pythonfmu binary" in output
     assert "undefined symbol" in output and "orchestrate host-env" in output

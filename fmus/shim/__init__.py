@@ -32,14 +32,28 @@ def available() -> bool:
     return sys.platform.startswith("linux") and compiler() is not None
 
 
+def libpython() -> tuple[str, str]:
+    """Path and file name of the building interpreter's shared libpython ("" if it has none)."""
+    import sysconfig
+
+    name = sysconfig.get_config_var("INSTSONAME") or sysconfig.get_config_var("LDLIBRARY") or ""
+    folder = sysconfig.get_config_var("LIBDIR") or ""
+    if not name.endswith((".so", ".so.1.0")) and ".so." not in name:
+        return "", ""
+    path = Path(folder) / name
+    return (str(path) if path.is_file() else ""), name
+
+
 def compile_shim(model_identifier: str, output: Path) -> Path:
     """Compile the front end for ``model_identifier`` into ``output``."""
     cc = compiler()
     if cc is None:
         raise ShimError("no C compiler (cc or gcc) on PATH")
+    path, name = libpython()
     command = [cc, "-shared", "-fPIC", "-O2", "-fvisibility=hidden",
-               f'-DCORE_LIBRARY="{model_identifier}_pythonfmu.so"', str(SOURCE), "-o", str(output),
-               "-ldl"]
+               f'-DCORE_LIBRARY="{model_identifier}_pythonfmu.so"',
+               f'-DLIBPYTHON_PATH="{path}"', f'-DLIBPYTHON_NAME="{name}"',
+               str(SOURCE), "-o", str(output), "-ldl"]
     completed = subprocess.run(command, capture_output=True, text=True)
     if completed.returncode != 0:
         raise ShimError(f"`{' '.join(command)}` failed:\n{completed.stderr[-2000:]}")

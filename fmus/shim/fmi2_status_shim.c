@@ -20,6 +20,11 @@
  *  4. Exit.  pythonfmu releases a static interpreter state twice at process
  *     exit (a use after free).  An atexit handler registered after the core is
  *     loaded releases it once, before the two faulty releases run.
+ *
+ * And a host that has no libpython loaded (a C or C++ tool) gets one: when the
+ * core cannot be loaded for undefined symbols, the library named by the
+ * environment variable PYTHONFMU_LIBPYTHON, else the libpython of the Python
+ * that built the FMU (by path, then by name), is loaded globally first.
  */
 
 #define _GNU_SOURCE
@@ -32,6 +37,12 @@
 
 #ifndef CORE_LIBRARY
 #error "compile with -DCORE_LIBRARY=\"<modelIdentifier>_pythonfmu.so\""
+#endif
+#ifndef LIBPYTHON_PATH /* the libpython of the Python that built the FMU */
+#define LIBPYTHON_PATH ""
+#endif
+#ifndef LIBPYTHON_NAME /* its file name, found on the loader's search path */
+#define LIBPYTHON_NAME ""
 #endif
 
 typedef void *fmi2Component;
@@ -92,6 +103,15 @@ static void *core_function(const char *name)
         snprintf(folder, sizeof folder, "%s", dirname(path));
         snprintf(path, sizeof path, "%s/%s", folder, CORE_LIBRARY);
         core = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+        if (!core && strstr(dlerror(), "undefined symbol")) {
+            /* A host without libpython: load one globally, then the core again. */
+            const char *candidates[] = {getenv("PYTHONFMU_LIBPYTHON"), LIBPYTHON_PATH, LIBPYTHON_NAME};
+            for (size_t i = 0; !core && i < sizeof candidates / sizeof *candidates; i++) {
+                if (candidates[i] && *candidates[i] && dlopen(candidates[i], RTLD_NOW | RTLD_GLOBAL))
+                    core = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+            }
+            if (!core) dlopen(path, RTLD_NOW | RTLD_LOCAL); /* leave its error for the message */
+        }
         if (!core) return NULL;
         atexit(release_core_state); /* after the core's own exit handlers: runs before them */
     }
