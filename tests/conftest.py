@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import ctypes
 import math
+import os
 import sys
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -43,6 +44,14 @@ if str(ROOT) not in sys.path:
 
 from fmus import UNITS, fmu_path  # noqa: E402
 from fmus.build import build_unit  # noqa: E402
+
+# Property-based tests explore new examples on developers' machines and replay the same
+# examples in CI (CI=true), so that a green CI run is reproducible.
+from hypothesis import settings  # noqa: E402
+
+settings.register_profile("ci", derandomize=True, print_blob=True)
+if os.environ.get("CI"):
+    settings.load_profile("ci")
 
 #: FMI status names by value.
 STATUS_NAMES = ("ok", "warning", "discard", "error", "fatal", "pending")
