@@ -75,6 +75,18 @@ def analytic_y_R(t: np.ndarray) -> np.ndarray:
     return 0.1 * c_R / c * (unit_step(t - 1.0) - unit_step(t - 4.0))
 
 
+def set_start_values(setters, references: dict[str, int], values: dict[str, object]) -> None:
+    """Set ``values`` through typed setters ``(set_real, set_boolean, set_string)``."""
+    set_real, set_boolean, set_string = setters
+    for key, value in values.items():
+        if isinstance(value, bool):
+            set_boolean([references[key]], [value])
+        elif isinstance(value, str):
+            set_string([references[key]], [value])
+        else:
+            set_real([references[key]], [float(value)])
+
+
 # -- the runs ------------------------------------------------------------------------
 def run_orchestrate():
     case = get_scenario("quarter_car_step").cases()[0]
@@ -145,13 +157,7 @@ def run_fmpy_loop():
         s = FMU2Slave(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=name, instanceName=name)
         s.instantiate()
         s.setupExperiment(startTime=0.0, stopTime=STOP)
-        for key, value in values.items():
-            if isinstance(value, bool):
-                s.setBoolean([vrs[key]], [value])
-            elif isinstance(value, str):
-                s.setString([vrs[key]], [value])
-            else:
-                s.setReal([vrs[key]], [float(value)])
+        set_start_values((s.setReal, s.setBoolean, s.setString), vrs, values)
         s.enterInitializationMode()
         s.exitInitializationMode()
         slaves[name] = (s, vrs)
@@ -185,13 +191,7 @@ def run_floor():
     index_c = {v.name: i for i, v in enumerate(spec_c.variables)}
     for slave, index, values in ((road, index_r, ROAD), (car, index_c, qc.PARAMETER_SETS["report"])):
         slave.setup_experiment(0.0)
-        for key, value in values.items():
-            if isinstance(value, bool):
-                slave.set_boolean([index[key]], [value])
-            elif isinstance(value, str):
-                slave.set_string([index[key]], [value])
-            else:
-                slave.set_real([index[key]], [float(value)])
+        set_start_values((slave.set_real, slave.set_boolean, slave.set_string), index, values)
         slave.enter_initialization_mode()
         slave.exit_initialization_mode()
     road_out = [index_r[k] for k in ROAD_OUTPUTS]

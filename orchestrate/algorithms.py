@@ -83,10 +83,6 @@ class MasterAlgorithm:
         # The raw fmi2DoStep of each port, prepared once for the stepping loop.
         self._steppers = [(p.slave.do_step_function, p.slave.component, p) for p in ports]
 
-    def grid_point(self, n: int) -> float:
-        """Time of grid point n: ``t0 + n h``."""
-        return self.start_time + n * self.step_size
-
     def advance(self, t: float, t_limit: float) -> float:
         """Advance every instance from t, never beyond t_limit; return the time reached."""
         raise NotImplementedError

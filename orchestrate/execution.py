@@ -24,21 +24,22 @@ from .results import Result
 from .structure import System, coerce_value
 
 
+def _from_fmus(fmus: dict[str, FMUFile], attribute: str, pick, what: str) -> float:
+    """``pick`` (min or max) of a DefaultExperiment attribute over the FMUs that state it."""
+    values = [getattr(f, attribute) for f in fmus.values() if getattr(f, attribute) is not None]
+    if not values:
+        raise OrchestrateError(f"no {what} given and no FMU has a DefaultExperiment {what}: "
+                               f"pass {what.replace(' ', '_')}")
+    return pick(values)
+
+
 def _experiment_defaults(fmus: dict[str, FMUFile], start_time, stop_time, step_size):
     if start_time is None:
         start_time = next((f.default_start for f in fmus.values()), 0.0)
     if stop_time is None:
-        stops = [f.default_stop for f in fmus.values() if f.default_stop is not None]
-        if not stops:
-            raise OrchestrateError("no stop time given and no FMU has a DefaultExperiment stopTime: "
-                                   "pass stop_time")
-        stop_time = max(stops)
+        stop_time = _from_fmus(fmus, "default_stop", max, "stop time")
     if step_size is None:
-        steps = [f.default_step for f in fmus.values() if f.default_step is not None]
-        if not steps:
-            raise OrchestrateError("no step size given and no FMU has a DefaultExperiment stepSize: "
-                                   "pass step_size")
-        step_size = min(steps)
+        step_size = _from_fmus(fmus, "default_step", min, "step size")
     if not (math.isfinite(start_time) and math.isfinite(stop_time) and stop_time > start_time):
         raise OrchestrateError(f"stop time {stop_time!r} must be a number greater than the start "
                                f"time {start_time!r}")

@@ -31,7 +31,6 @@ from fmpy.fmi2 import (
     fmi2Integer,
     fmi2Real,
     fmi2Terminated,
-    fmi2True,
     fmi2ValueReference,
 )
 from fmpy.fmi1 import printLogMessage
@@ -218,13 +217,6 @@ class Channel:
         #: The prepared raw call: (function, component, vrs, n, values, channel).
         self.call = (self._function, slave.component, self.vrs, n, self.values, self)
 
-    def transfer(self) -> None:
-        """Get (or set) all values in one FMI call; raise FMUError on a bad status."""
-        if self.size:
-            status = self._function(self.slave.component, self.vrs, self.size, self.values)
-            if status > WARNING:
-                self.failed(status)
-
     def failed(self, status: int) -> None:
         """Raise the FMUError of this channel's call having returned ``status``."""
         self.slave.fail(self._call, status)
@@ -268,7 +260,6 @@ class Slave:
         self.component = self._fmu2.component
         #: The raw fmi2DoStep(component, t, h, noSetFMUStatePriorToCurrentPoint).
         self.do_step_function = self.dll.fmi2DoStep
-        self._state = fmi2FMUstate()
         self._terminated = fmi2Boolean()
 
     def log(self, instance: bytes, status: int, category: bytes, message: bytes) -> None:
@@ -379,14 +370,6 @@ class Slave:
         return Channel(self, names, type_name, direction)
 
     # -- stepping ---------------------------------------------------------------
-    def do_step(self, t: float, h: float) -> int:
-        """fmi2DoStep from t over h; returns the status (discard is left to the caller)."""
-        self.time = t
-        status = self.do_step_function(self.component, t, h, fmi2True)
-        if status > DISCARD:
-            self.fail("fmi2DoStep", status)
-        return status
-
     def terminated(self) -> bool:
         """fmi2GetBooleanStatus(fmi2Terminated): the FMU asks to end the simulation."""
         status = self.dll.fmi2GetBooleanStatus(self.component, fmi2Terminated,
