@@ -24,32 +24,27 @@ from __future__ import annotations
 
 import math
 
-from .coupling import Port
+import warnings
+
 from fmpy.fmi2 import fmi2True
 
+from .coupling import Port
+from .errors import FMUError, OrchestrateError, OrchestrateWarning
+from .exchange import Exchange
 from .fmu import DISCARD, WARNING
-from .errors import FMUError, OrchestrateError
 
 
 class Terminated(Exception):
-    """An FMU ended the simulation the FMI way (fmi2Discard with fmi2Terminated)."""
+    """An FMU ended the simulation the FMI way (fmi2Discard with fmi2Terminated).
+
+    ``time`` is the FMU's last successful time (fmi2GetRealStatus(fmi2LastSuccessfulTime)),
+    or the start of the step when the FMU cannot tell it.
+    """
 
     def __init__(self, instance: str, time: float, messages: list) -> None:
         self.instance, self.time, self.messages = instance, time, messages
         text = "; ".join(m.message for m in messages[-3:]) or "no message"
         super().__init__(f"{instance} ended the simulation at t = {time:g}: {text}")
-
-
-def _status(port: Port, status: int, t: float) -> None:
-    """Handle a non-OK fmi2DoStep of ``port``: warnings pass, discard may end the run."""
-    port.slave.time = t
-    if status == WARNING:
-        return
-    if status == DISCARD:
-        if port.slave.terminated():
-            raise Terminated(port.name, t, port.slave.messages[-5:])
-        raise FMUError(port.name, "fmi2DoStep", t, "discard", port.slave.messages[-20:])
-    port.slave.fail("fmi2DoStep", status)
 
 
 class MasterAlgorithm:
@@ -75,11 +70,15 @@ class MasterAlgorithm:
         self.rejected = 0
 
     def setup(self, ports: list[Port], start_time: float) -> None:
-        """Attach the ports (in instance order) and the start of the grid."""
+        """Attach the ports (in instance order) and the start of the grid; prepare the exchange."""
         self.ports = ports
+        self.exchange = Exchange(ports)
         self.start_time = start_time
         self.n = 0
         self._breakpoint_ports = [p for p in ports if p.breakpoint_index is not None]
+        #: Warn (once) when a fixed step passes over a published breakpoint.
+        self._watch_breakpoints = bool(self._breakpoint_ports)
+        self._published = [(p.outputs["Real"].values, p.breakpoint_index, p) for p in self._breakpoint_ports]
         # The raw fmi2DoStep of each port, prepared once for the stepping loop.
         self._steppers = [(p.slave.do_step_function, p.slave.component, p) for p in ports]
 
@@ -107,25 +106,60 @@ class MasterAlgorithm:
                 best = b
         return best
 
+    def warn_of_skipped_breakpoint(self, t: float, t_new: float) -> None:
+        """Warn once if a breakpoint published at t lies strictly inside the step (t, t_new)."""
+        inside = t_new - 1e-9 * self.step_size
+        for values, i, port in self._published:
+            b = values[i]
+            if t < b < inside:
+                self._watch_breakpoints = False
+                warnings.warn(
+                    f"{port.name} publishes a breakpoint at t = {b:g} inside the step from {t:g} "
+                    f"to {t_new:g} (h = {self.step_size:g}): its change is seen up to one step "
+                    "late. Use algorithm 'breakpoints' (or 'adaptive'), or a step that lands on "
+                    "the breakpoints", OrchestrateWarning, stacklevel=3)
+                return
+
+    def _stepped(self, port: Port, status: int, t: float) -> None:
+        """Handle a non-OK fmi2DoStep of ``port`` at t: warnings pass, discard may end the run.
+
+        An FMU that ends the run (fmi2Discard with fmi2Terminated) has its
+        outputs, and every other instance's, read at its last successful time,
+        which :class:`Terminated` carries.
+        """
+        port.slave.time = t
+        if status == WARNING:
+            return
+        if status == DISCARD:
+            if port.slave.terminated():
+                end = port.slave.last_successful_time()
+                if end is not None and end > t:
+                    for each in self.ports:
+                        each.read()
+                else:
+                    end = t
+                raise Terminated(port.name, end, port.slave.messages[-5:])
+            raise FMUError(port.name, "fmi2DoStep", t, "discard", port.slave.messages[-20:])
+        port.slave.fail("fmi2DoStep", status)
+
     # -- the two coupling schemes --------------------------------------------
     def jacobi_step(self, t: float, h: float) -> None:
-        """All instances step on the inputs of time t; then values propagate in order."""
+        """All instances step on the inputs of time t, then exchange (:mod:`orchestrate.exchange`)."""
         for do_step, component, port in self._steppers:
             status = do_step(component, t, h, fmi2True)
             if status:
-                _status(port, status, t)
+                self._stepped(port, status, t)
         self.fmu_steps += len(self._steppers)
-        for port in self.ports:
-            port.pull()
-            port.read()
+        self.exchange()
 
     def gauss_seidel_step(self, t: float, h: float) -> None:
-        """Instances step one after another, each on its sources' newest outputs."""
+        """Instances step one after another: each sets its inputs from its sources' newest
+        outputs, steps, and reads its outputs."""
         for do_step, component, port in self._steppers:
             port.pull()
             status = do_step(component, t, h, fmi2True)
             if status:
-                _status(port, status, t)
+                self._stepped(port, status, t)
             port.read()
         self.fmu_steps += len(self._steppers)
 
@@ -137,6 +171,8 @@ class Jacobi(MasterAlgorithm):
 
     def advance(self, t: float, t_limit: float) -> float:
         t_new = self._next_grid_time(t, t_limit)
+        if self._watch_breakpoints:
+            self.warn_of_skipped_breakpoint(t, t_new)
         self.jacobi_step(t, t_new - t)
         return t_new
 
@@ -148,6 +184,8 @@ class GaussSeidel(MasterAlgorithm):
 
     def advance(self, t: float, t_limit: float) -> float:
         t_new = self._next_grid_time(t, t_limit)
+        if self._watch_breakpoints:
+            self.warn_of_skipped_breakpoint(t, t_new)
         self.gauss_seidel_step(t, t_new - t)
         return t_new
 

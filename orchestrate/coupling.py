@@ -3,8 +3,8 @@
 A port holds an instance's prepared input and output channels and the list of
 values it takes from other ports.  The instance order puts sources before
 sinks (a topological sort of the connection graph, cycles broken by
-declaration order); Gauss-Seidel steps in this order and every master
-propagates values in it.
+declaration order); Gauss-Seidel steps in this order.  The parallel masters
+exchange values through :class:`orchestrate.exchange.Exchange`.
 """
 
 from __future__ import annotations
@@ -33,6 +33,8 @@ class Port:
         self.name = slave.name
         self.outputs = {t: slave.channel(names, t, "get") for t, names in outputs.items() if names}
         self.inputs = {t: slave.channel(names, t, "set") for t, names in inputs.items() if names}
+        #: The connections into this port: (source instance, source variable, input).
+        self.sources: list[tuple[str, str, str]] = []
         self.feeds: list[tuple] = []
         #: Transformed feeds (sink, i, source, j, factor, offset): sink = factor * source + offset.
         self.scaled_feeds: list[tuple] = []
@@ -142,6 +144,7 @@ def build_ports(slaves: dict[str, Slave], connections: list[tuple[str, str, str,
     for src, src_var, dst, dst_var, factor, offset in connections:
         source, j = ports[src].locate(src_var, "get")
         sink, i = ports[dst].locate(dst_var, "set")
+        ports[dst].sources.append((src, src_var, dst_var))
         if factor == 1.0 and offset == 0.0:
             ports[dst].feeds.append((sink.values, i, source.values, j))
         else:  # only transformed connections pay for the arithmetic

@@ -81,3 +81,32 @@ class FMUError(OrchestrateError):
         else:
             text += " (the FMU logged no message)"
         super().__init__(text)
+
+
+class NonFiniteValueError(FMUError):
+    """A Real value exchanged or recorded is NaN or infinite.
+
+    Parameters
+    ----------
+    instance, variable : str
+        Where the value is (an output, or an input set through a transformed connection).
+    time : float
+        Simulation time at which it was found [the model's time unit].
+    value : float
+        The value (nan, inf or -inf).
+    messages : list of LogMessage
+        The FMU's own log messages.
+    """
+
+    def __init__(self, instance: str, variable: str, time: float, value: float,
+                 messages: list[LogMessage]) -> None:
+        self.instance, self.variable, self.time, self.value = instance, variable, time, value
+        self.call, self.status, self.messages = "fmi2GetReal", "non-finite", list(messages)
+        OrchestrateError.__init__(
+            self, f"{instance}.{variable} is {value} at t = {time:g}: the run stops at the first "
+                  "non-finite value. Check the parameters, the connections' factor and offset, "
+                  "and the step size of the instances that feed it")
+
+
+class OrchestrateWarning(UserWarning):
+    """A run goes ahead, but probably not as meant (a step coarser than the run, an algebraic loop)."""

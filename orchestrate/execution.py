@@ -2,23 +2,26 @@
 
     algorithm.advance(t, t_limit) -> t_new;  observers.step_complete(t_new)
 
-Initialization sets parameters, enters initialization mode, propagates initial
-outputs through the connections in instance order (sources first), leaves
-initialization mode and propagates once more, so every input holds its
-source's value at the start time.
+Initialization sets parameters, enters initialization mode, exchanges the
+initial values (:meth:`orchestrate.exchange.Exchange.initialize`: every output
+read, then every input set in feedthrough order, algebraic loops iterated to a
+fixed point), leaves initialization mode and exchanges once more, so every
+input holds its source's value at the start time.
 """
 
 from __future__ import annotations
 
 import math
 import time as wallclock
+import warnings
 from pathlib import Path
 
 from .algorithms import MasterAlgorithm, Terminated, make_algorithm
 from .coupling import build_ports
-from .errors import FMUError, OrchestrateError, ValidationError, Problem
+from .errors import FMUError, OrchestrateError, OrchestrateWarning, ValidationError, Problem
+from .feedthrough import describe
 from .fmu import FMUFile, Slave
-from .observers import ProgressBar, Recorder
+from .observers import FiniteCheck, ProgressBar, Recorder
 from .parameter_sets import resolve_parameters
 from .results import Result
 from .structure import System, coerce_value
@@ -116,9 +119,17 @@ class Execution:
                                        "jacobi, gauss_seidel or breakpoints")
         self.recorded = _recorded_variables(system, self.fmus, variables)
         self.requested = list(variables) if variables else None
+        if self.step_size > self.stop_time - self.start_time:
+            warnings.warn(f"step size {self.step_size:g} is larger than the run from "
+                          f"{self.start_time:g} to {self.stop_time:g}: the run takes a single step "
+                          f"of {self.stop_time - self.start_time:g}. Choose a step size of at most "
+                          f"{self.stop_time - self.start_time:g}", OrchestrateWarning, stacklevel=2)
         self.recorder = Recorder(self.recorded, output_interval)
-        self.observers = [self.recorder, ProgressBar(progress)]
+        # the finite check comes first: a NaN stops the run before it is recorded
+        self.observers = [FiniteCheck(), self.recorder, ProgressBar(progress)]
         self.slaves: dict[str, Slave] = {}
+        #: The algebraic loops of the system (known after initialization).
+        self.algebraic_loops: list[str] = []
 
     def _instantiate(self) -> None:
         for name, spec in self.system.instances.items():
@@ -136,15 +147,18 @@ class Execution:
         self._instantiate()
         connections = [(*c.split(), c.factor, c.offset) for c in self.system.connections]
         self.ports = build_ports(self.slaves, connections, self.recorded)
-        for port in self.ports:
-            port.pull()
-            port.read()
+        self.algorithm.setup(self.ports, self.start_time)
+        exchange = self.algorithm.exchange
+        self.algebraic_loops = [describe(loop) for loop in exchange.loops]
+        for loop in self.algebraic_loops:
+            warnings.warn(f"algebraic loop {loop}: initialization solves it by "
+                          "fixed-point iteration; while stepping, its first connection takes the "
+                          "value of the previous communication point (see orchestrate.exchange)",
+                          OrchestrateWarning, stacklevel=3)
+        exchange.initialize(self.start_time)
         for port in self.ports:
             port.slave.exit_initialization_mode()
-        for port in self.ports:
-            port.pull()
-            port.read()
-        self.algorithm.setup(self.ports, self.start_time)
+        exchange.initialize(self.start_time)
         for observer in self.observers:
             observer.setup(self.ports, self.start_time, self.stop_time, self.step_size)
 
@@ -156,8 +170,9 @@ class Execution:
         try:
             self.initialize()
             initialized = True
-            self.recorder.step_complete(t)  # the first sample, through the sampling rule
             stop, recorder, observers = self.stop_time, self.recorder, self.observers
+            for observer in observers:  # the first sample, through the sampling rule
+                observer.step_complete(t)
             algorithm = self.algorithm
             limit_by_samples = algorithm.name == "adaptive"
             end = stop - 1e-9 * self.step_size
@@ -166,8 +181,8 @@ class Execution:
                 t = algorithm.advance(t, t_limit)
                 for observer in observers:
                     observer.step_complete(t)
-        except Terminated as ended:
-            status, message = "terminated", str(ended)
+        except Terminated as ended:  # its last point is kept, at its last successful time
+            status, message, t = "terminated", str(ended), ended.time
         except FMUError as error:
             error.result = self._result(t, "failed", str(error), began)
             raise
@@ -199,6 +214,7 @@ class Execution:
             "algorithm": self.algorithm.name, "step_size": self.step_size,
             "start_time": self.start_time, "stop_time": self.stop_time, "end_time": t,
             "fmu_steps": self.algorithm.fmu_steps, "rejected_steps": self.algorithm.rejected,
+            "algebraic_loops": self.algebraic_loops,
             "wall_time_s": wallclock.perf_counter() - began,
             "instances": {n: str(Path(s.path)) for n, s in self.system.instances.items()},
         }

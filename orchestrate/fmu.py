@@ -29,6 +29,7 @@ from fmpy.fmi2 import (
     fmi2CallbackLoggerTYPE,
     fmi2FMUstate,
     fmi2Integer,
+    fmi2LastSuccessfulTime,
     fmi2Real,
     fmi2Terminated,
     fmi2ValueReference,
@@ -375,6 +376,12 @@ class Slave:
         status = self.dll.fmi2GetBooleanStatus(self.component, fmi2Terminated,
                                                ctypes.byref(self._terminated))
         return status == OK and bool(self._terminated.value)
+
+    def last_successful_time(self) -> float | None:
+        """fmi2GetRealStatus(fmi2LastSuccessfulTime), or None if the FMU cannot tell it."""
+        value = fmi2Real()
+        status = self.dll.fmi2GetRealStatus(self.component, fmi2LastSuccessfulTime, ctypes.byref(value))
+        return float(value.value) if status == OK else None
 
     # -- FMU state ----------------------------------------------------------------
     def get_state(self) -> fmi2FMUstate:

@@ -1,7 +1,8 @@
 """Observers: they read the simulation, never change it.
 
 :class:`Recorder` samples chosen variables at an output interval independent of
-the step size; :class:`ProgressBar` shows progress on a terminal.
+the step size; :class:`ProgressBar` shows progress on a terminal;
+:class:`FiniteCheck` stops the run at the first NaN or infinite Real value.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ import sys
 import numpy as np
 
 from .coupling import Port
+from .errors import NonFiniteValueError
 
 
 class Recorder:
@@ -90,6 +92,34 @@ class Recorder:
         """(time, values) recorded so far."""
         table = self._buffer[:self._count]
         return table[:, 0].copy(), table[:, 1:].copy()
+
+
+class FiniteCheck:
+    """Stops the run with :class:`~orchestrate.errors.NonFiniteValueError` at the first NaN or inf.
+
+    After every communication step it checks every Real output read from the
+    FMUs (what is exchanged and recorded) and every Real input set through a
+    transformed connection (whose factor or offset can overflow); an input
+    copied unchanged from an output is checked with that output.
+    """
+
+    def setup(self, ports: list[Port], start: float, stop: float, step_size: float) -> None:
+        self._checked = []  # (array, zeros of its size, port, variable names)
+        for port in ports:
+            channels = [port.outputs.get("Real")] + ([port.inputs.get("Real")] if port.scaled_feeds else [])
+            self._checked.extend((c.array, np.zeros(c.size), port, c.names)
+                                 for c in channels if c is not None and c.size)
+
+    def step_complete(self, t: float) -> None:
+        # x . 0 is 0 for finite x and NaN when any x is NaN or infinite: one cheap call a channel
+        for array, zeros, port, names in self._checked:
+            if array.dot(zeros) != 0.0:
+                bad = int(np.flatnonzero(~np.isfinite(array))[0])
+                raise NonFiniteValueError(port.name, names[bad], t, float(array[bad]),
+                                          port.slave.messages[-20:])
+
+    def finish(self, t: float) -> None:
+        pass
 
 
 class ProgressBar:

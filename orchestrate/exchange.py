@@ -1,0 +1,141 @@
+"""The textbook exchange of values between communication points, shared by every parallel master.
+
+After every instance has stepped from t to t + h:
+
+1. every output is read (:meth:`Port.read`);
+2. every input is set from its source (:meth:`Port.pull`), instance after
+   instance in *feedthrough order*: an instance whose outputs depend directly
+   on its inputs (ModelStructure dependencies; an output that lists none may
+   depend on every input) reads them again right after its inputs are set,
+   before they feed another instance or are recorded.
+
+Step 1 is skipped for an instance whose outputs are read again in step 2
+before any other instance takes them (its first values would never be used),
+so a chain of instances pays one read and one set per instance.
+
+An **algebraic loop** (a cycle of direct feedthrough across connections) has
+no feedthrough order.  While stepping, the loop is broken where the
+feedthrough order is (the instance of the loop declared first, in the
+instance order): that instance's inputs take its sources' values read in
+step 1, i.e. computed from the inputs of the previous communication point.
+This is the one-step (Jacobi) delay every explicit co-simulation master puts in
+an algebraic loop; it makes the loop's error first order in h.  At
+initialization, :meth:`Exchange.initialize` removes it by fixed-point
+iteration.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .coupling import Port, instance_order
+from .errors import OrchestrateError
+from .feedthrough import algebraic_loops, describe, direct_inputs
+
+#: Fixed-point iteration of algebraic loops at initialization stops when no input
+#: changes by more than ``LOOP_TOLERANCE * (1 + |value|)`` in one pass.
+LOOP_TOLERANCE = 1e-12
+#: ... and gives up after this many passes.
+LOOP_ITERATIONS = 1000
+
+
+def _direct_outputs(port: Port) -> set[str]:
+    """Outputs of ``port`` that depend directly on one of its connected inputs."""
+    fed = [name for channel in port.inputs.values() for name in channel.names]
+    variables = port.slave.fmu.variables
+    return {name for channel in port.outputs.values() for name in channel.names
+            if direct_inputs(variables[name], fed)}
+
+
+class Exchange:
+    """The prepared exchange of a list of ports (see the module docstring).
+
+    Parameters
+    ----------
+    ports : list of Port
+        Every port, in instance order (as :func:`~orchestrate.coupling.build_ports` returns them).
+
+    Attributes
+    ----------
+    loops : list of list of str
+        The algebraic loops, each a closed path of ``instance.variable``.
+    """
+
+    def __init__(self, ports: list[Port]) -> None:
+        self.ports = ports
+        direct = {p.name: _direct_outputs(p) for p in ports}
+        names = [p.name for p in ports]
+        edges = [(src, p.name) for p in ports for src, src_var, _ in p.sources if src_var in direct[src]]
+        by_name = {p.name: p for p in ports}
+        then: list = []
+        set_at: dict[str, int] = {}  # where in `then` each instance's inputs are set ...
+        read_again_at: dict[str, int] = {}  # ... and its outputs read again
+        for name in instance_order(names, edges):
+            port = by_name[name]
+            if port.inputs:
+                set_at[name] = len(then)
+                then.append(port.pull)
+                if direct[name]:
+                    read_again_at[name] = len(then)
+                    then.append(port.read)
+        self._then = tuple(then)
+        # The first read is needed unless the outputs are read again before any instance takes them.
+        first_use: dict[str, int] = {}
+        for p in ports:
+            for src, _, _ in p.sources:
+                first_use[src] = min(first_use.get(src, len(then)), set_at[p.name])
+        self._first = tuple(p.read for p in ports if p.outputs and (
+            p.name not in read_again_at or first_use.get(p.name, len(then)) < read_again_at[p.name]))
+        self.loops = algebraic_loops({p.name: p.slave.fmu.variables for p in ports},
+                                     [(src, src_var, p.name, dst_var)
+                                      for p in ports for src, src_var, dst_var in p.sources])
+
+    def __call__(self) -> None:
+        """Exchange after a step: read the outputs, then set the inputs in feedthrough order."""
+        for read in self._first:
+            read()
+        for call in self._then:
+            call()
+
+    def initialize(self, time: float) -> None:
+        """Exchange at an initialization point; iterate algebraic loops to a fixed point.
+
+        Every output is read first, then the inputs are set in feedthrough order
+        (which is exact without loops).  With algebraic loops the second part is
+        repeated until no input changes by more than ``LOOP_TOLERANCE * (1 +
+        |value|)`` in one pass.
+
+        Parameters
+        ----------
+        time : float
+            The time of the exchange, for the message of a loop that does not converge.
+
+        Raises
+        ------
+        OrchestrateError
+            A loop did not converge in ``LOOP_ITERATIONS`` passes (the message names it).
+        """
+        for port in self.ports:
+            port.read()
+        self._pass()
+        if not self.loops:
+            return
+        inputs = [c.array for p in self.ports for c in p.inputs.values()]
+        change = np.inf
+        for _ in range(LOOP_ITERATIONS):
+            before = np.concatenate(inputs)
+            self._pass()
+            change = float(np.max(np.abs(np.concatenate(inputs) - before) / (1.0 + np.abs(before))))
+            if change <= LOOP_TOLERANCE:  # NaN never is
+                return
+        loops = "; ".join(describe(loop) for loop in self.loops)
+        raise OrchestrateError(
+            f"the algebraic loop {loops} did not converge at t = {time:g}: after "
+            f"{LOOP_ITERATIONS} fixed-point passes an input still changed by {change:.3g} "
+            f"(relative), above the tolerance {LOOP_TOLERANCE:g}. Fixed-point iteration needs "
+            "a loop gain below 1 in magnitude: change the gains, or break the loop with an "
+            "instance whose outputs do not depend directly on its inputs")
+
+    def _pass(self) -> None:
+        for call in self._then:
+            call()
