@@ -1,0 +1,71 @@
+"""Compile a conformance-suite model (``models/<name>.c`` + ``models/<name>.xml``) into an FMU.
+
+The FMU holds ``modelDescription.xml`` and ``binaries/linux64/<name>.so``,
+compiled with the system's C compiler from the model and the generic FMI 2.0
+Co-Simulation front end (``framework.c``).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import zipfile
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+MODELS = HERE / "models"
+
+
+def model_names() -> list[str]:
+    """Names of every model in ``models/`` (each a ``.c`` with its ``.xml``)."""
+    return sorted(p.stem for p in MODELS.glob("*.c") if (MODELS / f"{p.stem}.xml").exists())
+
+
+def build_c_fmu(name: str, out_dir: str | Path) -> Path:
+    """Build ``<out_dir>/<name>.fmu`` from ``models/<name>.c`` and ``models/<name>.xml``.
+
+    Parameters
+    ----------
+    name : str
+        Model name; also the FMU's modelIdentifier (the XML must say so).
+    out_dir : str or Path
+        Folder for the FMU (created if missing).
+
+    Returns
+    -------
+    Path
+        The FMU file.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the model's sources do not exist.
+    RuntimeError
+        If the C compiler fails (its output is in the message).
+    """
+    source, description = MODELS / f"{name}.c", MODELS / f"{name}.xml"
+    for path in (source, description):
+        if not path.exists():
+            raise FileNotFoundError(f"{path} does not exist; models are {', '.join(model_names())}")
+    if f'modelIdentifier="{name}"' not in description.read_text():
+        raise RuntimeError(f"{description}: the CoSimulation modelIdentifier must be {name!r}")
+    out_dir = Path(out_dir)
+    work = out_dir / f"{name}.build"
+    shutil.rmtree(work, ignore_errors=True)
+    (work / "binaries" / "linux64").mkdir(parents=True)
+    library = work / "binaries" / "linux64" / f"{name}.so"
+    compiler = os.environ.get("CC", "cc")
+    command = [compiler, "-shared", "-fPIC", "-O2", "-Wall", "-Werror", "-fvisibility=hidden",
+               "-I", str(HERE), str(HERE / "framework.c"), str(source), "-o", str(library), "-lm"]
+    done = subprocess.run(command, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise RuntimeError(f"compiling {name} failed:\n{' '.join(command)}\n{done.stderr}")
+    fmu = out_dir / f"{name}.fmu"
+    partial = out_dir / f"{name}.fmu.partial"
+    with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as archive:
+        archive.write(description, "modelDescription.xml")
+        archive.write(library, f"binaries/linux64/{name}.so")
+    partial.replace(fmu)
+    shutil.rmtree(work, ignore_errors=True)
+    return fmu
