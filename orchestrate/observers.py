@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import sys
+import warnings
 
 import numpy as np
 
@@ -92,6 +93,10 @@ class Recorder:
         """(time, values) recorded so far."""
         table = self._buffer[:self._count]
         return table[:, 0].copy(), table[:, 1:].copy()
+
+
+# FiniteCheck multiplies by zero on purpose: inf * 0 is NaN is how it finds an inf.
+warnings.filterwarnings("ignore", "invalid value encountered in dot", RuntimeWarning, __name__)
 
 
 class FiniteCheck:
