@@ -111,7 +111,8 @@ class FiniteCheck:
     def setup(self, ports: list[Port], start: float, stop: float, step_size: float) -> None:
         self._checked = []  # (array, zeros of its size, port, variable names)
         for port in ports:
-            channels = [port.outputs.get("Real")] + ([port.inputs.get("Real")] if port.scaled_feeds else [])
+            # an input first: when it is non-finite, it is the cause of the outputs' values
+            channels = ([port.inputs.get("Real")] if port.scaled_feeds else []) + [port.outputs.get("Real")]
             self._checked.extend((c.array, np.zeros(c.size), port, c.names)
                                  for c in channels if c is not None and c.size)
 
