@@ -8,9 +8,10 @@ the time reached; fixed-step algorithms keep their grid as ``t0 + n h`` (never
 name               what it does
 =================  ==========================================================
 ``jacobi``         fixed step; all instances step in parallel on the inputs of
-                   the step's start (zero-order hold)
+                   the step's start (zero-order hold), then exchange values
 ``gauss_seidel``   fixed step; instances step one after another in the
-                   connection order, each on its sources' newest outputs
+                   connection order: each sets its inputs from its sources'
+                   newest outputs, steps, and reads its outputs
 ``breakpoints``    Jacobi on the fixed grid, plus communication points placed
                    exactly on the breakpoints the FMUs publish (``t_next``)
 ``adaptive``       Jacobi with step-doubling error control: each step is taken
@@ -18,6 +19,19 @@ name               what it does
                    restored), and rejected and retried smaller when the two
                    differ by more than ``rtol``/``atol``; lands on breakpoints
 =================  ==========================================================
+
+``jacobi``, ``breakpoints`` and ``adaptive`` share one exchange after every step
+(:class:`orchestrate.exchange.Exchange`): every output is read, then every input
+set, and an output that depends directly on an input is read again once that
+input is set, before it feeds another instance or is recorded.  In an
+**algebraic loop** (a cycle of such dependencies across connections) one
+instance of the loop takes outputs computed from the inputs of the previous
+communication point: a one-step delay, so the loop's error is first order in h (initialization solves
+the loop by fixed-point iteration instead).  ``gauss_seidel`` breaks a loop the
+same way, at the instance that steps first.
+
+An FMU that ends the run (fmi2Discard with fmi2Terminated) raises
+:class:`Terminated` at its last successful time, with every output read there.
 """
 
 from __future__ import annotations

@@ -152,8 +152,9 @@ class Execution:
         self.algebraic_loops = [describe(loop) for loop in exchange.loops]
         for loop in self.algebraic_loops:
             warnings.warn(f"algebraic loop {loop}: initialization solves it by "
-                          "fixed-point iteration; while stepping, its first connection takes the "
-                          "value of the previous communication point (see orchestrate.exchange)",
+                          "fixed-point iteration; while stepping, one instance of it takes outputs "
+                          "computed from the inputs of the previous communication point (see "
+                          "orchestrate.exchange)",
                           OrchestrateWarning, stacklevel=3)
         exchange.initialize(self.start_time)
         for port in self.ports:

@@ -71,40 +71,37 @@ def textbook_exchange(one: FMU2Slave, two: FMU2Slave) -> list[float]:
     return [x1, v1, x2, v2, force]
 
 
-def textbook_jacobi(path, tmp_path, h: float) -> np.ndarray:
+def textbook_loop(path, tmp_path, h: float, step) -> np.ndarray:
+    """Initialize both masses, then ``step(one, two, t, h, last_row) -> row`` to STOP; the rows."""
     one, two = raw_slaves(path, tmp_path)
     textbook_exchange(one, two)
     for slave in (one, two):
         slave.exitInitializationMode()
     rows = [textbook_exchange(one, two)]
     for n in range(round(STOP / h)):
-        for slave in (one, two):
-            slave.doStep(n * h, h)
-        rows.append(textbook_exchange(one, two))
+        rows.append(step(one, two, n * h, h, rows[-1]))
     for slave in (one, two):
         slave.terminate()
         slave.freeInstance()
     return np.array(rows)
 
 
-def textbook_gauss_seidel(path, tmp_path, h: float) -> np.ndarray:
-    one, two = raw_slaves(path, tmp_path)
-    textbook_exchange(one, two)
-    for slave in (one, two):
-        slave.exitInitializationMode()
-    rows = [textbook_exchange(one, two)]
-    for n in range(round(STOP / h)):
-        one.setReal([F_IN], [rows[-1][4]])          # mass 1 on mass 2's newest force
-        one.doStep(n * h, h)
-        x1, v1 = one.getReal([X, V])
-        two.setReal([X_IN, V_IN], [x1, v1])          # mass 2 on mass 1's new state
-        two.doStep(n * h, h)
-        x2, v2, force = two.getReal([X, V, F_OUT])
-        rows.append([x1, v1, x2, v2, force])
-    for slave in (one, two):
-        slave.terminate()
-        slave.freeInstance()
-    return np.array(rows)
+def jacobi_step(one: FMU2Slave, two: FMU2Slave, t: float, h: float, last: list[float]) -> list[float]:
+    """Both masses step on the inputs of t, then the textbook exchange."""
+    one.doStep(t, h)
+    two.doStep(t, h)
+    return textbook_exchange(one, two)
+
+
+def gauss_seidel_step(one: FMU2Slave, two: FMU2Slave, t: float, h: float, last: list[float]) -> list[float]:
+    """Mass 1 steps on mass 2's newest force, then mass 2 on mass 1's new state."""
+    one.setReal([F_IN], [last[4]])
+    one.doStep(t, h)
+    x1, v1 = one.getReal([X, V])
+    two.setReal([X_IN, V_IN], [x1, v1])
+    two.doStep(t, h)
+    x2, v2, force = two.getReal([X, V, F_OUT])
+    return [x1, v1, x2, v2, force]
 
 
 def analytic(t: np.ndarray) -> np.ndarray:
@@ -125,12 +122,11 @@ def analytic(t: np.ndarray) -> np.ndarray:
     return z
 
 
-@pytest.mark.parametrize("algorithm, textbook", [("jacobi", textbook_jacobi),
-                                                 ("gauss_seidel", textbook_gauss_seidel)])
-def test_orchestrate_is_the_textbook_loop(c_fmu, tmp_path, algorithm, textbook):
+@pytest.mark.parametrize("algorithm, step", [("jacobi", jacobi_step), ("gauss_seidel", gauss_seidel_step)])
+def test_orchestrate_is_the_textbook_loop(c_fmu, tmp_path, algorithm, step):
     path = c_fmu("oscillator_mass")
     time, values = orchestrate_run(path, algorithm, 0.01)
-    expected = textbook(path, tmp_path, 0.01)
+    expected = textbook_loop(path, tmp_path, 0.01, step)
     assert np.allclose(time, np.arange(len(expected)) * 0.01, rtol=0, atol=1e-12)
     assert np.max(np.abs(values - expected)) < 1e-12
 
