@@ -4,14 +4,17 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# System package: the Ecos engine (ecospy, used by the tests as a non-Python
-# FMI host) needs Intel TBB.
-if ! ldconfig -p | grep -q 'libtbb\.so\.12'; then
+# System packages: the Ecos engine (ecospy, used by the tests as a non-Python
+# FMI host) needs Intel TBB; libcosim (libcosimpy) needs libatomic.
+missing=""
+ldconfig -p | grep -q 'libtbb\.so\.12' || missing="$missing libtbb12"
+ldconfig -p | grep -q 'libatomic\.so\.1' || missing="$missing libatomic1"
+if [ -n "$missing" ]; then
   if [ "$(id -u)" = 0 ]; then
     apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libtbb12 >/dev/null
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $missing >/dev/null
   else
-    sudo apt-get update -qq && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libtbb12 >/dev/null
+    sudo apt-get update -qq && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $missing >/dev/null
   fi
 fi
 

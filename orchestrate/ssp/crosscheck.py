@@ -1,4 +1,4 @@
-"""Cross-tool agreement: our exported SSPs run in orchestrate, Ecos (in process and command line) and fmpy.ssp.
+"""Cross-tool agreement: our exported SSPs run in orchestrate, Ecos (in process and command line), libcosim and fmpy.ssp.
 
 ::
 
@@ -8,7 +8,10 @@
 For each system the SSP is exported, imported again and run by orchestrate's
 ``jacobi`` master (Ecos is a fixed-step Jacobi master too), then by each tool
 at the same step; the largest absolute difference of each recorded variable is
-printed.  ``fmpy.ssp.simulate_ssp`` is experimental: it starts every input at
+printed.  libcosim records an output right after the step, before the new
+inputs are set: an output that depends directly on an input (F_tyre on y_S,
+dx1 on u) differs from orchestrate's at the rows where that input changed.
+``fmpy.ssp.simulate_ssp`` is experimental: it starts every input at
 0, labels each row with the time at the *start* of the step it has just taken,
 and neither applies ParameterBindings nor LinearTransformations; its rows are
 compared shifted by one step, and what it did is reported.
@@ -110,9 +113,10 @@ def run_fmpy_ssp(ssp: Path, case: ReferenceCase, variables: list[str], stop_time
 
 
 def crosscheck(case: ReferenceCase, directory: Path, stop_time: float | None = None,
-               tools: tuple[str, ...] = ("roundtrip", "ecospy", "ecos", "fmpy")) -> list[Comparison]:
+               tools: tuple[str, ...] = ("roundtrip", "ecospy", "ecos", "libcosim", "fmpy")) -> list[Comparison]:
     """Export ``case``, run it in every tool, return the differences against orchestrate's jacobi."""
     from .ecos import run_ecos, run_ecos_cli
+    from .libcosim import run_libcosim
 
     stop = case.stop_time if stop_time is None else stop_time
     variables = VARIABLES.get(case.name) or [f"{i}.{v}" for i in case.system.instances for v in []]
@@ -139,6 +143,10 @@ def crosscheck(case: ReferenceCase, directory: Path, stop_time: float | None = N
                 comparisons.append(Comparison("ecos simulate (command line)",
                                               _difference(direct, other, variables),
                                               "CSV has 6 decimals"))
+            elif tool == "libcosim":
+                other = run_libcosim(ssp, case.step_size, stop, variables, case.start_time)
+                comparisons.append(Comparison("libcosim (libcosimpy)", _difference(direct, other, variables),
+                                              "direct-feedthrough outputs read before the new inputs"))
             elif tool == "fmpy":
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
@@ -155,7 +163,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m orchestrate.ssp.crosscheck", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--stop", type=float, help="stop time (default: each experiment's)")
-    parser.add_argument("--tools", default="roundtrip,ecospy,ecos,fmpy")
+    parser.add_argument("--tools", default="roundtrip,ecospy,ecos,libcosim,fmpy")
     args = parser.parse_args(argv)
     with tempfile.TemporaryDirectory(prefix="ssp_crosscheck_") as temp:
         for case in reference_cases().values():
