@@ -206,14 +206,15 @@ class Channel:
         self.names = list(names)
         self.type = type_name
         n = len(self.names)
-        c_type = _C_TYPES[type_name]
+        fmi_type = "Integer" if type_name == "Enumeration" else type_name  # FMI 2: fmi2GetInteger
+        c_type = _C_TYPES[fmi_type]
         self.vrs = (fmi2ValueReference * n)(*[slave.fmu.variables[k].value_reference for k in self.names])
         self.values = (c_type * n)()
         self.array = np.ctypeslib.as_array(self.values) if n else np.zeros(0)
         self.size = n
         prefix = "fmi2Get" if direction == "get" else "fmi2Set"
-        self._function = getattr(slave.dll, prefix + type_name)
-        self._call = f"{prefix}{type_name}"
+        self._function = getattr(slave.dll, prefix + fmi_type)
+        self._call = f"{prefix}{fmi_type}"
         #: The prepared raw call: (function, component, vrs, n, values, channel).
         self.call = (self._function, slave.component, self.vrs, n, self.values, self)
 
