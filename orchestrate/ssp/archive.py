@@ -2,10 +2,19 @@
 
 An archive is refused as a whole when any entry would land outside the
 extraction folder (``../`` components, absolute paths, drive letters: the
-"zip slip"), is a symbolic link, or when it would unpack to more than
-:data:`MAX_UNPACKED_BYTES`.  References from the SSD (component sources,
+"zip slip"), is a symbolic link, or when it would unpack to more than its
+budget (:func:`unpacked_budget`).  References from the SSD (component sources,
 parameter files) are resolved with :func:`resolve_reference`, which refuses the
 same escapes.
+
+The budget: an SSP holds FMUs, which are zip archives already and unpack from
+the SSP at about their stored size, plus XML (SSD, SSV), which compresses ten
+to thirty times.  An archive may therefore unpack to
+:data:`MAX_EXPANSION_RATIO` times its own size, or to
+:data:`MIN_UNPACKED_BUDGET` whatever its size, and never to more than
+:data:`MAX_UNPACKED_BYTES`.  A 1.5 MB archive of zeros that expands to 1 GiB
+(a "zip bomb") is refused before anything is written; a genuine package that
+needs more can be unpacked by hand and run as a folder.
 """
 
 from __future__ import annotations
@@ -21,8 +30,25 @@ from .errors import SSPError, UnsupportedSSPError
 
 #: Name of the system structure description at the root of an SSP.
 SSD_NAME = "SystemStructure.ssd"
-#: Largest total size an archive may unpack to.
+#: Largest total size an archive may unpack to [bytes], whatever its size.
 MAX_UNPACKED_BYTES = 4 * 1024**3
+#: Largest ratio of unpacked size to archive size (beyond :data:`MIN_UNPACKED_BUDGET`).
+MAX_EXPANSION_RATIO = 100
+#: Unpacked size [bytes] any archive may reach, whatever its ratio (small packages of XML).
+MIN_UNPACKED_BUDGET = 64 * 1024**2
+
+
+def unpacked_budget(archive_bytes: int) -> int:
+    """Largest total size [bytes] an SSP archive of ``archive_bytes`` bytes may unpack to."""
+    return min(MAX_UNPACKED_BYTES, max(MIN_UNPACKED_BUDGET, MAX_EXPANSION_RATIO * archive_bytes))
+
+
+def _size(count: float) -> str:
+    """``count`` bytes for a message: 1.5 MB, 1.0 GiB."""
+    for unit, scale in (("GiB", 1024**3), ("MiB", 1024**2), ("kB", 1e3)):
+        if count >= scale:
+            return f"{count / scale:.1f} {unit}"
+    return f"{int(count)} bytes"
 
 
 def _unsafe_entry(name: str) -> str | None:
@@ -35,13 +61,50 @@ def _unsafe_entry(name: str) -> str | None:
     return None
 
 
+def _check_unpacked_size(archive: Path, entries: list[zipfile.ZipInfo]) -> None:
+    """Refuse ``archive`` when its entries would unpack to more than its budget."""
+    archive_bytes = archive.stat().st_size
+    total = sum(info.file_size for info in entries)
+    budget = unpacked_budget(archive_bytes)
+    if total <= budget:
+        return
+    largest = max(entries, key=lambda info: info.file_size)
+    raise SSPError(
+        f"{archive}: refused: its {len(entries)} files would unpack to {_size(total)} from a "
+        f"{_size(archive_bytes)} archive (ratio {total / max(archive_bytes, 1):.0f}); an SSP may "
+        f"unpack to {MAX_EXPANSION_RATIO} times its size or {_size(MIN_UNPACKED_BUDGET)}, at most "
+        f"{_size(MAX_UNPACKED_BYTES)}, here {_size(budget)}.  Its largest file is "
+        f"{largest.filename!r} ({_size(largest.file_size)}): remove it from the package, or, if "
+        "the package is genuine, unpack it yourself and run the folder")
+
+
+def _unpack(package: zipfile.ZipFile, destinations: list[tuple[zipfile.ZipInfo, Path]], archive: Path) -> None:
+    """Write every entry to its destination; on failure remove the files written so far."""
+    written: list[Path] = []
+    try:
+        for info, destination in destinations:
+            if info.is_dir():
+                destination.mkdir(parents=True, exist_ok=True)
+                continue
+            destination.parent.mkdir(parents=True, exist_ok=True)
+            written.append(destination)
+            with package.open(info) as source, open(destination, "wb") as sink:
+                shutil.copyfileobj(source, sink)
+    except BaseException:
+        for path in written:
+            path.unlink(missing_ok=True)
+        raise
+
+
 def extract_package(archive: Path, target: Path) -> Path:
     """Extract the SSP ``archive`` into ``target`` (checked first); return ``target``.
 
     Raises
     ------
     SSPError
-        The file is missing or not a zip archive, or an entry is unsafe.
+        The file is missing or not a zip archive, an entry is unsafe, or the
+        archive would unpack to more than :func:`unpacked_budget` allows (nothing
+        is written then; a failure while unpacking removes the files written).
     """
     if not archive.is_file():
         raise SSPError(f"SSP file {archive} does not exist")
@@ -59,21 +122,16 @@ def extract_package(archive: Path, target: Path) -> Path:
                 if stat.S_ISLNK(info.external_attr >> 16):
                     raise SSPError(f"{archive}: refused: archive entry {info.filename!r} is a "
                                    "symbolic link")
-            if sum(info.file_size for info in entries) > MAX_UNPACKED_BYTES:
-                raise SSPError(f"{archive}: refused: it would unpack to more than "
-                               f"{MAX_UNPACKED_BYTES // 1024**3} GiB")
+            _check_unpacked_size(archive, entries)
             root = target.resolve()
+            destinations = []
             for info in entries:
                 destination = (root / info.filename.replace("\\", "/")).resolve()
                 if not destination.is_relative_to(root):
                     raise SSPError(f"{archive}: refused: archive entry {info.filename!r} would be "
                                    "written outside the package")
-                if info.is_dir():
-                    destination.mkdir(parents=True, exist_ok=True)
-                    continue
-                destination.parent.mkdir(parents=True, exist_ok=True)
-                with package.open(info) as source, open(destination, "wb") as sink:
-                    shutil.copyfileobj(source, sink)
+                destinations.append((info, destination))
+            _unpack(package, destinations, archive)
     except (zipfile.BadZipFile, zipfile.LargeZipFile, NotImplementedError, OSError) as error:
         raise SSPError(f"{archive}: cannot unpack the SSP archive: {error}") from None
     return target

@@ -51,6 +51,8 @@ from .xmlutil import boolean, child, children, parse_xml, pretty, q, real
 
 #: Separator of flattened instance names (``subsystem/component``); '.' separates the variable.
 SEPARATOR = "/"
+#: Deepest nesting of ssd:System elements read (the top-level system is depth 0).
+MAX_SYSTEM_DEPTH = 100
 #: Annotation types that change what a simulation does and that orchestrate cannot honour.
 UNHONOURED_ANNOTATIONS = {"com.github.ecos-platform.scenario": "an Ecos scenario (timed actions)"}
 _TYPES = ("Real", "Integer", "Boolean", "String", "Enumeration", "Binary")
@@ -210,6 +212,10 @@ class _Loader:
         name = element.get("name", "")
         label = ".".join(path) or name
         owner = f"system {label!r}"
+        if len(path) > MAX_SYSTEM_DEPTH:
+            raise UnsupportedSSPError(f"{self.where}: systems are nested more than {MAX_SYSTEM_DEPTH} deep "
+                                      f"(at {'/'.join(path[:3])}/.../{path[-1]}); orchestrate reads at most "
+                                      f"{MAX_SYSTEM_DEPTH} levels: move the inner systems' elements up")
         node = _Node(name, path, self.read_connectors(element, owner))
         for tag in ("SignalDictionaries",):
             found = child(element, "ssd", tag)
