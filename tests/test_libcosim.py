@@ -79,3 +79,9 @@ def test_unknown_variable_is_named(fmu_paths, tmp_path):
     ssp = export_ssp(predator_prey_system(), tmp_path / "fish.ssp", 0.0, 0.1, 0.01)
     with pytest.raises(LibcosimError, match="predator_prey.*no variable 'x9'"):
         run_libcosim(ssp, 0.01, 0.1, ["predator_prey.x9"])
+
+
+def test_a_start_time_other_than_the_ssps_is_refused(fmu_paths, tmp_path):
+    ssp = export_ssp(predator_prey_system(), tmp_path / "fish.ssp", 0.0, 0.1, 0.01)
+    with pytest.raises(LibcosimError, match="started .* at 0 s .*not at 0.05 s"):
+        run_libcosim(ssp, 0.01, 0.1, ["predator_prey.x1"], start_time=0.05)

@@ -48,17 +48,19 @@ def nanoseconds(seconds: float, what: str = "step size") -> int:
     return count
 
 
-def _samples(observer, slave: int, reference: int, count: int) -> np.ndarray:
+def _samples(observer, slave: int, reference: int, count: int) -> tuple[np.ndarray, np.ndarray]:
+    """Time points [ns] and values of the first ``count`` samples of one observed variable."""
     # libcosimpy 0.0.6 drops the last returned sample when the first one is
     # step 0 (it counts step numbers equal to 0 as empty), so steps 0..count-2
     # and the last step are read apart.
-    first = observer.time_series_real_samples(slave, reference, 0, count)[2]
-    last = observer.time_series_real_samples(slave, reference, count - 1, 1)[2] if count > 1 else []
-    values = np.asarray(list(first[:count - 1]) + list(last), dtype=float)
+    first = observer.time_series_real_samples(slave, reference, 0, count)
+    last = observer.time_series_real_samples(slave, reference, count - 1, 1) if count > 1 else ([], [], [])
+    times = np.asarray(list(first[0][:count - 1]) + list(last[0]), dtype=np.int64)
+    values = np.asarray(list(first[2][:count - 1]) + list(last[2]), dtype=float)
     if len(values) != count:
         raise LibcosimError(f"libcosim recorded {len(values)} samples of slave {slave} variable "
                             f"{reference}, expected {count}")
-    return values
+    return times, values
 
 
 def run_libcosim(ssp: str | Path, step_size: float, stop_time: float, variables: list[str],
@@ -118,7 +120,10 @@ def run_libcosim(ssp: str | Path, step_size: float, stop_time: float, variables:
     if not execution.step(steps):
         raise LibcosimError(f"libcosim failed stepping {ssp} at t = "
                             f"{execution.status().current_time * NANOSECOND:g} s")
-    values = np.column_stack([_samples(observer, slave, reference, steps + 1)
-                              for slave, reference in targets])
+    samples = [_samples(observer, slave, reference, steps + 1) for slave, reference in targets]
     time = start_time + np.arange(steps + 1) * (step * NANOSECOND)
+    if samples and samples[0][0][0] != nanoseconds(start_time, "start time"):
+        raise LibcosimError(f"libcosim started {ssp} at {samples[0][0][0] * NANOSECOND:g} s (the SSP's "
+                            f"DefaultExperiment), not at {start_time:g} s: pass that start time")
+    values = np.column_stack([v for _, v in samples]) if samples else np.zeros((steps + 1, 0))
     return Result(time, list(variables), values, info={"tool": "libcosim", "step_size": step_size})
