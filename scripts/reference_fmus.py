@@ -41,6 +41,7 @@ class Row:
     """One model's line of the table."""
 
     model: str
+    experiment: str = ""
     vs_reference: float = math.nan
     vs_fmpy: float = math.nan
     with_inputs: float = math.nan
@@ -182,6 +183,7 @@ def check_model(path: Path, source: Path, folder: Path) -> Row:
     types = {v.name: v.type for v in description.modelVariables}
     outputs = [c for c in reference.columns if c != "time" and types.get(c, "String") != "String"]
     run = experiment(description, reference)
+    row.experiment = f"{run.start:g} to {run.stop:g} s, step {run.step:g}, output every {run.interval:g}"
     notes: list[str] = []
     fmpy_time, fmpy_values = run_fmpy(path, run, outputs, None)
     fmpy_frame = _as_frame(fmpy_time, fmpy_values)
@@ -232,10 +234,10 @@ def _as_frame(time: np.ndarray, values: dict[str, np.ndarray]) -> pd.DataFrame:
 
 def table(rows: list[Row]) -> str:
     """The Markdown table of ``rows``."""
-    lines = ["| model | max abs error vs reference CSV | vs fmpy.simulate_fmu | with `<Model>_in.csv`, vs fmpy "
-             "| status |", "|---|---|---|---|---|"]
+    lines = ["| model | experiment | max abs error vs reference CSV | vs fmpy.simulate_fmu "
+             "| with `<Model>_in.csv`, vs fmpy | status |", "|---|---|---|---|---|---|"]
     for row in rows:
-        lines.append(f"| {row.model} | {_number(row.vs_reference)} | {_number(row.vs_fmpy)} "
+        lines.append(f"| {row.model} | {row.experiment} | {_number(row.vs_reference)} | {_number(row.vs_fmpy)} "
                      f"| {_number(row.with_inputs)} | {row.status} |")
     return "\n".join(lines)
 

@@ -44,11 +44,12 @@ def test_table_of_errors_against_reference_csvs(c_fmu, tmp_path):
     assert done.returncode == 0, done.stderr
     rows = _rows(done.stdout)
     assert set(rows) == {"first_order_lag", "gear_selector"}
-    lag_error, lag_vs_fmpy = float(rows["first_order_lag"][0]), float(rows["first_order_lag"][1])
+    assert rows["first_order_lag"][0] == "0 to 5 s, step 0.1, output every 0.1"
+    lag_error, lag_vs_fmpy = float(rows["first_order_lag"][1]), float(rows["first_order_lag"][2])
     # fmpy passes steps of slightly different rounding (measured 2.2e-16 apart)
     assert lag_error < 1e-14 and lag_vs_fmpy < 1e-14
-    assert float(rows["gear_selector"][0]) == 2
-    assert "fmpy vs reference 2" in rows["gear_selector"][3]
+    assert float(rows["gear_selector"][1]) == 2
+    assert "fmpy vs reference 2" in rows["gear_selector"][4]
 
 
 def test_missing_folder_is_a_clear_error(tmp_path):
