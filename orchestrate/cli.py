@@ -63,8 +63,8 @@ def _print_case(stem: str, result) -> None:
 def _run(args: argparse.Namespace) -> int:
     from .scenarios import get_scenario, run_scenario, scenarios
 
-    if args.target.endswith(".ssp"):
-        return _run_ssp(args)
+    if args.target.endswith((".ssp", ".ssd")) or (Path(args.target) / "SystemStructure.ssd").is_file():
+        return _run_ssp(args)  # an archive, its SSD, or an unpacked package folder
     ids = list(scenarios()) if args.target == "all" else [args.target]
     for scenario_id in ids:  # unknown ids fail before anything runs
         get_scenario(scenario_id)
@@ -114,7 +114,8 @@ def build_parser() -> argparse.ArgumentParser:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     run = sub.add_parser("run", help="run a scenario, every scenario ('all') or an SSP file")
-    run.add_argument("target", help="scenario id (see `orchestrate list`), 'all', or FILE.ssp")
+    run.add_argument("target", help="scenario id (see `orchestrate list`), 'all', FILE.ssp, "
+                     "its SystemStructure.ssd or an unpacked SSP folder")
     run.add_argument("-o", "--output", default="results", help="output folder (default: results)")
     run.add_argument("--set", type=_assignment, action="append", default=[],
                      metavar="INSTANCE.VAR=VALUE", help="override a parameter (repeatable)")

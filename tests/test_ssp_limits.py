@@ -50,7 +50,7 @@ def test_an_archive_expanding_beyond_its_budget_is_refused_before_writing(fmu_pa
     assert str(ssp) in message
     assert "would unpack to 201" in message and "ratio" in message
     assert "'resources/padding.bin' (200.0 MiB)" in message
-    assert "unpack it yourself and run the folder" in message
+    assert "unpack it yourself and run the folder (orchestrate run FOLDER)" in message
     assert not workdir.exists() or not any(workdir.rglob("*"))
 
 
@@ -66,6 +66,15 @@ def test_orchestrate_run_refuses_the_bomb_with_status_2(fmu_paths, tmp_path, cap
     captured = capsys.readouterr()
     assert status == 2
     assert "padding.bin" in captured.err and "Traceback" not in captured.err
+
+
+def test_a_genuine_package_unpacked_by_hand_runs_as_a_folder(fmu_paths, tmp_path, capsys):
+    ssp = _padded(fmu_paths, tmp_path / "big.ssp", 0)
+    with zipfile.ZipFile(ssp) as archive:
+        archive.extractall(tmp_path / "big")
+    status = main(["run", str(tmp_path / "big"), "-o", str(tmp_path / "out"), "--no-figures"])
+    assert status == 0, capsys.readouterr().err
+    assert (tmp_path / "out" / "big.csv").is_file()
 
 
 def test_a_failure_while_unpacking_leaves_no_file(fmu_paths, tmp_path):

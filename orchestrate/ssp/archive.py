@@ -75,7 +75,7 @@ def _check_unpacked_size(archive: Path, entries: list[zipfile.ZipInfo]) -> None:
         f"unpack to {MAX_EXPANSION_RATIO} times its size or {_size(MIN_UNPACKED_BUDGET)}, at most "
         f"{_size(MAX_UNPACKED_BYTES)}, here {_size(budget)}.  Its largest file is "
         f"{largest.filename!r} ({_size(largest.file_size)}): remove it from the package, or, if "
-        "the package is genuine, unpack it yourself and run the folder")
+        "the package is genuine, unpack it yourself and run the folder (orchestrate run FOLDER)")
 
 
 def _unpack(package: zipfile.ZipFile, destinations: list[tuple[zipfile.ZipInfo, Path]], archive: Path) -> None:
