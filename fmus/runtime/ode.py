@@ -26,10 +26,29 @@ _B = (35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0.0)
 _E = (  # fifth-order minus fourth-order weights
     71 / 57600, 0.0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40,
 )
+# The tableau's nonzero entries in order, as unpacked by dopri_step; the seventh
+# stage is evaluated at the fifth-order solution (its row of _A equals _B).
+_A_FLAT = tuple(a for row in _A[1:6] for a in row)
+_B_NONZERO = tuple(b for b in _B if b != 0.0)
+_E_NONZERO = tuple(e for e in _E if e != 0.0)
 
 
-def dopri_step(f: Rhs, t: float, y: list[float], h: float) -> tuple[list[float], list[float]]:
+def dopri_step(f: Rhs, t: float, y: list[float], h: float,
+               k1: list[float] | None = None) -> tuple[list[float], list[float], list[float]]:
     """One Dormand-Prince step of size h from (t, y).
+
+    The stages are written out (zero coefficients left out, sums in tableau
+    order), so each component costs a few float operations and no generator.
+
+    Parameters
+    ----------
+    f : callable
+        Right-hand side ``f(t, y)``.
+    t, y, h : float, list of float, float
+        Start time, state there and step size (unit of t).
+    k1 : list of float, optional
+        ``f(t, y)`` if already known (the last stage of the previous accepted
+        step, or the first stage of a rejected one); evaluated when None.
 
     Returns
     -------
@@ -37,17 +56,29 @@ def dopri_step(f: Rhs, t: float, y: list[float], h: float) -> tuple[list[float],
         Fifth-order solution at t + h.
     error : list of float
         Componentwise local error estimate.
+    k7 : list of float
+        ``f(t + h, y_new)``: the first stage of the next step (first same as last).
     """
-    k = [f(t, y)]
-    for stage in range(1, 7):
-        coefficients = _A[stage]
-        y_stage = [
-            yi + h * sum(a * kj[i] for a, kj in zip(coefficients, k)) for i, yi in enumerate(y)
-        ]
-        k.append(f(t + _C[stage] * h, y_stage))
-    y_new = [yi + h * sum(b * kj[i] for b, kj in zip(_B, k)) for i, yi in enumerate(y)]
-    error = [h * sum(e * kj[i] for e, kj in zip(_E, k)) for i in range(len(y))]
-    return y_new, error
+    a21, a31, a32, a41, a42, a43, a51, a52, a53, a54, a61, a62, a63, a64, a65 = _A_FLAT
+    b1, b3, b4, b5, b6 = _B_NONZERO
+    e1, e3, e4, e5, e6, e7 = _E_NONZERO
+    c2, c3, c4, c5 = _C[1:5]
+    if k1 is None:
+        k1 = f(t, y)
+    k2 = f(t + c2 * h, [yi + h * (a21 * p) for yi, p in zip(y, k1)])
+    k3 = f(t + c3 * h, [yi + h * (a31 * p + a32 * q) for yi, p, q in zip(y, k1, k2)])
+    k4 = f(t + c4 * h, [yi + h * (a41 * p + a42 * q + a43 * r)
+                        for yi, p, q, r in zip(y, k1, k2, k3)])
+    k5 = f(t + c5 * h, [yi + h * (a51 * p + a52 * q + a53 * r + a54 * s)
+                        for yi, p, q, r, s in zip(y, k1, k2, k3, k4)])
+    k6 = f(t + h, [yi + h * (a61 * p + a62 * q + a63 * r + a64 * s + a65 * v)
+                   for yi, p, q, r, s, v in zip(y, k1, k2, k3, k4, k5)])
+    y_new = [yi + h * (b1 * p + b3 * r + b4 * s + b5 * v + b6 * w)
+             for yi, p, r, s, v, w in zip(y, k1, k3, k4, k5, k6)]
+    k7 = f(t + h, y_new)
+    error = [h * (e1 * p + e3 * r + e4 * s + e5 * v + e6 * w + e7 * z)
+             for p, r, s, v, w, z in zip(k1, k3, k4, k5, k6, k7)]
+    return y_new, error, k7
 
 
 def error_norm(error: list[float], y0: list[float], y1: list[float], rtol: float, atol: float) -> float:
@@ -135,10 +166,14 @@ class DormandPrince:
         """
         h = h_first or self._initial_step(f, t, y, t_end - t)
         h_next = h
+        rtol, atol, h_min = self.rtol, self.atol, self.h_min
+        k1 = None  # f(t, y) once known: kept over rejections, the last stage after acceptance
         while t < t_end:
             h = min(h, t_end - t)
-            y_new, error = dopri_step(f, t, y, h)
-            norm = error_norm(error, y, y_new, self.rtol, self.atol)
+            if k1 is None:
+                k1 = f(t, y)
+            y_new, error, k7 = dopri_step(f, t, y, h, k1)
+            norm = error_norm(error, y, y_new, rtol, atol)
             if not math.isfinite(norm):
                 norm = 1e10
             if norm <= 1.0:
@@ -146,26 +181,29 @@ class DormandPrince:
                 index = event(y_new) if event is not None else None
                 if index is not None:
                     t_root = self._locate(f, t, y, h, index, event_tol)
-                    y_root, _ = dopri_step(f, t, y, t_root - t)
+                    y_root = dopri_step(f, t, y, t_root - t, k1)[0]
                     return t_root, y_root, index, h
                 full_step = h == t_end - t
                 t = t_end if full_step else t + h
                 y = y_new
+                k1 = k7  # evaluated at (t + h, y_new): the new (t, y) unless the run ended
                 if not full_step or factor < 1.0:
                     h_next = h * factor
                 h = h * factor
             else:
                 h *= max(0.2, 0.9 * norm ** -0.2)
-                if h < self.h_min:
+                if h < h_min:
                     raise StepFailure(
-                        f"step size {h:.3g} below the minimum {self.h_min:.3g} at t = {t:.17g}"
+                        f"step size {h:.3g} below the minimum {h_min:.3g} at t = {t:.17g}"
                     )
         return t, y, None, h_next
 
     @staticmethod
     def _locate(f: Rhs, t: float, y: list[float], h: float, index: int, event_tol: float) -> float:
+        k1 = f(t, y)
+
         def component(tau: float) -> float:
-            return dopri_step(f, t, y, tau)[0][index]
+            return dopri_step(f, t, y, tau, k1)[0][index]
 
         g_hi = component(h)
         return t + locate_root(component, 0.0, h, y[index], g_hi, event_tol)

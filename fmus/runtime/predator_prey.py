@@ -18,6 +18,7 @@ simulation (the prey grows without bound once the predators are gone).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 from .model import UnitModel
 from .ode import DormandPrince, StepFailure
@@ -84,6 +85,44 @@ SPEC = UnitSpec(
 )
 
 
+def rates(u: float, p: dict[str, float],
+          alive: tuple[bool, bool] | list[bool] = (True, True)) -> Callable[[float, list[float]], list[float]]:
+    """The growth rates as a function of the populations, for fixed u, p and alive.
+
+    The parameters are looked up once here, not at every evaluation: the
+    integrator calls the returned function six times per internal step.
+
+    Parameters
+    ----------
+    u : float
+        Fishing effort [1].
+    p : dict
+        Rates ``a1, c1, c2`` [1/month], ``b1, b2`` [1/(thousand month)],
+        ``v1, v2`` [thousand/month] and carrying capacity ``K`` [thousand] (0: none).
+    alive : tuple of bool
+        Which species still live; an extinct species does not change.
+
+    Returns
+    -------
+    callable
+        ``f(t, [x1, x2])`` -> ``[dx1, dx2]`` [thousand/month] of populations
+        [thousand] (the model is autonomous: t [month] is not used).
+    """
+    a1, b1, c1, b2, c2 = p["a1"], p["b1"], p["c1"], p["b2"], p["c2"]
+    harvest1, harvest2 = p["v1"] * u, p["v2"] * u
+    K = p.get("K", 0.0)
+    prey_alive, predator_alive = alive[0], alive[1]
+
+    def f(_t: float, x: list[float]) -> list[float]:
+        x1, x2 = x
+        logistic = 1.0 - x1 / K if K > 0.0 else 1.0
+        dx1 = a1 * x1 * logistic - b1 * x1 * x2 - c1 * x1 - harvest1
+        dx2 = b2 * x1 * x2 - c2 * x2 - harvest2
+        return [dx1 if prey_alive else 0.0, dx2 if predator_alive else 0.0]
+
+    return f
+
+
 def derivatives(x: list[float], u: float, p: dict[str, float],
                 alive: tuple[bool, bool] | list[bool] = (True, True)) -> list[float]:
     """Growth rates [thousand/month] of prey and predator.
@@ -100,11 +139,7 @@ def derivatives(x: list[float], u: float, p: dict[str, float],
     alive : tuple of bool
         Which species still live; an extinct species does not change.
     """
-    x1, x2 = x
-    logistic = 1.0 - x1 / p["K"] if p.get("K", 0.0) > 0.0 else 1.0
-    dx1 = p["a1"] * x1 * logistic - p["b1"] * x1 * x2 - p["c1"] * x1 - p["v1"] * u
-    dx2 = p["b2"] * x1 * x2 - p["c2"] * x2 - p["v2"] * u
-    return [dx1 if alive[0] else 0.0, dx2 if alive[1] else 0.0]
+    return rates(u, p, alive)(0.0, x)
 
 
 def first_integral(x1: float, x2: float, p: dict[str, float]) -> float:
@@ -151,15 +186,13 @@ class PredatorPreyModel(UnitModel):
 
     def step(self, t: float, h: float) -> bool:
         """Advance from t to t + h [month]; return False (with ``message``) to end the run."""
-        start = self.snapshot()
+        start = self.save_state()
         t_end = t + h
+        advance, extinction = self._solver.advance, self._extinction
         try:
             while True:
-                alive = tuple(self.alive)
-                u = self.u
-                t, self.x, index, self.h_next = self._solver.advance(
-                    lambda _t, x: derivatives(x, u, self._p, alive),
-                    t, self.x, t_end, self.h_next, self._extinction)
+                t, self.x, index, self.h_next = advance(
+                    rates(self.u, self._p, self.alive), t, self.x, t_end, self.h_next, extinction)
                 if index is None:
                     break
                 self.x[index] = 0.0
@@ -167,7 +200,7 @@ class PredatorPreyModel(UnitModel):
                 self.t_extinct[index] = t
         except StepFailure as failure:
             self.message = f"integration failed: {failure}"
-            self.restore(start)
+            self.load_state(start)
             return False
         if max(self.x) > self.max_population:
             self.message = (
@@ -176,7 +209,7 @@ class PredatorPreyModel(UnitModel):
                 f"{t_end:g} month: the simulation ends at t = {t_end - h:g} month "
                 f"(raise max_population or set a carrying capacity K)"
             )
-            self.restore(start)
+            self.load_state(start)
             return False
         return True
 
