@@ -25,6 +25,7 @@ from pythonfmu import Fmi2Slave
 from pythonfmu.enums import Fmi2Causality, Fmi2Status, Fmi2Variability
 from pythonfmu.variables import Boolean, Integer, Real, String
 
+from . import exchange, pythonfmu_refs
 from .model import UnitModel
 from .spec import BOOLEAN, INTEGER, REAL, STRING, UNIT_DEFINITIONS, UnitSpec, Variable
 
@@ -142,6 +143,7 @@ class UnitSlave(Fmi2Slave):
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
+        pythonfmu_refs.release_resources_path(self.resources)
         spec = self.MODEL.SPEC
         self.modelName = spec.name
         self.description = spec.description
@@ -164,6 +166,8 @@ class UnitSlave(Fmi2Slave):
             self._getters[v.type][vr] = getter
             if setter is not None:
                 self._setters[v.type][vr] = setter
+        #: Values shared with the Linux front end (None: every get and set comes here).
+        self._shared = exchange.attach(self.resources, spec.name, spec.variables, self.model)
 
     def to_xml(self, model_options: dict[str, str] | None = None) -> Element:
         """The model description; written in full here, not by pythonfmu's default."""
@@ -186,8 +190,22 @@ class UnitSlave(Fmi2Slave):
             self.refusal = "; ".join(problems)
             for problem in problems:
                 self.log(problem, Fmi2Status.error)
+        elif self._shared is not None:
+            self._shared.publish(self._getters)
+            self._shared.open()
 
     def do_step(self, current_time: float, step_size: float) -> bool:
+        shared = self._shared
+        if shared is None:
+            return self._step(current_time, step_size)
+        shared.take_inputs(self._setters)
+        ok = self._step(current_time, step_size)
+        shared.publish(self._getters)
+        if not ok:
+            shared.stop_inputs()
+        return ok
+
+    def _step(self, current_time: float, step_size: float) -> bool:
         if self.refusal:
             self.log(f"cannot step, initialization was refused: "
                      f"{self.refusal}", Fmi2Status.error)
@@ -223,6 +241,12 @@ class UnitSlave(Fmi2Slave):
                 setters[vr](convert(value))
         except KeyError:
             self._unknown(f"set {type_name}", vrs, setters)
+        self._republish()
+
+    def _republish(self) -> None:
+        """After a set that came here: outputs that depend on inputs may have changed."""
+        if self._shared is not None and self._shared.serving:
+            self._shared.publish(self._getters)
 
     def get_real(self, vrs: list[int]) -> list[float]:
         getters = self._getters[REAL]
@@ -238,6 +262,7 @@ class UnitSlave(Fmi2Slave):
                 setters[vr](value)
         except KeyError:
             self._unknown(f"set {REAL}", vrs, setters)
+        self._republish()
 
     def get_integer(self, vrs: list[int]) -> list[int]:
         return self._get(INTEGER, int, vrs)
@@ -264,3 +289,4 @@ class UnitSlave(Fmi2Slave):
     def _set_fmu_state(self, state: dict[str, object]) -> None:
         self.model.restore(state["model"])
         self.refusal = state["refusal"]
+        self._republish()

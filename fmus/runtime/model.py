@@ -11,8 +11,28 @@ piece of internal state can be forgotten by hand.
 from __future__ import annotations
 
 import copy
+from typing import NamedTuple
 
 from .spec import UnitSpec
+
+
+class Affine(NamedTuple):
+    """An output that depends on one input ``u`` as ``base + gain * (u - reference)``.
+
+    The FMU's front end computes such outputs in C from the published numbers with
+    the same three floating-point operations as :meth:`at`, so both give the same
+    bits.  Units are those of the output (base), output per input unit (gain) and
+    the input's (reference).
+    """
+
+    input: str
+    base: float
+    gain: float
+    reference: float
+
+    def at(self, u: float) -> float:
+        """The output for input value ``u``."""
+        return self.base + self.gain * (u - self.reference)
 
 
 class UnitModel:
@@ -29,6 +49,16 @@ class UnitModel:
                 setattr(self, v.name, v.start)
         self.message = ""
         self.reset_state()
+
+    def affine_outputs(self) -> dict[str, Affine]:
+        """The outputs with direct feedthrough, by name, as affine functions of their
+        input at the current state (override; an output left out is read through Python)."""
+        return {}
+
+    def affine_output(self, name: str) -> float:
+        """The value of the affine output ``name`` at the current input."""
+        form = self.affine_outputs()[name]
+        return form.at(getattr(self, form.input))
 
     def parameters(self) -> dict[str, object]:
         """Current parameter values by name."""

@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
-from .model import UnitModel
+from .model import Affine, UnitModel
 from .ode import DormandPrince, StepFailure
 from .spec import BOOLEAN, UnitSpec, Variable
 
@@ -131,13 +131,8 @@ def derivatives(x: list[float], u: float, p: dict[str, float],
     ----------
     x : list of float
         ``[x1, x2]`` populations [thousand].
-    u : float
-        Fishing effort [1].
-    p : dict
-        Rates ``a1, c1, c2`` [1/month], ``b1, b2`` [1/(thousand month)],
-        ``v1, v2`` [thousand/month] and carrying capacity ``K`` [thousand] (0: none).
-    alive : tuple of bool
-        Which species still live; an extinct species does not change.
+    u, p, alive
+        Fishing effort [1], parameters and living species, as for :func:`rates`.
     """
     return rates(u, p, alive)(0.0, x)
 
@@ -224,11 +219,18 @@ class PredatorPreyModel(UnitModel):
 
     @property
     def dx1(self) -> float:
-        return derivatives(self.x, self.u, self._p, self.alive)[0]
+        return self.affine_output("dx1")
 
     @property
     def dx2(self) -> float:
-        return derivatives(self.x, self.u, self._p, self.alive)[1]
+        return self.affine_output("dx2")
+
+    def affine_outputs(self) -> dict[str, Affine]:
+        """dx1, dx2 [thousand/month]: the unfished rates minus v1 u, v2 u (0 once extinct)."""
+        unfished = rates(0.0, self._p, self.alive)(0.0, self.x)
+        p, alive = self._p, self.alive
+        return {"dx1": Affine("u", unfished[0], -p["v1"] if alive[0] else 0.0, 0.0),
+                "dx2": Affine("u", unfished[1], -p["v2"] if alive[1] else 0.0, 0.0)}
 
     @property
     def prey_extinct(self) -> bool:

@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 
 from .linalg import expm, matvec
-from .model import UnitModel
+from .model import Affine, UnitModel
 from .spec import BOOLEAN, UnitSpec, Variable
 
 #: Body mass used for the report's parameter set in the two-mass case [kg]: a
@@ -259,4 +259,8 @@ class QuarterCarModel(UnitModel):
 
     @property
     def F_tyre(self) -> float:
-        return self.c_R * (self.y_S - self.x[-2])
+        return self.affine_output("F_tyre")
+
+    def affine_outputs(self) -> dict[str, Affine]:
+        """F_tyre = c_R (y_S - y_R) [N]: linear in the road height y_S [m]."""
+        return {"F_tyre": Affine("y_S", 0.0, self.c_R, self.x[-2])}

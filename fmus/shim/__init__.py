@@ -50,7 +50,8 @@ def compile_shim(model_identifier: str, output: Path) -> Path:
     if cc is None:
         raise ShimError("no C compiler (cc or gcc) on PATH")
     path, name = libpython()
-    command = [cc, "-shared", "-fPIC", "-O2", "-fvisibility=hidden",
+    # -ffp-contract=off: outputs computed in C must round exactly as in Python (no fused multiply-add)
+    command = [cc, "-shared", "-fPIC", "-O2", "-ffp-contract=off", "-fvisibility=hidden",
                f'-DCORE_LIBRARY="{model_identifier}_pythonfmu.so"',
                f'-DLIBPYTHON_PATH="{path}"', f'-DLIBPYTHON_NAME="{name}"',
                str(SOURCE), "-o", str(output), "-ldl"]

@@ -21,6 +21,13 @@
  *     exit (a use after free).  An atexit handler registered after the core is
  *     loaded releases it once, before the two faulty releases run.
  *
+ * And values cross without Python where they can (see "values in C" below):
+ * fmi2GetReal/Integer/Boolean of outputs are served from values the unit
+ * publishes into a buffer shared with this library, and fmi2SetReal/Integer/
+ * Boolean of inputs are kept there until the unit's next fmi2DoStep.  Only
+ * fmi2DoStep and set-up calls enter Python.  FMU_COURSE_PURE_PYTHONFMU=1 in the
+ * environment at fmi2Instantiate turns this off for that instance.
+ *
  * And a host that has no libpython loaded (a C or C++ tool) gets one: when the
  * core cannot be loaded for undefined symbols, the library named by the
  * environment variable PYTHONFMU_LIBPYTHON, else the libpython of the Python
@@ -29,6 +36,7 @@
 
 #define _GNU_SOURCE
 #include <dlfcn.h>
+#include <stdint.h>
 #include <libgen.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -72,9 +80,44 @@ typedef struct {
 
 #define EXPORT __attribute__((visibility("default")))
 
+/* -- values in C ----------------------------------------------------------------
+ * The buffer one instance shares with its Python object (fmus/runtime/exchange.py
+ * reads the same layout).  ``kind[vr]`` says what C may do with a value reference:
+ * a role (low three bits) and a type (next two bits).  An output that depends
+ * directly on an input is either left to Python while that input is pending
+ * (ROLE_FEEDTHROUGH) or, where the unit publishes it as an affine function of
+ * one input, ``base + gain * (input - reference)``, computed here (ROLE_AFFINE)
+ * with the same three operations as the unit's Python.  Python fills ``kind`` when it
+ * attaches, publishes every output into ``real``/``integer`` and raises ``serving``
+ * when the published values are current, and raises ``accepting`` while inputs
+ * may be set.  C clears both flags on every call that changes the mode (set-up,
+ * reset, terminate, a failed step), so those calls and everything after them go
+ * to Python until it raises them again. */
+enum { ROLE_PYTHON = 0, ROLE_OUTPUT = 1, ROLE_INPUT = 2, ROLE_FEEDTHROUGH = 3, ROLE_AFFINE = 4 };
+enum { TYPE_REAL = 0, TYPE_INTEGER = 1, TYPE_BOOLEAN = 2 };
+#define KIND(role, type) ((unsigned char)((role) | ((type) << 3)))
+
+typedef struct {
+    int32_t size;           /* number of value references, 0 .. size - 1 */
+    int32_t serving;        /* outputs may be read from the buffer */
+    int32_t accepting;      /* inputs may be written into the buffer */
+    int32_t pending;        /* some input was set here and not yet taken by Python */
+    unsigned char *kind;    /* [size] KIND(role, type) */
+    unsigned char *dirty;   /* [size] 1: input set here, not yet taken */
+    double *real;           /* [size] values of Real variables */
+    int32_t *integer;       /* [size] values of Integer and Boolean variables */
+    int32_t *source;        /* [size] ROLE_AFFINE: value reference of the input */
+    double *base;           /* [size] ROLE_AFFINE: base + gain * (input - reference) */
+    double *gain;
+    double *reference;
+} Shared;
+
 /* One instance: the core's component, the host's callbacks and ours. */
 typedef struct {
     fmi2Component inner;
+    Shared *shared;         /* NULL: every call goes to Python (no unit attached, or switched off) */
+    int offer_shared;       /* fmi2Instantiate found FMU_COURSE_PURE_PYTHONFMU unset */
+    unsigned long python_entries; /* calls forwarded to the core (each enters Python) */
     fmi2CallbackFunctions host;
     fmi2CallbackFunctions own;
     fmi2Status worst;       /* worst status logged since the current call began */
@@ -172,6 +215,126 @@ static fmi2Status checked(Wrapper *w, fmi2Status status)
     w->worst = fmi2OK
 #define MISSING(name) do { host_log(w, fmi2Error, "pythonfmu core has no " #name); return fmi2Error; } while (0)
 
+/* -- values in C: attaching, serving, accepting, handing inputs over ------------------- */
+static __thread Wrapper *attaching = NULL; /* the instance whose Python object is being made */
+
+static void release_shared(Shared *s)
+{
+    if (!s) return;
+    free(s->kind); free(s->dirty); free(s->real); free(s->integer);
+    free(s->source); free(s->base); free(s->gain); free(s->reference); free(s);
+}
+
+/* Called by the unit's Python object while it is created (in fmi2Instantiate or
+ * fmi2Reset): the buffer of the instance being made, zeroed, or NULL when this
+ * instance keeps every call in Python. */
+EXPORT Shared *fmu_course_attach(int32_t size)
+{
+    Wrapper *w = attaching;
+    if (!w || !w->offer_shared || size <= 0) return NULL;
+    if (w->shared && w->shared->size != size) {
+        release_shared(w->shared);
+        w->shared = NULL;
+    }
+    if (!w->shared) {
+        Shared *s = (Shared *)calloc(1, sizeof(Shared));
+        if (!s) return NULL;
+        s->size = size;
+        s->kind = (unsigned char *)calloc((size_t)size, 1);
+        s->dirty = (unsigned char *)calloc((size_t)size, 1);
+        s->real = (double *)calloc((size_t)size, sizeof(double));
+        s->integer = (int32_t *)calloc((size_t)size, sizeof(int32_t));
+        s->source = (int32_t *)calloc((size_t)size, sizeof(int32_t));
+        s->base = (double *)calloc((size_t)size, sizeof(double));
+        s->gain = (double *)calloc((size_t)size, sizeof(double));
+        s->reference = (double *)calloc((size_t)size, sizeof(double));
+        if (!s->kind || !s->dirty || !s->real || !s->integer || !s->source || !s->base
+            || !s->gain || !s->reference) {
+            release_shared(s);
+            return NULL;
+        }
+        w->shared = s;
+    }
+    Shared *s = w->shared;
+    s->serving = s->accepting = s->pending = 0;
+    memset(s->kind, 0, (size_t)size);
+    memset(s->dirty, 0, (size_t)size);
+    return s;
+}
+
+/* How many calls of this instance entered Python (the core) so far. */
+EXPORT unsigned long fmu_course_python_entries(fmi2Component c)
+{
+    return c ? ((Wrapper *)c)->python_entries : 0;
+}
+
+/* The mode changes: every value goes to Python until the unit raises the flags again. */
+static void stop_serving(Wrapper *w)
+{
+    if (w->shared) w->shared->serving = w->shared->accepting = 0;
+}
+
+/* All of vr[0..n) are variables of ``type`` in ``role`` (a feedthrough output
+ * counts as an output while no input is pending). */
+static int all_in_role(const Shared *s, const fmi2ValueReference vr[], size_t n, int role, int type)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (vr[i] >= (fmi2ValueReference)s->size) return 0;
+        unsigned char kind = s->kind[vr[i]];
+        if (kind == KIND(role, type)) continue;
+        if (role == ROLE_OUTPUT && kind == KIND(ROLE_FEEDTHROUGH, type) && !s->pending) continue;
+        if (role == ROLE_OUTPUT && kind == KIND(ROLE_AFFINE, type) && type == TYPE_REAL) continue;
+        return 0;
+    }
+    return 1;
+}
+
+static int can_serve(const Wrapper *w, const fmi2ValueReference vr[], size_t n, int type)
+{
+    return w->shared && w->shared->serving && all_in_role(w->shared, vr, n, ROLE_OUTPUT, type);
+}
+
+static int can_accept(const Wrapper *w, const fmi2ValueReference vr[], size_t n, int type)
+{
+    return w->shared && w->shared->accepting && all_in_role(w->shared, vr, n, ROLE_INPUT, type);
+}
+
+static void mark_set(Shared *s, const fmi2ValueReference vr[], size_t n)
+{
+    for (size_t i = 0; i < n; i++) s->dirty[vr[i]] = 1;
+    if (n) s->pending = 1;
+}
+
+/* Before any call that Python answers (other than fmi2DoStep, which takes them
+ * itself): hand the inputs set here over through the core's own set functions. */
+static fmi2Status flush_inputs(Wrapper *w)
+{
+    typedef fmi2Status (*SetReal)(fmi2Component, const fmi2ValueReference[], size_t, const fmi2Real[]);
+    typedef fmi2Status (*SetInteger)(fmi2Component, const fmi2ValueReference[], size_t, const fmi2Integer[]);
+    Shared *s = w->shared;
+    fmi2Status worst = fmi2OK;
+    if (!s || !s->pending) return fmi2OK;
+    CORE(fmi2SetReal, SetReal);
+    CORE(fmi2SetInteger, SetInteger);
+    CORE(fmi2SetBoolean, SetInteger);
+    s->pending = 0;
+    for (int32_t vr = 0; vr < s->size; vr++) {
+        if (!s->dirty[vr]) continue;
+        fmi2ValueReference ref = (fmi2ValueReference)vr;
+        fmi2Status status = fmi2Error;
+        s->dirty[vr] = 0;
+        w->python_entries++;
+        if (s->kind[vr] == KIND(ROLE_INPUT, TYPE_REAL) && core_fmi2SetReal)
+            status = core_fmi2SetReal(w->inner, &ref, 1, &s->real[vr]);
+        else if (s->kind[vr] == KIND(ROLE_INPUT, TYPE_INTEGER) && core_fmi2SetInteger)
+            status = core_fmi2SetInteger(w->inner, &ref, 1, &s->integer[vr]);
+        else if (s->kind[vr] == KIND(ROLE_INPUT, TYPE_BOOLEAN) && core_fmi2SetBoolean)
+            status = core_fmi2SetBoolean(w->inner, &ref, 1, &s->integer[vr]);
+        if (status > worst) worst = status;
+    }
+    return checked(w, worst);
+}
+
 /* -- FMI 2.0 functions --------------------------------------------------------------------- */
 EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
 EXPORT const char *fmi2GetVersion(void) { return "2.0"; }
@@ -200,9 +363,15 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, 
         free(w);
         return NULL;
     }
+    const char *pure = getenv("FMU_COURSE_PURE_PYTHONFMU");
+    w->offer_shared = !(pure && *pure && strcmp(pure, "0") != 0);
+    attaching = w;
     w->inner = core_fmi2Instantiate(instanceName, fmuType, fmuGUID, fmuResourceLocation, &w->own,
                                     visible, 1 /* the core always logs, to us */);
+    attaching = NULL;
+    w->python_entries++;
     if (!w->inner) {
+        release_shared(w->shared);
         free(w);
         return NULL;
     }
@@ -217,6 +386,7 @@ EXPORT void fmi2FreeInstance(fmi2Component c)
     if (w->fatal) return; /* the core already released its objects: freeing again would crash */
     CORE(fmi2FreeInstance, F);
     if (core_fmi2FreeInstance) core_fmi2FreeInstance(w->inner);
+    release_shared(w->shared); /* after the core: its Python object is gone, nothing reads it */
     free(w);
 }
 
@@ -229,27 +399,25 @@ EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, si
     return fmi2OK;
 }
 
-/* Forward a call whose first argument is the component, and check its status. */
-#define FORWARD(name, params, args) \
+/* Forward a call whose first argument is the component, and check its status.
+ * ``before`` runs first: it hands pending inputs over, or changes the mode. */
+#define FORWARD_AFTER(name, params, args, before) \
     EXPORT fmi2Status name params { \
         typedef fmi2Status (*F) params; BEGIN(c); CORE(name, F); \
         if (!core_##name) MISSING(name); \
+        before; \
+        w->python_entries++; \
         return checked(w, core_##name args); }
+#define FORWARD(name, params, args) FORWARD_AFTER(name, params, args, \
+    fmi2Status handed = flush_inputs(w); if (handed >= fmi2Error) return handed)
+#define FORWARD_MODE(name, params, args) FORWARD_AFTER(name, params, args, \
+    fmi2Status handed = flush_inputs(w); stop_serving(w); if (handed >= fmi2Error) return handed)
 
 #define INNER w->inner
-FORWARD(fmi2SetupExperiment, (fmi2Component c, fmi2Boolean td, fmi2Real tol, fmi2Real start, fmi2Boolean sd, fmi2Real stop),
+FORWARD_MODE(fmi2SetupExperiment, (fmi2Component c, fmi2Boolean td, fmi2Real tol, fmi2Real start, fmi2Boolean sd, fmi2Real stop),
         (INNER, td, tol, start, sd, stop))
-FORWARD(fmi2EnterInitializationMode, (fmi2Component c), (INNER))
-FORWARD(fmi2ExitInitializationMode, (fmi2Component c), (INNER))
-FORWARD(fmi2Terminate, (fmi2Component c), (INNER))
-FORWARD(fmi2Reset, (fmi2Component c), (INNER))
-FORWARD(fmi2GetReal, (fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real v[]), (INNER, vr, n, v))
-FORWARD(fmi2GetInteger, (fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer v[]), (INNER, vr, n, v))
-FORWARD(fmi2GetBoolean, (fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[]), (INNER, vr, n, v))
+FORWARD_MODE(fmi2EnterInitializationMode, (fmi2Component c), (INNER))
 FORWARD(fmi2GetString, (fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String v[]), (INNER, vr, n, v))
-FORWARD(fmi2SetReal, (fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real v[]), (INNER, vr, n, v))
-FORWARD(fmi2SetInteger, (fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[]), (INNER, vr, n, v))
-FORWARD(fmi2SetBoolean, (fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Boolean v[]), (INNER, vr, n, v))
 FORWARD(fmi2SetString, (fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String v[]), (INNER, vr, n, v))
 FORWARD(fmi2GetFMUstate, (fmi2Component c, fmi2FMUstate *s), (INNER, s))
 FORWARD(fmi2SetFMUstate, (fmi2Component c, fmi2FMUstate s), (INNER, s))
@@ -263,10 +431,115 @@ FORWARD(fmi2SetRealInputDerivatives, (fmi2Component c, const fmi2ValueReference 
         (INNER, vr, n, order, v))
 FORWARD(fmi2GetRealOutputDerivatives, (fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer order[], fmi2Real v[]),
         (INNER, vr, n, order, v))
-FORWARD(fmi2DoStep, (fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSetPrior), (INNER, t, h, noSetPrior))
 FORWARD(fmi2CancelStep, (fmi2Component c), (INNER))
 FORWARD(fmi2GetStatus, (fmi2Component c, const fmi2StatusKind s, fmi2Status *v), (INNER, s, v))
 FORWARD(fmi2GetRealStatus, (fmi2Component c, const fmi2StatusKind s, fmi2Real *v), (INNER, s, v))
 FORWARD(fmi2GetIntegerStatus, (fmi2Component c, const fmi2StatusKind s, fmi2Integer *v), (INNER, s, v))
 FORWARD(fmi2GetBooleanStatus, (fmi2Component c, const fmi2StatusKind s, fmi2Boolean *v), (INNER, s, v))
 FORWARD(fmi2GetStringStatus, (fmi2Component c, const fmi2StatusKind s, fmi2String *v), (INNER, s, v))
+
+/* The unit raises the flags itself when it has left initialization and published. */
+EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c)
+{
+    typedef fmi2Status (*F)(fmi2Component);
+    BEGIN(c); CORE(fmi2ExitInitializationMode, F);
+    if (!core_fmi2ExitInitializationMode) MISSING(fmi2ExitInitializationMode);
+    fmi2Status handed = flush_inputs(w);
+    stop_serving(w);
+    if (handed >= fmi2Error) return handed;
+    w->python_entries++;
+    fmi2Status status = checked(w, core_fmi2ExitInitializationMode(INNER));
+    if (status >= fmi2Error) stop_serving(w);
+    return status;
+}
+
+/* Inputs may no longer be set; outputs keep their last values and are still served. */
+EXPORT fmi2Status fmi2Terminate(fmi2Component c)
+{
+    typedef fmi2Status (*F)(fmi2Component);
+    BEGIN(c); CORE(fmi2Terminate, F);
+    if (!core_fmi2Terminate) MISSING(fmi2Terminate);
+    fmi2Status handed = flush_inputs(w);
+    if (w->shared) w->shared->accepting = 0;
+    if (handed >= fmi2Error) return handed;
+    w->python_entries++;
+    return checked(w, core_fmi2Terminate(INNER));
+}
+
+/* pythonfmu makes a new Python object, which attaches again; inputs set before are dropped. */
+EXPORT fmi2Status fmi2Reset(fmi2Component c)
+{
+    typedef fmi2Status (*F)(fmi2Component);
+    BEGIN(c); CORE(fmi2Reset, F);
+    if (!core_fmi2Reset) MISSING(fmi2Reset);
+    if (w->shared) {
+        stop_serving(w);
+        w->shared->pending = 0;
+        memset(w->shared->dirty, 0, (size_t)w->shared->size);
+    }
+    attaching = w;
+    w->python_entries++;
+    fmi2Status status = checked(w, core_fmi2Reset(INNER));
+    attaching = NULL;
+    return status;
+}
+
+/* Python takes the pending inputs itself at the start of the step. */
+EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSetPrior)
+{
+    typedef fmi2Status (*F)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
+    BEGIN(c); CORE(fmi2DoStep, F);
+    if (!core_fmi2DoStep) MISSING(fmi2DoStep);
+    w->python_entries++;
+    fmi2Status status = checked(w, core_fmi2DoStep(INNER, t, h, noSetPrior));
+    if (status >= fmi2Error) stop_serving(w);
+    return status;
+}
+
+/* The rest of a get or set that Python answers: pending inputs first, then the call. */
+#define TO_PYTHON(name, F, args) \
+    CORE(name, F); \
+    if (!core_##name) MISSING(name); \
+    fmi2Status handed = flush_inputs(w); \
+    if (handed >= fmi2Error) return handed; \
+    w->python_entries++; \
+    return checked(w, core_##name args)
+
+/* Get: outputs from the buffer; anything else from Python, after the pending inputs. */
+#define GET(name, ctype, type, value) \
+    EXPORT fmi2Status name(fmi2Component c, const fmi2ValueReference vr[], size_t n, ctype v[]) { \
+        typedef fmi2Status (*F)(fmi2Component, const fmi2ValueReference[], size_t, ctype[]); \
+        BEGIN(c); \
+        if (can_serve(w, vr, n, type)) { \
+            for (size_t i = 0; i < n; i++) v[i] = (ctype)value(w->shared, vr[i]); \
+            return fmi2OK; \
+        } \
+        TO_PYTHON(name, F, (INNER, vr, n, v)); }
+
+/* Set: inputs into the buffer while the unit accepts them; anything else to Python. */
+#define SET(name, ctype, type, field) \
+    EXPORT fmi2Status name(fmi2Component c, const fmi2ValueReference vr[], size_t n, const ctype v[]) { \
+        typedef fmi2Status (*F)(fmi2Component, const fmi2ValueReference[], size_t, const ctype[]); \
+        BEGIN(c); \
+        if (can_accept(w, vr, n, type)) { \
+            for (size_t i = 0; i < n; i++) w->shared->field[vr[i]] = v[i]; \
+            mark_set(w->shared, vr, n); \
+            return fmi2OK; \
+        } \
+        TO_PYTHON(name, F, (INNER, vr, n, v)); }
+
+/* The served value of a Real output: published, or computed from its input. */
+static double real_output(const Shared *s, fmi2ValueReference vr)
+{
+    if (s->kind[vr] != KIND(ROLE_AFFINE, TYPE_REAL)) return s->real[vr];
+    return s->base[vr] + s->gain[vr] * (s->real[s->source[vr]] - s->reference[vr]);
+}
+#define REAL_OUTPUT(s, vr) real_output(s, vr)
+
+GET(fmi2GetReal, fmi2Real, TYPE_REAL, REAL_OUTPUT)
+#define INTEGER_OUTPUT(s, vr) ((s)->integer[vr])
+GET(fmi2GetInteger, fmi2Integer, TYPE_INTEGER, INTEGER_OUTPUT)
+GET(fmi2GetBoolean, fmi2Boolean, TYPE_BOOLEAN, INTEGER_OUTPUT)
+SET(fmi2SetReal, fmi2Real, TYPE_REAL, real)
+SET(fmi2SetInteger, fmi2Integer, TYPE_INTEGER, integer)
+SET(fmi2SetBoolean, fmi2Boolean, TYPE_BOOLEAN, integer)

@@ -1,0 +1,193 @@
+"""Values shared with the FMU's Linux front end, so that get and set stay in C.
+
+The front end (``fmus/shim/fmi2_status_shim.c``) answers fmi2GetReal/Integer/
+Boolean of outputs from a buffer this module fills, and keeps fmi2SetReal/
+Integer/Boolean of inputs there until the next ``do_step`` takes them.  The
+layout below is the C struct ``Shared``; the roles and types are its ``KIND``.
+
+Where there is no front end (pythonfmu's own binary, Windows) or it was switched
+off (``FMU_COURSE_PURE_PYTHONFMU=1`` at fmi2Instantiate), :func:`attach` returns
+None and every call goes through Python as pythonfmu does it.
+
+Standard library only: this runs inside the FMUs.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from .model import UnitModel
+from .spec import BOOLEAN, INTEGER, REAL, Variable
+
+ROLE_OUTPUT, ROLE_INPUT, ROLE_FEEDTHROUGH, ROLE_AFFINE = 1, 2, 3, 4
+_TYPE_CODES = {REAL: 0, INTEGER: 1, BOOLEAN: 2}
+
+
+class _Shared(ctypes.Structure):
+    _fields_ = [
+        ("size", ctypes.c_int32),
+        ("serving", ctypes.c_int32),
+        ("accepting", ctypes.c_int32),
+        ("pending", ctypes.c_int32),
+        ("kind", ctypes.POINTER(ctypes.c_ubyte)),
+        ("dirty", ctypes.POINTER(ctypes.c_ubyte)),
+        ("real", ctypes.POINTER(ctypes.c_double)),
+        ("integer", ctypes.POINTER(ctypes.c_int32)),
+        ("source", ctypes.POINTER(ctypes.c_int32)),
+        ("base", ctypes.POINTER(ctypes.c_double)),
+        ("gain", ctypes.POINTER(ctypes.c_double)),
+        ("reference", ctypes.POINTER(ctypes.c_double)),
+    ]
+
+
+#: ``Shared *fmu_course_attach(int32_t size)`` of the front end.
+_ATTACH = ctypes.CFUNCTYPE(ctypes.POINTER(_Shared), ctypes.c_int32)
+
+
+def kind(variable: Variable, affine: bool = False) -> int:
+    """The front end's code for what it may do with ``variable`` (0: leave it to Python).
+
+    ``affine``: the unit publishes this feedthrough output as an affine function
+    of its input (:class:`~.model.Affine`).
+    """
+    if variable.type not in _TYPE_CODES:
+        return 0
+    if variable.causality == "output":
+        if not variable.depends_on:
+            role = ROLE_OUTPUT
+        else:
+            role = ROLE_AFFINE if affine and variable.type == REAL else ROLE_FEEDTHROUGH
+    elif variable.causality == "input":
+        role = ROLE_INPUT
+    else:
+        return 0
+    return role | _TYPE_CODES[variable.type] << 3
+
+
+def _front_end(resources: str | None, model_identifier: str) -> int | None:
+    """Handle of the already loaded front end of this FMU, found next to its resources
+    folder (close it with ``_ctypes.dlclose``), or None."""
+    import _ctypes
+
+    if not resources or not sys.platform.startswith("linux"):
+        return None
+    path = Path(resources).parent / "binaries" / "linux64" / f"{model_identifier}.so"
+    try:  # RTLD_NOLOAD: only the copy the host loaded, never a second one
+        return _ctypes.dlopen(str(path), os.RTLD_NOLOAD | os.RTLD_LOCAL)
+    except OSError:
+        return None
+
+
+class SharedValues:
+    """The buffer of one instance: outputs published into it, inputs taken from it.
+
+    Parameters
+    ----------
+    shared : _Shared
+        The front end's struct (owned by the front end).
+    variables : sequence of Variable
+        The unit's variables; their index is their value reference.
+    model : UnitModel
+        The model; its :meth:`~.model.UnitModel.affine_outputs` are published as
+        their affine forms, the other outputs and the inputs as values.
+    """
+
+    def __init__(self, shared: _Shared, variables: Sequence[Variable], model: UnitModel) -> None:
+        self._shared = shared
+        size = len(variables)
+        self._real = (ctypes.c_double * size).from_address(ctypes.addressof(shared.real.contents))
+        self._integer = (ctypes.c_int32 * size).from_address(
+            ctypes.addressof(shared.integer.contents))
+        self._dirty = (ctypes.c_ubyte * size).from_address(ctypes.addressof(shared.dirty.contents))
+        self._affine_form = [(ctypes.c_double * size).from_address(
+            ctypes.addressof(getattr(shared, name).contents)) for name in ("base", "gain", "reference")]
+        source = (ctypes.c_int32 * size).from_address(ctypes.addressof(shared.source.contents))
+        kinds = (ctypes.c_ubyte * size).from_address(ctypes.addressof(shared.kind.contents))
+        index = {v.name: vr for vr, v in enumerate(variables)}
+        affine = model.affine_outputs()
+        for vr, v in enumerate(variables):
+            kinds[vr] = kind(v, v.name in affine)
+            if v.name in affine:
+                source[vr] = index[affine[v.name].input]
+        self._model = model
+        self._affine = [(index[name], name) for name in affine]
+        self._values = [(vr, v.type) for vr, v in enumerate(variables)
+                        if kind(v) and v.name not in affine]  # outputs and inputs
+        self._inputs = [(vr, v.type) for vr, v in enumerate(variables)
+                        if v.causality == "input" and kind(v)]
+
+    def publish(self, getters: dict[str, dict[int, Callable[[], object]]]) -> None:
+        """Write every output and input's current value (``getters[type][vr]()``), and the
+        affine outputs' forms, into the buffer."""
+        real, integer = self._real, self._integer
+        if self._affine:
+            base, gain, reference = self._affine_form
+            forms = self._model.affine_outputs()
+            for vr, name in self._affine:
+                form = forms[name]
+                base[vr], gain[vr], reference[vr] = form.base, form.gain, form.reference
+        for vr, type_name in self._values:
+            value = getters[type_name][vr]()
+            if type_name == REAL:
+                real[vr] = value
+            elif type_name == BOOLEAN:
+                integer[vr] = 1 if value else 0
+            else:
+                integer[vr] = int(value)
+
+    def take_inputs(self, setters: dict[str, dict[int, Callable[[object], None]]]) -> None:
+        """Hand the inputs set in C since the last call to ``setters[type][vr](value)``."""
+        shared = self._shared
+        if not shared.pending:
+            return
+        shared.pending = 0
+        dirty = self._dirty
+        for vr, type_name in self._inputs:
+            if dirty[vr]:
+                dirty[vr] = 0
+                if type_name == REAL:
+                    setters[REAL][vr](self._real[vr])
+                elif type_name == BOOLEAN:
+                    setters[BOOLEAN][vr](bool(self._integer[vr]))
+                else:
+                    setters[INTEGER][vr](int(self._integer[vr]))
+
+    def open(self) -> None:
+        """Let the front end serve published outputs and take inputs (after publishing)."""
+        self._shared.serving = 1
+        self._shared.accepting = 1
+
+    def stop_inputs(self) -> None:
+        """Inputs go to Python again (the unit refuses to step on)."""
+        self._shared.accepting = 0
+
+    @property
+    def serving(self) -> bool:
+        """True while the front end answers gets of outputs from the buffer."""
+        return bool(self._shared.serving)
+
+
+def attach(resources: str | None, model_identifier: str, variables: Sequence[Variable],
+           model: UnitModel) -> SharedValues | None:
+    """The buffer the front end keeps for the instance being created, or None.
+
+    Call while the instance is created (in ``__init__``, inside fmi2Instantiate
+    or fmi2Reset).  None where there is no front end or it keeps every call in
+    Python.
+    """
+    import _ctypes
+
+    handle = _front_end(resources, model_identifier)
+    if handle is None:
+        return None
+    try:
+        pointer = _ATTACH(_ctypes.dlsym(handle, "fmu_course_attach"))(len(variables))
+    except OSError:  # a front end without shared values
+        pointer = None
+    finally:
+        _ctypes.dlclose(handle)  # balance the RTLD_NOLOAD open; the host keeps it loaded
+    return SharedValues(pointer.contents, variables, model) if pointer else None
