@@ -3,18 +3,26 @@
 road_profile -> quarter_car (report set, 0.1 m step on [1, 4) s), h = 1 ms, 8 s,
 every output recorded at every step.  All runs use the same FMUs in one process
 (the ecos command line is a child process); each is timed in CPU time (this
-process and its children), best of --repeat, so a busy machine does not skew
-the ratios.
+process, all its threads and its children), best of --repeat interleaved rounds,
+so a busy machine does not skew the ratios.
 
-Prints the time per step of each, its ratio to orchestrate, and where the time
-of a step goes.  Run:  python benchmarks/quarter_car_step.py [--repeat 3]
+Every run through FMI is made twice: with the FMUs' front end serving get and
+set in C (``C``) and with every call going through pythonfmu's Python
+(``pure``: FMU_COURSE_PURE_PYTHONFMU=1).  Peers run in their fastest mode and in
+a like-for-like mode: ecospy without and with its CSV writer against
+orchestrate without and with writing its CSV.  Prints the time per step, the
+ratio to orchestrate, C against pure for each run, the machine and its load.
+
+Run:  python benchmarks/quarter_car_step.py [--repeat 5]
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import os
 import resource
+import subprocess
 import sys
 import tempfile
 import time
@@ -230,8 +238,13 @@ def run_solve_ivp():
     return np.concatenate([t for t, _ in pieces]), np.concatenate([y for _, y in pieces])
 
 
-def run_ecospy(directory: Path):
-    """The Ecos C++ engine in process (ecospy), with its CSV writer on every step."""
+def run_orchestrate_csv(directory: Path) -> Path:
+    """orchestrate, then its result written as CSV (like ecospy's writer)."""
+    return run_orchestrate().to_csv(directory / "orchestrate.csv")
+
+
+def run_ecospy(directory: Path, writer: bool):
+    """The Ecos C++ engine in process (ecospy), with or without its CSV writer on every step."""
     from ecospy import EcosSimulation, EcosSimulationStructure
 
     structure = EcosSimulationStructure()
@@ -245,7 +258,8 @@ def run_ecospy(directory: Path):
     })
     sim = EcosSimulation(structure=structure, step_size=STEP)
     result = directory / "ecospy.csv"
-    sim.add_csv_writer(str(result))
+    if writer:
+        sim.add_csv_writer(str(result))
     sim.init(parameter_set="initial")
     sim.step_until(STOP)
     sim.terminate()
@@ -261,12 +275,16 @@ def export_case_ssp(directory: Path) -> Path:
     return export_ssp(case.system, directory / "quarter_car_step.ssp", 0.0, STOP, STEP)
 
 
-def run_ecos_cli(ssp: Path, directory: Path, stop: float) -> None:
-    """`ecos simulate --noParallel` (a child process) up to ``stop``."""
-    from orchestrate.ssp.ecos import run_ecos_cli as ecos
+def run_libcosim(ssp: Path) -> int:
+    """libcosim (libcosimpy) from our exported SSP, nothing observed; the time reached [ns]."""
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 
-    variables = [f"road_profile.{k}" for k in ROAD_OUTPUTS[:2]] + [f"quarter_car.{k}" for k in CAR_OUTPUTS]
-    ecos(ssp, STEP, stop, variables, directory / f"ecos_{stop:g}")
+    log_output_level(CosimLogLevel.WARNING)
+    execution = CosimExecution.from_ssp_file(str(ssp), step_size=round(STEP * 1e9))
+    if not execution.simulate_until(round(STOP * 1e9)):
+        raise RuntimeError("libcosim did not reach the stop time")
+    return execution.status().current_time
 
 
 def run_fmpy_ssp(ssp: Path):
@@ -276,26 +294,58 @@ def run_fmpy_ssp(ssp: Path):
     return simulate_ssp(str(ssp), start_time=0.0, stop_time=STOP, step_size=STEP)
 
 
+PURE = "FMU_COURSE_PURE_PYTHONFMU"
+MODES = {"C": "get/set served in C by the front end", "pure": "every call through pythonfmu's Python"}
+
+
+def in_mode(function, mode: str):
+    """``function`` run with the FMUs' get/set in C (mode "C") or all in Python ("pure")."""
+    def run():
+        if mode == "pure":
+            os.environ[PURE] = "1"
+        try:
+            return function()
+        finally:
+            os.environ.pop(PURE, None)
+    return run
+
+
+def machine() -> str:
+    """CPU model, cores and load average, for the report."""
+    try:
+        lines = subprocess.run(["lscpu"], capture_output=True, text=True, check=True).stdout
+        info = dict(line.split(":", 1) for line in lines.splitlines() if ":" in line)
+        cpu = f"{info.get('Model name', '?').strip()}, {info.get('CPU(s)', '?').strip()} CPUs"
+    except (OSError, subprocess.CalledProcessError):
+        cpu = f"{os.cpu_count()} CPUs"
+    load = " ".join(f"{x:.2f}" for x in os.getloadavg())
+    return f"{cpu}; load average {load} (1, 5, 15 min)"
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--repeat", type=int, default=5, help="rounds (the best of each peer is kept)")
     args = parser.parse_args(argv)
     grid = np.arange(STEPS + 1) * STEP
     reference = analytic_y_R(grid)
+    machine_before = machine()
     with tempfile.TemporaryDirectory() as tmp:
         directory = Path(tmp)
         ssp = export_case_ssp(directory)
-        peers = {
+        through_fmi = {
             "orchestrate (jacobi)": run_orchestrate,
+            "orchestrate + its CSV": lambda: run_orchestrate_csv(directory),
             "raw ctypes FMI calls, no master": run_raw_ctypes,
             "plain fmpy loop (FMU2Slave)": run_fmpy_loop,
-            "floor: slave classes, no FMI": run_floor,
-            "scipy solve_ivp, monolithic": run_solve_ivp,
-            "ecospy (Ecos engine, in process)": lambda: run_ecospy(directory),
-            "ecos simulate --noParallel (process)": lambda: run_ecos_cli(ssp, directory, STOP),
-            "ecos start-up (10 steps)": lambda: run_ecos_cli(ssp, directory, 10 * STEP),
             "fmpy.ssp.simulate_ssp": lambda: run_fmpy_ssp(ssp),
+            "ecospy step_until, no writer": lambda: run_ecospy(directory, writer=False),
+            "ecospy + its CSV writer": lambda: run_ecospy(directory, writer=True),
+            "libcosim (libcosimpy) from our SSP": lambda: run_libcosim(ssp),
         }
+        peers = {f"{name} [{mode}]": in_mode(function, mode)
+                 for name, function in through_fmi.items() for mode in MODES}
+        peers["floor: slave classes, no FMI"] = run_floor
+        peers["scipy solve_ivp, monolithic"] = run_solve_ivp
         times = {name: [] for name in peers}
         walls = {name: [] for name in peers}
         values: dict[str, object] = {}
@@ -314,39 +364,42 @@ def main(argv: list[str] | None = None) -> int:
                 walls[name].append(time.perf_counter() - wall)
     best_time = {name: min(t) if t else math.nan for name, t in times.items()}
     best_wall = {name: min(t) if t else math.nan for name, t in walls.items()}
-    result = values["orchestrate (jacobi)"]
-    raw = values["raw ctypes FMI calls, no master"]
     t_ivp_grid, y_ivp = values["scipy solve_ivp, monolithic"]
-    startup = best_time.pop("ecos start-up (10 steps)")
-    notes = {
-        "orchestrate (jacobi)": "max |y_R - analytic| = "
-                                f"{np.max(np.abs(result['quarter_car.y_R'] - reference)):.1e} m",
-        "raw ctypes FMI calls, no master": "max |y_R - orchestrate's| = "
-                                           f"{np.max(np.abs(raw[1:, 5] - result['quarter_car.y_R'][1:])):.1e} m",
-        "scipy solve_ivp, monolithic": f"max error {np.max(np.abs(y_ivp - analytic_y_R(t_ivp_grid))):.1e} m "
-                                       "(rtol 1e-8)",
-        "ecos simulate --noParallel (process)":
-            f"incl. {startup:.2f} s start-up; "
-            f"{(best_time['ecos simulate --noParallel (process)'] - startup) / (STEPS - 10) * 1e6:.1f} "
-            "us/step without",
-        **failures,
-    }
-    t_orch = best_time["orchestrate (jacobi)"]
+    notes = {"scipy solve_ivp, monolithic":
+             f"max error {np.max(np.abs(y_ivp - analytic_y_R(t_ivp_grid))):.1e} m (rtol 1e-8)", **failures}
+    for mode in MODES:
+        result = values.get(f"orchestrate (jacobi) [{mode}]")
+        raw = values.get(f"raw ctypes FMI calls, no master [{mode}]")
+        if result is not None:
+            notes[f"orchestrate (jacobi) [{mode}]"] = (
+                f"max |y_R - analytic| = {np.max(np.abs(result['quarter_car.y_R'] - reference)):.1e} m")
+        if result is not None and raw is not None:
+            notes[f"raw ctypes FMI calls, no master [{mode}]"] = (
+                f"max |y_R - orchestrate's| = "
+                f"{np.max(np.abs(raw[1:, 5] - result['quarter_car.y_R'][1:])):.1e} m")
+    t_orch = best_time["orchestrate (jacobi) [C]"]
+    per = 1e6 / STEPS
     print(f"quarter_car_step: h = {STEP:g} s, {STEPS} steps, all outputs recorded every step; "
           f"best of {args.repeat} interleaved rounds (CPU time: this process and its children, "
-          f"all threads)\n")
-    print(f"{'run':38s} {'CPU us/step':>11s} {'x orchestrate':>13s} {'wall us/step':>12s}  note")
+          f"all threads)")
+    print(f"machine: {machine_before}; after the runs: load {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    print("modes: " + "; ".join(f"[{m}] {text}" for m, text in MODES.items()) + "\n")
+    print(f"{'run':46s} {'CPU us/step':>11s} {'x orch. [C]':>11s} {'wall us/step':>12s}  note")
     for name, seconds in best_time.items():
-        print(f"{name:38s} {seconds / STEPS * 1e6:11.2f} {seconds / t_orch:13.2f} "
-              f"{best_wall[name] / STEPS * 1e6:12.2f}  {notes.get(name, '')}")
-    t_raw = best_time["raw ctypes FMI calls, no master"]
+        print(f"{name:46s} {seconds * per:11.2f} {seconds / t_orch:11.2f} "
+              f"{best_wall[name] * per:12.2f}  {notes.get(name, '')}")
+    print("\nC path against the pure-pythonfmu path (CPU per step, same run):")
+    goals = {"orchestrate (jacobi)": 0.65, "ecospy step_until, no writer": 0.5,
+             "libcosim (libcosimpy) from our SSP": 0.5}
+    for name in through_fmi:
+        fast, pure = best_time[f"{name} [C]"], best_time[f"{name} [pure]"]
+        goal = f"  (goal <= {goals[name]})" if name in goals else ""
+        print(f"  {name:44s} {fast / pure:5.2f}{goal}")
+    t_raw = best_time["raw ctypes FMI calls, no master [C]"]
     t_floor = best_time["floor: slave classes, no FMI"]
-    per = 1e6 / STEPS
-    print(f"\norchestrate / raw ctypes loop = {t_orch / t_raw:.2f} (goal <= 1.3)")
-    print("where a step's time goes (5 FMI calls a step: 2 doStep, 2 getReal, 1 setReal):")
+    print("\nwhere a step's time goes, C path (2 of the 5 FMI calls a step enter Python: the doSteps):")
     print(f"  models and slave classes in Python (floor)        {t_floor * per:6.2f} us")
-    print(f"  crossing FMI: ctypes, pythonfmu's C++, the GIL    {(t_raw - t_floor) * per:6.2f} us "
-          f"({(t_raw - t_floor) * per / 5:.2f} us a call)")
+    print(f"  crossing FMI: ctypes, front end, pythonfmu, GIL   {(t_raw - t_floor) * per:6.2f} us")
     print(f"  orchestrate: propagation, grid, recorder          {(t_orch - t_raw) * per:6.2f} us")
     return 0
 

@@ -16,7 +16,7 @@ if ! ldconfig -p | grep -q 'libtbb\.so\.12'; then
 fi
 
 python -m pip install -q --upgrade pip
-python -m pip install -q -e ".[test]"
+python -m pip install -q -e ".[test,bench]"
 # ecospy ships its command-line tools without the executable bit: set it.
 python - <<'PY'
 import pathlib, stat, ecospy
