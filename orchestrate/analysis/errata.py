@@ -7,43 +7,16 @@ computed by the analysis code from the unit's parameter sets, never typed in.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
 
 from . import formatting as fmt
+from .derivation_errata import predator_prey_derivation_errata, quarter_car_derivation_errata
+from .erratum import Erratum
 from .orbits import REPORT_FISHING_RATES, report_fishing_runs
 from .predator_prey import PredatorPreyAnalysis, analyze_predator_prey, fishing_trace
 from .quarter_car import QuarterCarAnalysis, analyze_quarter_car
-
-
-@dataclass(frozen=True)
-class Erratum:
-    """One error of the report.
-
-    Attributes
-    ----------
-    unit : str
-        ``quarter_car`` or ``predator_prey``.
-    section : str
-        Section of the report.
-    item : str
-        What is wrong.
-    printed : str
-        What the report prints (quoted).
-    correct : str
-        The correct value, computed.
-    how : str
-        How it was computed.
-    """
-
-    unit: str
-    section: str
-    item: str
-    printed: str
-    correct: str
-    how: str
 
 
 def quarter_car_errata(report: QuarterCarAnalysis | None = None) -> list[Erratum]:
@@ -57,11 +30,14 @@ def quarter_car_errata(report: QuarterCarAnalysis | None = None) -> list[Erratum
     discriminant = float(np.trace(A) ** 2 - 4.0 * np.linalg.det(A))
     overdamped = analyze_quarter_car("report", {"d": 2.0 * math.sqrt(m_R * c) * 1.25})
     over_poles = ", ".join(fmt.number(m.pole.real) for m in overdamped.modes)
+    inverse, printed_origin, kalman = quarter_car_derivation_errata(a)
     return [
+        inverse,
         Erratum("quarter_car", "1.6.3", "transfer function y_S -> y_R",
                 "(0.016 s + 0.555)/(s^2 + 33.33 s + 366.6)", fmt.transfer_function(tf),
                 "control.ss2tf of the FMU's state_space() (set `report`); equals "
                 "(c_R/m)/(s^2 + (d/m) s + c/m), c = c_A + c_R"),
+        printed_origin,
         Erratum("quarter_car", "1.6.3", "poles", "-16.66 + 9.43",
                 fmt.conjugate_pair(upper.pole),
                 "control.damp of the state-space model: both poles of the pair"),
@@ -78,6 +54,7 @@ def quarter_car_errata(report: QuarterCarAnalysis | None = None) -> list[Erratum
                 "poles by control.damp, also for an overdamped override of d"),
         Erratum("quarter_car", "1.6.4-1.6.5", "entry A21 used in AB and CA", "366.6",
                 fmt.number(A[1, 0]), "state_space() (A21 = -c/m)"),
+        kalman,
     ]
 
 
@@ -100,6 +77,7 @@ def predator_prey_errata(text: PredatorPreyAnalysis | None = None,
     co_fish = fishing.equilibrium("coexistence")
     all_runs = report_fishing_runs(text.parameters)
     runs = [all_runs[(rates, "continuous")] for rates in REPORT_FISHING_RATES]
+    point_typo, low_birth_rate, centre_verdict = predator_prey_derivation_errata(text)
     outcomes = "; ".join(
         f"(v1, v2) = ({r.v1:g}, {r.v2:g}): "
         + (f"{r.extinct} extinct at {fmt.number(r.t_extinct)} months" if r.extinct
@@ -113,6 +91,7 @@ def predator_prey_errata(text: PredatorPreyAnalysis | None = None,
                 f": coexistence point {_point(co_text.point)} as in the text; Table 2-1 gives "
                 f"{_point(co_table.point)}",
                 "fsolve on derivatives() for sets report_text and report_table"),
+        point_typo,
         Erratum("predator_prey", "2.5.1", "predator equation", "[b1 x1 - c2] x2",
                 f"[b2 x1 - c2] x2: d(x2')/dx2 at {_point(co_table.point)} (report_table) is "
                 f"{fmt.number(j22_table)}, the printed form gives {fmt.number(printed_j22)}",
@@ -124,11 +103,13 @@ def predator_prey_errata(text: PredatorPreyAnalysis | None = None,
         Erratum("predator_prey", "2.5.2", "Jacobian entry J12", "b1 x1",
                 f"-b1 x1 = {fmt.number(co_text.jacobian[0, 1])} at {_point(co_text.point)}",
                 "finite-difference Jacobian of derivatives() (report_text)"),
+        low_birth_rate,
         Erratum("predator_prey", "2.5.2", "coexistence eigenvalues",
                 "lambda^2 - (a1 - c1) c2; lambda3 = sqrt((a1 - c1) c2)",
                 f"lambda^2 + (a1 - c1) c2 = 0: lambda = ±{fmt.number(abs(lam.imag))}i, "
                 f"lambda^2 = {fmt.number((lam ** 2).real)} (a {co_text.classification})",
                 "eigenvalues of the finite-difference Jacobian at the coexistence point"),
+        centre_verdict,
         Erratum("predator_prey", "2.6", "centre of the phase-plane oscillation",
                 "oscillating around the origin",
                 f"around the coexistence point {_point(co_text.point)}; the origin is a "
