@@ -13,7 +13,7 @@ from fmus.runtime import quarter_car as qc
 
 from . import errata as errata_module
 from . import formatting as fmt
-from .orbits import orbit_period
+from .orbits import orbit_period, orbit_ranges
 from .predator_prey import analyze_predator_prey
 from .quarter_car import analyze_quarter_car
 
@@ -101,10 +101,13 @@ def _predator_prey_section(figures: list[str]) -> list[str]:
                      f"±{fmt.number(abs(co.eigenvalues[0].imag))}i ({co.classification})",
                      fmt.number(a.small_oscillation_period, 6),
                      fmt.number(orbit_period(a.parameters, a.initial_state), 6),
+                     "x1 {:.4g} to {:.4g}; x2 {:.4g} to {:.4g}".format(
+                         *(v for r in orbit_ranges(a.parameters, a.initial_state) for v in r)),
                      f"({fmt.number(cf.point[0])}, {fmt.number(cf.point[1])}): "
                      f"{fmt.complex_number(cf.eigenvalues[0])}, {cf.classification}"))
     lines += [fmt.markdown_table(("Set", "Coexistence", "Eigenvalues [1/month]",
                                   "Small-oscillation period [month]", "Period of the (6, 2) orbit [month]",
+                                  "Range of the (6, 2) orbit [thousand]",
                                   "With u = 1: point, eigenvalue, type"), rows), ""]
     lines += ["The extinction point (0, 0) is a saddle for both sets.  The small-oscillation "
               "period 2π/sqrt((a1 - c1) c2) belongs to the linearization; the orbit through "

@@ -17,6 +17,7 @@ from functools import lru_cache
 
 import numpy as np
 from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
 
 from fmus.runtime import predator_prey as pp
 
@@ -80,9 +81,7 @@ def orbit_period(p: dict, x0: Sequence[float], revolutions: int = 2) -> float:
     AnalysisError
         If the model has no closed orbits (no coexistence point, or a carrying capacity).
     """
-    if p.get("K", 0.0) > 0.0 or not (p["b1"] > 0.0 and p["b2"] > 0.0 and p["a1"] > p["c1"]):
-        raise AnalysisError("closed orbits need a coexistence point and no carrying capacity")
-    x1s, x2s = pp.coexistence_equilibrium(p)
+    x1s, x2s = _closed_orbits(p)
 
     def section(_t, x):
         return x[1] - x2s
@@ -101,6 +100,55 @@ def orbit_period(p: dict, x0: Sequence[float], revolutions: int = 2) -> float:
     if times.size < revolutions + 1:
         raise AnalysisError(f"the orbit from {tuple(x0)} does not close within {t_end:g} months")
     return float(np.mean(np.diff(times[:revolutions + 1])))
+
+
+def _closed_orbits(p: dict) -> tuple[float, float]:
+    """The coexistence point [thousand]; AnalysisError if the orbits are not closed."""
+    if p.get("K", 0.0) > 0.0 or not (p["b1"] > 0.0 and p["b2"] > 0.0 and p["a1"] > p["c1"]):
+        raise AnalysisError("closed orbits need a coexistence point and no carrying capacity")
+    return pp.coexistence_equilibrium(p)
+
+
+def _level_crossings(v, centre: float, level: float) -> tuple[float, float]:
+    """Both roots of ``v(x) = level`` around the minimum ``v(centre)`` of a convex ``v``."""
+    low, high = centre / 2.0, centre * 2.0
+    while v(low) < level:
+        low /= 2.0
+    while v(high) < level:
+        high *= 2.0
+
+    def f(x: float) -> float:
+        return v(x) - level
+
+    return (brentq(f, low, centre, xtol=1e-14, rtol=1e-15),
+            brentq(f, centre, high, xtol=1e-14, rtol=1e-15))
+
+
+def orbit_ranges(p: dict, x0: Sequence[float]) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Smallest and largest prey and predator numbers [thousand] on the unforced orbit through ``x0``.
+
+    Without fishing the orbit is the level set ``V(x1, x2) = V(x0)`` of the first integral.
+    ``x1`` is extreme where ``x1' = 0``, that is on the line ``x2 = x2*``, and ``x2`` on the
+    line ``x1 = x1*``: each range is the pair of roots of V along one line (scipy brentq).
+
+    Returns
+    -------
+    ((x1_min, x1_max), (x2_min, x2_max))
+
+    Raises
+    ------
+    AnalysisError
+        If the orbits are not closed (see :func:`orbit_period`) or ``x0`` is not positive.
+    """
+    x1s, x2s = _closed_orbits(p)
+    if min(x0) <= 0.0:
+        raise AnalysisError(f"orbit ranges need positive populations, not {tuple(x0)}")
+    level = pp.first_integral(x0[0], x0[1], p)
+    if level <= pp.first_integral(x1s, x2s, p):
+        return (x1s, x1s), (x2s, x2s)
+    prey = _level_crossings(lambda x: pp.first_integral(x, x2s, p), x1s, level)
+    predators = _level_crossings(lambda x: pp.first_integral(x1s, x, p), x2s, level)
+    return prey, predators
 
 
 def small_orbit_periods(p: dict, offsets: Sequence[float]) -> list[tuple[float, float]]:

@@ -10,7 +10,8 @@ import numpy as np
 from . import errata as errata_module
 from . import formatting as fmt
 from .errors import AnalysisError
-from .orbits import REPORT_WINDOW, orbit_period, report_fishing_runs, small_orbit_periods
+from .orbits import (REPORT_WINDOW, orbit_period, orbit_ranges, report_fishing_runs,
+                     small_orbit_periods)
 from .polynomials import siso_transfer_function
 from .predator_prey import PredatorPreyAnalysis, fishing_trace, linearization
 
@@ -95,6 +96,8 @@ def build(a: PredatorPreyAnalysis, point: str | None = None) -> dict:
         pass
     data["first_integral"] = integral
     periods = {"small_oscillation": a.small_oscillation_period}
+    if a.fishing > 0.0 and a.small_oscillation_period is not None:
+        periods["with_fishing"] = a.equilibrium("coexistence").small_oscillation_period
     if a.small_oscillation_period is not None:
         periods["formula"] = "2 pi / sqrt((a1 - c1) c2)"
         periods["formula_value"] = 2 * math.pi / math.sqrt((p["a1"] - p["c1"]) * p["c2"])
@@ -102,6 +105,8 @@ def build(a: PredatorPreyAnalysis, point: str | None = None) -> dict:
         periods["orbit_from_x0"] = orbit_period(p, x0)
         periods["small_orbits"] = [{"offset": e, "period": T}
                                    for e, T in small_orbit_periods(p, SMALL_ORBIT_OFFSETS)]
+        prey, predators = orbit_ranges(p, x0)
+        data["orbit_ranges"] = {"x1": list(prey), "x2": list(predators)}
     data["periods"] = periods
     if a.fishing > 0.0:
         data["fishing"] = _fishing_data(a)
@@ -124,6 +129,19 @@ def _point(x) -> str:
 
 def _eig(values) -> str:
     return ", ".join(fmt.complex_number(complex(v["re"], v["im"])) for v in values)
+
+
+def _period_lines(a: PredatorPreyAnalysis, per: dict) -> list[str]:
+    """The small-oscillation period: about the shifted point with fishing, else the centre's."""
+    unforced = (f"2π/sqrt((a1 - c1) c2) = {fmt.number(per['formula_value'], 6)} months")
+    if per.get("with_fishing") is None:
+        return [f"Small oscillations about the coexistence point: 2π/|Im λ| = "
+                f"{fmt.number(per['small_oscillation'], 6)} months ({unforced}).", ""]
+    omega = abs(a.equilibrium("coexistence").eigenvalues[0].imag)
+    return [f"Small oscillations about the shifted coexistence point (u = {fmt.number(a.fishing)}): "
+            f"2π/|Im λ| = {fmt.number(per['with_fishing'], 6)} months (|Im λ| = "
+            f"{fmt.number(omega, 5)} 1/month); their amplitude grows (see below).  Without "
+            f"fishing: {unforced}.", ""]
 
 
 def markdown(a: PredatorPreyAnalysis, data: dict, figures: list[str] = ()) -> str:
@@ -161,10 +179,7 @@ def markdown(a: PredatorPreyAnalysis, data: dict, figures: list[str] = ()) -> st
                   f"{fmt.number(fi['V_coexistence'], 6)} [1/month].", ""]
     per = data["periods"]
     if per.get("small_oscillation") is not None:
-        lines += ["## Periods", "",
-                  f"Small oscillations about the coexistence point: 2π/|Im λ| = "
-                  f"{fmt.number(per['small_oscillation'], 6)} months "
-                  f"(2π/sqrt((a1 - c1) c2) = {fmt.number(per['formula_value'], 6)}).", ""]
+        lines += ["## Periods", ""] + _period_lines(a, per)
         if "orbit_from_x0" in per:
             lines += [f"The orbit through x0 = {_point(a.initial_state)} is far from small: its true "
                       f"period (solve_ivp, Poincaré section x2 = x2* located by an event) is "
@@ -175,6 +190,12 @@ def markdown(a: PredatorPreyAnalysis, data: dict, figures: list[str] = ()) -> st
                      fmt.number(o["period"] / per["small_oscillation"] - 1, 3))
                     for o in per["small_orbits"]]
             lines += [fmt.markdown_table(("Start", "Period [month]", "Relative excess"), rows), ""]
+        if "orbit_ranges" in data:
+            (x1_lo, x1_hi), (x2_lo, x2_hi) = data["orbit_ranges"]["x1"], data["orbit_ranges"]["x2"]
+            lines += [f"On the orbit through x0 the prey x1 ranges from {fmt.number(x1_lo, 6)} to "
+                      f"{fmt.number(x1_hi, 6)} thousand and the predators x2 from "
+                      f"{fmt.number(x2_lo, 6)} to {fmt.number(x2_hi, 6)} thousand (roots of "
+                      "V = V(x0) on the lines x2 = x2* and x1 = x1*, where x1 and x2 turn).", ""]
     if "fishing" in data:
         f = data["fishing"]
         lines += ["## Fishing: why the balance is lost", "",

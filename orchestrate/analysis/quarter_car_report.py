@@ -77,6 +77,21 @@ def build(a: QuarterCarAnalysis) -> dict:
     })
 
 
+def dc_gain_sentence(gain: float) -> str:
+    """What the fixed-body DC gain ``c_R/(c_A + c_R)`` of y_R means for the tyre path.
+
+    The tyre settles below the road only when the shown gain is below 1; a gain that
+    shows as 1 means the offset is below the report's precision.
+    """
+    shown = fmt.number(gain)
+    if shown == fmt.number(1.0):
+        return (f"DC gain of y_R: c_R/(c_A + c_R) = {shown}: the tyre path settles on the road "
+                f"(offset c_A/(c_A + c_R) = {fmt.number(1.0 - gain)} of the road step).")
+    return (f"DC gain of y_R: c_R/(c_A + c_R) = {shown}: the tyre path settles "
+            f"{fmt.number(1.0 - gain)} of the road step below the road because the suspension "
+            "spring pulls the wheel towards the (fixed) body.")
+
+
 def markdown(a: QuarterCarAnalysis, data: dict, figures: list[str] = ()) -> str:
     """The analysis as a readable Markdown report (also what the terminal shows)."""
     p = a.parameters
@@ -109,9 +124,7 @@ def markdown(a: QuarterCarAnalysis, data: dict, figures: list[str] = ()) -> str:
                          fmt.number(tr.dc_gain), tr.unit))
     lines += [fmt.markdown_table(("Transfer function", "G(s)", "DC gain", "Unit"), rows), ""]
     if a.fixed_body:
-        lines += [f"DC gain of y_R: c_R/(c_A + c_R) = {fmt.number(a.transfers['y_R'].dc_gain)}: "
-                  "the tyre path settles below the road because the suspension spring "
-                  "pulls the wheel towards the (fixed) body.", ""]
+        lines += [dc_gain_sentence(a.transfers["y_R"].dc_gain), ""]
     lines += ["## Poles, natural frequencies, damping", ""]
     rows = [(fmt.complex_number(m.pole), fmt.number(m.natural_frequency),
              fmt.number(m.natural_frequency_hz), fmt.number(m.damping_ratio)) for m in a.modes]
