@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.legend import Legend
 
 from .files import atomic_path
 
@@ -21,6 +23,12 @@ def new_figure(rows: int = 1, cols: int = 1, size: tuple[float, float] = (8.0, 5
     figure = Figure(figsize=size, dpi=DPI, layout="constrained")
     axes = figure.subplots(rows, cols, squeeze=False, **kwargs)
     return figure, axes
+
+
+def legend_outside(ax: Axes, fontsize: float = 8) -> Legend:
+    """The axes' legend to the right of its plotting area, where it covers no curve."""
+    return ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0,
+                     fontsize=fontsize)
 
 
 def save_figure(figure: Figure, path: str | Path) -> Path:

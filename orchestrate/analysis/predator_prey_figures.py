@@ -6,12 +6,14 @@ from pathlib import Path
 
 import numpy as np
 from matplotlib.collections import LineCollection
+from matplotlib.figure import Figure
 
 from fmus.runtime import predator_prey as pp
 
 from . import formatting as fmt
 from .orbits import REPORT_FISHING_RATES, REPORT_WINDOW, orbit, report_fishing_runs
 from .predator_prey import PredatorPreyAnalysis
+from ..plotting import legend_outside
 from .style import COLORS, new_figure, save
 
 MARKERS = {"saddle": "X", "center": "o", "stable focus": "o", "unstable focus": "o",
@@ -27,6 +29,11 @@ def _box(a: PredatorPreyAnalysis, orbits: list[np.ndarray]) -> tuple[float, floa
 
 def phase_portrait(a: PredatorPreyAnalysis, directory: Path, prefix: str) -> str:
     """Vector field, nullclines, equilibria and orbits in the (x1, x2) plane."""
+    return save(phase_portrait_figure(a), directory, f"{prefix}_phase_portrait.png")
+
+
+def phase_portrait_figure(a: PredatorPreyAnalysis) -> Figure:
+    """The figure of :func:`phase_portrait`."""
     p, u = a.parameters, a.fishing
     co = a.equilibrium("coexistence") if any(e.name == "coexistence" for e in a.equilibria) else None
     curves = []
@@ -42,7 +49,7 @@ def phase_portrait(a: PredatorPreyAnalysis, directory: Path, prefix: str) -> str
         t_spiral, spiral = orbit(p, start, 600.0, u, 60000)
         curves.append((start, spiral))
     x1_max, x2_max = _box(a, [c for _, c in curves])
-    figure, axes = new_figure(1, 1, (8.5 if u > 0 else 8.0, 6.5))
+    figure, axes = new_figure(1, 1, (11.0 if u > 0 else 10.5, 6.5))
     ax = axes[0, 0]
     g1, g2 = np.meshgrid(np.linspace(1e-3, x1_max, 24), np.linspace(1e-3, x2_max, 24))
     f = np.array([[pp.derivatives([x, y], u, p) for x, y in zip(r1, r2)] for r1, r2 in zip(g1, g2)])
@@ -64,7 +71,8 @@ def phase_portrait(a: PredatorPreyAnalysis, directory: Path, prefix: str) -> str
             figure.colorbar(lines, ax=ax, label=f"time along the orbit from {label[11:]} [month]")
         else:
             ax.plot(x[0], x[1], lw=1.3 if i == 0 else 1.0, alpha=0.9, label=label)
-        ax.plot([x0[0]], [x0[1]], ".", color="k")
+        start = "start points" if len(curves) > 1 else f"start {label[11:]}"
+        ax.plot([x0[0]], [x0[1]], ".", color="k", label=start if i == 0 else None)
     for e in a.equilibria:
         if not e.physical:
             continue
@@ -77,10 +85,12 @@ def phase_portrait(a: PredatorPreyAnalysis, directory: Path, prefix: str) -> str
     ax.set_ylim(0, x2_max)
     ax.set_xlabel("prey x1 [thousand]")
     ax.set_ylabel("predator x2 [thousand]")
-    ax.legend(loc="upper right", fontsize=8)
-    title = f"fishing u = {fmt.number(u)}: orbits spiral out" if u > 0 else "no fishing: closed orbits (V constant)"
-    ax.set_title(f"Predator-prey ({a.set_name}) phase portrait, {title}")
-    return save(figure, directory, f"{prefix}_phase_portrait.png")
+    legend_outside(ax)
+    title = (f"fishing u = {fmt.number(u)} with v1 = {fmt.number(p['v1'])}, v2 = "
+             f"{fmt.number(p['v2'])} thousand/month: orbits spiral out" if u > 0
+             else "no fishing: closed orbits (V constant)")
+    ax.set_title(f"Predator-prey ({a.set_name}) phase portrait,\n{title}")
+    return figure
 
 
 def populations(a: PredatorPreyAnalysis, directory: Path, prefix: str) -> str:
@@ -102,28 +112,42 @@ def populations(a: PredatorPreyAnalysis, directory: Path, prefix: str) -> str:
     return save(figure, directory, f"{prefix}_populations.png")
 
 
+#: Columns of the fishing-runs figure: schedule and what it means.
+SCHEDULES = (("continuous", "u = 1 always"),
+             ("window", f"u = 1 on [{REPORT_WINDOW[0]:g}, {REPORT_WINDOW[1]:g}) months"))
+
+
 def fishing_runs(a: PredatorPreyAnalysis, directory: Path, prefix: str) -> str:
     """The report's four continuous-fishing runs (Figure 2-9) and window runs (2-11)."""
+    return save(fishing_runs_figure(a), directory, f"{prefix}_fishing_runs.png")
+
+
+def fishing_runs_figure(a: PredatorPreyAnalysis) -> Figure:
+    """One row per fishing-rate pair, continuous fishing left and the window right.
+
+    Each schedule has its own panel, so no curve hides another; the two panels of a row
+    share their population axis.
+    """
     runs = report_fishing_runs(a.parameters)
-    figure, axes = new_figure(2, 2, (11.0, 7.5), sharex=True)
-    for ax, rates in zip(axes.flat, REPORT_FISHING_RATES):
-        for schedule, style in (("continuous", "-"), ("window", ":")):
+    figure, axes = new_figure(len(REPORT_FISHING_RATES), 2, (12.0, 11.0), sharex=True, sharey="row")
+    for row, rates in zip(axes, REPORT_FISHING_RATES):
+        for ax, (schedule, meaning) in zip(row, SCHEDULES):
             run = runs[(rates, schedule)]
-            ax.plot(run.t, run.x[0], style, color=COLORS["x1"], lw=1.1, label=f"prey, {schedule}")
-            ax.plot(run.t, run.x[1], style, color=COLORS["x2"], lw=1.1, label=f"predator, {schedule}")
+            ax.plot(run.t, run.x[0], color=COLORS["x1"], lw=0.9, label="prey x1")
+            ax.plot(run.t, run.x[1], color=COLORS["x2"], lw=0.9, label="predator x2")
             if run.extinct:
-                ax.axvline(run.t_extinct, color="k", lw=0.8, ls="--")
-                ax.annotate(f"{run.extinct} extinct\nt = {fmt.number(run.t_extinct)}", (run.t_extinct, 0.95),
-                            xycoords=("data", "axes fraction"), fontsize=8, ha="right", va="top")
-        ax.axvspan(*REPORT_WINDOW, color="0.9", zorder=0)
-        ax.set_title(f"v1 = {rates[0]:g}, v2 = {rates[1]:g}")
-        ax.set_ylabel("population [thousand]")
+                ax.axvline(run.t_extinct, color="k", lw=0.8, ls="--",
+                           label=f"{run.extinct} extinct, t = {fmt.number(run.t_extinct)}")
+            if schedule == "window":
+                ax.axvspan(*REPORT_WINDOW, color="0.9", zorder=0, label="fishing window")
+            ax.set_title(f"v1 = {rates[0]:g}, v2 = {rates[1]:g} thousand/month, {meaning}",
+                         fontsize=9)
+            legend_outside(ax, fontsize=7)
+        row[0].set_ylabel("population [thousand]")
     for ax in axes[-1]:
         ax.set_xlabel("time t [month]")
-    axes[0, 0].legend(loc="upper left", fontsize=7)
-    figure.suptitle(f"Predator-prey ({a.set_name}) from the unforced equilibrium: u = 1 always (solid) "
-                    f"or on [{REPORT_WINDOW[0]:g}, {REPORT_WINDOW[1]:g}) months (dotted, grey band)")
-    return save(figure, directory, f"{prefix}_fishing_runs.png")
+    figure.suptitle(f"Predator-prey ({a.set_name}) from the unforced equilibrium, solve_ivp")
+    return figure
 
 
 def figures(a: PredatorPreyAnalysis, directory: Path) -> list[str]:

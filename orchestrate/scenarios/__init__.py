@@ -41,7 +41,18 @@ class Case:
                           algorithm=self.algorithm, output_interval=self.output_interval,
                           progress=progress)
         result.info["time_unit"] = self.time_unit
+        result.info["start_values"] = {name: dict(spec.parameters)
+                                       for name, spec in self.system.instances.items()}
         return result
+
+
+def start_value(result: Result, reference: str, default: object = None) -> object:
+    """The start value set for ``instance.variable`` in the case that gave ``result``.
+
+    ``default`` if the case left it at the unit's own (or its parameter set's) value.
+    """
+    instance, _, variable = reference.partition(".")
+    return result.info.get("start_values", {}).get(instance, {}).get(variable, default)
 
 
 @dataclass

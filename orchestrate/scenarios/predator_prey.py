@@ -5,20 +5,25 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.ticker import LogFormatter
 
 from fmus import fmu_path
 from fmus.runtime import predator_prey as pp
 
-from ..plotting import COLORS, new_figure, save_figure
+from ..plotting import COLORS, legend_outside, new_figure, save_figure
 from ..results import Result
 from ..structure import System
-from . import Case, Scenario
+from . import Case, Scenario, start_value
 
 #: The report's four fishing cases (v1, v2) [thousand/month].
 FISHING_RATES = ((0.01, 0.01), (0.1, 0.1), (0.1, 0.0), (0.0, 0.1))
 LONG_RUN = 600.0  # months
 LONG_STEP = 0.1  # month
 WINDOW = (100.0, 150.0)  # the report's fishing window [month]
+#: Lowest population [thousand] shown on the fishing grids' log axes (10 animals): a
+#: curve that leaves the bottom is dying out.
+LOG_FLOOR = 1e-2
 
 
 def fishing_system(fishing: dict[str, object], model: dict[str, object] | None = None,
@@ -78,17 +83,14 @@ def _populations(ax, result: Result, title: str) -> None:
         if t_ext >= 0:
             ax.axvline(t_ext, color=color, ls=":", lw=1.2, label=f"{who} extinct at {t_ext:.2f} months")
     if result.status == "terminated":
+        peak = max(result["predator_prey.x1"].max(), result["predator_prey.x2"].max())
         ax.axvline(t[-1], color="k", ls="--", lw=1.0,
-                   label=f"run ends at {t[-1]:.1f} months (population limit)")
-    peak = max(result["predator_prey.x1"].max(), result["predator_prey.x2"].max())
-    if peak > 50.0:  # the prey grows without bound: keep the oscillations readable
-        ax.set_ylim(0.0, 20.0)
-        ax.annotate(f"prey grows without bound (to {peak:.3g} thousand)", xy=(0.98, 0.9),
-                    xycoords="axes fraction", ha="right", fontsize=8)
+                   label=f"run ends at {t[-1]:.1f} months\n(population limit; last peak "
+                         f"{peak:.3g} thousand)")
     ax.set_xlabel("time [month]")
     ax.set_ylabel("population [thousand]")
     ax.set_title(title, fontsize=10)
-    ax.legend(fontsize=7, loc="upper left")
+    legend_outside(ax, fontsize=7)
 
 
 def draw_report(results: dict[str, Result], directory: Path, stem: str) -> list[Path]:
@@ -110,11 +112,23 @@ def draw_report(results: dict[str, Result], directory: Path, stem: str) -> list[
     return files
 
 
+def model_parameters(result: Result, parameter_set: str = "report_text") -> dict[str, float]:
+    """The predator-prey parameters of the run: the set's values and the case's start values."""
+    p = dict(pp.SPEC.parameter_set(parameter_set))
+    p.update({name: start_value(result, f"predator_prey.{name}", value) for name, value in p.items()})
+    return p
+
+
 def draw_phase_plane(result: Result, path: Path, u: float, parameter_set: str = "report_text") -> Path:
     """Simulated orbit with the vector field, nullclines and equilibria (Figure 2-6)."""
+    return save_figure(phase_plane_figure(result, u, parameter_set), path)
+
+
+def phase_plane_figure(result: Result, u: float, parameter_set: str = "report_text") -> Figure:
+    """The figure of :func:`draw_phase_plane`."""
     from ..analysis.predator_prey import equilibria
 
-    p = pp.SPEC.parameter_set(parameter_set)
+    p = model_parameters(result, parameter_set)
     x1, x2 = result["predator_prey.x1"], result["predator_prey.x2"]
     x1_max, x2_max = 1.15 * x1.max(), 1.15 * x2.max()
     fig, axes = new_figure(1, 1, (8.0, 6.5))
@@ -133,7 +147,7 @@ def draw_phase_plane(result: Result, path: Path, u: float, parameter_set: str = 
     ax.plot([], [], "--", color=COLORS["x1"], label="prey nullcline dx1/dt = 0")
     ax.plot([], [], "--", color=COLORS["x2"], label="predator nullcline dx2/dt = 0")
     ax.plot(x1, x2, color="tab:blue", lw=1.5, label="simulated orbit (FMUs)")
-    ax.plot(x1[:1], x2[:1], "o", color="tab:blue")
+    ax.plot(x1[:1], x2[:1], "o", color="tab:blue", label=f"start x0 = ({x1[0]:.3g}, {x2[0]:.3g})")
     for e in equilibria(p, u):
         if np.all(e.point >= 0):
             ax.plot(*e.point, "k*", ms=12)
@@ -143,9 +157,10 @@ def draw_phase_plane(result: Result, path: Path, u: float, parameter_set: str = 
     ax.set_ylim(0, x2_max)
     ax.set_xlabel("prey x1 [thousand]")
     ax.set_ylabel("predators x2 [thousand]")
-    ax.set_title(f"Phase plane, fishing effort u = {u:g}")
-    ax.legend(fontsize=8, loc="upper right")
-    return save_figure(fig, path)
+    rates = f", v1 = {p['v1']:g}, v2 = {p['v2']:g} thousand/month" if u > 0 else ""
+    ax.set_title(f"Phase plane, fishing effort u = {u:g}{rates}")
+    legend_outside(ax)
+    return fig
 
 
 def draw_steady(results: dict[str, Result], directory: Path, stem: str) -> list[Path]:
@@ -156,15 +171,33 @@ def draw_steady(results: dict[str, Result], directory: Path, stem: str) -> list[
     return [save_figure(fig, directory / f"{stem}_populations.png")]
 
 
-def _grid(results: dict[str, Result], path: Path, title: str,
-          window: tuple[float, float] | None = None) -> Path:
-    fig, axes = new_figure(2, 2, (12.0, 8.0))
+def grid_figure(results: dict[str, Result], title: str,
+                window: tuple[float, float] | None = None) -> Figure:
+    """The four fishing cases on one time axis [0, 600] months and log population axes.
+
+    A log axis shows the blow-ups (up to the population limit) and the small
+    oscillations alike; a curve that leaves the bottom (10 animals) is dying out.
+    """
+    fig, axes = new_figure(2, 2, (14.0, 8.0), sharex=True)
     for ax, (v1, v2) in zip(axes.flat, FISHING_RATES):
         if window is not None:
             ax.axvspan(*window, color=COLORS["u"], alpha=0.15, label="fishing window")
-        _populations(ax, results[_case_name(v1, v2)], f"v1 = {v1:g}, v2 = {v2:g}")
-    fig.suptitle(title)
-    return save_figure(fig, path)
+        result = results[_case_name(v1, v2)]
+        _populations(ax, result, f"v1 = {v1:g}, v2 = {v2:g} thousand/month")
+        x = np.stack([result["predator_prey.x1"], result["predator_prey.x2"]])
+        ax.set_yscale("log")
+        ax.yaxis.set_major_formatter(LogFormatter())
+        ax.yaxis.set_minor_formatter(LogFormatter(labelOnlyBase=False, minor_thresholds=(2, 0.5)))
+        ax.set_ylim(max(LOG_FLOOR, 0.5 * float(x.min())), 2.0 * float(x.max()))
+        ax.set_ylabel("population [thousand], log scale")
+    axes[0, 0].set_xlim(0.0, LONG_RUN)
+    fig.suptitle(f"{title}; time 0 to {LONG_RUN:g} months in every panel")
+    return fig
+
+
+def _grid(results: dict[str, Result], path: Path, title: str,
+          window: tuple[float, float] | None = None) -> Path:
+    return save_figure(grid_figure(results, title, window), path)
 
 
 def draw_continuous(results: dict[str, Result], directory: Path, stem: str) -> list[Path]:

@@ -4,12 +4,15 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from fmus import fmu_path
+from matplotlib.figure import Figure
 
-from ..plotting import COLORS, new_figure, save_figure
+from fmus import fmu_path
+from fmus.runtime import road_profile
+
+from ..plotting import COLORS, legend_outside, new_figure, save_figure
 from ..results import Result
 from ..structure import System
-from . import Case, Scenario
+from . import Case, Scenario, start_value
 
 STEP_SIZE = 1e-3  # s
 STOP_TIME = 8.0  # s
@@ -61,7 +64,7 @@ def _road_and_tyre(ax, result: Result, title: str) -> None:
     ax.set_xlabel("time [s]")
     ax.set_ylabel("height [m]")
     ax.set_title(title)
-    ax.legend()
+    legend_outside(ax)
 
 
 def draw_step(results: dict[str, Result], directory: Path, stem: str) -> list[Path]:
@@ -84,11 +87,26 @@ def draw_step(results: dict[str, Result], directory: Path, stem: str) -> list[Pa
     return files
 
 
+def sine_road(result: Result) -> tuple[float, float]:
+    """Amplitude [m] and frequency [Hz] of the sine road that gave ``result``."""
+    return tuple(float(start_value(result, f"road_profile.{name}",
+                                   road_profile.SPEC.variable(name).start))
+                 for name in ("amplitude", "frequency"))
+
+
+def sine_figure(result: Result) -> Figure:
+    """Road and tyre path on a sine road, its amplitude and frequency in the title."""
+    amplitude, frequency = sine_road(result)
+    fig, axes = new_figure(1, 1, (9.0, 5.0))
+    _road_and_tyre(axes[0, 0], result,
+                   f"Quarter car (report set) on a sine road y_S = {amplitude:g} m · "
+                   f"sin(2π · {frequency:g} Hz · t)")
+    return fig
+
+
 def draw_sine(results: dict[str, Result], directory: Path, stem: str) -> list[Path]:
     """Figure 1-7: road and tyre path on a sine road."""
-    fig, axes = new_figure()
-    _road_and_tyre(axes[0, 0], results["report"], "Quarter car on a sinusoidal road (report set)")
-    return [save_figure(fig, directory / f"{stem}_road_and_tyre.png")]
+    return [save_figure(sine_figure(results["report"]), directory / f"{stem}_road_and_tyre.png")]
 
 
 def draw_two_mass(results: dict[str, Result], directory: Path, stem: str) -> list[Path]:
