@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from fmpy import extract, read_model_description
+from fmpy import extract, platform, read_model_description, sharedLibraryExtension
 from fmpy.fmi2 import (
     FMU2Slave,
     fmi2Boolean,
@@ -119,6 +119,7 @@ class FMUFile:
         self.default_stop = float(experiment.stopTime) if experiment and experiment.stopTime else None
         self.default_step = float(experiment.stepSize) if experiment and experiment.stepSize else None
         self._unzip_dir: str | None = None
+        self._binary_problem: str | None | bool = False  # False: not checked yet
 
     @classmethod
     def open(cls, path: str | Path) -> "FMUFile":
@@ -143,6 +144,37 @@ class FMUFile:
             atexit.register(shutil.rmtree, target, True)
             self._unzip_dir = str(extract(str(self.path), target))
         return self._unzip_dir
+
+    def binary_problem(self) -> str | None:
+        """Why this FMU cannot run here, or None if its binary for this platform loads.
+
+        The FMU needs ``binaries/<platform>/<modelIdentifier><ext>`` for this
+        platform (``linux64``, ``darwin64``, ``win64``), and the library must
+        load: a missing dependency (``libgfortran.so.3``) is reported with the
+        loader's own message.  Checked once per file.
+        """
+        if self._binary_problem is False:
+            self._binary_problem = self._check_binary()
+        return self._binary_problem
+
+    def _check_binary(self) -> str | None:
+        library = f"binaries/{platform}/{self.model_identifier}{sharedLibraryExtension}"
+        with zipfile.ZipFile(self.path) as archive:
+            names = archive.namelist()
+        if library not in names:
+            platforms = sorted({n.split("/")[1] for n in names
+                                if n.startswith("binaries/") and n.count("/") >= 2 and n.split("/")[2]})
+            has = (f"it has binaries for {', '.join(platforms)} only" if platforms else
+                   "it holds source code only" if any(n.startswith("sources/") for n in names) else
+                   "it holds no binaries at all")
+            return (f"{self.path.name} has no binary for this platform ({library} is missing; {has}): "
+                    f"export the FMU for {platform}, or compile its sources for {platform}")
+        try:
+            ctypes.CDLL(str(Path(self.unzip_dir) / library))
+        except OSError as error:
+            return (f"{self.path.name}: its binary {library} cannot be loaded: {error}; install the "
+                    "library it names, or export the FMU with its dependencies linked in")
+        return None
 
     def variable(self, name: str) -> VariableInfo:
         """The variable called ``name``; KeyError lists the variables of the FMU."""
@@ -239,8 +271,11 @@ class Slave:
         self.messages: list[LogMessage] = []
         self.time = 0.0
         self.fatal = False
-        self._fmu2 = FMU2Slave(guid=fmu.description.guid, unzipDirectory=fmu.unzip_dir,
-                               modelIdentifier=fmu.model_identifier, instanceName=name)
+        try:
+            self._fmu2 = FMU2Slave(guid=fmu.description.guid, unzipDirectory=fmu.unzip_dir,
+                                   modelIdentifier=fmu.model_identifier, instanceName=name)
+        except Exception as error:  # fmpy raises a bare Exception for a library it cannot load
+            raise FMULoadError(f"{name}: {fmu.binary_problem() or error}") from None
         self.dll = self._fmu2.dll
         callbacks = fmi2CallbackFunctions()
         callbacks.logger = _LOGGER

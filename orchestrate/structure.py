@@ -143,6 +143,9 @@ class System:
                 problems.append(Problem(spec.name, str(error)))
                 continue
             fmu = fmus[spec.name]
+            unusable = fmu.binary_problem()
+            if unusable:
+                problems.append(Problem(spec.name, unusable))
             try:
                 values = resolve_parameters(fmu, spec.parameter_set, spec.parameters)
             except KeyError as error:
