@@ -4,7 +4,9 @@ What is read
     ``ssd:Component`` (FMI 2.0 Co-Simulation FMUs inside the package), nested
     ``ssd:System`` elements (flattened: the instance ``wheel`` of the subsystem
     ``axle`` becomes ``axle/wheel``), ``ssd:Connection`` chains through system
-    connectors, ``ssd:ParameterBinding`` (external ``.ssv`` files and inline
+    connectors (written in either direction: as SSP 1.0 says, start and end carry
+    no direction, the connectors' kinds or their FMU variables' causalities
+    decide), ``ssd:ParameterBinding`` (external ``.ssv`` files and inline
     ``ssv:ParameterSet``, with ``prefix``; later bindings win over earlier ones
     and system bindings over those of their elements), ``ssd:Units`` and
     ``ssv:Units``, ``ssd:DefaultExperiment``.
@@ -54,6 +56,10 @@ SEPARATOR = "/"
 #: Annotation types that change what a simulation does and that orchestrate cannot honour.
 UNHONOURED_ANNOTATIONS = {"com.github.ecos-platform.scenario": "an Ecos scenario (timed actions)"}
 _TYPES = ("Real", "Integer", "Boolean", "String", "Enumeration", "Binary")
+#: Data-flow role of a connector kind seen from outside its element (SSP 1.0, ssd:Connection) ...
+_OUTSIDE_ROLE = {"output": "source", "calculatedParameter": "source", "input": "sink", "parameter": "sink"}
+#: ... and of a system's own connector seen from inside the system.
+_INSIDE_ROLE = {"input": "source", "parameter": "source", "output": "sink", "calculatedParameter": "sink"}
 _TRANSFORMATIONS = ("BooleanMappingTransformation", "IntegerMappingTransformation",
                     "EnumerationMappingTransformation")
 
@@ -406,6 +412,40 @@ def _endpoint(loader: _Loader, system: _Node, connection: Element, end: str):
     return target, connector_name, where
 
 
+def _role(system: _Node, node: _Node, connector: str) -> str | None:
+    """``"source"`` or ``"sink"`` of a connection end inside ``system``; None if undecided.
+
+    A component connector is a source if it is an output (its ``kind``, else its FMU
+    variable's causality), a sink if it is an input or a parameter.  A connector of
+    ``system`` itself is seen from inside (its inputs are sources), one of a
+    subsystem from outside (its outputs are sources).
+    """
+    kind = node.connectors[connector].kind
+    if not node.is_system and kind not in _OUTSIDE_ROLE:
+        kind = node.fmu.variables[connector].causality
+    if node is system:
+        return _INSIDE_ROLE.get(kind)
+    return _OUTSIDE_ROLE.get(kind)
+
+
+def _flows_backwards(system: _Node, start: tuple[_Node, str], end: tuple[_Node, str], where: str) -> bool:
+    """True if a connection is written from its sink to its source (SSP 1.0 allows both).
+
+    SSP 1.0 gives startElement/endElement no direction: the connectors' kinds decide.
+
+    Raises
+    ------
+    SSPError
+        Both ends are outputs, or both are inputs.
+    """
+    first, second = _role(system, *start), _role(system, *end)
+    if first is not None and first == second:
+        kinds = "outputs" if first == "source" else "inputs"
+        raise SSPError(f"{where}: connects two {kinds} ({start[1]!r} and {end[1]!r}): a connection "
+                       "joins an output to an input")
+    return first == "sink" or second == "source"
+
+
 def _unit_of(node: _Node, connector: str) -> str | None:
     declared = node.connectors[connector].unit
     if declared or node.is_system:
@@ -434,6 +474,8 @@ def _flatten(loader: _Loader, root: _Node) -> System:
                     loader.unsupported(found, f"system {system.label!r}", "mapping transformations")
             start, start_connector, where = _endpoint(loader, system, connection, "start")
             end, end_connector, _ = _endpoint(loader, system, connection, "end")
+            if _flows_backwards(system, (start, start_connector), (end, end_connector), where):
+                (start, start_connector), (end, end_connector) = (end, end_connector), (start, start_connector)
             loader.check_annotations(connection, where.partition(": ")[2])
             nodes[(start.path, start_connector)] = start
             nodes[(end.path, end_connector)] = end
