@@ -134,7 +134,7 @@ class Execution:
     def initialize(self) -> None:
         """Instantiate, set parameters, propagate initial values, leave initialization mode."""
         self._instantiate()
-        connections = [(*c.split(), c.factor, c.offset) for c in self.system.connections]
+        connections = [(*c.split(), c.factor, c.offset) for c in self.system.resolved_connections(self.fmus)]
         self.ports = build_ports(self.slaves, connections, self.recorded)
         for port in self.ports:
             port.pull()

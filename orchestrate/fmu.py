@@ -38,6 +38,7 @@ from fmpy.fmi2 import defaultCallbacks
 
 from . import pythonfmu_exit
 from .errors import FMUError, FMULoadError, LogMessage
+from .units import Unit, fmu_units
 
 pythonfmu_exit.install()
 
@@ -120,6 +121,7 @@ class FMUFile:
         self.default_step = float(experiment.stepSize) if experiment and experiment.stepSize else None
         self._unzip_dir: str | None = None
         self._binary_problem: str | None | bool = False  # False: not checked yet
+        self._units: dict[str, Unit] | None = None
 
     @classmethod
     def open(cls, path: str | Path) -> "FMUFile":
@@ -144,6 +146,13 @@ class FMUFile:
             atexit.register(shutil.rmtree, target, True)
             self._unzip_dir = str(extract(str(self.path), target))
         return self._unzip_dir
+
+    @property
+    def units(self) -> dict[str, Unit]:
+        """The FMU's UnitDefinitions, by unit name."""
+        if self._units is None:
+            self._units = fmu_units(self.description)
+        return self._units
 
     def binary_problem(self) -> str | None:
         """Why this FMU cannot run here, or None if its binary for this platform loads.

@@ -7,12 +7,15 @@ instance, the variable and the fix.
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from .errors import FMULoadError, Problem, ValidationError
 from .fmu import FMUFile, VariableInfo
+from .units import UnitError, UnitWarning, conversion
 
 
 @dataclass
@@ -46,12 +49,18 @@ class Connection:
     (a unit conversion or an SSP LinearTransformation, Real connections only);
     the defaults copy the value unchanged.  A transformed connection states its
     own conversion, so the units of its two ends are not required to agree.
+
+    A plain connection between two different units of one quantity (``mm`` to
+    ``m``, ``degC`` to ``K``) is converted with the FMUs' UnitDefinitions (see
+    :meth:`System.resolved_connections`) unless ``convert_units`` is False (an
+    SSP import has applied its own conversion already).
     """
 
     source: str
     sink: str
     factor: float = 1.0
     offset: float = 0.0
+    convert_units: bool = True
 
     @property
     def transformed(self) -> bool:
@@ -98,13 +107,38 @@ class System:
         self.instances[name] = InstanceSpec(name, Path(path), dict(parameters or {}), parameter_set)
         return self
 
-    def connect(self, source: str, sink: str, factor: float = 1.0, offset: float = 0.0) -> "System":
+    def connect(self, source: str, sink: str, factor: float = 1.0, offset: float = 0.0,
+                convert_units: bool = True) -> "System":
         """Connect output ``source`` (``"instance.variable"``) to input ``sink``.
 
-        The sink receives ``factor * source + offset`` (default: the source's value).
+        The sink receives ``factor * source + offset`` (default: the source's value,
+        converted to the sink's unit when the two units differ and ``convert_units``).
         """
-        self.connections.append(Connection(source, sink, factor, offset))
+        self.connections.append(Connection(source, sink, factor, offset, convert_units))
         return self
+
+    def resolved_connections(self, fmus: dict[str, FMUFile]) -> list[Connection]:
+        """The connections with unit conversions made explicit as factor and offset.
+
+        Parameters
+        ----------
+        fmus : dict
+            The opened FMUs by instance (from :meth:`check`).
+
+        Raises
+        ------
+        ValidationError
+            Two units cannot be converted (use :meth:`validate` to see every problem).
+        """
+        resolved, problems = [], []
+        for connection in self.connections:
+            try:
+                resolved.append(_with_unit_conversion(connection, fmus, warn=False))
+            except UnitError as error:
+                problems.append(Problem(str(connection), str(error).partition(": ")[2]))
+        if problems:
+            raise ValidationError(problems)
+        return resolved
 
     def set(self, reference: str, value: object) -> "System":
         """Set a start value, ``reference`` being ``"instance.variable"``."""
@@ -222,6 +256,42 @@ def _check_start_value(fmu: FMUFile, instance: str, name: str, value: object) ->
     return []
 
 
+def _with_unit_conversion(connection: Connection, fmus: dict[str, FMUFile], warn: bool = True) -> Connection:
+    """``connection`` with the conversion between its two ends' units as factor and offset.
+
+    A connection that states its own factor/offset, or whose ends have the same
+    unit, is returned unchanged; one end without a unit passes (with a UnitWarning if ``warn``).
+
+    Raises
+    ------
+    UnitError
+        A unit is not defined by its FMU, or the two measure different quantities.
+    """
+    if connection.transformed or not connection.convert_units:
+        return connection
+    src_i, src_v, dst_i, dst_v = connection.split()
+    a, b = fmus[src_i].variables[src_v], fmus[dst_i].variables[dst_v]
+    if a.unit == b.unit:
+        return connection
+    if not (a.unit and b.unit):
+        if not warn:
+            return connection
+        with_unit, without = (connection.source, connection.sink) if a.unit else \
+            (connection.sink, connection.source)
+        warnings.warn(f"{connection}: {with_unit} is in {a.unit or b.unit} but {without} declares no "
+                      "unit: the value is passed on unconverted", UnitWarning, stacklevel=3)
+        return connection
+    where = f"{connection}: unit mismatch: {connection.source} is in {a.unit}, {connection.sink} in {b.unit}"
+    try:
+        factor, offset = conversion(a.unit, b.unit, fmus[src_i].units, fmus[dst_i].units, where=where,
+                                    define=f"neither {fmus[src_i].path.name} nor {fmus[dst_i].path.name} "
+                                           "defines it in its UnitDefinitions")
+    except UnitError as error:
+        raise UnitError(f"{error}: connect variables of the same unit or of one quantity, or give "
+                        "the connection its own factor and offset") from None
+    return dataclasses.replace(connection, factor=factor, offset=offset, convert_units=False)
+
+
 def _article(word: str) -> str:
     return f"an {word}" if word[:1] in "aeiou" else f"a {word}"
 
@@ -270,10 +340,11 @@ def _check_connection(connection: Connection, fmus: dict[str, FMUFile],
                                                f"{connection.source} is {a.type}"))
             elif not (math.isfinite(connection.factor) and math.isfinite(connection.offset)):
                 problems.append(Problem(where, "factor and offset must be finite numbers"))
-        elif a.unit != b.unit and a.unit and b.unit:
-            problems.append(Problem(where, f"unit mismatch: {connection.source} is in {a.unit}, "
-                                           f"{connection.sink} in {b.unit}: connect variables of "
-                                           "the same unit"))
+        elif connection.convert_units:
+            try:
+                _with_unit_conversion(connection, fmus)
+            except UnitError as error:
+                problems.append(Problem(where, str(error).partition(": ")[2]))
     if connection.sink in fed and not any(p.where == where for p in problems):
         problems.append(Problem(where, f"input {connection.sink} is already fed by "
                                        f"{fed[connection.sink].source}: an input takes one connection"))

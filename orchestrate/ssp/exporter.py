@@ -206,9 +206,10 @@ def export_ssp(system: System, path: str | Path, start_time: float = 0.0,
             src, src_var, dst, dst_var = connection.split()
             element = SubElement(connections, q("ssd", "Connection"), startElement=src,
                                  startConnector=src_var, endElement=dst, endConnector=dst_var)
-            if connection.transformed:
+            if connection.transformed or not connection.convert_units:
                 # the factor states the whole conversion: no unit conversion on top of it
                 element.set("suppressUnitConversion", "true")
+            if connection.transformed:
                 SubElement(element, q("ssc", "LinearTransformation"),
                            factor=_number(connection.factor), offset=_number(connection.offset))
     if units_used:

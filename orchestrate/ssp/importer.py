@@ -507,7 +507,8 @@ def _flatten(loader: _Loader, root: _Node) -> System:
                                f"{variable.causality} of the FMU, not an output")
             factor, offset = _chain_transform(loader, chain, nodes)
             system.connect(f"{SEPARATOR.join(source_node.path)}.{source_key[1]}",
-                           f"{SEPARATOR.join(component.path)}.{connector_name}", factor, offset)
+                           f"{SEPARATOR.join(component.path)}.{connector_name}", factor, offset,
+                           convert_units=False)  # the chain's conversion is in factor/offset
     return system
 
 
