@@ -18,6 +18,7 @@ from .algorithms import MasterAlgorithm, Terminated, make_algorithm
 from .coupling import build_ports
 from .errors import FMUError, OrchestrateError, ValidationError, Problem
 from .fmu import FMUFile, Slave
+from .inputs import FileInputs, bind_inputs
 from .observers import ProgressBar, Recorder
 from .parameter_sets import resolve_parameters
 from .results import Result
@@ -95,13 +96,16 @@ class Execution:
         ``acquire(fmu, name) -> Slave`` (an instance fresh from fmi2Instantiate or
         fmi2Reset) and ``release(slave)`` (called once per acquired instance when the
         run ends). None (default): instantiate every FMU and free it after the run.
+    inputs : str, Path, array or mapping, optional
+        Inputs from a table (CSV file: ``time`` and ``instance.variable`` columns),
+        set before every step; see :mod:`orchestrate.inputs`.
     """
 
     def __init__(self, system: System, stop_time: float | None = None, step_size: float | None = None,
                  start_time: float | None = None, algorithm: str | type | MasterAlgorithm = "jacobi",
                  output_interval: float | None = None, variables: list[str] | None = None,
                  progress: bool | None = None, algorithm_options: dict | None = None,
-                 slave_pool=None) -> None:
+                 slave_pool=None, inputs=None) -> None:
         self.system = system
         self.slave_pool = slave_pool
         self.fmus = system.check()
@@ -117,7 +121,11 @@ class Execution:
         self.recorded = _recorded_variables(system, self.fmus, variables)
         self.requested = list(variables) if variables else None
         self.recorder = Recorder(self.recorded, output_interval)
+        self.inputs = None if inputs is None else FileInputs(bind_inputs(inputs, system, self.fmus),
+                                                             self.step_size)
         self.observers = [self.recorder, ProgressBar(progress)]
+        if self.inputs is not None:  # first: recorded outputs see the inputs of their time
+            self.observers.insert(0, self.inputs)
         self.slaves: dict[str, Slave] = {}
 
     def _instantiate(self) -> None:
@@ -130,6 +138,8 @@ class Execution:
             slave.setup_experiment(self.start_time, self.stop_time)
             slave.set(values)
             slave.enter_initialization_mode()
+            if self.inputs is not None:
+                slave.set(self.inputs.start_values(name, self.start_time))
 
     def initialize(self) -> None:
         """Instantiate, set parameters, propagate initial values, leave initialization mode."""
@@ -220,7 +230,8 @@ class Execution:
 def simulate(system: System, stop_time: float | None = None, step_size: float | None = None,
              start_time: float | None = None, algorithm: str | type | MasterAlgorithm = "jacobi",
              output_interval: float | None = None, variables: list[str] | None = None,
-             progress: bool | None = None, algorithm_options: dict | None = None) -> Result:
+             progress: bool | None = None, algorithm_options: dict | None = None,
+             inputs=None) -> Result:
     """Simulate a system and return its :class:`~orchestrate.results.Result`.
 
     Parameters
@@ -240,6 +251,9 @@ def simulate(system: System, stop_time: float | None = None, step_size: float | 
         Progress bar; None shows one only on a terminal.
     algorithm_options : dict, optional
         ``rtol``, ``atol``, ``min_step``, ``max_step`` of the adaptive algorithm.
+    inputs : str, Path, numpy structured array or mapping, optional
+        Inputs from a table: a CSV file with ``time`` and ``instance.variable``
+        columns (see :mod:`orchestrate.inputs`), as ``fmpy simulate --input-file``.
 
     Raises
     ------
@@ -250,4 +264,4 @@ def simulate(system: System, stop_time: float | None = None, step_size: float | 
         messages, and carries the partial result as ``.result``.
     """
     return Execution(system, stop_time, step_size, start_time, algorithm, output_interval,
-                     variables, progress, algorithm_options).run()
+                     variables, progress, algorithm_options, inputs=inputs).run()
