@@ -4,6 +4,7 @@
     orchestrate run <scenario> -o DIR        one scenario of the study
     orchestrate run all -o DIR               every scenario (the main job)
     orchestrate run FILE.ssp -o DIR          a system from an SSP file
+    orchestrate run ... --input-file IN.csv  inputs from a table (time, instance.variable, ...)
 
 Bad input ends with a one-line message naming the problem and status 2; an FMU
 that fails during a run ends it with status 1 and the FMU's own messages.
@@ -47,11 +48,23 @@ def _run_ssp(args: argparse.Namespace) -> int:
     settings.update({key: value for key, value in (("algorithm", args.algorithm),
                                                    ("step_size", args.step),
                                                    ("stop_time", args.stop)) if value is not None})
+    if args.input_file is not None:
+        settings["inputs"] = _input_table(args, [system])
     result = simulate(system, progress=args.progress, **settings)
     path = result.to_csv(Path(args.output) / f"{Path(args.target).stem}.csv")
     _print_case(Path(args.target).name, result)
     print(f"  -> {path}")
     return 0
+
+
+def _input_table(args: argparse.Namespace, systems: list):
+    """The table of ``--input-file``, checked against every system before anything runs."""
+    from .inputs import bind_inputs, read_table
+
+    table = read_table(args.input_file)
+    for system in systems:
+        bind_inputs(table, system, system.check())
+    return table
 
 
 def _print_case(stem: str, result) -> None:
@@ -76,6 +89,9 @@ def _run(args: argparse.Namespace) -> int:
                                 f"in {args.target}; its instances are {', '.join(sorted(instances))}")
     settings = {key: value for key, value in (("algorithm", args.algorithm), ("step_size", args.step),
                                               ("stop_time", args.stop)) if value is not None}
+    if args.input_file is not None:  # every case must take the file before the first one runs
+        cases = [case for scenario_id in ids for case in get_scenario(scenario_id).cases()]
+        settings["inputs"] = _input_table(args, [case.system for case in cases])
     began = time.perf_counter()
     for scenario_id in ids:
         run = run_scenario(scenario_id, args.output, dict(args.set), args.progress,
@@ -122,6 +138,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--step", type=float, help="communication step size")
     run.add_argument("--stop", type=float, help="stop time")
     run.add_argument("--no-figures", action="store_true", help="write CSV files only")
+    run.add_argument("--input-file", metavar="FILE.csv",
+                     help="inputs from a CSV file: a time column, then instance.variable columns "
+                          "(Real linear between rows, or held with NAME:hold; others held)")
     run.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                      help="progress bar (default: only on a terminal)")
     run.set_defaults(func=_run)

@@ -26,6 +26,7 @@ depend on it before they are recorded or passed on.
 from __future__ import annotations
 
 import csv
+import hashlib
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -62,6 +63,13 @@ class InputTable:
     times: np.ndarray
     columns: dict[str, list[object]]
     rows: list[str]
+
+    def fingerprint(self) -> str:
+        """A digest of the times and cells (not of where they were read from)."""
+        digest = hashlib.sha256(self.times.tobytes())
+        for name, cells in self.columns.items():
+            digest.update(repr((name, [str(c) for c in cells])).encode())
+        return digest.hexdigest()[:16]
 
 
 def read_table(inputs: str | Path | np.ndarray | Mapping | InputTable) -> InputTable:
@@ -283,6 +291,9 @@ def _resolve(name: str, system: System, fmus: dict[str, FMUFile]) -> tuple[str, 
             return instance, name
         if instance in fmus:
             inputs = ", ".join(fmus[instance].names("input")) or "none"
+            if "." in name:
+                return (f"no instance {name.partition('.')[0]!r} (the instance is {instance}) and "
+                        f"{fmus[instance].path.name} has no variable {name!r}; its inputs are {inputs}")
             return (f"{fmus[instance].path.name} has no variable {name!r}; its inputs are {inputs} "
                     f"(or write {instance}.VARIABLE)")
     instance = name.partition(".")[0]

@@ -34,12 +34,14 @@ class Case:
     label: str = ""
     #: Unit of the models' time (FMI 2.0 cannot say it): written to the result's sidecar.
     time_unit: str = "s"
+    #: Inputs from a table (see :mod:`orchestrate.inputs`), or None.
+    inputs: object = None
 
     def run(self, progress: bool | None = None) -> Result:
         """Simulate this case."""
         result = simulate(self.system, self.stop_time, self.step_size, start_time=self.start_time,
                           algorithm=self.algorithm, output_interval=self.output_interval,
-                          progress=progress)
+                          progress=progress, inputs=self.inputs)
         result.info["time_unit"] = self.time_unit
         return result
 

@@ -56,6 +56,8 @@ def register(subparsers) -> argparse.ArgumentParser:
     parser.add_argument("--seed", type=str, default="0", help="seed of the random sample (default 0)")
     parser.add_argument("--lhs", action="store_true", help="Latin hypercube instead of independent draws")
     parser.add_argument("--stop-time", type=str, default=None, help="override the stop time")
+    parser.add_argument("--input-file", metavar="FILE.csv", default=None,
+                        help="inputs of every run from a CSV file (time, instance.variable columns)")
     parser.add_argument("--step-size", type=str, default=None, help="override the step size")
     parser.add_argument("--trajectories", action="store_true",
                         help="also keep every run's full trajectory (DIR/trajectories/)")
@@ -129,6 +131,10 @@ def build(args) -> tuple[Sweep, object]:
     samples = _number(args.random, "--random", int, 1)
     seed = _number(args.seed, "--seed", int, 0)
     base, study = _base_and_study(args)
+    if args.input_file is not None:
+        from ..inputs import read_table
+
+        base.inputs = read_table(args.input_file)
     if study is not None:
         axes = axes or [parse_axis(a) for a in study.axes]
         metrics = metrics or [parse_metric(m) for m in study.metrics]

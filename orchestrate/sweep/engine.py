@@ -29,6 +29,7 @@ from typing import Callable
 from ..errors import OrchestrateError
 from ..execution import Execution
 from ..fmu import FMUFile
+from ..inputs import bind_inputs, read_table
 from ..structure import System
 from .metrics import as_metric
 from .params import Axis, ParameterError, as_axis, check_axes, grid, random_sample
@@ -56,6 +57,8 @@ class BaseCase:
     output_interval: float | None = None
     algorithm_options: dict = field(default_factory=dict)
     name: str = "case"
+    #: Inputs from a table for every run (see :mod:`orchestrate.inputs`), or None.
+    inputs: object = None
 
     @classmethod
     def from_case(cls, case) -> "BaseCase":
@@ -66,7 +69,7 @@ class BaseCase:
                    algorithm=getattr(case, "algorithm", None) or "jacobi",
                    output_interval=getattr(case, "output_interval", None),
                    algorithm_options=dict(getattr(case, "algorithm_options", None) or {}),
-                   name=getattr(case, "name", "case"))
+                   name=getattr(case, "name", "case"), inputs=getattr(case, "inputs", None))
 
     @classmethod
     def from_ssp(cls, path: str | Path) -> "BaseCase":
@@ -98,7 +101,8 @@ class BaseCase:
                 "start_time": self.start_time, "stop_time": self.stop_time,
                 "step_size": self.step_size, "algorithm": str(self.algorithm),
                 "output_interval": self.output_interval,
-                "algorithm_options": dict(self.algorithm_options)}
+                "algorithm_options": dict(self.algorithm_options),
+                **({} if self.inputs is None else {"inputs": read_table(self.inputs).fingerprint()})}
 
 
 @dataclass(frozen=True)
@@ -167,6 +171,11 @@ class Sweep:
             raise SweepError(str(error)) from None
         if problems:
             raise SweepError("the base case has problems: " + "; ".join(str(p) for p in problems))
+        if self.base.inputs is not None:
+            try:
+                bind_inputs(self.base.inputs, system, system.load())
+            except OrchestrateError as error:
+                raise SweepError(f"--input-file: {error}") from None
         try:
             infos = check_axes(self.axes, system)
             if self.points is not None:
@@ -273,7 +282,7 @@ def execute_run(job: Job, run: Run) -> dict:
                               start_time=base.start_time, algorithm=base.algorithm,
                               output_interval=base.output_interval, variables=job.variables,
                               progress=False, algorithm_options=base.algorithm_options or None,
-                              slave_pool=process_pool())
+                              slave_pool=process_pool(), inputs=base.inputs)
         result = execution.run()
         status, message = result.status, _one_line(result.message)
         errors = []
