@@ -1,8 +1,8 @@
 """Connections between different units of one quantity are converted with the FMUs' own UnitDefinitions.
 
-``unit_source`` publishes length [mm], temperature [degC], speed [rpm] and a plain
-value (no unit) as known functions of time; ``unit_sink`` echoes what its SI inputs
-[m, K, rad/s, s] received.  The expected values are written here from the
+``unit_probe`` publishes length [mm], temperature [degC], speed [rpm] and a plain
+value (no unit) as known functions of time, and echoes what its SI inputs
+[m, K, rad/s, s] receive; instance ``src`` feeds instance ``snk``.  The expected values are written here from the
 definitions in the two model descriptions (mm = 0.001 m, degC = K + 273.15,
 rpm = 2 pi / 60 rad/s), not taken from orchestrate.
 """
@@ -19,16 +19,16 @@ from orchestrate import System, simulate
 from orchestrate.errors import ValidationError
 from orchestrate.units import UnitWarning
 
-#: source output -> (sink input, factor, offset) from the UnitDefinitions of the two FMUs
+#: source output -> (sink input, factor, offset) from the FMU's UnitDefinitions
 CONVERSIONS = {
-    "length": ("length", 0.001, 0.0),
-    "temperature": ("temperature", 1.0, 273.15),
-    "speed": ("speed", 0.10471975511965977, 0.0),
+    "length": ("length_in", 0.001, 0.0),
+    "temperature": ("temperature_in", 1.0, 273.15),
+    "speed": ("speed_in", 0.10471975511965977, 0.0),
 }
 
 
 def _system(c_fmu, pairs) -> System:
-    system = System().add("src", c_fmu("unit_source")).add("snk", c_fmu("unit_sink"))
+    system = System().add("src", c_fmu("unit_probe")).add("snk", c_fmu("unit_probe"))
     for source, sink in pairs:
         system.connect(f"src.{source}", f"snk.{sink}")
     return system
@@ -42,7 +42,7 @@ def test_compatible_units_are_converted_exactly(c_fmu, algorithm):
     t = result.time
     assert np.array_equal(result["src.length"], 250.0 * t + 12.5)  # the source is what it says
     for source, (sink, factor, offset) in CONVERSIONS.items():
-        delivered = result[f"snk.{sink}_seen"]
+        delivered = result[f"snk.{source}_seen"]
         assert np.array_equal(delivered, factor * result[f"src.{source}"] + offset), source
     # and the physics: 1 mm is 1e-3 m, 0 degC is 273.15 K, 60 rpm is 2 pi rad/s
     np.testing.assert_allclose(result["snk.length_seen"], (250.0 * t + 12.5) / 1000, rtol=1e-15)
@@ -59,16 +59,16 @@ def test_the_conversion_is_the_connections_factor_and_offset(c_fmu):
 
 
 def test_a_stated_factor_wins_over_unit_conversion(c_fmu):
-    system = System().add("src", c_fmu("unit_source")).add("snk", c_fmu("unit_sink"))
-    system.connect("src.length", "snk.length", factor=2.0)
+    system = System().add("src", c_fmu("unit_probe")).add("snk", c_fmu("unit_probe"))
+    system.connect("src.length", "snk.length_in", factor=2.0)
     result = simulate(system, 1.0, 0.125, progress=False)
     assert np.array_equal(result["snk.length_seen"], 2.0 * result["src.length"])
 
 
 @pytest.mark.parametrize("source, sink, units", [
-    ("length", "duration", ("'mm' (m)", "'s' (s)")),
-    ("speed", "length", ("'rpm' (s-1.rad)", "'m' (m)")),
-    ("temperature", "speed", ("'degC' (K)", "'rad/s' (s-1.rad)")),
+    ("length", "duration_in", ("'mm' (m)", "'s' (s)")),
+    ("speed", "length_in", ("'rpm' (s-1.rad)", "'m' (m)")),
+    ("temperature", "speed_in", ("'degC' (K)", "'rad/s' (s-1.rad)")),
 ])
 def test_incompatible_dimensions_are_refused_naming_both_units(c_fmu, source, sink, units):
     system = _system(c_fmu, [(source, sink)])
@@ -81,12 +81,13 @@ def test_incompatible_dimensions_are_refused_naming_both_units(c_fmu, source, si
 
 
 def test_one_side_without_a_unit_passes_with_a_warning(c_fmu):
-    system = _system(c_fmu, [("plain", "duration")])
+    system = _system(c_fmu, [("plain", "duration_in")])
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         assert system.validate() == []
     (warning,) = [w for w in caught if issubclass(w.category, UnitWarning)]
-    assert "src.plain declares no unit" in str(warning.message) and "snk.duration is in s" in str(warning.message)
+    assert "src.plain declares no unit" in str(warning.message)
+    assert "snk.duration_in is in s" in str(warning.message)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UnitWarning)
         result = simulate(system, 1.0, 0.125, progress=False)
