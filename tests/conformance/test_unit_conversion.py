@@ -92,3 +92,16 @@ def test_one_side_without_a_unit_passes_with_a_warning(c_fmu):
         warnings.simplefilter("ignore", UnitWarning)
         result = simulate(system, 1.0, 0.125, progress=False)
     assert np.array_equal(result["snk.duration_seen"], result["src.plain"])  # copied unconverted
+
+
+def test_an_exported_ssp_converts_the_same_way(c_fmu, tmp_path):
+    from orchestrate.ssp import export_ssp, load_ssp
+
+    system = _system(c_fmu, [(s, sink) for s, (sink, _, _) in CONVERSIONS.items()])
+    package = export_ssp(system, tmp_path / "units.ssp", stop_time=1.0, step_size=0.125)
+    imported, _ = load_ssp(package)
+    assert [(c.factor, c.offset) for c in imported.connections] == \
+        [(f, o) for _, f, o in CONVERSIONS.values()]
+    direct = simulate(system, 1.0, 0.125, progress=False)
+    again = simulate(imported, 1.0, 0.125, progress=False)
+    assert direct.columns == again.columns and np.array_equal(direct.values, again.values)
