@@ -18,7 +18,7 @@ from .algorithms import MasterAlgorithm, Terminated, make_algorithm
 from .coupling import build_ports
 from .errors import FMUError, OrchestrateError, ValidationError, Problem
 from .fmu import FMUFile, Slave
-from .inputs import FileInputs, bind_inputs
+from .inputs import FileInputs, InputSource, bind_inputs
 from .observers import ProgressBar, Recorder
 from .parameter_sets import resolve_parameters
 from .results import Result
@@ -105,7 +105,7 @@ class Execution:
                  start_time: float | None = None, algorithm: str | type | MasterAlgorithm = "jacobi",
                  output_interval: float | None = None, variables: list[str] | None = None,
                  progress: bool | None = None, algorithm_options: dict | None = None,
-                 slave_pool=None, inputs=None) -> None:
+                 slave_pool=None, inputs: InputSource | None = None) -> None:
         self.system = system
         self.slave_pool = slave_pool
         self.fmus = system.check()
@@ -231,7 +231,7 @@ def simulate(system: System, stop_time: float | None = None, step_size: float | 
              start_time: float | None = None, algorithm: str | type | MasterAlgorithm = "jacobi",
              output_interval: float | None = None, variables: list[str] | None = None,
              progress: bool | None = None, algorithm_options: dict | None = None,
-             inputs=None) -> Result:
+             inputs: InputSource | None = None) -> Result:
     """Simulate a system and return its :class:`~orchestrate.results.Result`.
 
     Parameters

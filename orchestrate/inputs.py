@@ -31,9 +31,11 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Union
 
 import numpy as np
 
+from .coupling import Port
 from .errors import Problem, ValidationError
 from .fmu import WARNING, FMUFile
 from .structure import System, coerce_value
@@ -72,7 +74,11 @@ class InputTable:
         return digest.hexdigest()[:16]
 
 
-def read_table(inputs: str | Path | np.ndarray | Mapping | InputTable) -> InputTable:
+#: What may be given as ``inputs``: a CSV file, a numpy structured array, a mapping or a table.
+InputSource = Union[str, Path, np.ndarray, Mapping, InputTable]
+
+
+def read_table(inputs: InputSource) -> InputTable:
     """The :class:`InputTable` of a CSV file, a numpy structured array or a mapping.
 
     Parameters
@@ -203,7 +209,7 @@ class InputSignal:
         return v0 + (v1 - v0) * ((t - t0) / (t1 - t0))
 
 
-def bind_inputs(inputs, system: System, fmus: dict[str, FMUFile]) -> list[InputSignal]:
+def bind_inputs(inputs: InputSource, system: System, fmus: dict[str, FMUFile]) -> list[InputSignal]:
     """The signals of a table, checked against the system.
 
     Parameters
@@ -320,7 +326,7 @@ class FileInputs:
         """The values of ``instance``'s file inputs at the start time ``t`` (set in initialization)."""
         return {s.variable: s.value_at(t, self._tolerance) for s in self.signals if s.instance == instance}
 
-    def setup(self, ports, start: float, stop: float, step_size: float) -> None:
+    def setup(self, ports: list[Port], start: float, stop: float, step_size: float) -> None:
         """Prepare a set-channel per instance and type; values propagate from the first fed port on."""
         self._writes = []
         order = [p.name for p in ports]

@@ -29,7 +29,7 @@ from typing import Callable
 from ..errors import OrchestrateError
 from ..execution import Execution
 from ..fmu import FMUFile
-from ..inputs import bind_inputs, read_table
+from ..inputs import InputSource, bind_inputs, read_table
 from ..structure import System
 from .metrics import as_metric
 from .params import Axis, ParameterError, as_axis, check_axes, grid, random_sample
@@ -58,7 +58,7 @@ class BaseCase:
     algorithm_options: dict = field(default_factory=dict)
     name: str = "case"
     #: Inputs from a table for every run (see :mod:`orchestrate.inputs`), or None.
-    inputs: object = None
+    inputs: InputSource | None = None
 
     @classmethod
     def from_case(cls, case) -> "BaseCase":
