@@ -171,8 +171,13 @@ class Execution:
             algorithm = self.algorithm
             limit_by_samples = algorithm.name == "adaptive"
             end = stop - 1e-9 * self.step_size
+            # variable-step algorithms also land on the rows of an input table
+            rows = self.inputs if self.inputs is not None and algorithm.name in ("adaptive", "breakpoints") \
+                else None
             while t < end:
                 t_limit = min(stop, recorder.next_sample_time()) if limit_by_samples else stop
+                if rows is not None:
+                    t_limit = min(t_limit, rows.next_row_time(t))
                 t = algorithm.advance(t, t_limit)
                 for observer in observers:
                     observer.step_complete(t)

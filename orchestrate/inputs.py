@@ -19,7 +19,10 @@ first value holds, after the last row the last value.
 
 Values are set before each ``fmi2DoStep(t, h)`` at time ``t`` (and in
 initialization mode at the start time); at a time within ``1e-9 h`` of a row
-the row's own value is set, exactly.  A set value reaches the outputs that
+the row's own value is set, exactly.  The fixed-step algorithms (``jacobi``,
+``gauss_seidel``) keep their grid; ``breakpoints`` and ``adaptive`` also place
+communication points on the rows' times, so a step or a kink of the table is
+never stepped over.  A set value reaches the outputs that
 depend on it before they are recorded or passed on.
 """
 
@@ -321,6 +324,12 @@ class FileInputs:
     def __init__(self, signals: list[InputSignal], step_size: float) -> None:
         self.signals = signals
         self._tolerance = 1e-9 * step_size
+        self._row_times = np.unique(np.concatenate([s.times for s in signals])) if signals else np.zeros(0)
+
+    def next_row_time(self, t: float) -> float:
+        """The first row time after ``t`` (beyond rounding), inf after the last row."""
+        i = int(np.searchsorted(self._row_times, t + self._tolerance, side="right"))
+        return float(self._row_times[i]) if i < len(self._row_times) else math.inf
 
     def start_values(self, instance: str, t: float) -> dict[str, object]:
         """The values of ``instance``'s file inputs at the start time ``t`` (set in initialization)."""

@@ -211,3 +211,23 @@ def test_sweep_command_takes_an_input_file(lake_ssp, window_csv, tmp_path, capsy
     assert bad.func(bad) == 2
     assert "cannot read the input file" in capsys.readouterr().err
     assert not (tmp_path / "bad").exists()
+
+
+# -- variable-step algorithms land on the rows -------------------------------------------
+def test_adaptive_steps_onto_the_rows_and_keeps_the_trajectory(reference, window_csv):
+    result = simulate(lake(), STOP, STEP, algorithm="adaptive", inputs=window_csv, progress=False,
+                      variables=["predator_prey.x1", "predator_prey.u"])
+    assert {2.0, 5.0} <= set(result.time)  # never steps over the window's edges
+    assert len(result.time) < 100  # and still takes long steps elsewhere
+    on = (result.time >= 2.0) & (result.time < 5.0)
+    assert np.array_equal(result["predator_prey.u"], np.where(on, 1.0, 0.0))
+    assert result["predator_prey.x1"][-1] == pytest.approx(reference["predator_prey.x1"][-1], rel=1e-9)
+
+
+def test_breakpoints_adds_communication_points_at_rows_off_the_grid(fmu_paths, tmp_path):
+    path = tmp_path / "off_grid.csv"
+    path.write_text(WINDOW_CSV.replace("\n2,", "\n2.005,"))
+    jacobi = simulate(lake(), STOP, STEP, inputs=path, progress=False)
+    breakpoints = simulate(lake(), STOP, STEP, algorithm="breakpoints", inputs=path, progress=False)
+    assert 2.005 in set(breakpoints.time) and 2.005 not in set(jacobi.time)
+    assert len(breakpoints.time) == len(jacobi.time) + 1
