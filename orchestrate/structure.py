@@ -162,8 +162,15 @@ class System:
             raise ValidationError(problems)
         return fmus
 
-    def validate(self) -> list[Problem]:
-        """Every problem of the structure (empty if it can be simulated)."""
+    def validate(self, binaries: bool = True) -> list[Problem]:
+        """Every problem of the structure (empty if it can be simulated).
+
+        Parameters
+        ----------
+        binaries : bool
+            Also require each FMU's binary for this platform to load (False to
+            check only the structure, e.g. to package FMUs built for other platforms).
+        """
         from .parameter_sets import resolve_parameters
 
         problems: list[Problem] = []
@@ -177,7 +184,7 @@ class System:
                 problems.append(Problem(spec.name, str(error)))
                 continue
             fmu = fmus[spec.name]
-            unusable = fmu.binary_problem()
+            unusable = fmu.binary_problem() if binaries else None
             if unusable:
                 problems.append(Problem(spec.name, unusable))
             try:
@@ -192,9 +199,9 @@ class System:
             problems.extend(_check_connection(connection, fmus, self.instances, fed))
         return problems
 
-    def check(self) -> dict[str, FMUFile]:
-        """Validate and open the FMUs; raise ValidationError with every problem."""
-        problems = self.validate()
+    def check(self, binaries: bool = True) -> dict[str, FMUFile]:
+        """Validate (see :meth:`validate`) and open the FMUs; raise ValidationError with every problem."""
+        problems = self.validate(binaries)
         if problems:
             raise ValidationError(problems)
         return self.load()

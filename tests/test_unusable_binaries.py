@@ -124,3 +124,13 @@ def test_instantiating_an_unloadable_fmu_names_the_loader_message(missing_depend
 
     with pytest.raises(FMULoadError, match="^effort: needs_dependency.fmu: .*libvanished_dependency.so"):
         Slave(FMUFile.open(missing_dependency_fmu), "effort")
+
+
+def test_a_system_of_fmus_for_other_platforms_can_still_be_packaged(fmu_paths, tmp_path):
+    from orchestrate.ssp import export_ssp
+
+    system = System().add("effort", rewrite_fmu(tmp_path / "windows_only.fmu"))
+    package = export_ssp(system, tmp_path / "for_windows.ssp", stop_time=1.0, step_size=0.1)
+    with zipfile.ZipFile(package) as archive:
+        assert "resources/windows_only.fmu" in archive.namelist()
+    assert system.validate(binaries=False) == [] and len(system.validate()) == 1

@@ -142,7 +142,7 @@ def export_ssp(system: System, path: str | Path, start_time: float = 0.0,
     """
     if parameter_values not in ("ssv", "inline"):
         raise SSPError(f"parameter_values must be 'ssv' or 'inline', not {parameter_values!r}")
-    fmus = system.check()
+    fmus = system.check(binaries=False)  # a package may carry FMUs for other platforms
     path = Path(path)
     name = name or path.stem
     if stop_time is None:
