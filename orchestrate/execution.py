@@ -21,6 +21,7 @@ from .coupling import build_ports
 from .errors import FMUError, OrchestrateError, OrchestrateWarning, ValidationError, Problem
 from .feedthrough import describe
 from .fmu import FMUFile, Slave
+from .inputs import FileInputs, InputSource, bind_inputs
 from .observers import FiniteCheck, ProgressBar, Recorder
 from .parameter_sets import resolve_parameters
 from .results import Result
@@ -98,13 +99,16 @@ class Execution:
         ``acquire(fmu, name) -> Slave`` (an instance fresh from fmi2Instantiate or
         fmi2Reset) and ``release(slave)`` (called once per acquired instance when the
         run ends). None (default): instantiate every FMU and free it after the run.
+    inputs : str, Path, array or mapping, optional
+        Inputs from a table (CSV file: ``time`` and ``instance.variable`` columns),
+        set before every step; see :mod:`orchestrate.inputs`.
     """
 
     def __init__(self, system: System, stop_time: float | None = None, step_size: float | None = None,
                  start_time: float | None = None, algorithm: str | type | MasterAlgorithm = "jacobi",
                  output_interval: float | None = None, variables: list[str] | None = None,
                  progress: bool | None = None, algorithm_options: dict | None = None,
-                 slave_pool=None) -> None:
+                 slave_pool=None, inputs: InputSource | None = None) -> None:
         self.system = system
         self.slave_pool = slave_pool
         self.fmus = system.check()
@@ -125,8 +129,12 @@ class Execution:
                           f"of {self.stop_time - self.start_time:g}. Choose a step size of at most "
                           f"{self.stop_time - self.start_time:g}", OrchestrateWarning, stacklevel=2)
         self.recorder = Recorder(self.recorded, output_interval)
-        # the finite check comes first: a NaN stops the run before it is recorded
+        self.inputs = None if inputs is None else FileInputs(bind_inputs(inputs, system, self.fmus),
+                                                             self.step_size)
+        # the finite check comes before the recorder: a NaN stops the run before it is recorded
         self.observers = [FiniteCheck(), self.recorder, ProgressBar(progress)]
+        if self.inputs is not None:  # first: recorded outputs see the inputs of their time
+            self.observers.insert(0, self.inputs)
         self.slaves: dict[str, Slave] = {}
         #: The algebraic loops of the system (known after initialization).
         self.algebraic_loops: list[str] = []
@@ -141,11 +149,13 @@ class Execution:
             slave.setup_experiment(self.start_time, self.stop_time)
             slave.set(values)
             slave.enter_initialization_mode()
+            if self.inputs is not None:
+                slave.set(self.inputs.start_values(name, self.start_time))
 
     def initialize(self) -> None:
         """Instantiate, set parameters, propagate initial values, leave initialization mode."""
         self._instantiate()
-        connections = [(*c.split(), c.factor, c.offset) for c in self.system.connections]
+        connections = [(*c.split(), c.factor, c.offset) for c in self.system.resolved_connections(self.fmus)]
         self.ports = build_ports(self.slaves, connections, self.recorded)
         self.algorithm.setup(self.ports, self.start_time)
         exchange = self.algorithm.exchange
@@ -177,8 +187,13 @@ class Execution:
             algorithm = self.algorithm
             limit_by_samples = algorithm.name == "adaptive"
             end = stop - 1e-9 * self.step_size
+            # variable-step algorithms also land on the rows of an input table
+            rows = self.inputs if self.inputs is not None and algorithm.name in ("adaptive", "breakpoints") \
+                else None
             while t < end:
                 t_limit = min(stop, recorder.next_sample_time()) if limit_by_samples else stop
+                if rows is not None:
+                    t_limit = min(t_limit, rows.next_row_time(t))
                 t = algorithm.advance(t, t_limit)
                 for observer in observers:
                     observer.step_complete(t)
@@ -237,7 +252,8 @@ class Execution:
 def simulate(system: System, stop_time: float | None = None, step_size: float | None = None,
              start_time: float | None = None, algorithm: str | type | MasterAlgorithm = "jacobi",
              output_interval: float | None = None, variables: list[str] | None = None,
-             progress: bool | None = None, algorithm_options: dict | None = None) -> Result:
+             progress: bool | None = None, algorithm_options: dict | None = None,
+             inputs: InputSource | None = None) -> Result:
     """Simulate a system and return its :class:`~orchestrate.results.Result`.
 
     Parameters
@@ -257,6 +273,9 @@ def simulate(system: System, stop_time: float | None = None, step_size: float | 
         Progress bar; None shows one only on a terminal.
     algorithm_options : dict, optional
         ``rtol``, ``atol``, ``min_step``, ``max_step`` of the adaptive algorithm.
+    inputs : str, Path, numpy structured array or mapping, optional
+        Inputs from a table: a CSV file with ``time`` and ``instance.variable``
+        columns (see :mod:`orchestrate.inputs`), as ``fmpy simulate --input-file``.
 
     Raises
     ------
@@ -267,4 +286,4 @@ def simulate(system: System, stop_time: float | None = None, step_size: float | 
         messages, and carries the partial result as ``.result``.
     """
     return Execution(system, stop_time, step_size, start_time, algorithm, output_interval,
-                     variables, progress, algorithm_options).run()
+                     variables, progress, algorithm_options, inputs=inputs).run()
