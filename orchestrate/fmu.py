@@ -38,6 +38,7 @@ from fmpy.fmi2 import defaultCallbacks
 
 from . import pythonfmu_exit
 from .errors import FMUError, FMULoadError, LogMessage
+from .unpacking import oversized
 
 pythonfmu_exit.install()
 
@@ -93,6 +94,11 @@ class FMUFile:
             raise FMULoadError(f"{path} is not an FMU (a zip with modelDescription.xml): {error}") from None
         except Exception as error:
             raise FMULoadError(f"{path}: cannot read its modelDescription.xml: {error}") from None
+        with zipfile.ZipFile(self.path) as archive:
+            problem = oversized(self.path, archive.infolist())
+        if problem:
+            raise FMULoadError(f"{path}: refused: {problem}: a genuine FMU is not this large unpacked; "
+                               "rebuild it without that file")
         if description.fmiVersion != "2.0":
             raise FMULoadError(f"{path} is an FMI {description.fmiVersion} FMU: orchestrate "
                                f"runs FMI 2.0 Co-Simulation FMUs only")

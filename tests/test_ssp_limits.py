@@ -1,21 +1,26 @@
-"""SSP packages that are too big once unpacked, or nested too deep, are refused with a clear error.
+"""SSPs and FMUs that are too big once unpacked, or SSPs nested too deep, are refused with a clear error.
 
 Archives are built at test time: our exported predator_prey SSP (two FMUs, about
 1 MB) padded with a file of zeros that deflates about a thousand times, as a
-1.5 MB SSP expanding to 1 GiB would; a 1000-deep chain of ssd:System elements.
+1.5 MB SSP expanding to 1 GiB would; the same padding inside an FMU of that SSP;
+a 1000-deep chain of ssd:System elements.
 """
 
 from __future__ import annotations
 
+import shutil
 import struct
 import zipfile
 from pathlib import Path
 
 import pytest
 
+from orchestrate import System, simulate
 from orchestrate.cli import main
+from orchestrate.errors import FMULoadError, OrchestrateError
+from orchestrate.fmu import FMUFile
 from orchestrate.ssp import SSPError, export_ssp, load_ssp
-from orchestrate.ssp.archive import MAX_EXPANSION_RATIO, MIN_UNPACKED_BUDGET, unpacked_budget
+from orchestrate.unpacking import MAX_EXPANSION_RATIO, MIN_UNPACKED_BUDGET, unpacked_budget
 from orchestrate.ssp.importer import MAX_SYSTEM_DEPTH
 from fmus import fmu_path
 from ssp_helpers import predator_prey_system
@@ -23,14 +28,44 @@ from ssp_helpers import predator_prey_system
 MiB = 1024**2
 
 
-def _padded(fmu_paths, path: Path, padding_bytes: int) -> Path:
-    export_ssp(predator_prey_system(), path, 0.0, 1.0, 0.01)
+def _pad(path: Path, padding_bytes: int) -> Path:
+    """Add ``resources/padding.bin`` of ``padding_bytes`` zeros to the zip ``path``."""
     with zipfile.ZipFile(path, "a", zipfile.ZIP_DEFLATED) as archive:
         with archive.open("resources/padding.bin", "w", force_zip64=True) as sink:
             zeros = bytes(MiB)
             for _ in range(padding_bytes // MiB):
                 sink.write(zeros)
     return path
+
+
+def _padded(fmu_paths, path: Path, padding_bytes: int) -> Path:
+    export_ssp(predator_prey_system(), path, 0.0, 1.0, 0.01)
+    return _pad(path, padding_bytes)
+
+
+def test_an_fmu_expanding_beyond_its_budget_is_refused(fmu_paths, tmp_path):
+    fmu = _pad(Path(shutil.copy(fmu_path("predator_prey"), tmp_path / "lake.fmu")), 200 * MiB)
+    with pytest.raises(FMULoadError, match=r"lake.fmu: refused: .*would unpack to 20\d.\d MiB.*"
+                                           r"'resources/padding.bin' \(200.0 MiB\).*rebuild it"):
+        FMUFile.open(fmu)
+    system = System().add("lake", fmu)
+    with pytest.raises(OrchestrateError, match="lake.fmu: refused"):
+        simulate(system, 1.0, 0.01, progress=False)
+
+
+def test_an_oversized_fmu_inside_an_ssp_names_the_component(fmu_paths, tmp_path):
+    ssp = tmp_path / "lake.ssp"
+    export_ssp(predator_prey_system(), ssp, 0.0, 1.0, 0.01)
+    fmu = _pad(Path(shutil.copy(fmu_path("predator_prey"), tmp_path / "predator_prey.fmu")), 200 * MiB)
+    rebuilt = tmp_path / "rebuilt.ssp"
+    with zipfile.ZipFile(ssp) as source, zipfile.ZipFile(rebuilt, "w", zipfile.ZIP_DEFLATED) as target:
+        for info in source.infolist():
+            if info.filename == "resources/predator_prey.fmu":
+                target.write(fmu, info.filename)
+            else:
+                target.writestr(info, source.read(info))
+    with pytest.raises(SSPError, match="component 'predator_prey'.*refused.*padding.bin"):
+        load_ssp(rebuilt, tmp_path / "unpacked")
 
 
 def test_budget_is_the_ratio_above_a_floor_and_below_the_cap():

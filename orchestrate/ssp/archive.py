@@ -3,18 +3,10 @@
 An archive is refused as a whole when any entry would land outside the
 extraction folder (``../`` components, absolute paths, drive letters: the
 "zip slip"), is a symbolic link, or when it would unpack to more than its
-budget (:func:`unpacked_budget`).  References from the SSD (component sources,
-parameter files) are resolved with :func:`resolve_reference`, which refuses the
-same escapes.
-
-The budget: an SSP holds FMUs, which are zip archives already and unpack from
-the SSP at about their stored size, plus XML (SSD, SSV), which compresses ten
-to thirty times.  An archive may therefore unpack to
-:data:`MAX_EXPANSION_RATIO` times its own size, or to
-:data:`MIN_UNPACKED_BUDGET` whatever its size, and never to more than
-:data:`MAX_UNPACKED_BYTES`.  A 1.5 MB archive of zeros that expands to 1 GiB
-(a "zip bomb") is refused before anything is written; a genuine package that
-needs more can be unpacked by hand and run as a folder.
+budget (:func:`orchestrate.unpacking.unpacked_budget`; a genuine package that
+needs more can be unpacked by hand and run as a folder).  References from the
+SSD (component sources, parameter files) are resolved with
+:func:`resolve_reference`, which refuses the same escapes.
 """
 
 from __future__ import annotations
@@ -26,29 +18,11 @@ import zipfile
 from pathlib import Path, PurePosixPath
 from urllib.parse import unquote, urlsplit
 
+from ..unpacking import oversized
 from .errors import SSPError, UnsupportedSSPError
 
 #: Name of the system structure description at the root of an SSP.
 SSD_NAME = "SystemStructure.ssd"
-#: Largest total size an archive may unpack to [bytes], whatever its size.
-MAX_UNPACKED_BYTES = 4 * 1024**3
-#: Largest ratio of unpacked size to archive size (beyond :data:`MIN_UNPACKED_BUDGET`).
-MAX_EXPANSION_RATIO = 100
-#: Unpacked size [bytes] any archive may reach, whatever its ratio (small packages of XML).
-MIN_UNPACKED_BUDGET = 64 * 1024**2
-
-
-def unpacked_budget(archive_bytes: int) -> int:
-    """Largest total size [bytes] an SSP archive of ``archive_bytes`` bytes may unpack to."""
-    return min(MAX_UNPACKED_BYTES, max(MIN_UNPACKED_BUDGET, MAX_EXPANSION_RATIO * archive_bytes))
-
-
-def _size(count: float) -> str:
-    """``count`` bytes for a message: 1.5 MB, 1.0 GiB."""
-    for unit, scale in (("GiB", 1024**3), ("MiB", 1024**2), ("kB", 1e3)):
-        if count >= scale:
-            return f"{count / scale:.1f} {unit}"
-    return f"{int(count)} bytes"
 
 
 def _unsafe_entry(name: str) -> str | None:
@@ -63,19 +37,10 @@ def _unsafe_entry(name: str) -> str | None:
 
 def _check_unpacked_size(archive: Path, entries: list[zipfile.ZipInfo]) -> None:
     """Refuse ``archive`` when its entries would unpack to more than its budget."""
-    archive_bytes = archive.stat().st_size
-    total = sum(info.file_size for info in entries)
-    budget = unpacked_budget(archive_bytes)
-    if total <= budget:
-        return
-    largest = max(entries, key=lambda info: info.file_size)
-    raise SSPError(
-        f"{archive}: refused: its {len(entries)} files would unpack to {_size(total)} from a "
-        f"{_size(archive_bytes)} archive (ratio {total / max(archive_bytes, 1):.0f}); an SSP may "
-        f"unpack to {MAX_EXPANSION_RATIO} times its size or {_size(MIN_UNPACKED_BUDGET)}, at most "
-        f"{_size(MAX_UNPACKED_BYTES)}, here {_size(budget)}.  Its largest file is "
-        f"{largest.filename!r} ({_size(largest.file_size)}): remove it from the package, or, if "
-        "the package is genuine, unpack it yourself and run the folder (orchestrate run FOLDER)")
+    problem = oversized(archive, entries)
+    if problem:
+        raise SSPError(f"{archive}: refused: {problem}: remove it from the package, or, if the package "
+                       "is genuine, unpack it yourself and run the folder (orchestrate run FOLDER)")
 
 
 def _unpack(package: zipfile.ZipFile, destinations: list[tuple[zipfile.ZipInfo, Path]], archive: Path) -> None:
@@ -103,7 +68,7 @@ def extract_package(archive: Path, target: Path) -> Path:
     ------
     SSPError
         The file is missing or not a zip archive, an entry is unsafe, or the
-        archive would unpack to more than :func:`unpacked_budget` allows (nothing
+        archive would unpack to more than :mod:`orchestrate.unpacking` allows (nothing
         is written then; a failure while unpacking removes the files written).
     """
     if not archive.is_file():
