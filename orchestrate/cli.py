@@ -18,6 +18,7 @@ from pathlib import Path
 
 from .algorithms import ALGORITHMS
 from .errors import FMUError, OrchestrateError, ValidationError
+from .files import output_path
 
 PROGRAM = "orchestrate"
 
@@ -115,7 +116,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     run = sub.add_parser("run", help="run a scenario, every scenario ('all') or an SSP file")
     run.add_argument("target", help="scenario id (see `orchestrate list`), 'all', or FILE.ssp")
-    run.add_argument("-o", "--output", default="results", help="output folder (default: results)")
+    run.add_argument("-o", "--output", default="results", type=output_path, help="output folder (default: results)")
     run.add_argument("--set", type=_assignment, action="append", default=[],
                      metavar="INSTANCE.VAR=VALUE", help="override a parameter (repeatable)")
     run.add_argument("--algorithm", choices=list(ALGORITHMS), help="master algorithm")

@@ -153,6 +153,7 @@ class System:
         fed: dict[str, Connection] = {}
         for connection in self.connections:
             problems.extend(_check_connection(connection, fmus, self.instances, fed))
+        problems.extend(_check_fed_start_values(self.instances, fed))
         return problems
 
     def check(self) -> dict[str, FMUFile]:
@@ -161,6 +162,18 @@ class System:
         if problems:
             raise ValidationError(problems)
         return self.load()
+
+
+#: Range of an FMI 2.0 Integer (a C ``int``, 32 bits on every platform FMI supports).
+INTEGER_MIN, INTEGER_MAX = -2**31, 2**31 - 1
+
+
+def integer_in_range(value: int) -> int:
+    """``value`` if an FMI Integer can hold it; ValueError naming the range otherwise."""
+    if not INTEGER_MIN <= value <= INTEGER_MAX:
+        raise ValueError(f"{value} does not fit an FMI Integer: it must be between "
+                         f"{INTEGER_MIN} and {INTEGER_MAX}")
+    return value
 
 
 def coerce_value(info: VariableInfo, value: object) -> object:
@@ -190,7 +203,7 @@ def coerce_value(info: VariableInfo, value: object) -> object:
                 raise ValueError(f"needs an integer, got {value!r}") from None
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not float(value).is_integer():
             raise ValueError(f"needs an integer, got {value!r}")
-        return int(value)
+        return integer_in_range(int(value))
     if info.type == "Boolean":
         if isinstance(value, str) and value.lower() in ("true", "false", "1", "0"):
             return value.lower() in ("true", "1")
@@ -217,6 +230,20 @@ def _check_start_value(fmu: FMUFile, instance: str, name: str, value: object) ->
     except ValueError as error:
         return [Problem(where, str(error))]
     return []
+
+
+def _check_fed_start_values(instances: dict[str, InstanceSpec],
+                            fed: dict[str, "Connection"]) -> list[Problem]:
+    """A start value given for an input that a connection feeds would be overwritten: refuse it."""
+    problems = []
+    for spec in instances.values():
+        for name in spec.parameters:
+            connection = fed.get(f"{spec.name}.{name}")
+            if connection is not None:
+                problems.append(Problem(f"{spec.name}.{name}", f"is fed by the connection "
+                                        f"{connection}, so a value set for it is never used: "
+                                        "remove the value or the connection"))
+    return problems
 
 
 def _article(word: str) -> str:

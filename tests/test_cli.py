@@ -117,6 +117,10 @@ BAD_INPUT = {
     "stop_not_a_number": (["run", "quarter_car_step", "--stop", "soon"], ["--stop", "soon"]),
     "unknown_algorithm": (["run", "quarter_car_step", "--algorithm", "rk4"], ["--algorithm", "rk4"]),
     "no_command": ([], ["required"]),
+    "integer_beyond_int32": (["run", "quarter_car_step", "--set", "road_profile.seed=99999999999"],
+                             ["road_profile.seed", "99999999999", "2147483647"]),
+    "set_a_connected_input": (["run", "predator_prey", "--set", "predator_prey.u=2"],
+                              ["predator_prey.u", "fishing_input.u -> predator_prey.u"]),
 }
 
 

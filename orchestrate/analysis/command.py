@@ -12,6 +12,7 @@ import os
 import sys
 from pathlib import Path
 
+from ..files import output_path
 from .errors import AnalysisError
 from .parameters import parse_assignment
 
@@ -53,7 +54,7 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
                              "predator_prey needs --operating-point)")
     parser.add_argument("--format", choices=("text", "json"), default="text",
                         help="what to print: the Markdown report (text) or JSON")
-    parser.add_argument("-o", "--output", type=Path, metavar="DIR",
+    parser.add_argument("-o", "--output", type=output_path, metavar="DIR",
                         help="write the report (Markdown and JSON) and figures into DIR")
     parser.add_argument("--no-figures", action="store_true", help="do not draw figures")
     parser.set_defaults(func=run)

@@ -21,6 +21,7 @@ import time
 from pathlib import Path
 
 from ..errors import OrchestrateError
+from ..files import output_path
 from .model import ExploreError, ExplorerModel
 from .setups import SETUPS
 
@@ -133,7 +134,7 @@ def register(subparsers: argparse._SubParsersAction) -> tuple[argparse.ArgumentP
         description=ANIMATE_DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
     animate.add_argument("target", metavar="SCENARIO",
                          help="scenario id (see `orchestrate list`), quarter_car or predator_prey")
-    animate.add_argument("-o", "--output", type=Path, metavar="FILE",
+    animate.add_argument("-o", "--output", type=output_path, metavar="FILE",
                          help="FILE.gif or FILE.mp4 (required)")
     _common_arguments(animate)
     animate.add_argument("--fps", type=float, default=12.0, help="frames per second (default 12)")

@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 from ..errors import OrchestrateError
+from ..files import output_path
 
 
 def _fail(command: str, message: str) -> int:
@@ -126,7 +127,7 @@ def register(subparsers) -> None:
         description="Write a scenario's system (its first case, or --case NAME) as an SSP 1.0 "
                     "package: SystemStructure.ssd, the FMUs under resources/, start values as .ssv.")
     export.add_argument("scenario", help="scenario id (see `orchestrate list`)")
-    export.add_argument("-o", "--output", required=True, help="the .ssp file to write")
+    export.add_argument("-o", "--output", required=True, type=output_path, help="the .ssp file to write")
     export.add_argument("--case", help="case of the scenario to export (default: the first); 'all' "
                                        "writes FILE_<case>.ssp for every case")
     export.add_argument("--inline", action="store_true",

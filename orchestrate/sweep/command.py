@@ -18,6 +18,7 @@ import sys
 from pathlib import Path
 
 from ..errors import OrchestrateError
+from ..files import output_path
 from .engine import BaseCase, Sweep, SweepError, run_sweep
 from .metrics import SYNTAX as METRIC_SYNTAX, MetricError, parse_metric
 from .params import SYNTAX as PARAM_SYNTAX, ParameterError, parse_axis
@@ -70,7 +71,7 @@ def register(subparsers) -> argparse.ArgumentParser:
     parser.add_argument("--progress", dest="progress", action="store_true", default=None,
                         help="progress bar even when stderr is not a terminal")
     parser.add_argument("--no-progress", dest="progress", action="store_false")
-    parser.add_argument("-o", "--output", required=True, metavar="DIR", help="output folder")
+    parser.add_argument("-o", "--output", required=True, type=output_path, metavar="DIR", help="output folder")
     parser.set_defaults(func=main)
     return parser
 

@@ -30,7 +30,7 @@ import numpy as np
 
 from ..errors import FMULoadError
 from ..fmu import FMUFile
-from ..structure import System
+from ..structure import System, integer_in_range
 
 SYNTAX = "instance.name=START:STOP:N (or START:STOP:N:log, START:STOP with --random, A,B,C, VALUE)"
 _REFERENCE = re.compile(r"^[A-Za-z_]\w*\.[A-Za-z_][\w.\[\]]*$")
@@ -173,7 +173,10 @@ def _coerce(info, value, where: str):
     if info.type in ("Integer", "Enumeration"):
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not float(value).is_integer():
             raise ParameterError(f"parameter {where} is an Integer: {value!r} is not a whole number")
-        return int(value)
+        try:
+            return integer_in_range(int(value))
+        except ValueError as error:
+            raise ParameterError(f"parameter {where} is an Integer: {error}") from None
     if info.type == "Boolean":
         if isinstance(value, bool) or value in (0, 1):
             return bool(value)
