@@ -114,6 +114,7 @@ class MasterAlgorithm:
             status = do_step(component, t, h, fmi2True)
             if status:
                 _status(port, status, t)
+            port.slave.time = t + h  # so that a failing get or set names the time it was made
         self.fmu_steps += len(self._steppers)
         for port in self.ports:
             port.pull()
@@ -126,6 +127,7 @@ class MasterAlgorithm:
             status = do_step(component, t, h, fmi2True)
             if status:
                 _status(port, status, t)
+            port.slave.time = t + h
             port.read()
         self.fmu_steps += len(self._steppers)
 

@@ -189,6 +189,36 @@ def test_an_fmu_failing_mid_run_raises_fmuerror_with_the_partial_result(failing_
     assert again.status == "completed"
 
 
+@pytest.fixture(scope="session")
+def failing_reads_car(fmu_paths, tmp_path_factory) -> Path:
+    """quarter_car whose fmi2GetReal fails once its steps have reached t = FAIL_AT."""
+    root = tmp_path_factory.mktemp("failing_reads_car")
+    runtime = root / "runtime"
+    shutil.copytree(RUNTIME_DIR, runtime, ignore=shutil.ignore_patterns("__pycache__"))
+    source = (runtime / "fmi_slave.py").read_text()
+    step = "        try:\n            ok = self.model.step(current_time, step_size)"
+    read = "    def get_real(self, vrs: list[int]) -> list[float]:\n"
+    assert source.count(step) == 1 and source.count(read) == 1
+    source = source.replace(step, "        self.reached = current_time + step_size\n" + step)
+    source = source.replace(read, read + (
+        f"        if getattr(self, 'reached', 0.0) >= {FAIL_AT!r} - 1e-9:\n"
+        "            self.log('deliberate read failure', Fmi2Status.error)\n"
+        "            raise RuntimeError('deliberate read failure')\n"))
+    (runtime / "fmi_slave.py").write_text(source)
+    return build_unit("quarter_car", root / "out", runtime_dir=runtime).path
+
+
+@pytest.mark.parametrize("algorithm", ["jacobi", "gauss_seidel"])
+def test_a_failing_read_mid_run_names_the_time_it_was_made(failing_reads_car, algorithm):
+    with pytest.raises(FMUError) as caught:
+        simulate(_car_on_road(failing_reads_car), 8.0, 1e-3, algorithm=algorithm)
+    error = caught.value
+    assert error.instance == "wheel" and error.call == "fmi2GetReal"
+    assert error.time == pytest.approx(FAIL_AT, abs=1e-12)
+    assert "t = 2" in str(error)
+    assert error.result.time[-1] == pytest.approx(FAIL_AT - 1e-3, abs=1e-12)
+
+
 def test_an_fmu_ending_the_run_the_fmi_way_keeps_the_results(fmu_paths):
     """predator_prey past max_population: fmi2Discard + terminated -> status 'terminated'."""
     def system(limit: float) -> System:
