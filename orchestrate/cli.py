@@ -37,6 +37,14 @@ def _fail(command: str, message: str, status: int = 2) -> int:
     return status
 
 
+def _settings(args: argparse.Namespace) -> dict[str, object]:
+    """The experiment settings given on the command line (they win over a scenario's or SSP's)."""
+    return {key: value for key, value in (("algorithm", args.algorithm), ("step_size", args.step),
+                                          ("stop_time", args.stop),
+                                          ("output_interval", args.output_interval))
+            if value is not None}
+
+
 def _run_ssp(args: argparse.Namespace) -> int:
     from .execution import simulate
     from .ssp import load_ssp
@@ -45,9 +53,7 @@ def _run_ssp(args: argparse.Namespace) -> int:
     for reference, value in args.set:
         system.set(reference, value)
     settings = experiment.simulate_kwargs()  # what the SSP states; the command line wins
-    settings.update({key: value for key, value in (("algorithm", args.algorithm),
-                                                   ("step_size", args.step),
-                                                   ("stop_time", args.stop)) if value is not None})
+    settings.update(_settings(args))
     result = simulate(system, progress=args.progress, **settings)
     path = result.to_csv(Path(args.output) / f"{Path(args.target).stem}.csv")
     _print_case(Path(args.target).name, result)
@@ -75,8 +81,7 @@ def _run(args: argparse.Namespace) -> int:
         if reference.partition(".")[0] not in instances:
             return _fail("run", f"--set {reference}: no instance {reference.partition('.')[0]!r} "
                                 f"in {args.target}; its instances are {', '.join(sorted(instances))}")
-    settings = {key: value for key, value in (("algorithm", args.algorithm), ("step_size", args.step),
-                                              ("stop_time", args.stop)) if value is not None}
+    settings = _settings(args)
     began = time.perf_counter()
     for scenario_id in ids:
         run = run_scenario(scenario_id, args.output, dict(args.set), args.progress,
@@ -122,6 +127,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--algorithm", choices=list(ALGORITHMS), help="master algorithm")
     run.add_argument("--step", type=float, help="communication step size")
     run.add_argument("--stop", type=float, help="stop time")
+    run.add_argument("--output-interval", type=float, metavar="INTERVAL",
+                     help="record every INTERVAL (default: every communication point)")
     run.add_argument("--no-figures", action="store_true", help="write CSV files only")
     run.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                      help="progress bar (default: only on a terminal)")

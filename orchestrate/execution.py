@@ -117,6 +117,8 @@ class Execution:
         self.recorded = _recorded_variables(system, self.fmus, variables)
         self.requested = list(variables) if variables else None
         self.recorder = Recorder(self.recorded, output_interval)
+        self.recorder.check_fits(self.start_time, self.stop_time, self.step_size,
+                                 sum(len(names) for names in self.recorded.values()))
         self.observers = [self.recorder, ProgressBar(progress)]
         self.slaves: dict[str, Slave] = {}
 

@@ -12,10 +12,11 @@ import sys
 import numpy as np
 
 from .coupling import Port
+from .memory import check_recording_fits
 
 
 class Recorder:
-    """Time-series recorder.
+    """Time-series recorder; its memory grows with the samples taken, in chunks.
 
     Parameters
     ----------
@@ -34,6 +35,9 @@ class Recorder:
         self.variables = variables
         self.interval = interval
 
+    #: Rows of one chunk of the recording (a run's first chunk is smaller when it needs less).
+    CHUNK_ROWS = 65536
+
     def setup(self, ports: list[Port], start: float, stop: float, step_size: float) -> None:
         """Prepare the buffer and the mapping from port channels to columns."""
         by_name = {p.name: p for p in ports}
@@ -49,23 +53,53 @@ class Recorder:
                     self._copies.append((channel.array, len(self.columns) + 1, len(recorded)))
                     self.columns.extend(f"{instance}.{n}" for n in recorded)
         spacing = self.interval or step_size
-        capacity = int(math.ceil((stop - start) / spacing)) + 3
-        self._buffer = np.empty((capacity, len(self.columns) + 1))
-        self._count = 0
+        self.expected_rows = self.rows_expected(start, stop, step_size)
+        self._chunk_rows = max(1, min(self.expected_rows, self.CHUNK_ROWS))
+        self._chunks: list[np.ndarray] = []
+        self._buffer = np.empty((self._chunk_rows, len(self.columns) + 1))
+        self._count = 0  # rows used in self._buffer
+        self._last_time = -math.inf
         self._start = start
         self._k = 0
         self._tolerance = 1e-9 * min(spacing, step_size)
         self._next = start
 
+    @property
+    def nbytes(self) -> int:
+        """Memory held by the recording [bytes]."""
+        return sum(chunk.nbytes for chunk in self._chunks) + self._buffer.nbytes
+
+    def check_fits(self, start: float, stop: float, step_size: float, columns: int) -> None:
+        """Refuse up front a recording that memory cannot hold (see :mod:`orchestrate.memory`).
+
+        Parameters
+        ----------
+        start, stop : float
+            Recorded span, in the models' time unit.
+        step_size : float
+            Communication step (the spacing of samples without an output interval).
+        columns : int
+            Recorded variables (the time column is added here).
+        """
+        check_recording_fits(self.rows_expected(start, stop, step_size), columns + 1, stop - start)
+
+    def rows_expected(self, start: float, stop: float, step_size: float) -> int:
+        """Samples a run from start to stop records with communication step ``step_size``."""
+        # + 3: the first sample, the last time reached, rounding of the grid
+        return int(math.ceil((stop - start) / (self.interval or step_size))) + 3
+
     def record(self, t: float) -> None:
         """Take a sample at time t."""
-        if self._count == len(self._buffer):
-            self._buffer = np.concatenate([self._buffer, np.empty_like(self._buffer)])
+        if self._count == len(self._buffer):  # full: keep it, continue in a new chunk
+            self._chunks.append(self._buffer)
+            self._buffer = np.empty((self._chunk_rows, self._buffer.shape[1]))
+            self._count = 0
         row = self._buffer[self._count]
         row[0] = t
         for array, first, count in self._copies:
             row[first:first + count] = array[:count]
         self._count += 1
+        self._last_time = t
 
     def step_complete(self, t: float) -> None:
         """Called after every communication step; samples when a record time is reached."""
@@ -83,13 +117,13 @@ class Recorder:
 
     def finish(self, t: float) -> None:
         """Make sure the last time reached is recorded."""
-        if self._count == 0 or self._buffer[self._count - 1, 0] < t - self._tolerance:
+        if self._last_time < t - self._tolerance:
             self.record(t)
 
     def data(self) -> tuple[np.ndarray, np.ndarray]:
         """(time, values) recorded so far."""
-        table = self._buffer[:self._count]
-        return table[:, 0].copy(), table[:, 1:].copy()
+        table = np.concatenate([*self._chunks, self._buffer[:self._count]])
+        return table[:, 0].copy(), table[:, 1:]
 
 
 class ProgressBar:

@@ -62,6 +62,19 @@ class StepFailure(Exception):
     """The integrator could not meet its tolerance (step size underflow or non-finite values)."""
 
 
+class TooManySteps(StepFailure):
+    """The target time lies too many internal steps away (see ``DormandPrince.max_steps``).
+
+    Attributes ``t`` (time reached), ``t_end`` (target) and ``h`` (last internal step),
+    in the unit of t.
+    """
+
+    def __init__(self, steps: int, t: float, t_end: float, h: float) -> None:
+        self.steps, self.t, self.t_end, self.h = steps, t, t_end, h
+        super().__init__(f"{steps} internal steps went from the start only to t = {t:.6g} "
+                         f"on the way to {t_end:.6g} (internal step {h:.3g})")
+
+
 def locate_root(g: Callable[[float], float], lo: float, hi: float, g_lo: float, g_hi: float,
                 xtol: float) -> float:
     """Find tau in [lo, hi] with g(tau) = 0 by the Illinois method (g_lo, g_hi of opposite sign)."""
@@ -97,12 +110,17 @@ class DormandPrince:
         Relative and absolute tolerance of the local error.
     h_min : float
         Smallest allowed internal step (same unit as t).
+    max_steps : int
+        Most internal steps (accepted or rejected) one :meth:`advance` may take;
+        beyond, it raises :class:`TooManySteps` instead of running for hours.
     """
 
-    def __init__(self, rtol: float, atol: float, h_min: float = 1e-12) -> None:
+    def __init__(self, rtol: float, atol: float, h_min: float = 1e-12,
+                 max_steps: int = 100_000) -> None:
         self.rtol = rtol
         self.atol = atol
         self.h_min = h_min
+        self.max_steps = max_steps
 
     def advance(self, f: Rhs, t: float, y: list[float], t_end: float, h_first: float = 0.0,
                 event: Callable[[list[float]], int | None] | None = None,
@@ -135,7 +153,11 @@ class DormandPrince:
         """
         h = h_first or self._initial_step(f, t, y, t_end - t)
         h_next = h
+        steps = 0
         while t < t_end:
+            steps += 1
+            if steps > self.max_steps:
+                raise TooManySteps(self.max_steps, t, t_end, h)
             h = min(h, t_end - t)
             y_new, error = dopri_step(f, t, y, h)
             norm = error_norm(error, y, y_new, self.rtol, self.atol)

@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 
 from .model import UnitModel
-from .ode import DormandPrince, StepFailure
+from .ode import DormandPrince, StepFailure, TooManySteps
 from .spec import BOOLEAN, UnitSpec, Variable
 
 _TEXT = {
@@ -165,6 +165,14 @@ class PredatorPreyModel(UnitModel):
                 self.x[index] = 0.0
                 self.alive[index] = False
                 self.t_extinct[index] = t
+        except TooManySteps as failure:
+            self.message = (
+                f"the step from t = {t_end - h:g} to {t_end:g} month is too long: {failure}, "
+                f"set by the dynamics and rtol/atol; take communication steps of at most "
+                f"{failure.steps * failure.h / 10:.3g} month (a run needs about "
+                f"{1 / failure.h:.3g} internal steps per month)")
+            self.restore(start)
+            return False
         except StepFailure as failure:
             self.message = f"integration failed: {failure}"
             self.restore(start)
