@@ -25,6 +25,7 @@ from pythonfmu import Fmi2Slave
 from pythonfmu.enums import Fmi2Causality, Fmi2Status, Fmi2Variability
 from pythonfmu.variables import Boolean, Integer, Real, String
 
+from .lifecycle import Lifecycle
 from .model import UnitModel
 from .spec import BOOLEAN, INTEGER, REAL, STRING, UNIT_DEFINITIONS, UnitSpec, Variable
 
@@ -164,6 +165,32 @@ class UnitSlave(Fmi2Slave):
             self._getters[v.type][vr] = getter
             if setter is not None:
                 self._setters[v.type][vr] = setter
+        self.lifecycle = Lifecycle()
+        self._names = {vr: v.name for vr, v in enumerate(spec.variables)}
+        # What can be set, by state (see lifecycle.py): swapping the tables costs
+        # the stepping loop nothing; a refused set falls to _unknown.
+        inputs = {vr for vr, v in enumerate(spec.variables) if v.causality == "input"}
+        self._setters_by_phase = {
+            "parameters": self._setters,
+            "inputs": {t: {vr: f for vr, f in table.items() if vr in inputs}
+                       for t, table in self._setters.items()},
+            "none": {t: {} for t in self._setters},
+        }
+
+    def _refuse(self, message: str | None) -> bool:
+        """Log a refused call (fmi2Error); True if it was refused."""
+        if message:
+            self.log(message, Fmi2Status.error)
+            return True
+        return False
+
+    def _follow_lifecycle(self) -> None:
+        """Make the setter tables match the lifecycle state."""
+        if self.lifecycle.setting_parameters():
+            phase = "parameters"
+        else:
+            phase = "inputs" if self.lifecycle.setting_inputs() else "none"
+        self._setters = self._setters_by_phase[phase]
 
     def to_xml(self, model_options: dict[str, str] | None = None) -> Element:
         """The model description; written in full here, not by pythonfmu's default."""
@@ -172,12 +199,19 @@ class UnitSlave(Fmi2Slave):
     # -- life cycle -----------------------------------------------------------
     def setup_experiment(self, start_time: float, stop_time: float | None = None,
                          tolerance: float | None = None) -> None:
+        if self._refuse(self.lifecycle.setup_experiment(start_time)):
+            return
         self.model.start_time = float(start_time)
 
     def enter_initialization_mode(self) -> None:
+        if self._refuse(self.lifecycle.enter_initialization_mode()):
+            return
         self.refusal = ""
 
     def exit_initialization_mode(self) -> None:
+        if self._refuse(self.lifecycle.exit_initialization_mode()):
+            return
+        self._follow_lifecycle()
         try:
             problems = self.model.initialize()
         except Exception as error:  # an FMU must not raise: report and refuse to step
@@ -188,6 +222,8 @@ class UnitSlave(Fmi2Slave):
                 self.log(problem, Fmi2Status.error)
 
     def do_step(self, current_time: float, step_size: float) -> bool:
+        if self._refuse(self.lifecycle.do_step(current_time, step_size)):
+            return False
         if self.refusal:
             self.log(f"cannot step, initialization was refused: "
                      f"{self.refusal}", Fmi2Status.error)
@@ -200,11 +236,24 @@ class UnitSlave(Fmi2Slave):
             return False
         if not ok:
             self.log(self.model.message, Fmi2Status.discard)
+        else:
+            self.lifecycle.stepped(current_time + step_size)
         return ok
+
+    def terminate(self) -> None:
+        if not self._refuse(self.lifecycle.terminate()):
+            self._follow_lifecycle()
 
     # -- variable access (typed tables instead of pythonfmu's isinstance loop) --
     def _unknown(self, what: str, vrs: list[int], table: dict[int, object]) -> None:
         bad = [vr for vr in vrs if vr not in table]
+        type_name = what.split()[-1]
+        refused = [vr for vr in bad if vr in self._setters_by_phase["parameters"].get(type_name, ())]
+        if what.startswith("set") and refused:
+            self.log(self.lifecycle.refused_set(f"fmi2Set{type_name}",
+                                                [self._names[vr] for vr in refused]),
+                     Fmi2Status.error)
+            return
         self.log(f"cannot {what} value reference(s) {bad}: not variables "
                  f"of that type or not settable", Fmi2Status.error)
 
@@ -259,8 +308,11 @@ class UnitSlave(Fmi2Slave):
 
     # -- FMU state --------------------------------------------------------------
     def _get_fmu_state(self) -> dict[str, object]:
-        return {"model": self.model.snapshot(), "refusal": self.refusal}
+        return {"model": self.model.snapshot(), "refusal": self.refusal,
+                "lifecycle": self.lifecycle.snapshot()}
 
     def _set_fmu_state(self, state: dict[str, object]) -> None:
         self.model.restore(state["model"])
         self.refusal = state["refusal"]
+        self.lifecycle.restore(state["lifecycle"])
+        self._follow_lifecycle()

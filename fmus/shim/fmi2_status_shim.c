@@ -73,7 +73,7 @@ typedef struct {
 #define EXPORT __attribute__((visibility("default")))
 
 /* One instance: the core's component, the host's callbacks and ours. */
-typedef struct {
+typedef struct Wrapper {
     fmi2Component inner;
     fmi2CallbackFunctions host;
     fmi2CallbackFunctions own;
@@ -81,7 +81,25 @@ typedef struct {
     int fatal;              /* the core returned fmi2Fatal once */
     int host_logging;       /* the host asked for debug logging */
     char name[256];
+    struct Wrapper *next;   /* the next live instance */
 } Wrapper;
+
+/* Live instances, so that freeing one twice (a host error) does nothing instead of crashing. */
+static Wrapper *live = NULL;
+static char live_lock = 0;
+static void lock_live(void) { while (__atomic_test_and_set(&live_lock, __ATOMIC_ACQUIRE)) {} }
+static void unlock_live(void) { __atomic_clear(&live_lock, __ATOMIC_RELEASE); }
+static void add_live(Wrapper *w) { lock_live(); w->next = live; live = w; unlock_live(); }
+static int remove_live(Wrapper *w) /* 1 if w was live */
+{
+    Wrapper **p;
+    int found = 0;
+    lock_live();
+    for (p = &live; *p; p = &(*p)->next)
+        if (*p == w) { *p = w->next; found = 1; break; }
+    unlock_live();
+    return found;
+}
 
 /* -- the core library ------------------------------------------------------------- */
 static void *core = NULL;
@@ -206,6 +224,7 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, 
         free(w);
         return NULL;
     }
+    add_live(w);
     return w;
 }
 
@@ -213,7 +232,7 @@ EXPORT void fmi2FreeInstance(fmi2Component c)
 {
     typedef void (*F)(fmi2Component);
     Wrapper *w = (Wrapper *)c;
-    if (!w) return;
+    if (!w || !remove_live(w)) return; /* freed already, or not an instance of this library */
     if (w->fatal) return; /* the core already released its objects: freeing again would crash */
     CORE(fmi2FreeInstance, F);
     if (core_fmi2FreeInstance) core_fmi2FreeInstance(w->inner);
