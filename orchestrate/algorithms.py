@@ -163,6 +163,7 @@ class MasterAlgorithm:
             status = do_step(component, t, h, fmi2True)
             if status:
                 self._stepped(port, status, t)
+            port.slave.time = t + h  # so that a failing get or set names the time it was made
         self.fmu_steps += len(self._steppers)
         self.exchange()
 
@@ -174,6 +175,7 @@ class MasterAlgorithm:
             status = do_step(component, t, h, fmi2True)
             if status:
                 self._stepped(port, status, t)
+            port.slave.time = t + h
             port.read()
         self.fmu_steps += len(self._steppers)
 

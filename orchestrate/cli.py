@@ -19,6 +19,7 @@ from pathlib import Path
 
 from .algorithms import ALGORITHMS
 from .errors import FMUError, OrchestrateError, ValidationError
+from .files import output_path
 
 PROGRAM = "orchestrate"
 
@@ -37,6 +38,14 @@ def _fail(command: str, message: str, status: int = 2) -> int:
     return status
 
 
+def _settings(args: argparse.Namespace) -> dict[str, object]:
+    """The experiment settings given on the command line (they win over a scenario's or SSP's)."""
+    return {key: value for key, value in (("algorithm", args.algorithm), ("step_size", args.step),
+                                          ("stop_time", args.stop),
+                                          ("output_interval", args.output_interval))
+            if value is not None}
+
+
 def _run_ssp(args: argparse.Namespace) -> int:
     from .execution import simulate
     from .ssp import load_ssp
@@ -45,9 +54,7 @@ def _run_ssp(args: argparse.Namespace) -> int:
     for reference, value in args.set:
         system.set(reference, value)
     settings = experiment.simulate_kwargs()  # what the SSP states; the command line wins
-    settings.update({key: value for key, value in (("algorithm", args.algorithm),
-                                                   ("step_size", args.step),
-                                                   ("stop_time", args.stop)) if value is not None})
+    settings.update(_settings(args))
     if args.input_file is not None:
         settings["inputs"] = _input_table(args, [system])
     result = simulate(system, progress=args.progress, **settings)
@@ -87,8 +94,7 @@ def _run(args: argparse.Namespace) -> int:
         if reference.partition(".")[0] not in instances:
             return _fail("run", f"--set {reference}: no instance {reference.partition('.')[0]!r} "
                                 f"in {args.target}; its instances are {', '.join(sorted(instances))}")
-    settings = {key: value for key, value in (("algorithm", args.algorithm), ("step_size", args.step),
-                                              ("stop_time", args.stop)) if value is not None}
+    settings = _settings(args)
     if args.input_file is not None:  # every case must take the file before the first one runs
         cases = [case for scenario_id in ids for case in get_scenario(scenario_id).cases()]
         settings["inputs"] = _input_table(args, [case.system for case in cases])
@@ -132,12 +138,15 @@ def build_parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="run a scenario, every scenario ('all') or an SSP file")
     run.add_argument("target", help="scenario id (see `orchestrate list`), 'all', FILE.ssp, "
                      "its SystemStructure.ssd or an unpacked SSP folder")
-    run.add_argument("-o", "--output", default="results", help="output folder (default: results)")
+    run.add_argument("-o", "--output", default="results", type=output_path,
+                     help="output folder (default: results)")
     run.add_argument("--set", type=_assignment, action="append", default=[],
                      metavar="INSTANCE.VAR=VALUE", help="override a parameter (repeatable)")
     run.add_argument("--algorithm", choices=list(ALGORITHMS), help="master algorithm")
     run.add_argument("--step", type=float, help="communication step size")
     run.add_argument("--stop", type=float, help="stop time")
+    run.add_argument("--output-interval", type=float, metavar="INTERVAL",
+                     help="record every INTERVAL (default: every communication point)")
     run.add_argument("--no-figures", action="store_true", help="write CSV files only")
     run.add_argument("--input-file", metavar="FILE.csv",
                      help="inputs from a CSV file: a time column, then instance.variable columns "

@@ -129,6 +129,8 @@ class Execution:
                           f"of {self.stop_time - self.start_time:g}. Choose a step size of at most "
                           f"{self.stop_time - self.start_time:g}", OrchestrateWarning, stacklevel=2)
         self.recorder = Recorder(self.recorded, output_interval)
+        self.recorder.check_fits(self.start_time, self.stop_time, self.step_size,
+                                 sum(len(names) for names in self.recorded.values()))
         self.inputs = None if inputs is None else FileInputs(bind_inputs(inputs, system, self.fmus),
                                                              self.step_size)
         # the finite check comes before the recorder: a NaN stops the run before it is recorded
