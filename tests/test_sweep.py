@@ -188,6 +188,17 @@ def _cli(argv):
     (["--param", "predator_prey.v1=0:0.1:2", "--random", "3"], "with --random give a range"),
     (["--param", "predator_prey.v1=0:0.1:2", "--scheduler", "tcp://127.0.0.1:9",
       "--timeout", "0.5"], "cannot reach the Dask scheduler at tcp://127.0.0.1:9"),
+    (["--param", "predator_prey.v1=0:0.1:2", "--scheduler", "notaurl"],
+     "--scheduler 'notaurl' is not a Dask scheduler address"),
+    (["--param", "predator_prey.v1=0:0.1:2", "--step-size", "0"], "step size 0.0 must be a positive"),
+    (["--param", "predator_prey.v1=0:0.1:2", "--stop-time", "-1"],
+     "stop time -1.0 must be a number greater than the start time 0.0"),
+    (["--param", "predator_prey.v1=1:2:100000000"],
+     "the grid has 100000000 runs, more than the limit of 1000000"),
+    (["--param", "predator_prey.v1=0:0.1:2000", "--param", "predator_prey.v2=0:0.1:2000"],
+     "the grid has 4000000 runs"),
+    (["--param", "predator_prey.v1=0:0.1", "--random", "1000001"],
+     "the random sample has 1000001 runs"),
 ])
 def test_bad_input_gives_one_line_and_status_2(fmu_paths, tmp_path, capsys, argv, message):
     out = tmp_path / "out"

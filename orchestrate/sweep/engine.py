@@ -20,6 +20,7 @@ import copy
 import logging
 import math
 import os
+import socket
 import sys
 import time
 from dataclasses import dataclass, field
@@ -27,11 +28,14 @@ from pathlib import Path
 from typing import Callable
 
 from ..errors import OrchestrateError
+from ..algorithms import make_algorithm
 from ..execution import Execution
+from ..execution import _experiment_defaults as experiment_defaults  # the checks Execution makes
 from ..fmu import FMUFile
 from ..structure import System
 from .metrics import as_metric
-from .params import Axis, ParameterError, as_axis, check_axes, grid, random_sample
+from .params import (Axis, ParameterError, as_axis, check_axes, check_size, grid, grid_size,
+                     random_sample)
 from .pool import process_pool
 from .store import SweepError, SweepStore, clean_value
 
@@ -167,7 +171,12 @@ class Sweep:
             raise SweepError(str(error)) from None
         if problems:
             raise SweepError("the base case has problems: " + "; ".join(str(p) for p in problems))
+        self._check_experiment()
         try:
+            if self.samples is not None:
+                check_size(self.samples, "random sample")
+            elif self.points is None:
+                check_size(grid_size(self.axes), "grid")
             infos = check_axes(self.axes, system)
             if self.points is not None:
                 points = [{a.reference: v for a, v in zip(self.axes, values)}
@@ -192,6 +201,16 @@ class Sweep:
                 self._check_variable(ref, "trajectory variable")
         self._runs = [Run(i, p) for i, p in enumerate(points)]
         return self._runs
+
+    def _check_experiment(self) -> None:
+        """Refuse a stop time, step size or algorithm no run could use (as Execution would)."""
+        base = self.base
+        try:
+            fmus = base.system.check()
+            _, _, step = experiment_defaults(fmus, base.start_time, base.stop_time, base.step_size)
+            make_algorithm(base.algorithm, step, **(base.algorithm_options or {}))
+        except (OrchestrateError, TypeError) as error:
+            raise SweepError(f"experiment of {base.name}: {error}") from None
 
     def _check_variable(self, ref: str, what: str) -> None:
         instance, _, name = ref.partition(".")
@@ -310,10 +329,37 @@ def _serial(job: Job, runs: list[Run]):
         yield execute_run(job, run)
 
 
+def check_address(scheduler: str, timeout: float = 5.0) -> None:
+    """Refuse a malformed scheduler address, or a TCP one nothing listens on (SweepError).
+
+    Checked before a Client exists: a Client whose connection failed times out
+    again while it is garbage collected, with a traceback.
+    """
+    from distributed.comm import parse_address
+    from distributed.comm.addressing import parse_host_port
+
+    example = "give it as tcp://HOST:PORT, e.g. tcp://127.0.0.1:8786"
+    try:
+        scheme, location = parse_address(scheduler)
+        host, port = parse_host_port(location)
+    except (ValueError, TypeError) as error:
+        raise SweepError(f"--scheduler {scheduler!r} is not a Dask scheduler address "
+                         f"({_one_line(str(error))}): {example}") from None
+    if scheme != "tcp":
+        return
+    try:
+        socket.create_connection((host, port), timeout=timeout).close()
+    except OSError as error:
+        raise SweepError(f"cannot reach the Dask scheduler at {scheduler} within {timeout:g} s "
+                         f"({error.strerror or type(error).__name__}): is `dask scheduler` "
+                         "running there? " + example) from None
+
+
 def connect(scheduler: str, timeout: float = 5.0):
     """A distributed Client for ``scheduler`` (an address); SweepError if unreachable."""
     from distributed import Client
 
+    check_address(scheduler, timeout)
     try:
         client = Client(scheduler, timeout=f"{timeout}s", set_as_default=False)
     except (OSError, TimeoutError, ValueError) as error:

@@ -32,6 +32,9 @@ from ..errors import FMULoadError
 from ..fmu import FMUFile
 from ..structure import System
 
+#: Most runs one sweep may have: a bigger grid or sample is refused before anything is built.
+MAX_RUNS = 1_000_000
+
 SYNTAX = "instance.name=START:STOP:N (or START:STOP:N:log, START:STOP with --random, A,B,C, VALUE)"
 _REFERENCE = re.compile(r"^[A-Za-z_]\w*\.[A-Za-z_][\w.\[\]]*$")
 
@@ -229,6 +232,22 @@ def check_axes(axes: list[Axis], system: System) -> dict[str, object]:
 
 
 # -- plans -------------------------------------------------------------------------
+def grid_size(axes: list[Axis]) -> int:
+    """Number of runs of the grid of ``axes``, computed without building it."""
+    size = 1
+    for axis in axes:
+        size *= len(axis.values) if axis.values is not None else (axis.count or 1)
+    return size
+
+
+def check_size(size: int, what: str, limit: int = MAX_RUNS) -> None:
+    """Refuse a plan of more than ``limit`` runs (ParameterError naming the size and the fix)."""
+    if size > limit:
+        raise ParameterError(f"the {what} has {size} runs, more than the limit of {limit}: use "
+                             "fewer points per --param (START:STOP:N), or split the sweep into "
+                             "several over parts of the range")
+
+
 def grid(axes: list[Axis], infos: dict[str, object]) -> list[dict[str, object]]:
     """The Cartesian product of the axes' values (first axis slowest), typed."""
     columns = []
