@@ -18,6 +18,7 @@ from .algorithms import MasterAlgorithm, Terminated, make_algorithm
 from .coupling import build_ports
 from .errors import FMUError, OrchestrateError, ValidationError, Problem
 from .fmu import FMUFile, Slave
+from .interrupts import defer_interrupts
 from .observers import ProgressBar, Recorder
 from .parameter_sets import resolve_parameters
 from .results import Result
@@ -149,7 +150,15 @@ class Execution:
             observer.setup(self.ports, self.start_time, self.stop_time, self.step_size)
 
     def run(self) -> Result:
-        """Run to the stop time (or until an FMU ends the run) and return the result."""
+        """Run to the stop time (or until an FMU ends the run) and return the result.
+
+        Ctrl-C stops the run between steps with KeyboardInterrupt, never inside an
+        FMU call (see :mod:`orchestrate.interrupts`).
+        """
+        with defer_interrupts() as self._interrupts:
+            return self._run()
+
+    def _run(self) -> Result:
         began = wallclock.perf_counter()
         status, message, t = "completed", "", self.start_time
         initialized = False
@@ -166,9 +175,11 @@ class Execution:
                 t = algorithm.advance(t, t_limit)
                 for observer in observers:
                     observer.step_complete(t)
+                self._interrupts.check()
         except Terminated as ended:
             status, message = "terminated", str(ended)
         except FMUError as error:
+            self._interrupts.check()  # an FMU that failed because of the interrupt
             error.result = self._result(t, "failed", str(error), began)
             raise
         finally:

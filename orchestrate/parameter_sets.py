@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
-from fmus.runtime import fishing_input, predator_prey, quarter_car, road_profile
-from fmus.runtime.spec import UnitSpec
-
 from .fmu import FMUFile
 
-#: The specs of the project's units, by model name.
-UNIT_SPECS: dict[str, UnitSpec] = {
-    m.SPEC.name: m.SPEC for m in (quarter_car, predator_prey, road_profile, fishing_input)
-}
+
+def unit_specs() -> dict:
+    """The specs of the project's units (``fmus.runtime``), by model name.
+
+    Imported on first use: a process that runs FMUs by explicit values (a sweep's
+    Dask worker) needs only orchestrate, not the ``fmus`` package.
+    """
+    from fmus.runtime import fishing_input, predator_prey, quarter_car, road_profile
+
+    return {m.SPEC.name: m.SPEC for m in (quarter_car, predator_prey, road_profile, fishing_input)}
 
 
 def lookup(model_name: str, set_name: str) -> dict[str, object]:
@@ -21,10 +24,11 @@ def lookup(model_name: str, set_name: str) -> dict[str, object]:
     KeyError
         With a message naming the known sets (or saying the FMU has none).
     """
-    spec = UNIT_SPECS.get(model_name)
+    specs = unit_specs()
+    spec = specs.get(model_name)
     if spec is None:
         raise KeyError(f"parameter set {set_name!r}: FMU model {model_name!r} has no named "
-                       f"parameter sets (only {', '.join(UNIT_SPECS)} do); give the values instead")
+                       f"parameter sets (only {', '.join(specs)} do); give the values instead")
     return spec.parameter_set(set_name)
 
 

@@ -67,6 +67,9 @@ def register(subparsers) -> argparse.ArgumentParser:
     parser.add_argument("--workers", type=str, default="2", help="local cluster size (default 2)")
     parser.add_argument("--timeout", type=str, default="5",
                         help="seconds to wait for a --scheduler and its first worker (default 5)")
+    parser.add_argument("--worker-timeout", type=str, default="60",
+                        help="seconds a Dask cluster may have no worker before the sweep gives up "
+                             "and records the runs not done as lost (default 60)")
     parser.add_argument("--progress", dest="progress", action="store_true", default=None,
                         help="progress bar even when stderr is not a terminal")
     parser.add_argument("--no-progress", dest="progress", action="store_false")
@@ -156,10 +159,11 @@ def main(args) -> int:
     try:
         workers = _number(args.workers, "--workers", int, 1)
         timeout = _number(args.timeout, "--timeout", float, 0.1)
+        worker_timeout = _number(args.worker_timeout, "--worker-timeout", float, 0.1)
         sweep, study = build(args)
         scheduler = "serial" if args.serial else (args.scheduler or "local")
         outcome = run_sweep(sweep, args.output, scheduler=scheduler, workers=workers,
-                            progress=args.progress, timeout=timeout)
+                            progress=args.progress, timeout=timeout, worker_timeout=worker_timeout)
     except (UsageError, SweepError, ParameterError, MetricError, OrchestrateError) as error:
         text = " ".join(str(error).split())
         print(f"{PROG}: error: {text}", file=sys.stderr)
@@ -169,6 +173,8 @@ def main(args) -> int:
               "command again to resume", file=sys.stderr)
         return 130
     out = Path(args.output)
+    if outcome.message:
+        print(f"{PROG}: {outcome.message}", file=sys.stderr)
     written = [outcome.csv, outcome.parquet]
     if study is not None and study.report is not None:
         written += study.report(outcome.table, out)

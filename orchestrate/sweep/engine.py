@@ -20,8 +20,10 @@ import copy
 import logging
 import math
 import os
+import signal
 import socket
 import sys
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -32,11 +34,15 @@ from ..algorithms import make_algorithm
 from ..execution import Execution
 from ..execution import _experiment_defaults as experiment_defaults  # the checks Execution makes
 from ..fmu import FMUFile
+from ..interrupts import Interrupts, defer_interrupts
+from ..parameter_sets import resolve_parameters
 from ..structure import System
 from .metrics import as_metric
 from .params import (Axis, ParameterError, as_axis, check_axes, check_size, grid, grid_size,
                      random_sample)
 from .pool import process_pool
+from .shipping import ShippedFMU, local_fmu_paths, send_fmus
+from .worker_check import check_workers
 from .store import SweepError, SweepStore, clean_value
 
 #: Run-level columns after the parameters and metrics.
@@ -258,6 +264,20 @@ class Sweep:
         """What a worker needs to execute runs (small and picklable)."""
         return Job(self.base, self.metrics, self.recorded_variables(), bool(self.trajectories))
 
+    def remote_job(self) -> "Job":
+        """The job for workers that see none of this machine's files or packages.
+
+        Parameter sets are resolved here into explicit values (looking one up needs
+        the ``fmus`` package), so a worker needs only orchestrate.
+        """
+        base = copy.deepcopy(self.base)
+        for spec in base.system.instances.values():
+            if spec.parameter_set:
+                fmu = FMUFile.open(spec.path)
+                spec.parameters = resolve_parameters(fmu, spec.parameter_set, spec.parameters)
+                spec.parameter_set = None
+        return Job(base, self.metrics, self.recorded_variables(), bool(self.trajectories))
+
 
 @dataclass(frozen=True)
 class Job:
@@ -273,9 +293,10 @@ def _one_line(text: str) -> str:
     return " | ".join(line.strip() for line in str(text).splitlines() if line.strip())
 
 
-def execute_run(job: Job, run: Run) -> dict:
+def execute_run(job: Job, run: Run, fmu_paths: dict[str, Path] | None = None) -> dict:
     """Execute one run where this is called (a worker process or here); never raises.
 
+    ``fmu_paths`` (instance name -> file) replaces the base system's FMU paths.
     Returns ``{"row": {...}, "wall_time_s": float, "result": Result or None}``.
     """
     began = time.perf_counter()
@@ -285,6 +306,8 @@ def execute_run(job: Job, run: Run) -> dict:
     result = None
     try:
         system = copy.deepcopy(job.base.system)
+        for instance, path in (fmu_paths or {}).items():
+            system.instances[instance].path = path
         for reference, value in run.parameters.items():
             system.set(reference, value)
         base = job.base
@@ -324,9 +347,19 @@ def lost_record(run: Run, job: Job, reason: str) -> dict:
 
 
 # -- executors ------------------------------------------------------------------------
-def _serial(job: Job, runs: list[Run]):
+def _serial(job: Job, runs: list[Run], interrupts: Interrupts):
     for run in runs:
+        interrupts.check()
         yield execute_run(job, run)
+
+
+def execute_shipped(job: Job, run: Run, shipped: dict[str, ShippedFMU], blobs: dict[str, bytes]) -> dict:
+    """:func:`execute_run` on a worker, from the FMU files sent with the sweep."""
+    try:
+        paths = local_fmu_paths(shipped, blobs)
+    except (OSError, SweepError) as error:
+        return lost_record(run, job, f"{type(error).__name__}: {error}")
+    return execute_run(job, run, paths)
 
 
 def check_address(scheduler: str, timeout: float = 5.0) -> None:
@@ -376,11 +409,33 @@ def connect(scheduler: str, timeout: float = 5.0):
 
 
 def local_cluster(workers: int = 2):
-    """LocalCluster of ``workers`` worker processes, one thread each, on this machine."""
+    """LocalCluster of ``workers`` worker processes, one thread each, on this machine.
+
+    The worker processes ignore SIGINT: a Ctrl-C in the terminal stops the sweep
+    from this process, not each worker with a traceback of its own.
+    """
     from distributed import LocalCluster
 
-    return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                        dashboard_address=":0", silence_logs=logging.ERROR)
+    main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
+    try:  # the processes started now inherit the ignored signal
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                            dashboard_address=":0", silence_logs=logging.ERROR)
+    finally:
+        if main:
+            signal.signal(signal.SIGINT, previous)
+
+
+def _open_client(scheduler, workers: int, timeout: float):
+    """(client, local cluster or None, whether the client is ours to close) for ``scheduler``."""
+    if scheduler is None or scheduler == "local":
+        from distributed import Client
+
+        cluster = local_cluster(workers)
+        return Client(cluster, set_as_default=False), cluster, True
+    if isinstance(scheduler, str):
+        return connect(scheduler, timeout), None, True
+    return scheduler, None, False
 
 
 def _free_worker_instances(client) -> None:
@@ -393,29 +448,77 @@ def _free_worker_instances(client) -> None:
         pass
 
 
-def _dask(job: Job, runs: list[Run], client):
+def in_flight_limit(client) -> int:
+    """How many runs to keep submitted at once: four per worker thread, at least 16."""
+    threads = sum(w.get("nthreads", 1) for w in client.scheduler_info().get("workers", {}).values())
+    return max(16, 4 * threads)
+
+
+def _workers(client) -> int:
+    return len(client.scheduler_info().get("workers", {}))
+
+
+def _dask(job: Job, runs: list[Run], client, interrupts: Interrupts, worker_timeout: float,
+          notes: list[str], in_flight: int | None = None):
+    """Run on a Dask cluster, ``in_flight`` runs submitted at a time; yield records as runs end.
+
+    Gives up when the cluster has had no worker for ``worker_timeout`` seconds: every
+    run not done is then a ``lost`` record (redone on resume) and ``notes`` says why.
+    """
     from distributed import as_completed
 
-    futures = {}
-    for run in runs:
-        future = client.submit(execute_run, job, run, pure=False, key=f"sweep-run-{run.index}-{os.urandom(4).hex()}")
-        futures[future] = run
+    shipped, blobs, _ = send_fmus(client, job.base.system)
+    remote_job = client.scatter(job, broadcast=False, hash=False)
+    limit = in_flight or in_flight_limit(client)
+    queue = iter(runs)
+    futures: dict = {}
+    completed = as_completed(loop=client.loop)
+
+    def submit_next() -> None:
+        run = next(queue, None)
+        if run is not None:
+            future = client.submit(execute_shipped, remote_job, run, shipped, blobs, pure=False,
+                                   key=f"sweep-run-{run.index}-{os.urandom(4).hex()}")
+            futures[future] = run
+            completed.add(future)
+
+    for _ in range(limit):
+        submit_next()
+    no_worker_since = None
     try:
-        for future in as_completed(list(futures), loop=client.loop):
-            run = futures[future]
-            if future.status == "finished":
-                yield future.result()
-            else:
-                try:
-                    error = future.exception()
-                except Exception as raised:  # cancelled
-                    error = raised
-                yield lost_record(run, job, f"{type(error).__name__}: {error}")
-            future.release()
+        while futures:
+            batch = completed.next_batch(block=False)
+            if not batch:
+                interrupts.check()
+                if _workers(client):
+                    no_worker_since = None
+                elif no_worker_since is None:
+                    no_worker_since = time.monotonic()
+                elif time.monotonic() - no_worker_since > worker_timeout:
+                    break
+                time.sleep(0.02)
+                continue
+            for future in batch:
+                run = futures.pop(future)
+                if future.status == "finished":
+                    yield future.result()
+                else:
+                    try:
+                        error = future.exception()
+                    except Exception as raised:  # cancelled
+                        error = raised
+                    yield lost_record(run, job, f"{type(error).__name__}: {error}")
+                future.release()
+                submit_next()
+        if futures:
+            reason = (f"the Dask cluster had no worker for {worker_timeout:g} s (all workers "
+                      "gone); run again with workers to redo these runs")
+            notes.append(f"gave up: {reason}")
+            for run in [*futures.values(), *queue]:
+                yield lost_record(run, job, reason)
     finally:
         for future in futures:
-            if not future.done():
-                future.cancel()
+            future.cancel()
 
 
 @dataclass
@@ -431,6 +534,8 @@ class SweepOutcome:
     csv: Path | None = None
     parquet: Path | None = None
     run_wall_times: list = field(default_factory=list)
+    #: Why the sweep stopped early (empty when every run was executed).
+    message: str = ""
 
 
 def _progress_bar(total: int, enabled: bool | None):
@@ -453,7 +558,8 @@ def assemble(sweep: Sweep, rows: dict[int, dict]):
 
 def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, workers: int = 2,
               progress: bool | None = None, timeout: float = 5.0,
-              on_record: Callable[[dict], None] | None = None) -> SweepOutcome:
+              on_record: Callable[[dict], None] | None = None,
+              worker_timeout: float = 60.0) -> SweepOutcome:
     """Run a sweep and return its table; with ``out_dir``, durably and resumably.
 
     Parameters
@@ -475,12 +581,18 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, w
         Seconds to wait for a remote scheduler and its first worker.
     on_record : callable, optional
         Called with each finished run's record (``{"row", "wall_time_s", ...}``).
+    worker_timeout : float
+        Seconds a Dask cluster may have no worker before the sweep gives up; the
+        runs not done are then ``lost`` (redone on resume), see ``outcome.message``.
 
     Raises
     ------
     SweepError
-        Bad definition, a folder holding another sweep, unreachable scheduler:
-        raised before anything is written or run.
+        Bad definition, a folder holding another sweep, unreachable scheduler,
+        workers lacking what the runs need: raised before anything is written or run.
+    KeyboardInterrupt
+        Ctrl-C: raised between runs (between steps inside a serial run); the
+        finished runs are kept and the others are redone on resume.
     """
     began = time.perf_counter()
     runs = sweep.check()
@@ -497,45 +609,43 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, w
     todo = [r for r in runs if r.index not in rows]
     client = cluster = None
     owned = False
-    if todo and scheduler != "serial":
-        if scheduler is None or scheduler == "local":
-            from distributed import Client
-
-            cluster = local_cluster(workers)
-            client, owned = Client(cluster, set_as_default=False), True
-        elif isinstance(scheduler, str):
-            client, owned = connect(scheduler, timeout), True
-        else:
-            client = scheduler
     wall_times: list = []
-    try:
-        if store is not None:
-            store.begin(definition)
-        job = sweep.job()
-        records = _serial(job, todo) if client is None else _dask(job, todo, client)
-        bar = _progress_bar(len(todo), progress)
+    notes: list[str] = []
+    with defer_interrupts() as interrupts:
         try:
-            for record in records:
-                result = record.pop("result", None)
-                if store is not None:
-                    if result is not None and len(getattr(result, "time", ())):
-                        store.trajectories_dir.mkdir(parents=True, exist_ok=True)
-                        result.to_csv(store.trajectories_dir / f"run_{record['row']['run']:06d}.csv")
-                    store.write_run(record)
-                rows[record["row"]["run"]] = record["row"]
-                wall_times.append(record["wall_time_s"])
-                bar.update(1)
-                if on_record is not None:
-                    on_record(record)
+            if todo and scheduler != "serial":
+                client, cluster, owned = _open_client(scheduler, workers, timeout)
+                if cluster is None:
+                    check_workers(client)
+            if store is not None:
+                store.begin(definition)
+            if client is None:
+                records = _serial(sweep.job(), todo, interrupts)
+            else:
+                records = _dask(sweep.remote_job(), todo, client, interrupts, worker_timeout, notes)
+            bar = _progress_bar(len(todo), progress)
+            try:
+                for record in records:
+                    result = record.pop("result", None)
+                    if store is not None:
+                        if result is not None and len(getattr(result, "time", ())):
+                            store.trajectories_dir.mkdir(parents=True, exist_ok=True)
+                            result.to_csv(store.trajectories_dir / f"run_{record['row']['run']:06d}.csv")
+                        store.write_run(record)
+                    rows[record["row"]["run"]] = record["row"]
+                    wall_times.append(record["wall_time_s"])
+                    bar.update(1)
+                    if on_record is not None:
+                        on_record(record)
+            finally:
+                bar.close()
         finally:
-            bar.close()
-    finally:
-        if cluster is not None:
-            _free_worker_instances(client)
-        if owned:
-            client.close()
-        if cluster is not None:
-            cluster.close()
+            if cluster is not None:
+                _free_worker_instances(client)
+            if owned:
+                client.close()
+            if cluster is not None:
+                cluster.close()
     table = assemble(sweep, rows)
     csv_path = parquet_path = None
     if store is not None:
@@ -543,4 +653,4 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, w
     statuses = table["status"]
     return SweepOutcome(table, len(wall_times), skipped, int((statuses == "failed").sum()),
                         int((statuses == "lost").sum()), time.perf_counter() - began,
-                        csv_path, parquet_path, wall_times)
+                        csv_path, parquet_path, wall_times, " ".join(notes))

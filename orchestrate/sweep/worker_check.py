@@ -1,0 +1,76 @@
+"""Does every Dask worker have the Python a sweep's runs need?  Asked once, before any run.
+
+:func:`worker_environment` runs on each worker.  It is sent by value (cloudpickle),
+so it runs even where ``orchestrate`` cannot be imported, and it uses the standard
+library only.  :func:`check_workers` compares each worker's answer with this
+process and names every worker that lacks something, with the fix.
+"""
+
+from __future__ import annotations
+
+import sys
+
+#: Installed distributions whose versions must match the client's.
+DISTRIBUTIONS = ("fmu-course", "fmpy")
+
+
+def worker_environment() -> dict:
+    """This interpreter: its version, executable, and the versions of :data:`DISTRIBUTIONS`."""
+    import importlib.metadata
+    import importlib.util
+    import platform
+    import sys as system
+
+    versions = {}
+    for name in DISTRIBUTIONS:
+        try:
+            versions[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            versions[name] = None
+    try:
+        importable = importlib.util.find_spec("orchestrate") is not None
+    except (ImportError, ValueError):
+        importable = False
+    return {"python": ".".join(platform.python_version_tuple()[:2]), "executable": system.executable,
+            "versions": versions, "orchestrate": importable}
+
+
+def environment_problems(mine: dict, theirs: dict) -> list[str]:
+    """What a worker's environment ``theirs`` lacks against the client's ``mine``."""
+    problems = []
+    if not theirs["orchestrate"]:
+        problems.append("cannot import orchestrate")
+    if theirs["python"] != mine["python"]:
+        problems.append(f"runs Python {theirs['python']}, the client {mine['python']}")
+    for name in DISTRIBUTIONS:
+        if theirs["versions"].get(name) != mine["versions"].get(name):
+            problems.append(f"has {name} {theirs['versions'].get(name) or 'not installed'}, "
+                            f"the client {mine['versions'].get(name) or 'not installed'}")
+    return problems
+
+
+def check_workers(client) -> None:
+    """Raise SweepError naming every worker whose environment cannot run the sweep."""
+    import cloudpickle
+
+    from .store import SweepError
+
+    cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    try:
+        answers = client.run(worker_environment)
+    finally:
+        cloudpickle.unregister_pickle_by_value(sys.modules[__name__])
+    mine = worker_environment()
+    workers = client.scheduler_info().get("workers", {})
+    lacking = []
+    for address, theirs in sorted(answers.items()):
+        problems = environment_problems(mine, theirs)
+        if problems:
+            name = workers.get(address, {}).get("name", address)
+            lacking.append(f"worker {name} ({address}, {theirs['executable']}): "
+                           + ", ".join(problems))
+    if lacking:
+        raise SweepError("Dask workers cannot run this sweep: " + "; ".join(lacking)
+                         + ". Install the same version of this project in each worker's Python "
+                           "(pip install fmu-course==" + str(mine["versions"]["fmu-course"])
+                         + ") and restart the workers")
