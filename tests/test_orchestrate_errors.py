@@ -209,7 +209,9 @@ def failing_reads_car(fmu_paths, tmp_path_factory) -> Path:
 
 
 @pytest.mark.parametrize("algorithm", ["jacobi", "gauss_seidel"])
-def test_a_failing_read_mid_run_names_the_time_it_was_made(failing_reads_car, algorithm):
+def test_a_failing_read_mid_run_names_the_time_it_was_made(failing_reads_car, algorithm, monkeypatch):
+    # the read fails in the unit's Python get_real, which only the pure-pythonfmu path enters
+    monkeypatch.setenv("FMU_COURSE_PURE_PYTHONFMU", "1")
     with pytest.raises(FMUError) as caught:
         simulate(_car_on_road(failing_reads_car), 8.0, 1e-3, algorithm=algorithm)
     error = caught.value
