@@ -9,6 +9,11 @@ exchange values through :class:`orchestrate.exchange.Exchange`.
 
 from __future__ import annotations
 
+import ctypes
+
+import numpy as np
+from fmpy.fmi2 import fmi2Real
+
 from .fmu import WARNING, Channel, Slave
 
 #: Name of the output by which an FMU publishes its next breakpoint.
@@ -26,12 +31,16 @@ class Port:
         Output names to read, by type; recorded names come first in each list.
     inputs : dict
         Input names that are fed by connections, by type.
+    real_outputs : ctypes array, optional
+        Memory for the Real outputs (``len(outputs["Real"])`` values; default: new).
     """
 
-    def __init__(self, slave: Slave, outputs: dict[str, list[str]], inputs: dict[str, list[str]]) -> None:
+    def __init__(self, slave: Slave, outputs: dict[str, list[str]], inputs: dict[str, list[str]],
+                 real_outputs: ctypes.Array | None = None) -> None:
         self.slave = slave
         self.name = slave.name
-        self.outputs = {t: slave.channel(names, t, "get") for t, names in outputs.items() if names}
+        self.outputs = {t: slave.channel(names, t, "get", real_outputs if t == "Real" else None)
+                        for t, names in outputs.items() if names}
         self.inputs = {t: slave.channel(names, t, "set") for t, names in inputs.items() if names}
         #: The connections into this port: (source instance, source variable, input).
         self.sources: list[tuple[str, str, str]] = []
@@ -105,8 +114,20 @@ def instance_order(names: list[str], edges: list[tuple[str, str]]) -> list[str]:
     return order
 
 
+class Ports(list):
+    """The ports of a system in instance order; ``real_outputs`` is every Real output of all of them.
+
+    ``real_outputs`` is one numpy array over the memory the ports' Real output
+    channels read into (port after port), and ``real_output_names`` its
+    (instance, variable) entries, so a check of every output is one numpy call.
+    """
+
+    real_outputs: np.ndarray
+    real_output_names: list[tuple[Port, str]]
+
+
 def build_ports(slaves: dict[str, Slave], connections: list[tuple[str, str, str, str]],
-                recorded: dict[str, list[str]]) -> list[Port]:
+                recorded: dict[str, list[str]]) -> Ports:
     """Ports of all slaves, in instance order, with their feeds wired.
 
     Parameters
@@ -140,7 +161,13 @@ def build_ports(slaves: dict[str, Slave], connections: list[tuple[str, str, str,
         if BREAKPOINT_VARIABLE in slave.fmu.variables and \
                 slave.fmu.variables[BREAKPOINT_VARIABLE].causality == "output":
             add(outputs[instance], "Real", BREAKPOINT_VARIABLE)
-    ports = {n: Port(s, outputs[n], inputs[n]) for n, s in slaves.items()}
+    sizes = [len(outputs[n].get("Real", [])) for n in slaves]
+    block = (fmi2Real * sum(sizes))()
+    ports, offset = {}, 0
+    for (n, slave), size in zip(slaves.items(), sizes):
+        memory = (fmi2Real * size).from_buffer(block, offset * ctypes.sizeof(fmi2Real))
+        ports[n] = Port(slave, outputs[n], inputs[n], memory)
+        offset += size
     for src, src_var, dst, dst_var, factor, offset in connections:
         source, j = ports[src].locate(src_var, "get")
         sink, i = ports[dst].locate(dst_var, "set")
@@ -150,4 +177,7 @@ def build_ports(slaves: dict[str, Slave], connections: list[tuple[str, str, str,
         else:  # only transformed connections pay for the arithmetic
             ports[dst].scaled_feeds.append((sink.values, i, source.values, j, factor, offset))
     order = instance_order(list(slaves), [(c[0], c[2]) for c in connections])
-    return [ports[n] for n in order]
+    result = Ports(ports[n] for n in order)
+    result.real_outputs = np.ctypeslib.as_array(block) if len(block) else np.zeros(0)
+    result.real_output_names = [(ports[n], name) for n in slaves for name in outputs[n].get("Real", [])]
+    return result

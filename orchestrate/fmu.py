@@ -199,17 +199,18 @@ def _drop_repeated_path_entries() -> None:
 class Channel:
     """Prepared transfer of a fixed list of variables of one type to or from a slave.
 
-    ``values`` is a ctypes array; ``array`` a numpy view on the same memory.
+    ``values`` is a ctypes array (given, or a new one); ``array`` a numpy view on the same memory.
     """
 
-    def __init__(self, slave: "Slave", names: list[str], type_name: str, direction: str) -> None:
+    def __init__(self, slave: "Slave", names: list[str], type_name: str, direction: str,
+                 values: ctypes.Array | None = None) -> None:
         self.slave = slave
         self.names = list(names)
         self.type = type_name
         n = len(self.names)
         c_type = _C_TYPES[type_name]
         self.vrs = (fmi2ValueReference * n)(*[slave.fmu.variables[k].value_reference for k in self.names])
-        self.values = (c_type * n)()
+        self.values = (c_type * n)() if values is None else values
         self.array = np.ctypeslib.as_array(self.values) if n else np.zeros(0)
         self.size = n
         prefix = "fmi2Get" if direction == "get" else "fmi2Set"
@@ -366,9 +367,14 @@ class Slave:
                 result[name] = self._fmu2.getString(vr)[0].decode("utf-8")
         return result
 
-    def channel(self, names: list[str], type_name: str, direction: str) -> Channel:
-        """A prepared :class:`Channel` to ``get`` or ``set`` ``names`` (all of ``type_name``)."""
-        return Channel(self, names, type_name, direction)
+    def channel(self, names: list[str], type_name: str, direction: str,
+                values: ctypes.Array | None = None) -> Channel:
+        """A prepared :class:`Channel` to ``get`` or ``set`` ``names`` (all of ``type_name``).
+
+        ``values``, a ctypes array of ``len(names)`` elements of the type, holds the values
+        (default: a new one).
+        """
+        return Channel(self, names, type_name, direction, values)
 
     # -- stepping ---------------------------------------------------------------
     def terminated(self) -> bool:

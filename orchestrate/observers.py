@@ -13,7 +13,7 @@ import warnings
 
 import numpy as np
 
-from .coupling import Port
+from .coupling import Port, Ports
 from .errors import NonFiniteValueError
 
 
@@ -103,25 +103,27 @@ class FiniteCheck:
     """Stops the run with :class:`~orchestrate.errors.NonFiniteValueError` at the first NaN or inf.
 
     After every communication step it checks every Real output read from the
-    FMUs (what is exchanged and recorded) and every Real input set through a
+    FMUs (what is exchanged and recorded: one numpy call over all of them, see
+    :class:`~orchestrate.coupling.Ports`) and every Real input set through a
     transformed connection (whose factor or offset can overflow); an input
     copied unchanged from an output is checked with that output.
     """
 
-    def setup(self, ports: list[Port], start: float, stop: float, step_size: float) -> None:
-        self._checked = []  # (array, zeros of its size, port, variable names)
-        for port in ports:
-            # an input first: when it is non-finite, it is the cause of the outputs' values
-            channels = ([port.inputs.get("Real")] if port.scaled_feeds else []) + [port.outputs.get("Real")]
-            self._checked.extend((c.array, np.zeros(c.size), port, c.names)
-                                 for c in channels if c is not None and c.size)
+    def setup(self, ports: Ports, start: float, stop: float, step_size: float) -> None:
+        # (array, zeros of its size, [(port, variable)]): transformed inputs first, as the
+        # cause of the outputs' values when they are non-finite, then every output
+        self._checked = [(p.inputs["Real"].array, [(p, n) for n in p.inputs["Real"].names])
+                         for p in ports if p.scaled_feeds]
+        self._checked.append((ports.real_outputs, ports.real_output_names))
+        self._checked = [(a, np.zeros(a.size), names) for a, names in self._checked if a.size]
 
     def step_complete(self, t: float) -> None:
-        # x . 0 is 0 for finite x and NaN when any x is NaN or infinite: one cheap call a channel
-        for array, zeros, port, names in self._checked:
+        # x . 0 is 0 for finite x and NaN when any x is NaN or infinite: one cheap call
+        for array, zeros, names in self._checked:
             if array.dot(zeros) != 0.0:
                 bad = int(np.flatnonzero(~np.isfinite(array))[0])
-                raise NonFiniteValueError(port.name, names[bad], t, float(array[bad]),
+                port, variable = names[bad]
+                raise NonFiniteValueError(port.name, variable, t, float(array[bad]),
                                           port.slave.messages[-20:])
 
     def finish(self, t: float) -> None:

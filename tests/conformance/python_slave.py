@@ -13,7 +13,7 @@ import copy
 from collections.abc import Callable
 from types import SimpleNamespace
 
-from orchestrate.coupling import Port, build_ports
+from orchestrate.coupling import Ports, build_ports
 from orchestrate.errors import FMUError
 from orchestrate.fmu import DISCARD, OK, Channel, VariableInfo
 
@@ -93,8 +93,8 @@ class PythonSlave:
         return status
 
     # -- what the algorithms ask of a slave ---------------------------------------------
-    def channel(self, names: list[str], type_name: str, direction: str) -> Channel:
-        return Channel(self, names, type_name, direction)
+    def channel(self, names: list[str], type_name: str, direction: str, values=None) -> Channel:
+        return Channel(self, names, type_name, direction, values)
 
     def end(self, time: float) -> int:
         """For a step function: end the run at ``time`` (returns fmi2Discard)."""
@@ -121,7 +121,7 @@ class PythonSlave:
         pass
 
 
-def python_ports(slaves: list[PythonSlave], connections: list[tuple[str, str]]) -> list[Port]:
+def python_ports(slaves: list[PythonSlave], connections: list[tuple[str, str]]) -> Ports:
     """Ports of ``slaves`` wired by ``connections`` ("a.y", "b.u"), every output recorded."""
     by_name = {s.name: s for s in slaves}
     wired = [(*a.split("."), *b.split(".")) for a, b in connections]
