@@ -31,9 +31,8 @@ from orchestrate.fmu import FMUFile, Slave  # noqa: E402
 from orchestrate.observers import FiniteCheck  # noqa: E402
 from orchestrate.scenarios import get_scenario  # noqa: E402
 from tests.conformance.cfmu.build import build_c_fmu  # noqa: E402
+from tests.conformance.two_mass_oscillator import MASS_1, MASS_2, oscillator_system  # noqa: E402
 
-MASS_1 = {"m": 1.0, "c": 1.0, "d": 0.1, "x0": 1.0}
-MASS_2 = {"m": 2.0, "c": 2.0, "d": 0.2, "c_k": 4.0, "d_k": 0.2}
 H, OSCILLATOR_STOP = 1e-3, 5.0
 
 
@@ -42,16 +41,6 @@ def run(system: System, stop: float, with_check: bool) -> None:
     if not with_check:
         execution.observers = [o for o in execution.observers if not isinstance(o, FiniteCheck)]
     execution.run()
-
-
-def oscillator(path: Path) -> System:
-    s = System()
-    s.add("mass_1", path, parameters=MASS_1)
-    s.add("mass_2", path, parameters=MASS_2)
-    s.connect("mass_1.x", "mass_2.x_in")
-    s.connect("mass_1.v", "mass_2.v_in")
-    s.connect("mass_2.F_out", "mass_1.F_in")
-    return s
 
 
 def raw_textbook_jacobi(path: Path) -> None:
@@ -90,13 +79,14 @@ def main() -> None:
     runs = {
         "quarter_car_step, jacobi": lambda: run(car, 8.0, True),
         "quarter_car_step, jacobi, no FiniteCheck": lambda: run(car, 8.0, False),
-        "oscillator loop, jacobi": lambda: run(oscillator(mass), OSCILLATOR_STOP, True),
+        "oscillator loop, jacobi": lambda: run(oscillator_system(mass), OSCILLATOR_STOP, True),
         "oscillator loop, raw textbook Jacobi": lambda: raw_textbook_jacobi(mass),
     }
     steps = {"quarter_car_step": round(8.0 / H), "oscillator": round(OSCILLATOR_STOP / H)}
     best = {name: float("inf") for name in runs}
-    for _ in range(args.repeat):
-        for name, function in runs.items():
+    for round_ in range(args.repeat):
+        order = list(runs.items())
+        for name, function in (order if round_ % 2 == 0 else order[::-1]):  # no run always first
             began = time.process_time()
             function()
             best[name] = min(best[name], time.process_time() - began)

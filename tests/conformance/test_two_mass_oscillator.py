@@ -19,29 +19,19 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 from scipy.linalg import expm
 
-from orchestrate import System, simulate
+from orchestrate import simulate
 
-MASS_1 = {"m": 1.0, "c": 1.0, "d": 0.1, "x0": 1.0, "v0": 0.0}
-MASS_2 = {"m": 2.0, "c": 2.0, "d": 0.2, "c_k": 4.0, "d_k": 0.2, "x0": 0.0, "v0": 0.5}
+from .two_mass_oscillator import MASS_1, MASS_2, oscillator_system
+
 STOP = 5.0
 # value references of oscillator_mass.xml
 F_IN, X_IN, V_IN, X, V, F_OUT = range(6)
 NAMES = {"m": 6, "c": 7, "d": 8, "c_k": 9, "d_k": 10, "x0": 11, "v0": 12}
 
 
-def system(path) -> System:
-    s = System()
-    s.add("mass_1", path, parameters=MASS_1)
-    s.add("mass_2", path, parameters=MASS_2)
-    s.connect("mass_1.x", "mass_2.x_in")
-    s.connect("mass_1.v", "mass_2.v_in")
-    s.connect("mass_2.F_out", "mass_1.F_in")
-    return s
-
-
 def orchestrate_run(path, algorithm: str, h: float) -> tuple[np.ndarray, np.ndarray]:
     """(time, [x1, v1, x2, v2, F]) of orchestrate's run."""
-    result = simulate(system(path), stop_time=STOP, step_size=h, algorithm=algorithm,
+    result = simulate(oscillator_system(path), stop_time=STOP, step_size=h, algorithm=algorithm,
                       variables=["mass_1.x", "mass_1.v", "mass_2.x", "mass_2.v", "mass_2.F_out"])
     return result.time, result.values
 
