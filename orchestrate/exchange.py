@@ -22,6 +22,12 @@ This is the one-step (Jacobi) delay every explicit co-simulation master puts in
 an algebraic loop; it makes the loop's error first order in h.  At
 initialization, :meth:`Exchange.initialize` removes it by fixed-point
 iteration.
+
+The feedthrough order is one of instances, not of single variables: two
+instances that feed each other through outputs that depend on inputs, without
+closing a loop variable by variable (a.y depends on a.u and feeds b.v; b.z
+depends on b.w, not on b.v, and feeds a.u), are ordered as if they did close
+one, with the same one-step delay.
 """
 
 from __future__ import annotations
