@@ -26,18 +26,19 @@ set, and an output that depends directly on an input is read again once that
 input is set, before it feeds another instance or is recorded.  In an
 **algebraic loop** (a cycle of such dependencies across connections) one
 instance of the loop takes outputs computed from the inputs of the previous
-communication point: a one-step delay, so the loop's error is first order in h (initialization solves
-the loop by fixed-point iteration instead).  ``gauss_seidel`` breaks a loop the
-same way, at the instance that steps first.
+communication point: a one-step delay, so the loop's error is first order in
+h (initialization solves the loop by fixed-point iteration instead).
+``gauss_seidel`` breaks a loop the same way, at the instance that steps first.
 
 An FMU that ends the run (fmi2Discard with fmi2Terminated) raises
-:class:`Terminated` at its last successful time, with every output read there.
+:class:`Terminated` at its last successful time, with every output read there
+(the instances that stepped before it in this step are at the step's end, the
+others at its start: the step is not completed).
 """
 
 from __future__ import annotations
 
 import math
-
 import warnings
 
 from fmpy.fmi2 import fmi2True
@@ -134,12 +135,12 @@ class MasterAlgorithm:
                     "the breakpoints", OrchestrateWarning, stacklevel=3)
                 return
 
-    def _stepped(self, port: Port, status: int, t: float) -> None:
-        """Handle a non-OK fmi2DoStep of ``port`` at t: warnings pass, discard may end the run.
+    def _stepped(self, port: Port, status: int, t: float, h: float) -> None:
+        """Handle a non-OK fmi2DoStep(t, h) of ``port``: warnings pass, discard may end the run.
 
         An FMU that ends the run (fmi2Discard with fmi2Terminated) has its
-        outputs, and every other instance's, read at its last successful time,
-        which :class:`Terminated` carries.
+        outputs, and every other instance's as they are, read at its last
+        successful time, which :class:`Terminated` carries.
         """
         port.slave.time = t
         if status == WARNING:
@@ -147,7 +148,7 @@ class MasterAlgorithm:
         if status == DISCARD:
             if port.slave.terminated():
                 end = port.slave.last_successful_time()
-                if end is not None and end > t:
+                if end is not None and t < end <= t + h:  # else the FMU cannot tell
                     for each in self.ports:
                         each.read()
                 else:
@@ -162,7 +163,7 @@ class MasterAlgorithm:
         for do_step, component, port in self._steppers:
             status = do_step(component, t, h, fmi2True)
             if status:
-                self._stepped(port, status, t)
+                self._stepped(port, status, t, h)
         self.fmu_steps += len(self._steppers)
         self.exchange()
 
@@ -173,7 +174,7 @@ class MasterAlgorithm:
             port.pull()
             status = do_step(component, t, h, fmi2True)
             if status:
-                self._stepped(port, status, t)
+                self._stepped(port, status, t, h)
             port.read()
         self.fmu_steps += len(self._steppers)
 
