@@ -21,7 +21,7 @@ from orchestrate.errors import ValidationError
 STOP, STEP = 1.0, 0.125
 #: rows at 0, 0.5 (twice: a step) and 1; grid points 0.125 apart, between the rows too
 NUMERIC = "time,r_in,i_in,b_in\n0,0,1,0\n0.5,2,3,0\n0.5,4,5,1\n1,3,7,0\n"
-TEXT = "time,typed_echo.r_in,typed_echo.s_in\n0,1,ab\n0.25,1,hello\n0.25,1,x\n0.75,2,\n"
+TEXT = "time,typed_echo.r_in,typed_echo.s_in,mode\n0,1,ab,2\n0.25,1,hello,2\n0.25,1,x,3\n0.75,2,,1\n"
 
 
 def _run(c_fmu, path, **kwargs):
@@ -63,13 +63,14 @@ def test_the_fmu_integrates_what_fmpy_gives_it(c_fmu, numeric_csv):
     assert ours["typed_echo.i_sum"][-1] == STEP * (4 * 1 + 4 * 5)
 
 
-def test_string_inputs_are_held(c_fmu, tmp_path):
+def test_string_and_enumeration_inputs_are_held(c_fmu, tmp_path):
     path = tmp_path / "text.csv"
     path.write_text(TEXT)
     result = _run(c_fmu, path)
     # s_length and s_first show the string set: "ab", then "x" from 0.25 on, "" from 0.75
     assert list(result["typed_echo.s_length"]) == [2, 2, 1, 1, 1, 1, 0, 0, 0]
     assert list(result["typed_echo.s_first"]) == [97, 97, 120, 120, 120, 120, 0, 0, 0]
+    assert list(result["typed_echo.mode_out"]) == [2, 2, 3, 3, 3, 3, 1, 1, 1]  # Enumeration "mode"
     # r_in is 1 until 0.25, then linear to 2 at 0.75, then held
     assert list(result["typed_echo.r_out"]) == [1, 1, 1, 1.25, 1.5, 1.75, 2, 2, 2]
 

@@ -4,6 +4,9 @@
     generationTool="fmu-course conformance suite" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="typed_echo" canHandleVariableCommunicationStepSize="true"
       canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
+  <TypeDefinitions>
+    <SimpleType name="Mode"><Enumeration><Item name="off" value="1"/><Item name="slow" value="2"/><Item name="fast" value="3"/></Enumeration></SimpleType>
+  </TypeDefinitions>
   <DefaultExperiment startTime="0" stopTime="1" stepSize="0.125"/>
   <ModelVariables>
     <ScalarVariable name="r_in" valueReference="0" causality="input" variability="continuous"><Real start="0"/></ScalarVariable>
@@ -18,6 +21,8 @@
     <ScalarVariable name="b_in" valueReference="0" causality="input" variability="discrete"><Boolean start="false"/></ScalarVariable>
     <ScalarVariable name="b_out" valueReference="1" causality="output" variability="discrete" initial="calculated"><Boolean/></ScalarVariable>
     <ScalarVariable name="s_in" valueReference="0" causality="input" variability="discrete"><String start=""/></ScalarVariable>
+    <ScalarVariable name="mode" valueReference="4" causality="input" variability="discrete"><Enumeration declaredType="Mode" start="1"/></ScalarVariable>
+    <ScalarVariable name="mode_out" valueReference="5" causality="output" variability="discrete" initial="calculated"><Integer/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -29,6 +34,7 @@
       <Unknown index="8" dependencies="12"/>
       <Unknown index="9" dependencies="12"/>
       <Unknown index="11" dependencies="10"/>
+      <Unknown index="14" dependencies="13"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="2" dependencies="1"/>
@@ -36,6 +42,7 @@
       <Unknown index="8" dependencies="12"/>
       <Unknown index="9" dependencies="12"/>
       <Unknown index="11" dependencies="10"/>
+      <Unknown index="14" dependencies="13"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
