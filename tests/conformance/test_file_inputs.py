@@ -88,3 +88,10 @@ def test_cells_must_be_values_of_the_inputs_type(c_fmu, tmp_path, text, where, w
         _run(c_fmu, path)
     (problem,) = caught.value.problems
     assert problem.where == f"{path} {where}" and all(w in problem.message for w in words), problem
+
+
+@pytest.mark.parametrize("model", ["typed_echo", "unit_probe"])
+def test_the_models_pass_fmpy_validation(c_fmu, model):
+    from fmpy.validation import validate_fmu
+
+    assert validate_fmu(str(c_fmu(model))) == []
