@@ -34,6 +34,8 @@ import pandas as pd
 
 #: Two times closer than this [s] label the same row.
 TIME_MATCH = 1e-9
+#: Relative difference beyond which a row is named as differing in the status.
+DIFFERENT = 1e-9
 
 
 @dataclass
@@ -100,9 +102,10 @@ def filtered_inputs(source: Path, model: str, names: set[str], folder: Path) -> 
 
 @dataclass
 class Difference:
-    """Largest |difference| over the rows both runs have, and the reference rows a run lacks."""
+    """Largest |difference| over the rows both runs have, the rows that differ, the rows a run lacks."""
 
     largest: float
+    differing: list[float]
     missing: list[float]
 
 
@@ -112,12 +115,16 @@ def difference(reference: pd.DataFrame, time: np.ndarray, columns: dict[str, np.
     index = np.clip(np.searchsorted(time, ref_time - TIME_MATCH), 0, len(time) - 1)
     found = np.abs(time[index] - ref_time) <= TIME_MATCH * max(1.0, abs(ref_time[-1]))
     largest = 0.0
+    differs = np.zeros(int(found.sum()), dtype=bool)
     for name, values in columns.items():
         expected = reference[name].to_numpy(dtype=float)[found]
         ours = np.asarray(values, dtype=float)[index[found]]
         if len(ours):
-            largest = max(largest, float(np.max(np.abs(expected - ours))))
-    return Difference(largest, [float(t) for t in ref_time[~found]])
+            gap = np.abs(expected - ours)
+            largest = max(largest, float(np.max(gap)))
+            differs |= gap > DIFFERENT * (1.0 + np.abs(expected))
+    return Difference(largest, [float(t) for t in ref_time[found][differs]],
+                      [float(t) for t in ref_time[~found]])
 
 
 def _quiet(function, *args):
@@ -159,6 +166,9 @@ def run_orchestrate(path: Path, model: str, run: Experiment, outputs: list[str],
 
 def _compare(label: str, expected: pd.DataFrame, time, values, notes: list[str]) -> float:
     found = difference(expected, time, values)
+    if found.differing:
+        notes.append(f"{label}: {len(found.differing)} rows differ "
+                     f"(t = {', '.join(f'{t:g}' for t in found.differing[:3])})")
     if found.missing:
         notes.append(f"{label}: {len(found.missing)} of {len(expected)} rows missing "
                      f"(t = {', '.join(f'{t:g}' for t in found.missing[:3])})")
