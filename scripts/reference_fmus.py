@@ -167,8 +167,8 @@ def run_orchestrate(path: Path, model: str, run: Experiment, outputs: list[str],
 def _compare(label: str, expected: pd.DataFrame, time, values, notes: list[str]) -> float:
     found = difference(expected, time, values)
     if found.differing:
-        notes.append(f"{label}: {len(found.differing)} rows differ "
-                     f"(t = {', '.join(f'{t:g}' for t in found.differing[:3])})")
+        notes.append(f"{label}: differs at t = {', '.join(f'{t:g}' for t in found.differing[:3])} "
+                     f"({len(found.differing)} of {len(expected)} rows)")
     if found.missing:
         notes.append(f"{label}: {len(found.missing)} of {len(expected)} rows missing "
                      f"(t = {', '.join(f'{t:g}' for t in found.missing[:3])})")

@@ -50,7 +50,7 @@ def test_table_of_errors_against_reference_csvs(c_fmu, tmp_path):
     assert lag_error < 1e-14 and lag_vs_fmpy < 1e-14
     assert float(rows["gear_selector"][1]) == 2
     assert "fmpy vs reference 2" in rows["gear_selector"][4]
-    assert "orchestrate: 1 rows differ (t = 0.4)" in rows["gear_selector"][4]
+    assert "orchestrate: differs at t = 0.4 (1 of 11 rows)" in rows["gear_selector"][4]
     assert "differ" not in rows["first_order_lag"][4]
 
 
