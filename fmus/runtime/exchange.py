@@ -15,7 +15,9 @@ Standard library only: this runs inside the FMUs.
 from __future__ import annotations
 
 import ctypes
+import operator
 import os
+import struct
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -82,6 +84,27 @@ def _front_end(resources: str | None, model_identifier: str) -> int | None:
         return None
 
 
+def _runs(items: list[tuple[int, str]]) -> list[tuple[int, list[str]]]:
+    """``(vr, name)`` in increasing vr, grouped into runs of consecutive value references."""
+    runs: list[tuple[int, list[str]]] = []
+    for vr, name in items:
+        if runs and runs[-1][0] + len(runs[-1][1]) == vr:
+            runs[-1][1].append(name)
+        else:
+            runs.append((vr, [name]))
+    return runs
+
+
+def _getter(names: list[str]) -> Callable[[object], tuple]:
+    """``f(model)`` -> the attributes ``names`` of the model, as a tuple, in one call."""
+    if not names:
+        return lambda model: ()
+    if len(names) == 1:
+        single = operator.attrgetter(names[0])
+        return lambda model: (single(model),)
+    return operator.attrgetter(*names)
+
+
 class SharedValues:
     """The buffer of one instance: outputs published into it, inputs taken from it.
 
@@ -115,29 +138,33 @@ class SharedValues:
                 source[vr] = index[affine[v.name].input]
         self._model = model
         self._affine = [(index[name], name) for name in affine]
-        self._values = [(vr, v.type) for vr, v in enumerate(variables)
-                        if kind(v) and v.name not in affine]  # outputs and inputs
+        published = [(vr, v) for vr, v in enumerate(variables) if kind(v) and v.name not in affine]
+        reals = [(vr, v.name) for vr, v in published if v.type == REAL]
+        self._real_runs = [(struct.Struct(f"{len(run)}d"), vr0 * 8, len(run)) for vr0, run in _runs(reals)]
+        self._real_values = _getter([name for _, name in reals])
+        integers = [(vr, v) for vr, v in published if v.type != REAL]
+        self._integer_vrs = [(vr, v.type == BOOLEAN) for vr, v in integers]
+        self._integer_values = _getter([v.name for _, v in integers])
         self._inputs = [(vr, v.type) for vr, v in enumerate(variables)
                         if v.causality == "input" and kind(v)]
 
-    def publish(self, getters: dict[str, dict[int, Callable[[], object]]]) -> None:
-        """Write every output and input's current value (``getters[type][vr]()``), and the
-        affine outputs' forms, into the buffer."""
-        real, integer = self._real, self._integer
+    def publish(self) -> None:
+        """Write every output and input's current value, and the affine outputs' forms,
+        into the buffer."""
+        model = self._model
         if self._affine:
             base, gain, reference = self._affine_form
-            forms = self._model.affine_outputs()
+            forms = model.affine_outputs()
             for vr, name in self._affine:
                 form = forms[name]
                 base[vr], gain[vr], reference[vr] = form.base, form.gain, form.reference
-        for vr, type_name in self._values:
-            value = getters[type_name][vr]()
-            if type_name == REAL:
-                real[vr] = value
-            elif type_name == BOOLEAN:
-                integer[vr] = 1 if value else 0
-            else:
-                integer[vr] = int(value)
+        values, start = self._real_values(model), 0
+        for packer, offset, count in self._real_runs:
+            packer.pack_into(self._real, offset, *values[start:start + count])
+            start += count
+        integer = self._integer
+        for (vr, boolean), value in zip(self._integer_vrs, self._integer_values(model)):
+            integer[vr] = (1 if value else 0) if boolean else int(value)
 
     def take_inputs(self, setters: dict[str, dict[int, Callable[[object], None]]]) -> None:
         """Hand the inputs set in C since the last call to ``setters[type][vr](value)``."""

@@ -191,7 +191,7 @@ class UnitSlave(Fmi2Slave):
             for problem in problems:
                 self.log(problem, Fmi2Status.error)
         elif self._shared is not None:
-            self._shared.publish(self._getters)
+            self._shared.publish()
             self._shared.open()
 
     def do_step(self, current_time: float, step_size: float) -> bool:
@@ -200,7 +200,7 @@ class UnitSlave(Fmi2Slave):
             return self._step(current_time, step_size)
         shared.take_inputs(self._setters)
         ok = self._step(current_time, step_size)
-        shared.publish(self._getters)
+        shared.publish()
         if not ok:
             shared.stop_inputs()
         return ok
@@ -246,7 +246,7 @@ class UnitSlave(Fmi2Slave):
     def _republish(self) -> None:
         """After a set that came here: outputs that depend on inputs may have changed."""
         if self._shared is not None and self._shared.serving:
-            self._shared.publish(self._getters)
+            self._shared.publish()
 
     def get_real(self, vrs: list[int]) -> list[float]:
         getters = self._getters[REAL]

@@ -196,6 +196,7 @@ class QuarterCarModel(UnitModel):
     SPEC = SPEC
     STATE = ("x",)
     _CACHE_LIMIT = 64
+    _last_h = _last_key = None
 
     def reset_state(self) -> None:
         """Set the state from the initial-state parameters."""
@@ -217,7 +218,9 @@ class QuarterCarModel(UnitModel):
         # A master on the grid t0 + n h passes t_{n+1} - t_n, which differs from h
         # in the last bits from step to step: such steps share one discretization
         # (the difference changes the result far below rounding of the state).
-        key = float(f"{h:.12e}")
+        if h != self._last_h:  # the key of the last step size, without formatting it again
+            self._last_h, self._last_key = h, float(f"{h:.12e}")
+        key = self._last_key
         matrices = self._hold_cache.get(key)
         if matrices is None:
             if len(self._hold_cache) >= self._CACHE_LIMIT:
