@@ -8,6 +8,8 @@ units of machine precision for the small, well-scaled matrices used here).
 
 from __future__ import annotations
 
+import operator
+
 Matrix = list[list[float]]
 
 
@@ -24,7 +26,7 @@ def matmul(a: Matrix, b: Matrix) -> Matrix:
 
 def matvec(a: Matrix, x: list[float]) -> list[float]:
     """Return the matrix-vector product a @ x."""
-    return [sum(aij * xj for aij, xj in zip(row, x)) for row in a]
+    return [sum(map(operator.mul, row, x)) for row in a]  # sums in order, as a generator would
 
 
 def scale(a: Matrix, factor: float) -> Matrix:

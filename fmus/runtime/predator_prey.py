@@ -165,6 +165,15 @@ class PredatorPreyModel(UnitModel):
     def after_restore(self) -> None:
         self._p = self.parameters()
         self._solver = DormandPrince(self.rtol, self.atol)
+        self._unfished_rates: dict[tuple[bool, bool], Callable] = {}  # by alive
+
+    def _unfished(self) -> Callable[[float, list[float]], list[float]]:
+        """:func:`rates` at u = 0 for the species alive now (made once per alive pair)."""
+        alive = (self.alive[0], self.alive[1])
+        f = self._unfished_rates.get(alive)
+        if f is None:
+            f = self._unfished_rates[alive] = rates(0.0, self._p, alive)
+        return f
 
     def check(self) -> list[str]:
         largest = max(self.x1_0, self.x2_0)
@@ -227,7 +236,7 @@ class PredatorPreyModel(UnitModel):
 
     def affine_outputs(self) -> dict[str, Affine]:
         """dx1, dx2 [thousand/month]: the unfished rates minus v1 u, v2 u (0 once extinct)."""
-        unfished = rates(0.0, self._p, self.alive)(0.0, self.x)
+        unfished = self._unfished()(0.0, self.x)
         p, alive = self._p, self.alive
         return {"dx1": Affine("u", unfished[0], -p["v1"] if alive[0] else 0.0, 0.0),
                 "dx2": Affine("u", unfished[1], -p["v2"] if alive[1] else 0.0, 0.0)}

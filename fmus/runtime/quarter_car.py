@@ -229,7 +229,7 @@ class QuarterCarModel(UnitModel):
         phi, gamma0, gamma1 = matrices
         u, du = self.y_S, self.dy_S
         x = [xi + g0 * u + g1 * du for xi, g0, g1 in zip(matvec(phi, self.x), gamma0, gamma1)]
-        if not all(math.isfinite(v) for v in x):
+        if not all(map(math.isfinite, x)):
             self.message = f"state became non-finite at t = {t + h} s (road input y_S = {u} m)"
             return False
         self.x = x
