@@ -165,15 +165,18 @@ class PredatorPreyModel(UnitModel):
     def after_restore(self) -> None:
         self._p = self.parameters()
         self._solver = DormandPrince(self.rtol, self.atol)
-        self._unfished_rates: dict[tuple[bool, bool], Callable] = {}  # by alive
+        self._feedthrough: dict[tuple[bool, bool], tuple] = {}  # by alive
 
-    def _unfished(self) -> Callable[[float, list[float]], list[float]]:
-        """:func:`rates` at u = 0 for the species alive now (made once per alive pair)."""
+    def _unfished(self) -> tuple[Callable[[float, list[float]], list[float]], float, float]:
+        """:func:`rates` at u = 0 and the gains d(dx1)/du, d(dx2)/du [thousand/month] for the
+        species alive now (made once per alive pair)."""
         alive = (self.alive[0], self.alive[1])
-        f = self._unfished_rates.get(alive)
-        if f is None:
-            f = self._unfished_rates[alive] = rates(0.0, self._p, alive)
-        return f
+        found = self._feedthrough.get(alive)
+        if found is None:
+            p = self._p
+            found = self._feedthrough[alive] = (rates(0.0, p, alive), -p["v1"] if alive[0] else 0.0,
+                                                -p["v2"] if alive[1] else 0.0)
+        return found
 
     def check(self) -> list[str]:
         largest = max(self.x1_0, self.x2_0)
@@ -236,10 +239,9 @@ class PredatorPreyModel(UnitModel):
 
     def affine_outputs(self) -> dict[str, Affine]:
         """dx1, dx2 [thousand/month]: the unfished rates minus v1 u, v2 u (0 once extinct)."""
-        unfished = self._unfished()(0.0, self.x)
-        p, alive = self._p, self.alive
-        return {"dx1": Affine("u", unfished[0], -p["v1"] if alive[0] else 0.0, 0.0),
-                "dx2": Affine("u", unfished[1], -p["v2"] if alive[1] else 0.0, 0.0)}
+        f, gain1, gain2 = self._unfished()
+        base1, base2 = f(0.0, self.x)
+        return {"dx1": Affine("u", base1, gain1, 0.0), "dx2": Affine("u", base2, gain2, 0.0)}
 
     @property
     def prey_extinct(self) -> bool:
