@@ -139,31 +139,40 @@ class SharedValues:
         self._model = model
         self._affine = [(index[name], name) for name in affine]
         published = [(vr, v) for vr, v in enumerate(variables) if kind(v) and v.name not in affine]
-        reals = [(vr, v.name) for vr, v in published if v.type == REAL]
-        self._real_runs = [(struct.Struct(f"{len(run)}d"), vr0 * 8, len(run)) for vr0, run in _runs(reals)]
-        self._real_values = _getter([name for _, name in reals])
-        integers = [(vr, v) for vr, v in published if v.type != REAL]
-        self._integer_vrs = [(vr, v.type == BOOLEAN) for vr, v in integers]
-        self._integer_values = _getter([v.name for _, v in integers])
+        #: (struct, byte offset, count) per run of Real value references, getter, (vr,
+        #: is Boolean) of the others: for the outputs alone (after a step, which
+        #: changes no input) and for outputs and inputs.
+        self._plans = {everything: self._plan([(vr, v) for vr, v in published
+                                               if everything or v.causality == "output"])
+                       for everything in (False, True)}
         self._inputs = [(vr, v.type) for vr, v in enumerate(variables)
                         if v.causality == "input" and kind(v)]
 
-    def publish(self) -> None:
-        """Write every output and input's current value, and the affine outputs' forms,
-        into the buffer."""
+    @staticmethod
+    def _plan(published: list[tuple[int, Variable]]) -> tuple:
+        reals = [(vr, v.name) for vr, v in published if v.type == REAL]
+        real_runs = [(struct.Struct(f"{len(run)}d"), vr0 * 8, len(run)) for vr0, run in _runs(reals)]
+        integers = [(vr, v) for vr, v in published if v.type != REAL]
+        return (real_runs, _getter([name for _, name in reals]),
+                [(vr, v.type == BOOLEAN) for vr, v in integers], _getter([v.name for _, v in integers]))
+
+    def publish(self, inputs: bool = True) -> None:
+        """Write every output's current value and the affine outputs' forms into the
+        buffer, and the inputs' values unless ``inputs`` is false (after a step)."""
         model = self._model
+        real_runs, real_values, integer_vrs, integer_values = self._plans[inputs]
         if self._affine:
             base, gain, reference = self._affine_form
             forms = model.affine_outputs()
             for vr, name in self._affine:
                 form = forms[name]
                 base[vr], gain[vr], reference[vr] = form.base, form.gain, form.reference
-        values, start = self._real_values(model), 0
-        for packer, offset, count in self._real_runs:
+        values, start = real_values(model), 0
+        for packer, offset, count in real_runs:
             packer.pack_into(self._real, offset, *values[start:start + count])
             start += count
         integer = self._integer
-        for (vr, boolean), value in zip(self._integer_vrs, self._integer_values(model)):
+        for (vr, boolean), value in zip(integer_vrs, integer_values(model)):
             integer[vr] = (1 if value else 0) if boolean else int(value)
 
     def take_inputs(self, setters: dict[str, dict[int, Callable[[object], None]]]) -> None:
