@@ -15,7 +15,9 @@ Standard library only: this runs inside the FMUs.
 from __future__ import annotations
 
 import ctypes
+import operator
 import os
+import struct
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -82,6 +84,27 @@ def _front_end(resources: str | None, model_identifier: str) -> int | None:
         return None
 
 
+def _runs(items: list[tuple[int, str]]) -> list[tuple[int, list[str]]]:
+    """``(vr, name)`` in increasing vr, grouped into runs of consecutive value references."""
+    runs: list[tuple[int, list[str]]] = []
+    for vr, name in items:
+        if runs and runs[-1][0] + len(runs[-1][1]) == vr:
+            runs[-1][1].append(name)
+        else:
+            runs.append((vr, [name]))
+    return runs
+
+
+def _getter(names: list[str]) -> Callable[[object], tuple]:
+    """``f(model)`` -> the attributes ``names`` of the model, as a tuple, in one call."""
+    if not names:
+        return lambda model: ()
+    if len(names) == 1:
+        single = operator.attrgetter(names[0])
+        return lambda model: (single(model),)
+    return operator.attrgetter(*names)
+
+
 class SharedValues:
     """The buffer of one instance: outputs published into it, inputs taken from it.
 
@@ -115,29 +138,42 @@ class SharedValues:
                 source[vr] = index[affine[v.name].input]
         self._model = model
         self._affine = [(index[name], name) for name in affine]
-        self._values = [(vr, v.type) for vr, v in enumerate(variables)
-                        if kind(v) and v.name not in affine]  # outputs and inputs
+        published = [(vr, v) for vr, v in enumerate(variables) if kind(v) and v.name not in affine]
+        #: (struct, byte offset, count) per run of Real value references, getter, (vr,
+        #: is Boolean) of the others: for the outputs alone (after a step, which
+        #: changes no input) and for outputs and inputs.
+        self._plans = {everything: self._plan([(vr, v) for vr, v in published
+                                               if everything or v.causality == "output"])
+                       for everything in (False, True)}
         self._inputs = [(vr, v.type) for vr, v in enumerate(variables)
                         if v.causality == "input" and kind(v)]
 
-    def publish(self, getters: dict[str, dict[int, Callable[[], object]]]) -> None:
-        """Write every output and input's current value (``getters[type][vr]()``), and the
-        affine outputs' forms, into the buffer."""
-        real, integer = self._real, self._integer
+    @staticmethod
+    def _plan(published: list[tuple[int, Variable]]) -> tuple:
+        reals = [(vr, v.name) for vr, v in published if v.type == REAL]
+        real_runs = [(struct.Struct(f"{len(run)}d"), vr0 * 8, len(run)) for vr0, run in _runs(reals)]
+        integers = [(vr, v) for vr, v in published if v.type != REAL]
+        return (real_runs, _getter([name for _, name in reals]),
+                [(vr, v.type == BOOLEAN) for vr, v in integers], _getter([v.name for _, v in integers]))
+
+    def publish(self, inputs: bool = True) -> None:
+        """Write every output's current value and the affine outputs' forms into the
+        buffer, and the inputs' values unless ``inputs`` is false (after a step)."""
+        model = self._model
+        real_runs, real_values, integer_vrs, integer_values = self._plans[inputs]
         if self._affine:
             base, gain, reference = self._affine_form
-            forms = self._model.affine_outputs()
+            forms = model.affine_outputs()
             for vr, name in self._affine:
                 form = forms[name]
                 base[vr], gain[vr], reference[vr] = form.base, form.gain, form.reference
-        for vr, type_name in self._values:
-            value = getters[type_name][vr]()
-            if type_name == REAL:
-                real[vr] = value
-            elif type_name == BOOLEAN:
-                integer[vr] = 1 if value else 0
-            else:
-                integer[vr] = int(value)
+        values, start = real_values(model), 0
+        for packer, offset, count in real_runs:
+            packer.pack_into(self._real, offset, *values[start:start + count])
+            start += count
+        integer = self._integer
+        for (vr, boolean), value in zip(integer_vrs, integer_values(model)):
+            integer[vr] = (1 if value else 0) if boolean else int(value)
 
     def take_inputs(self, setters: dict[str, dict[int, Callable[[object], None]]]) -> None:
         """Hand the inputs set in C since the last call to ``setters[type][vr](value)``."""
