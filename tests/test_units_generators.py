@@ -12,6 +12,7 @@ import sys
 
 import numpy as np
 import pytest
+from fmpy.fmi2 import fmi2Error
 
 NONE = sys.float_info.max  # t_next when no breakpoint follows (documented in the FMU)
 
@@ -200,3 +201,22 @@ def test_generators_start_at_the_experiment_start_time(open_unit):
     fishing = open_unit("fishing_input")
     got = visit(fishing, [120.0], ("u", "t_next"), start=120.0)
     assert got == [{"u": 1.0, "t_next": 150.0}]
+
+
+@pytest.mark.parametrize("unit_name, rows, words", [
+    ("fishing_input", "month,effort\n0,0\n24,-2\n36,0\n", ["-2", "data row 2", "value", ">= 0"]),
+    ("road_profile", "t,y\n0,0\n1,0.1\n2,5000\n", ["5000", "data row 3", "amplitude", "<= 1000 m"]),
+])
+def test_table_values_keep_the_range_of_the_parameter_they_stand_for(open_unit, tmp_path,
+                                                                     unit_name, rows, words):
+    """A table value outside the range its parameter declares is refused like the parameter."""
+    table = tmp_path / "table.csv"
+    table.write_text(rows)
+    unit = open_unit(unit_name)
+    assert unit.initialize(kind="table", table_file=str(table)) == fmi2Error
+    errors = unit.messages_with("error")
+    assert any(all(w in m for w in words) for m in errors), errors
+    assert unit.step(0.0, 0.1) == fmi2Error
+    if unit_name == "fishing_input":   # the parameter itself is refused alike
+        again = open_unit(unit_name)
+        assert again.initialize(kind="constant", value=-2.0) == fmi2Error

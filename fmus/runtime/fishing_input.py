@@ -51,6 +51,7 @@ class FishingInputModel(Generator):
     """Fishing-effort generator; FMI variables are its attributes."""
 
     SPEC = SPEC
+    TABLE_VALUE = "value"
 
     def check(self) -> list[str]:
         if self.kind == "window" and not self.t_end > self.t_start:

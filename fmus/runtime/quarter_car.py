@@ -45,6 +45,16 @@ PARAMETER_SETS: dict[str, dict[str, object]] = {
     },
 }
 
+#: Declared parameter ranges: within them the exact step agrees with an independent
+#: matrix exponential to 1e-6 of the response for communication steps up to 1 s (tests/
+#: test_units_quarter_car_limits.py).  Beyond them the system gets so stiff (time
+#: constants m/d down to 1e-12 s) that the step loses accuracy: they are refused.
+MASS_RANGE = (1.0, 1.0e4)       # kg
+STIFFNESS_MAX = 1.0e7           # N/m
+DAMPING_MAX = 1.0e5             # N s/m
+DISPLACEMENT_MAX = 1.0e3        # m, initial displacements
+VELOCITY_MAX = 1.0e4            # m/s, initial velocities
+
 STATE_NAMES_TWO_MASS = ("y_A", "v_A", "y_R", "v_R")
 STATE_NAMES_FIXED_BODY = ("y_R", "v_R")
 OUTPUT_NAMES = ("y_A", "y_R", "v_A", "v_R", "a_A", "deflection", "F_tyre")
@@ -53,22 +63,27 @@ SPEC = UnitSpec(
     name="quarter_car",
     description="Quarter-car suspension (body and wheel masses, spring, damper, tyre spring)",
     variables=(
-        Variable("m_A", "parameter", start=_REPORT["m_A"], unit="kg", minimum=0.0,
-                 exclusive_minimum=True, description="Quarter body mass (unused with fixed_body)"),
-        Variable("m_R", "parameter", start=_REPORT["m_R"], unit="kg", minimum=0.0,
-                 exclusive_minimum=True, description="Wheel, axle and suspension mass"),
+        Variable("m_A", "parameter", start=_REPORT["m_A"], unit="kg", minimum=MASS_RANGE[0],
+                 maximum=MASS_RANGE[1], description="Quarter body mass (unused with fixed_body)"),
+        Variable("m_R", "parameter", start=_REPORT["m_R"], unit="kg", minimum=MASS_RANGE[0],
+                 maximum=MASS_RANGE[1], description="Wheel, axle and suspension mass"),
         Variable("c_A", "parameter", start=_REPORT["c_A"], unit="N/m", minimum=0.0,
-                 exclusive_minimum=True, description="Suspension spring stiffness"),
+                 exclusive_minimum=True, maximum=STIFFNESS_MAX,
+                 description="Suspension spring stiffness"),
         Variable("c_R", "parameter", start=_REPORT["c_R"], unit="N/m", minimum=0.0,
-                 exclusive_minimum=True, description="Tyre stiffness"),
+                 exclusive_minimum=True, maximum=STIFFNESS_MAX, description="Tyre stiffness"),
         Variable("d", "parameter", start=_REPORT["d"], unit="N.s/m", minimum=0.0,
-                 description="Suspension damping coefficient"),
+                 maximum=DAMPING_MAX, description="Suspension damping coefficient"),
         Variable("fixed_body", "parameter", type=BOOLEAN, start=True,
                  description="Hold the body still (y_A = 0), as the report's analysis does"),
-        Variable("y_A0", "parameter", start=0.0, unit="m", description="Initial body displacement"),
-        Variable("y_R0", "parameter", start=0.0, unit="m", description="Initial wheel displacement"),
-        Variable("v_A0", "parameter", start=0.0, unit="m/s", description="Initial body velocity"),
-        Variable("v_R0", "parameter", start=0.0, unit="m/s", description="Initial wheel velocity"),
+        Variable("y_A0", "parameter", start=0.0, unit="m", minimum=-DISPLACEMENT_MAX,
+                 maximum=DISPLACEMENT_MAX, description="Initial body displacement"),
+        Variable("y_R0", "parameter", start=0.0, unit="m", minimum=-DISPLACEMENT_MAX,
+                 maximum=DISPLACEMENT_MAX, description="Initial wheel displacement"),
+        Variable("v_A0", "parameter", start=0.0, unit="m/s", minimum=-VELOCITY_MAX,
+                 maximum=VELOCITY_MAX, description="Initial body velocity"),
+        Variable("v_R0", "parameter", start=0.0, unit="m/s", minimum=-VELOCITY_MAX,
+                 maximum=VELOCITY_MAX, description="Initial wheel velocity"),
         Variable("y_S", "input", start=0.1, unit="m",
                  description="Road height under the tyre (start 0.1 m: unconnected, a step at t = 0)"),
         Variable("dy_S", "input", start=0.0, unit="m/s",
@@ -226,11 +241,20 @@ class QuarterCarModel(UnitModel):
         phi, gamma0, gamma1 = matrices
         u, du = self.y_S, self.dy_S
         x = [xi + g0 * u + g1 * du for xi, g0, g1 in zip(matvec(phi, self.x), gamma0, gamma1)]
-        if not all(math.isfinite(v) for v in x):
-            self.message = f"state became non-finite at t = {t + h} s (road input y_S = {u} m)"
-            return False
+        if not math.isfinite(sum(x) + self.c_R * (u - x[-2])):
+            self._non_finite(x, t + h)
         self.x = x
         return True
+
+    def _non_finite(self, x: list[float], t: float) -> None:
+        """Raise naming the state or output that is not finite at time t [s]."""
+        names = state_names(self._p)
+        values = dict(zip(names, x))
+        values.update(outputs(x, self.y_S, self._p))
+        bad = [f"{name} = {value}" for name, value in values.items() if not math.isfinite(value)]
+        raise FloatingPointError(
+            f"{', '.join(bad) or 'the state'} not finite at t = {t} s (inputs y_S = {self.y_S} m, "
+            f"dy_S = {self.dy_S} m/s): keep the inputs within the range of road heights")
 
     # -- outputs --------------------------------------------------------------
     @property

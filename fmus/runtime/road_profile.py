@@ -61,15 +61,21 @@ def iso8608_components(road_class: str, n_min: float, n_max: float, count: int,
     return frequencies, amplitudes, phases
 
 
+#: Largest road height, amplitude or offset [m]: beyond, a tyre force c_R y_S leaves
+#: any physical scale (and reaches overflow for large enough values).
+HEIGHT_MAX = 1.0e3
+
 SPEC = UnitSpec(
     name="road_profile",
     description="Road height under a tyre: step, sine, bump, ISO 8608 random road or table",
     variables=(
         Variable("kind", "parameter", type=STRING, start="step", choices=KINDS,
                  description="Profile: " + ", ".join(KINDS)),
-        Variable("amplitude", "parameter", start=0.1, unit="m",
-                 description="Height of the step or bump, amplitude of the sine"),
-        Variable("offset", "parameter", start=0.0, unit="m", description="Constant added to the profile"),
+        Variable("amplitude", "parameter", start=0.1, unit="m", minimum=-HEIGHT_MAX,
+                 maximum=HEIGHT_MAX, description="Height of the step or bump, amplitude of the sine "
+                 "(also the range of a table's heights)"),
+        Variable("offset", "parameter", start=0.0, unit="m", minimum=-HEIGHT_MAX, maximum=HEIGHT_MAX,
+                 description="Constant added to the profile"),
         Variable("t_start", "parameter", start=1.0, unit="s",
                  description="Start of the step, sine or bump"),
         Variable("t_end", "parameter", start=4.0, unit="s", description="End of the step"),
@@ -109,6 +115,7 @@ class RoadProfileModel(Generator):
     """Road-profile generator; FMI variables are its attributes."""
 
     SPEC = SPEC
+    TABLE_VALUE = "amplitude"
 
     def check(self) -> list[str]:
         if self.kind == "step" and not self.t_end > self.t_start:

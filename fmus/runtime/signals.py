@@ -15,6 +15,7 @@ import math
 import sys
 
 from .model import UnitModel
+from .spec import Variable
 
 #: Relative tolerance for "t is at the breakpoint".
 TIME_TOLERANCE = 1e-12
@@ -43,7 +44,8 @@ class TableError(ValueError):
     """A table file that cannot be used; the message names the file and the fix."""
 
 
-def read_table(path: str, what: str) -> tuple[list[float], list[float]]:
+def read_table(path: str, what: str, value_variable: Variable | None = None
+               ) -> tuple[list[float], list[float]]:
     """Read a two-column CSV table (time, value) with an optional header row.
 
     Parameters
@@ -52,6 +54,9 @@ def read_table(path: str, what: str) -> tuple[list[float], list[float]]:
         File name.
     what : str
         Name of the parameter that holds the path, for messages.
+    value_variable : Variable, optional
+        The variable whose declared range every value must keep (the effort of a
+        fishing table obeys the range of the parameter ``value``).
 
     Returns
     -------
@@ -83,6 +88,12 @@ def read_table(path: str, what: str) -> tuple[list[float], list[float]]:
                 "each row needs two finite numbers: time, value"
             )
         t, v = float(row[0]), float(row[1])
+        problem = value_variable.violation(v) if value_variable is not None else None
+        if problem:
+            raise TableError(
+                f"parameter {what} = {path!r}: value {v:g} on data row {line} {problem}: "
+                f"like parameter {value_variable.name}, it must be {value_variable.allowed_range()}"
+            )
         if times and t <= times[-1]:
             raise TableError(
                 f"parameter {what} = {path!r}: time {t} on data row {line} does not increase"
@@ -132,15 +143,22 @@ class Generator(UnitModel):
     STATE = ("time",)
     #: Value of the ``kind`` parameter that reads ``table_file``.
     TABLE_KIND = "table"
+    #: The parameter whose declared range the table's values keep (None: any finite value).
+    TABLE_VALUE: str | None = None
 
     def check_table(self) -> list[str]:
         """Read the table file when the kind needs one; return the problem if it is unusable."""
         if self.kind == self.TABLE_KIND:
             try:
-                self._table = read_table(self.table_file, "table_file")
+                self._table = self.read_table()
             except TableError as error:
                 return [str(error)]
         return []
+
+    def read_table(self) -> tuple[list[float], list[float]]:
+        """The (times, values) of ``table_file``, values checked as :attr:`TABLE_VALUE`."""
+        variable = self.SPEC.variable(self.TABLE_VALUE) if self.TABLE_VALUE else None
+        return read_table(self.table_file, "table_file", variable)
 
     def reset_state(self) -> None:
         self.time = self.start_time
@@ -148,7 +166,7 @@ class Generator(UnitModel):
 
     def after_restore(self) -> None:
         if self.kind == self.TABLE_KIND and not hasattr(self, "_table"):
-            self._table = read_table(self.table_file, "table_file")
+            self._table = self.read_table()
         self._value, self._slope = self.evaluate(self.time)
         self._next = self.next_after(self.time)
 

@@ -106,30 +106,30 @@ class Variable:
         return f"a finite number {text}" if self.type == REAL and parts else (
             "a finite number" if self.type == REAL else text)
 
-    def check(self, value: object) -> str | None:
-        """Return a message if ``value`` is not allowed for this parameter, else None."""
-        unit = f" {self.unit}" if self.unit and self.unit != "1" else ""
-        problem = None
+    def violation(self, value: object) -> str | None:
+        """What is wrong with ``value`` for this variable (``'is below the allowed range'``), or None."""
         if self.type == REAL:
             if not isinstance(value, (int, float)) or isinstance(value, bool):
-                problem = "is not a number"
-            elif math.isnan(value) or math.isinf(value):
-                problem = "is not finite"
-            elif self.minimum is not None and (
+                return "is not a number"
+            if math.isnan(value) or math.isinf(value):
+                return "is not finite"
+        if self.type in (REAL, INTEGER):
+            if self.minimum is not None and (
                 value < self.minimum or (self.exclusive_minimum and value == self.minimum)
             ):
-                problem = "is below the allowed range"
-            elif self.maximum is not None and value > self.maximum:
-                problem = "is above the allowed range"
-        elif self.type == INTEGER:
-            if self.minimum is not None and value < self.minimum:
-                problem = "is below the allowed range"
-            elif self.maximum is not None and value > self.maximum:
-                problem = "is above the allowed range"
+                return "is below the allowed range"
+            if self.maximum is not None and value > self.maximum:
+                return "is above the allowed range"
         elif self.type == STRING and self.choices is not None and value not in self.choices:
-            problem = "is not a known choice"
+            return "is not a known choice"
+        return None
+
+    def check(self, value: object) -> str | None:
+        """Return a message if ``value`` is not allowed for this parameter, else None."""
+        problem = self.violation(value)
         if problem is None:
             return None
+        unit = f" {self.unit}" if self.unit and self.unit != "1" else ""
         return f"parameter {self.name} = {value!r}{unit} {problem}: it must be {self.allowed_range()}"
 
 
