@@ -143,20 +143,30 @@ def test_an_empty_system_and_duplicate_names(fmu_paths):
 
 # -- failures during a run -----------------------------------------------------------------
 
-@pytest.fixture(scope="session")
-def failing_car(fmu_paths, tmp_path_factory) -> Path:
-    """quarter_car whose fmi2DoStep logs an error and raises from t = FAIL_AT on."""
-    root = tmp_path_factory.mktemp("failing_car")
+def _patched_car(tmp_path_factory, folder: str, edits: list[tuple[str, str]]) -> Path:
+    """quarter_car built from a copy of the runtime in which each anchor (found once in
+    fmi_slave.py) is replaced by its new text."""
+    root = tmp_path_factory.mktemp(folder)
     runtime = root / "runtime"
     shutil.copytree(RUNTIME_DIR, runtime, ignore=shutil.ignore_patterns("__pycache__"))
     source = (runtime / "fmi_slave.py").read_text()
-    anchor = "        try:\n            ok = self.model.step(current_time, step_size)"
-    assert source.count(anchor) == 1
+    for anchor, new in edits:
+        assert source.count(anchor) == 1
+        source = source.replace(anchor, new)
+    (runtime / "fmi_slave.py").write_text(source)
+    return build_unit("quarter_car", root / "out", runtime_dir=runtime).path
+
+
+STEP = "        try:\n            ok = self.model.step(current_time, step_size)"
+
+
+@pytest.fixture(scope="session")
+def failing_car(fmu_paths, tmp_path_factory) -> Path:
+    """quarter_car whose fmi2DoStep logs an error and raises from t = FAIL_AT on."""
     injected = (f"        if current_time >= {FAIL_AT!r} - 1e-9:\n"
                 "            self.log(f'deliberate failure at t = {current_time!r}', Fmi2Status.error)\n"
                 "            raise RuntimeError('deliberate failure')\n")
-    (runtime / "fmi_slave.py").write_text(source.replace(anchor, injected + anchor))
-    return build_unit("quarter_car", root / "out", runtime_dir=runtime).path
+    return _patched_car(tmp_path_factory, "failing_car", [(STEP, injected + STEP)])
 
 
 def _car_on_road(car: Path, name: str = "wheel") -> System:
@@ -192,20 +202,12 @@ def test_an_fmu_failing_mid_run_raises_fmuerror_with_the_partial_result(failing_
 @pytest.fixture(scope="session")
 def failing_reads_car(fmu_paths, tmp_path_factory) -> Path:
     """quarter_car whose fmi2GetReal fails once its steps have reached t = FAIL_AT."""
-    root = tmp_path_factory.mktemp("failing_reads_car")
-    runtime = root / "runtime"
-    shutil.copytree(RUNTIME_DIR, runtime, ignore=shutil.ignore_patterns("__pycache__"))
-    source = (runtime / "fmi_slave.py").read_text()
-    step = "        try:\n            ok = self.model.step(current_time, step_size)"
     read = "    def get_real(self, vrs: list[int]) -> list[float]:\n"
-    assert source.count(step) == 1 and source.count(read) == 1
-    source = source.replace(step, "        self.reached = current_time + step_size\n" + step)
-    source = source.replace(read, read + (
-        f"        if getattr(self, 'reached', 0.0) >= {FAIL_AT!r} - 1e-9:\n"
-        "            self.log('deliberate read failure', Fmi2Status.error)\n"
-        "            raise RuntimeError('deliberate read failure')\n"))
-    (runtime / "fmi_slave.py").write_text(source)
-    return build_unit("quarter_car", root / "out", runtime_dir=runtime).path
+    failure = (f"        if getattr(self, 'reached', 0.0) >= {FAIL_AT!r} - 1e-9:\n"
+               "            self.log('deliberate read failure', Fmi2Status.error)\n"
+               "            raise RuntimeError('deliberate read failure')\n")
+    return _patched_car(tmp_path_factory, "failing_reads_car", [
+        (STEP, "        self.reached = current_time + step_size\n" + STEP), (read, read + failure)])
 
 
 @pytest.mark.parametrize("algorithm", ["jacobi", "gauss_seidel"])
