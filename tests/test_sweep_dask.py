@@ -6,11 +6,10 @@ the sweep must not lose a row.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import signal
-import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -18,47 +17,51 @@ import pandas as pd
 import pytest
 
 from orchestrate import System
-from orchestrate.sweep import BaseCase, Sweep, run_sweep
+from orchestrate.sweep import BaseCase, Sweep, SweepError, run_sweep
 
-DASK = str(Path(sys.executable).with_name("dask"))
+from dask_processes import DaskProcesses
+
+REPO = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="module")
 def dask_address(fmu_paths, tmp_path_factory):
     """Address of a `dask scheduler --port 0` with two `dask worker` processes (1 thread each)."""
-    folder = tmp_path_factory.mktemp("dask")
-    scheduler_file = folder / "scheduler.json"
-    logs = [open(folder / f"{n}.log", "w") for n in ("scheduler", "worker0", "worker1")]
-    processes = [subprocess.Popen(
-        [DASK, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
-         "--scheduler-file", str(scheduler_file)], stdout=logs[0], stderr=subprocess.STDOUT)]
+    cluster = DaskProcesses(tmp_path_factory.mktemp("dask"))
     try:
-        deadline = time.monotonic() + 30
-        while not scheduler_file.exists() or not scheduler_file.read_text().strip():
-            assert time.monotonic() < deadline, "dask scheduler did not start"
-            time.sleep(0.1)
-        time.sleep(0.2)
-        address = json.loads(scheduler_file.read_text())["address"]
-        for log in logs[1:]:
-            processes.append(subprocess.Popen(
-                [DASK, "worker", address, "--host", "127.0.0.1", "--nthreads", "1", "--nworkers", "1",
-                 "--no-dashboard", "--death-timeout", "30"], stdout=log, stderr=subprocess.STDOUT,
-                cwd=str(Path(__file__).resolve().parents[1])))
-        from distributed import Client
-
-        with Client(address, timeout="20s") as client:
-            client.wait_for_workers(2, timeout=60)
-        yield address
+        for k in range(2):
+            cluster.worker(f"worker{k}", cwd=REPO)
+        cluster.wait_for_workers(2)
+        yield cluster.address
     finally:
-        for process in reversed(processes):
-            process.terminate()
-        for process in processes:
-            try:
-                process.wait(timeout=15)
-            except subprocess.TimeoutExpired:
-                process.kill()
-        for log in logs:
-            log.close()
+        cluster.stop()
+
+
+def hidden(*folders: Path, empty: Path) -> tuple[str, ...]:
+    """Command prefix: run in a mount namespace where each folder is an empty directory."""
+    mounts = " && ".join(f"mount --bind '{empty}' '{folder}'" for folder in folders)
+    return ("unshare", "--mount", "--propagation", "private", "sh", "-c", f'{mounts} && exec "$@"', "sh")
+
+
+@pytest.fixture(scope="module")
+def isolated_address(fmu_paths, tmp_path_factory):
+    """A scheduler and one worker that sees neither the FMU files nor the `fmus` package.
+
+    The worker runs in its own mount namespace (``unshare --mount``, needs root, as in
+    CI) with an empty directory mounted over the project's ``fmus/`` folder, from a
+    working directory of its own.  If that isolation cannot be set up the test fails.
+    """
+    folder = tmp_path_factory.mktemp("isolated")
+    (folder / "empty").mkdir()
+    (folder / "cwd").mkdir()
+    cluster = DaskProcesses(folder)
+    fmu_dir = Path(fmu_paths["quarter_car"]).parent
+    try:
+        cluster.worker("no-fmus", prefix=hidden(fmu_dir, empty=folder / "empty"), cwd=folder / "cwd")
+        cluster.wait_for_workers(1, timeout=60)
+        yield cluster.address, fmu_dir
+    finally:
+        cluster.stop()
 
 
 def _sweep(paths, values="0,8000,16000,24000,32000,40000", stop_time=1.5) -> Sweep:
@@ -126,3 +129,80 @@ def test_local_cluster_default(fmu_paths, serial_table):
     expected = serial_table[serial_table["quarter_car.c_A"].isin([16000.0, 24000.0])]
     pd.testing.assert_frame_equal(outcome.table.drop(columns="run"),
                                   expected.drop(columns="run").reset_index(drop=True))
+
+
+def test_worker_without_the_fmu_files_or_fmus_package_gives_the_serial_table(
+        fmu_paths, isolated_address, serial_table, tmp_path):
+    from distributed import Client
+
+    address, fmu_dir = isolated_address
+    with Client(address, timeout="10s") as client:
+        seen = client.run(os.listdir, str(fmu_dir))
+        cwd = client.run(os.getcwd)
+    assert list(seen.values()) == [[]], "the worker must not see the FMU folder's files"
+    assert all(Path(c).name == "cwd" for c in cwd.values())
+    outcome = run_sweep(_sweep(fmu_paths), tmp_path / "out", scheduler=address, progress=False)
+    pd.testing.assert_frame_equal(outcome.table, serial_table)
+    assert outcome.lost == 0
+
+
+def test_fmus_are_sent_once_per_sweep_not_once_per_run(fmu_paths, isolated_address):
+    from distributed import Client
+
+    from orchestrate.sweep.shipping import read_fmus
+
+    address, _ = isolated_address
+    sweep = _sweep(fmu_paths)
+    shipped, blobs = read_fmus(sweep.base.system)
+    assert {s.name for s in shipped.values()} == {"road_profile.fmu", "quarter_car.fmu"}
+    sizes = {key: len(data) for key, data in blobs.items()}
+    with Client(address, timeout="10s") as client:
+        run_sweep(sweep, scheduler=client, progress=False)
+        (local,) = client.run(lambda dask_worker: dask_worker.local_directory).values()
+    # the worker keeps each FMU once in its local folder (on this machine), named by its SHA-256
+    kept = {p.parent.name: p for p in Path(local).glob("orchestrate-fmus/*/*.fmu")}
+    assert {sha: p.stat().st_size for sha, p in kept.items()} == sizes
+    for sha, path in kept.items():
+        assert hashlib.sha256(path.read_bytes()).hexdigest() == sha
+        assert path.read_bytes() == Path(fmu_paths[path.stem]).read_bytes()
+
+
+def test_worker_lacking_orchestrate_is_named_before_any_run(fmu_paths, tmp_path):
+    (tmp_path / "empty").mkdir()
+    cluster = DaskProcesses(tmp_path)
+    try:
+        cluster.worker("no-orchestrate", cwd=tmp_path / "empty",
+                       prefix=hidden(REPO / "orchestrate", empty=tmp_path / "empty"))
+        cluster.wait_for_workers(1)
+        with pytest.raises(SweepError, match=r"worker no-orchestrate \(tcp://127\.0\.0\.1:\d+, "
+                                             r".*\): cannot import orchestrate"):
+            run_sweep(_sweep(fmu_paths), tmp_path / "out", scheduler=cluster.address, progress=False)
+        assert not (tmp_path / "out").exists()
+    finally:
+        cluster.stop()
+
+
+def test_sweep_whose_workers_are_all_gone_gives_up_and_resumes(fmu_paths, serial_table, tmp_path):
+    cluster = DaskProcesses(tmp_path)
+    try:
+        worker = cluster.worker("mortal", nanny=False, cwd=REPO)
+        cluster.wait_for_workers(1)
+
+        def kill_worker(record):
+            if worker.poll() is None:
+                worker.kill()
+
+        began = time.monotonic()
+        outcome = run_sweep(_sweep(fmu_paths), tmp_path / "out", scheduler=cluster.address,
+                            progress=False, worker_timeout=2, on_record=kill_worker)
+        assert time.monotonic() - began < 60
+        assert "no worker for 2 s" in outcome.message
+        assert outcome.lost == 11 and (outcome.table["status"] == "lost").sum() == 11
+        cluster.worker("replacement", cwd=REPO)
+        cluster.wait_for_workers(1)
+        resumed = run_sweep(_sweep(fmu_paths), tmp_path / "out", scheduler=cluster.address,
+                            progress=False)
+        assert resumed.skipped == 1 and resumed.executed == 11
+        pd.testing.assert_frame_equal(resumed.table, serial_table)
+    finally:
+        cluster.stop()

@@ -41,7 +41,6 @@ from .metrics import as_metric
 from .params import (Axis, ParameterError, as_axis, check_axes, check_size, grid, grid_size,
                      random_sample)
 from .pool import process_pool
-from .shipping import ShippedFMU, local_fmu_paths, send_fmus
 from .worker_check import check_workers
 from .store import SweepError, SweepStore, clean_value
 
@@ -353,15 +352,6 @@ def _serial(job: Job, runs: list[Run], interrupts: Interrupts):
         yield execute_run(job, run)
 
 
-def execute_shipped(job: Job, run: Run, shipped: dict[str, ShippedFMU], blobs: dict[str, bytes]) -> dict:
-    """:func:`execute_run` on a worker, from the FMU files sent with the sweep."""
-    try:
-        paths = local_fmu_paths(shipped, blobs)
-    except (OSError, SweepError) as error:
-        return lost_record(run, job, f"{type(error).__name__}: {error}")
-    return execute_run(job, run, paths)
-
-
 def check_address(scheduler: str, timeout: float = 5.0) -> None:
     """Refuse a malformed scheduler address, or a TCP one nothing listens on (SweepError).
 
@@ -467,8 +457,10 @@ def _dask(job: Job, runs: list[Run], client, interrupts: Interrupts, worker_time
     """
     from distributed import as_completed
 
-    shipped, blobs, _ = send_fmus(client, job.base.system)
-    remote_job = client.scatter(job, broadcast=False, hash=False)
+    from .payload import SweepPayload, execute_shipped
+
+    payload = SweepPayload(job, job.base.system, f"orchestrate-sweep-{os.urandom(8).hex()}")
+    client.register_plugin(payload, name=payload.name)
     limit = in_flight or in_flight_limit(client)
     queue = iter(runs)
     futures: dict = {}
@@ -477,7 +469,7 @@ def _dask(job: Job, runs: list[Run], client, interrupts: Interrupts, worker_time
     def submit_next() -> None:
         run = next(queue, None)
         if run is not None:
-            future = client.submit(execute_shipped, remote_job, run, shipped, blobs, pure=False,
+            future = client.submit(execute_shipped, payload.name, run, pure=False,
                                    key=f"sweep-run-{run.index}-{os.urandom(4).hex()}")
             futures[future] = run
             completed.add(future)
@@ -519,6 +511,10 @@ def _dask(job: Job, runs: list[Run], client, interrupts: Interrupts, worker_time
     finally:
         for future in futures:
             future.cancel()
+        try:
+            client.unregister_worker_plugin(payload.name)
+        except Exception:  # workers gone or the scheduler unreachable: nothing left to free
+            pass
 
 
 @dataclass

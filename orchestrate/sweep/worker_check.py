@@ -15,9 +15,9 @@ DISTRIBUTIONS = ("fmu-course", "fmpy")
 
 
 def worker_environment() -> dict:
-    """This interpreter: its version, executable, and the versions of :data:`DISTRIBUTIONS`."""
+    """This interpreter: version, executable, versions of :data:`DISTRIBUTIONS`, import error."""
+    import importlib
     import importlib.metadata
-    import importlib.util
     import platform
     import sys as system
 
@@ -28,18 +28,19 @@ def worker_environment() -> dict:
         except importlib.metadata.PackageNotFoundError:
             versions[name] = None
     try:
-        importable = importlib.util.find_spec("orchestrate") is not None
-    except (ImportError, ValueError):
-        importable = False
+        importlib.import_module("orchestrate.sweep.engine")
+        missing = ""
+    except Exception as error:  # whatever keeps the runs from starting
+        missing = f"{type(error).__name__}: {error}"
     return {"python": ".".join(platform.python_version_tuple()[:2]), "executable": system.executable,
-            "versions": versions, "orchestrate": importable}
+            "versions": versions, "import_error": missing}
 
 
 def environment_problems(mine: dict, theirs: dict) -> list[str]:
     """What a worker's environment ``theirs`` lacks against the client's ``mine``."""
     problems = []
-    if not theirs["orchestrate"]:
-        problems.append("cannot import orchestrate")
+    if theirs["import_error"]:
+        problems.append(f"cannot import orchestrate ({theirs['import_error']})")
     if theirs["python"] != mine["python"]:
         problems.append(f"runs Python {theirs['python']}, the client {mine['python']}")
     for name in DISTRIBUTIONS:
