@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 
 import numpy as np
 import pandas as pd
@@ -234,3 +235,16 @@ def test_sweep_of_an_ssp_file_resumes_across_loads(fmu_paths, tmp_path):
     direct = run_sweep(Sweep(base, ["quarter_car.d=800,1600"], METRICS), scheduler="serial",
                        progress=False)
     pd.testing.assert_frame_equal(first.table, direct.table)
+
+
+def test_progress_bar_shows_runs_per_second_and_time_left(capsys):
+    from orchestrate.sweep.engine import _progress_bar
+
+    bar = _progress_bar(10, True)
+    for _ in range(4):
+        bar.update(1)
+    bar.refresh()
+    text = capsys.readouterr().err
+    bar.close()
+    assert "4/10" in text and "run/s" in text
+    assert re.search(r"\[\d\d:\d\d<\d\d:\d\d", text)  # elapsed<left

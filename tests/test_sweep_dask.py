@@ -206,3 +206,23 @@ def test_sweep_whose_workers_are_all_gone_gives_up_and_resumes(fmu_paths, serial
         pd.testing.assert_frame_equal(resumed.table, serial_table)
     finally:
         cluster.stop()
+
+
+def test_runs_are_submitted_in_bounded_batches(fmu_paths, dask_address, serial_table, monkeypatch):
+    from distributed import Client
+
+    from orchestrate.sweep import engine
+
+    monkeypatch.setattr(engine, "in_flight_limit", lambda client: 3)
+    with Client(dask_address, timeout="10s") as client:
+        in_flight = []
+
+        def count_tasks(record):
+            in_flight.append(client.run_on_scheduler(lambda dask_scheduler: sum(
+                1 for key in dask_scheduler.tasks if str(key).startswith("sweep-run-"))))
+
+        outcome = run_sweep(_sweep(fmu_paths), scheduler=client, progress=False,
+                            on_record=count_tasks)
+    # 3 submitted, plus at most a release or two still on its way to the scheduler; not 12
+    assert len(in_flight) == 12 and max(in_flight) <= 5
+    pd.testing.assert_frame_equal(outcome.table, serial_table)

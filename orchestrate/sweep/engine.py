@@ -464,7 +464,9 @@ def _dask(job: Job, runs: list[Run], client, interrupts: Interrupts, worker_time
     limit = in_flight or in_flight_limit(client)
     queue = iter(runs)
     futures: dict = {}
-    completed = as_completed(loop=client.loop)
+    # results are gathered in the background: a gather that waits on a dead worker must not
+    # block the loop that notices the cluster has no worker left
+    completed = as_completed(loop=client.loop, with_results=True, raise_errors=False)
 
     def submit_next() -> None:
         run = next(queue, None)
@@ -490,16 +492,12 @@ def _dask(job: Job, runs: list[Run], client, interrupts: Interrupts, worker_time
                     break
                 time.sleep(0.02)
                 continue
-            for future in batch:
+            for future, outcome in batch:
                 run = futures.pop(future)
-                if future.status == "finished":
-                    yield future.result()
-                else:
-                    try:
-                        error = future.exception()
-                    except Exception as raised:  # cancelled
-                        error = raised
-                    yield lost_record(run, job, f"{type(error).__name__}: {error}")
+                if isinstance(outcome, dict):
+                    yield outcome
+                else:  # the task's exception (its worker died, or it was cancelled)
+                    yield lost_record(run, job, f"{type(outcome).__name__}: {outcome}")
                 future.release()
                 submit_next()
         if futures:
