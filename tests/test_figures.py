@@ -12,8 +12,9 @@ import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from orchestrate.analysis import analyze_predator_prey
+from orchestrate.analysis import analyze_predator_prey, analyze_quarter_car
 from orchestrate.analysis.predator_prey_figures import fishing_runs_figure, phase_portrait_figure
+from orchestrate.analysis.quarter_car_figures import bode_plot
 from orchestrate.scenarios import run_scenario
 from orchestrate.scenarios.predator_prey import grid_figure, phase_plane_figure
 from orchestrate.scenarios.quarter_car import sine_figure
@@ -129,6 +130,11 @@ def test_fishing_runs_give_each_schedule_its_own_panel():
         before = np.asarray(t) < 100.0
         assert np.ptp(np.asarray(x1)[before]) < 1e-6
     assert covered_points(figure) == []
+
+
+@pytest.mark.parametrize("set_name", ["report", "passenger_car"])
+def test_bode_legends_cover_no_curve(set_name):
+    assert covered_points(bode_plot(analyze_quarter_car(set_name))) == []
 
 
 def test_covered_points_finds_a_legend_on_a_curve():

@@ -5,10 +5,12 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from matplotlib.figure import Figure
 
 from . import formatting as fmt
 from .quarter_car import QuarterCarAnalysis, frequency_response
 from .quarter_car_report import OMEGA, REPORT_ROAD, road_response
+from ..plotting import legend_outside
 from .style import COLORS, new_figure, save
 
 LABELS = {"y_R": "tyre path y_R", "y_A": "body y_A", "a_A": "body acceleration a_A"}
@@ -45,6 +47,11 @@ def step_figure(a: QuarterCarAnalysis, directory: Path, prefix: str) -> str:
 
 def bode_figure(a: QuarterCarAnalysis, directory: Path, prefix: str) -> str:
     """Bode plot of y_S -> y_R, y_A (dimensionless) and a_A, with the natural frequencies."""
+    return save(bode_plot(a), directory, f"{prefix}_bode.png")
+
+
+def bode_plot(a: QuarterCarAnalysis) -> Figure:
+    """The figure of :func:`bode_figure`."""
     f_hz = OMEGA / (2 * np.pi)
     live = [out for out, tr in a.transfers.items() if not tr.identically_zero]
     has_acc = "a_A" in live
@@ -74,10 +81,10 @@ def bode_figure(a: QuarterCarAnalysis, directory: Path, prefix: str) -> str:
                             xycoords=("data", "axes fraction"), rotation=90, fontsize=8,
                             ha="right", va="bottom", color="0.3")
     for ax in axes[:, 0]:
-        ax.legend(loc="lower left")
+        legend_outside(ax)
     note = "" if len(live) == len(a.transfers) else "  (body outputs identically zero)"
     figure.suptitle(f"Quarter car ({a.set_name}): frequency response from the road height{note}")
-    return save(figure, directory, f"{prefix}_bode.png")
+    return figure
 
 
 def pole_figure(a: QuarterCarAnalysis, directory: Path, prefix: str) -> str:
