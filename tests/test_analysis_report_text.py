@@ -46,6 +46,30 @@ def test_fishing_report_prints_the_period_of_the_shifted_focus(set_name):
     assert f"Without fishing: 2π/sqrt((a1 - c1) c2) = {fmt.number(unforced, 6)} months" in text
 
 
+@pytest.mark.parametrize("u", [0.0, 1.0])
+def test_period_with_a_carrying_capacity_is_the_focus_period_not_the_formula(u):
+    a = analyze_predator_prey("report_text", {"K": 10.0}, fishing=u)
+    p = a.parameters
+    x1 = p["c2"] / p["b2"]
+    x2 = (p["a1"] * (1 - x1 / p["K"]) - p["c1"]) / p["b1"]
+    jacobian = np.array([[p["a1"] * (1 - 2 * x1 / p["K"]) - p["c1"] - p["b1"] * x2, -p["b1"] * x1],
+                         [p["b2"] * x2, p["b2"] * x1 - p["c2"]]])
+    lam = np.linalg.eigvals(jacobian)
+    period = 2 * math.pi / float(np.max(np.abs(lam.imag)))
+    text = predator_prey_report.markdown(a, predator_prey_report.build(a))
+    assert f"2π/|Im λ| = {fmt.number(period, 6)} months" in text
+    assert "sqrt((a1 - c1) c2) =" not in text  # that formula holds only without K
+    if u > 0:  # the shifted point, from the equations with K typed in here
+        def f(x):
+            return [p["a1"] * x[0] * (1 - x[0] / p["K"]) - p["b1"] * x[0] * x[1] - p["c1"] * x[0]
+                    - p["v1"] * u, p["b2"] * x[0] * x[1] - p["c2"] * x[1] - p["v2"] * u]
+        y1, y2 = fsolve(f, [x1, x2], xtol=1e-12)
+        shifted = np.array([[p["a1"] * (1 - 2 * y1 / p["K"]) - p["c1"] - p["b1"] * y2, -p["b1"] * y1],
+                            [p["b2"] * y2, p["b2"] * y1 - p["c2"]]])
+        growth = float(np.linalg.eigvals(shifted).real.max())
+        assert f"their amplitude {'grows' if growth > 0 else 'decays'}" in text
+
+
 def test_unforced_report_prints_the_centre_period():
     p = analyze_predator_prey("report_text").parameters
     period = 2 * math.pi / math.sqrt((p["a1"] - p["c1"]) * p["c2"])

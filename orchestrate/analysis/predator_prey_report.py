@@ -98,7 +98,7 @@ def build(a: PredatorPreyAnalysis, point: str | None = None) -> dict:
     periods = {"small_oscillation": a.small_oscillation_period}
     if a.fishing > 0.0 and a.small_oscillation_period is not None:
         periods["with_fishing"] = a.equilibrium("coexistence").small_oscillation_period
-    if a.small_oscillation_period is not None:
+    if a.small_oscillation_period is not None and not p.get("K", 0.0) > 0.0:
         periods["formula"] = "2 pi / sqrt((a1 - c1) c2)"
         periods["formula_value"] = 2 * math.pi / math.sqrt((p["a1"] - p["c1"]) * p["c2"])
     if a.has_first_integral and a.small_oscillation_period is not None and min(x0) > 0:
@@ -133,14 +133,20 @@ def _eig(values) -> str:
 
 def _period_lines(a: PredatorPreyAnalysis, per: dict) -> list[str]:
     """The small-oscillation period: about the shifted point with fishing, else the centre's."""
-    unforced = (f"2π/sqrt((a1 - c1) c2) = {fmt.number(per['formula_value'], 6)} months")
+    unforced = (f"2π/sqrt((a1 - c1) c2) = {fmt.number(per['formula_value'], 6)} months"
+                if "formula_value" in per else  # the formula holds without a carrying capacity
+                f"2π/|Im λ| = {fmt.number(per['small_oscillation'], 6)} months")
     if per.get("with_fishing") is None:
+        formula = f" ({unforced})" if "formula_value" in per else ""
         return [f"Small oscillations about the coexistence point: 2π/|Im λ| = "
-                f"{fmt.number(per['small_oscillation'], 6)} months ({unforced}).", ""]
-    omega = abs(a.equilibrium("coexistence").eigenvalues[0].imag)
+                f"{fmt.number(per['small_oscillation'], 6)} months{formula}.", ""]
+    shifted = a.equilibrium("coexistence")
+    omega = abs(shifted.eigenvalues[0].imag)
+    trend = ("grows (see below)" if shifted.growth_rate > 0.0 else
+             "decays" if shifted.growth_rate < 0.0 else "stays")
     return [f"Small oscillations about the shifted coexistence point (u = {fmt.number(a.fishing)}): "
             f"2π/|Im λ| = {fmt.number(per['with_fishing'], 6)} months (|Im λ| = "
-            f"{fmt.number(omega, 5)} 1/month); their amplitude grows (see below).  Without "
+            f"{fmt.number(omega, 5)} 1/month); their amplitude {trend}.  Without "
             f"fishing: {unforced}.", ""]
 
 
