@@ -68,6 +68,8 @@ def test_period_with_a_carrying_capacity_is_the_focus_period_not_the_formula(u):
                             [p["b2"] * y2, p["b2"] * y1 - p["c2"]]])
         growth = float(np.linalg.eigvals(shifted).real.max())
         assert f"their amplitude {'grows' if growth > 0 else 'decays'}" in text
+        assert growth < 0 and "the center becomes" not in text
+        assert f"{fmt.number(np.trace(shifted))} 1/month" in text and ": a stable focus." in text
 
 
 def test_unforced_report_prints_the_centre_period():

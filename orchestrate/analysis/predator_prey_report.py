@@ -60,7 +60,8 @@ def _fishing_data(a: PredatorPreyAnalysis) -> dict:
                                                        float(run.x[1, late].max())]})
     growth = co.growth_rate
     return {"effort": u, "coexistence": co.point, "classification": co.classification,
-            "trace": co.trace, "trace_formula": fishing_trace(co.point, a.parameters, u),
+            "trace": co.trace, "determinant": co.determinant,
+            "trace_formula": fishing_trace(co.point, a.parameters, u),
             "growth_rate": growth,
             "e_folding_time": (1.0 / growth) if growth > 0 else None,
             "report_experiments": runs}
@@ -129,6 +130,28 @@ def _point(x) -> str:
 
 def _eig(values) -> str:
     return ", ".join(fmt.complex_number(complex(v["re"], v["im"])) for v in values)
+
+
+def _with_article(kind: str) -> str:
+    """``a saddle``, ``an unstable focus``."""
+    return f"{'an' if kind[0] in 'aeiou' else 'a'} {kind}"
+
+
+def _shift_lines(a: PredatorPreyAnalysis, f: dict) -> list[str]:
+    """Where fishing moves the coexistence point and what it becomes there."""
+    p, u = a.parameters, a.fishing
+    moved = f"With u = {fmt.number(u)} the coexistence point moves to {_point(f['coexistence'])}."
+    kind = _with_article(f["classification"])
+    if p.get("K", 0.0) > 0.0:
+        before = _with_article(a.equilibrium("coexistence", forced=False).classification)
+        return [f"{moved} Its Jacobian has trace {fmt.number(f['trace'])} 1/month and "
+                f"determinant {fmt.number(f['determinant'])} 1/month^2: {kind}.  With "
+                f"the carrying capacity K = {fmt.number(p['K'])} the unforced point is already "
+                f"{before}, not a center, and the trace is not v1 u/x1* + v2 u/x2*.", ""]
+    return [f"{moved} There f = 0 gives J11 = v1 u/x1* and J22 = v2 u/x2*, so the trace is "
+            f"v1 u/x1* + v2 u/x2* = {fmt.number(f['trace_formula'])} 1/month "
+            f"(finite differences: {fmt.number(f['trace'])}) while the determinant stays "
+            f"positive: the center becomes {kind}.", ""]
 
 
 def _period_lines(a: PredatorPreyAnalysis, per: dict) -> list[str]:
@@ -204,12 +227,7 @@ def markdown(a: PredatorPreyAnalysis, data: dict, figures: list[str] = ()) -> st
                       "V = V(x0) on the lines x2 = x2* and x1 = x1*, where x1 and x2 turn).", ""]
     if "fishing" in data:
         f = data["fishing"]
-        lines += ["## Fishing: why the balance is lost", "",
-                  f"With u = {fmt.number(u)} the coexistence point moves to {_point(f['coexistence'])}. "
-                  f"There f = 0 gives J11 = v1 u/x1* and J22 = v2 u/x2*, so the trace is "
-                  f"v1 u/x1* + v2 u/x2* = {fmt.number(f['trace_formula'])} 1/month "
-                  f"(finite differences: {fmt.number(f['trace'])}) while the determinant stays "
-                  f"positive: the center becomes an {f['classification']}.", ""]
+        lines += ["## Fishing: why the balance is lost", ""] + _shift_lines(a, f)
         if f["e_folding_time"] is not None:
             lines += [f"Small deviations grow like exp({fmt.number(f['growth_rate'])} t): they "
                       f"e-fold every {fmt.number(f['e_folding_time'])} months.  Equivalently V, "
