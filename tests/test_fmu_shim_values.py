@@ -187,6 +187,9 @@ def test_calls_outside_the_stepping_mode_go_to_python(fmu_paths):
     assert unit.entries() == before  # both served
     unit.set_real("a1", 1.5)  # a parameter: Python says whether it may change now
     assert unit.entries() > before
+    before = unit.entries()
+    assert unit.real("u") == 0.5 and unit.real("a1") == 1.5  # inputs and parameters served
+    assert unit.entries() == before
     unit.fmu.terminate()
     before = unit.entries()
     unit.set_real("u", 0.0)

@@ -25,7 +25,7 @@ from pathlib import Path
 from .model import UnitModel
 from .spec import BOOLEAN, INTEGER, REAL, Variable
 
-ROLE_OUTPUT, ROLE_INPUT, ROLE_FEEDTHROUGH, ROLE_AFFINE = 1, 2, 3, 4
+ROLE_OUTPUT, ROLE_INPUT, ROLE_FEEDTHROUGH, ROLE_AFFINE, ROLE_PARAMETER = 1, 2, 3, 4, 5
 _TYPE_CODES = {REAL: 0, INTEGER: 1, BOOLEAN: 2}
 
 
@@ -65,6 +65,8 @@ def kind(variable: Variable, affine: bool = False) -> int:
             role = ROLE_AFFINE if affine and variable.type == REAL else ROLE_FEEDTHROUGH
     elif variable.causality == "input":
         role = ROLE_INPUT
+    elif variable.causality == "parameter":
+        role = ROLE_PARAMETER
     else:
         return 0
     return role | _TYPE_CODES[variable.type] << 3
@@ -141,7 +143,7 @@ class SharedValues:
         published = [(vr, v) for vr, v in enumerate(variables) if kind(v) and v.name not in affine]
         #: (struct, byte offset, count) per run of Real value references, getter, (vr,
         #: is Boolean) of the others: for the outputs alone (after a step, which
-        #: changes no input) and for outputs and inputs.
+        #: changes no input or parameter) and for every variable.
         self._plans = {everything: self._plan([(vr, v) for vr, v in published
                                                if everything or v.causality == "output"])
                        for everything in (False, True)}
@@ -156,11 +158,12 @@ class SharedValues:
         return (real_runs, _getter([name for _, name in reals]),
                 [(vr, v.type == BOOLEAN) for vr, v in integers], _getter([v.name for _, v in integers]))
 
-    def publish(self, inputs: bool = True) -> None:
+    def publish(self, everything: bool = True) -> None:
         """Write every output's current value and the affine outputs' forms into the
-        buffer, and the inputs' values unless ``inputs`` is false (after a step)."""
+        buffer, and the inputs' and parameters' values unless ``everything`` is false
+        (after a step)."""
         model = self._model
-        real_runs, real_values, integer_vrs, integer_values = self._plans[inputs]
+        real_runs, real_values, integer_vrs, integer_values = self._plans[everything]
         if self._affine:
             base, gain, reference = self._affine_form
             forms = model.affine_outputs()

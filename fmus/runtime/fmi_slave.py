@@ -200,7 +200,7 @@ class UnitSlave(Fmi2Slave):
             return self._step(current_time, step_size)
         shared.take_inputs(self._setters)
         ok = self._step(current_time, step_size)
-        shared.publish(inputs=False)  # a step changes no input
+        shared.publish(everything=False)  # a step changes no input or parameter
         if not ok:
             shared.stop_inputs()
         return ok

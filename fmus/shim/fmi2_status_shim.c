@@ -82,7 +82,8 @@ typedef struct {
 
 /* -- values in C ----------------------------------------------------------------
  * The buffer one instance shares with its Python object (fmus/runtime/exchange.py
- * reads the same layout).  ``kind[vr]`` says what C may do with a value reference:
+ * reads the same layout).  ``kind[vr]`` says what C may do with a value reference
+ * (gets of outputs, inputs and parameters are served, sets only of inputs):
  * a role (low three bits) and a type (next two bits).  An output that depends
  * directly on an input is either left to Python while that input is pending
  * (ROLE_FEEDTHROUGH) or, where the unit publishes it as an affine function of
@@ -93,7 +94,8 @@ typedef struct {
  * may be set.  C clears both flags on every call that changes the mode (set-up,
  * reset, terminate, a failed step), so those calls and everything after them go
  * to Python until it raises them again. */
-enum { ROLE_PYTHON = 0, ROLE_OUTPUT = 1, ROLE_INPUT = 2, ROLE_FEEDTHROUGH = 3, ROLE_AFFINE = 4 };
+enum { ROLE_PYTHON = 0, ROLE_OUTPUT = 1, ROLE_INPUT = 2, ROLE_FEEDTHROUGH = 3, ROLE_AFFINE = 4,
+       ROLE_PARAMETER = 5 };
 enum { TYPE_REAL = 0, TYPE_INTEGER = 1, TYPE_BOOLEAN = 2 };
 #define KIND(role, type) ((unsigned char)((role) | ((type) << 3)))
 
@@ -284,6 +286,9 @@ static int all_in_role(const Shared *s, const fmi2ValueReference vr[], size_t n,
         if (kind == KIND(role, type)) continue;
         if (role == ROLE_OUTPUT && kind == KIND(ROLE_FEEDTHROUGH, type) && !s->pending) continue;
         if (role == ROLE_OUTPUT && kind == KIND(ROLE_AFFINE, type) && type == TYPE_REAL) continue;
+        /* the published parameters, and the inputs as last set (here or in Python) */
+        if (role == ROLE_OUTPUT && (kind == KIND(ROLE_PARAMETER, type) || kind == KIND(ROLE_INPUT, type)))
+            continue;
         return 0;
     }
     return 1;
