@@ -120,10 +120,11 @@ def test_state_space_agrees_with_numerical_linearization():
 
 
 positive = st.floats(min_value=1.0, max_value=1e6, allow_nan=False)
+mass = st.floats(min_value=qc.MASS_RANGE[0], max_value=qc.MASS_RANGE[1], allow_nan=False)
 
 
 @settings(max_examples=40, deadline=None)
-@given(mA=positive, mR=positive, cA=positive, cR=positive, d=st.floats(0.0, 1e5))
+@given(mA=mass, mR=mass, cA=positive, cR=positive, d=st.floats(0.0, 1e5))
 def test_poles_are_roots_of_hand_polynomial_and_stable(mA, mR, cA, cR, d):
     a = analyze_quarter_car("passenger_car", {"m_A": mA, "m_R": mR, "c_A": cA, "c_R": cR, "d": d})
     k = mA * mR
@@ -133,7 +134,7 @@ def test_poles_are_roots_of_hand_polynomial_and_stable(mA, mR, cA, cR, d):
     if d > 1e-3:  # any positive damping gives an asymptotically stable car
         # Hurwitz test on the hand-written polynomial s^4 + a1 s^3 + a2 s^2 + a3 s + a4,
         # in exact rational arithmetic, unlike eigenvalues of an ill-conditioned A
-        # (mass ratios up to 1e6).
+        # (mass ratios up to 1e4).
         from fractions import Fraction
 
         fm_A, fm_R, fc_A, fc_R, fd = (Fraction(v) for v in (mA, mR, cA, cR, d))

@@ -177,8 +177,8 @@ def _malformed(tmp_path: Path) -> str:
 
 #: (unit, parameters, words the error message must contain)
 BAD_PARAMETERS = [
-    ("quarter_car", {"m_R": -60.0}, ["m_R", "-60", "> 0"]),
-    ("quarter_car", {"m_A": 0.0, "fixed_body": False}, ["m_A", "> 0"]),
+    ("quarter_car", {"m_R": -60.0}, ["m_R", "-60", ">= 1 kg"]),
+    ("quarter_car", {"m_A": 0.0, "fixed_body": False}, ["m_A", ">= 1 kg"]),
     ("quarter_car", {"c_R": 0.0}, ["c_R", "> 0"]),
     ("quarter_car", {"c_A": float("nan")}, ["c_A", "nan", "finite"]),
     ("quarter_car", {"d": -1.0}, ["parameter d ", ">= 0"]),

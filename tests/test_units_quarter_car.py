@@ -251,17 +251,16 @@ def test_fmpy_simulate_defaults_is_meaningful(fmu_paths, tmp_path):
     assert data["y_R"][-1] == pytest.approx(0.1 * 20000 / 22000, abs=1e-9)
 
 
-def test_nan_road_input_ends_the_run_the_fmi_way(open_unit):
-    """A NaN input: doStep returns fmi2Discard with terminated, a message, the last good state."""
+def test_nan_road_input_is_an_error_naming_what_is_not_finite(open_unit):
+    """A NaN input: doStep returns fmi2Error naming the variables, and keeps the last good state."""
     car = open_unit("quarter_car")
     car.initialize()
     car.set(y_S=0.05)
     assert car.step(0.0, 0.01) == 0
     good = car.outputs()
     car.set(y_S=float("nan"))
-    assert car.step(0.01, 0.01) == 2  # fmi2Discard
-    assert car.terminated()
-    assert any("non-finite" in m and "y_S" in m for m in car.messages_with("discard"))
+    assert car.step(0.01, 0.01) == 3  # fmi2Error
+    assert any("y_R = nan" in m and "y_S = nan" in m for m in car.messages_with("error"))
     kept = car.get("y_R", "v_R")
     assert kept == {"y_R": good["y_R"], "v_R": good["v_R"]}
     assert all(math.isfinite(v) for v in kept.values())
