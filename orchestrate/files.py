@@ -3,8 +3,8 @@
 A file is written under a temporary name beside its target,
 ``.NAME.PID.TOKEN.partial.SUFFIX``, and moved onto the target only when complete.
 The temporary file is created with the permissions the umask allows (as any
-file the user creates), and the process id in its name lets a later writer of
-the same target remove what a killed run left behind.
+file the user creates), and the process id in its name lets a later writer in
+the same folder remove what a killed run left behind.
 """
 
 from __future__ import annotations
@@ -13,7 +13,9 @@ import argparse
 import contextlib
 import errno
 import os
+import re
 import secrets
+import time
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -48,59 +50,63 @@ def _pid_alive(pid: int) -> bool:
     return True
 
 
-def _partial_prefix(path: Path) -> str:
-    return f".{path.name}."
+#: A temporary file of this module: .NAME.PID.TOKEN.partial.SUFFIX, or (older versions,
+#: no process id) .NAME.XXXXXXXX.partial.SUFFIX.
+_PARTIAL = re.compile(r"^\.(?P<name>.+?)\.(?:(?P<pid>\d+)\.[0-9a-f]{8}|[A-Za-z0-9_]{8})"
+                      r"\.partial(?P<suffix>.*)$")
+_CLEANED: set[str] = set()
 
 
-def _partial_suffix(path: Path) -> str:
-    return ".partial" + path.suffix
-
-
-def remove_stale_partials(path: str | Path, now: float | None = None) -> list[Path]:
-    """Remove temporary files of ``path`` left by writers that no longer run.
+def remove_stale_partials(folder: str | Path, now: float | None = None) -> list[Path]:
+    """Remove the temporary files in ``folder`` left by writers that no longer run.
 
     A temporary file names its writer's process id; it is stale when that
     process is gone.  One whose name holds no process id (an older version's)
-    is stale after :data:`STALE_AFTER` seconds.  Files of running writers are kept.
+    is stale after :data:`STALE_AFTER` seconds.  Files of running writers, and
+    files not named as this module names them, are kept.
 
     Returns
     -------
     list of Path
         The files removed.
     """
-    import time
-
-    path = Path(path)
-    prefix, suffix = _partial_prefix(path), _partial_suffix(path)
     now = time.time() if now is None else now
     removed = []
     try:
-        candidates = list(path.parent.iterdir())
+        entries = list(os.scandir(folder))
     except OSError:
         return removed
-    for candidate in candidates:
-        name = candidate.name
-        if not (name.startswith(prefix) and name.endswith(suffix)):
+    for entry in entries:
+        match = _PARTIAL.match(entry.name)
+        if match is None or Path(match["name"]).suffix != match["suffix"]:
             continue
-        middle = name[len(prefix):len(name) - len(suffix)].split(".")
         try:
-            if len(middle) == 2 and middle[0].isdigit():
-                stale = not _pid_alive(int(middle[0]))
+            if not entry.is_file(follow_symlinks=False):
+                continue
+            if match["pid"] is not None:
+                stale = not _pid_alive(int(match["pid"]))
             else:
-                stale = now - candidate.lstat().st_mtime > STALE_AFTER
-            if stale and candidate.is_file() and not candidate.is_symlink():
-                candidate.unlink()
-                removed.append(candidate)
+                stale = now - entry.stat(follow_symlinks=False).st_mtime > STALE_AFTER
+            if stale:
+                os.unlink(entry.path)
+                removed.append(Path(entry.path))
         except OSError:
             continue  # removed by someone else meanwhile, or not ours to remove
     return removed
 
 
+def _clean_once(folder: Path) -> None:
+    """Remove stale temporary files of ``folder`` at the first write there of this process."""
+    key = f"{os.getpid()}:{folder.resolve()}"
+    if key not in _CLEANED:
+        _CLEANED.add(key)
+        remove_stale_partials(folder)
+
+
 def _create_partial(path: Path) -> Path:
     """Create an empty, new temporary file beside ``path`` (mode 0666 less the umask)."""
     while True:
-        tmp = path.parent / (f"{_partial_prefix(path)}{os.getpid()}.{secrets.token_hex(4)}"
-                             f"{_partial_suffix(path)}")
+        tmp = path.parent / f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}.partial{path.suffix}"
         try:
             os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
         except FileExistsError:
@@ -112,8 +118,8 @@ def _create_partial(path: Path) -> Path:
 def atomic_path(path: str | Path) -> Iterator[Path]:
     """Yield a temporary path next to ``path``; move it onto ``path`` only on success.
 
-    Stale temporary files of ``path`` (see :func:`remove_stale_partials`) are
-    removed first.  An OSError raised while writing that names no file (a full
+    At the first write into a folder, this process removes the stale temporary
+    files there (see :func:`remove_stale_partials`).  An OSError raised while writing that names no file (a full
     disk, a file-size limit) is raised again naming ``path``.
 
     Examples
@@ -123,7 +129,7 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    remove_stale_partials(path)
+    _clean_once(path.parent)
     tmp = _create_partial(path)
     try:
         try:
