@@ -100,3 +100,13 @@ def test_deferred_interrupt_is_raised_at_the_check_and_at_the_end():
             steps.append("block ends")
     assert steps[-1] == "block ends"
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_interrupted_dask_sweep_exits_130_without_worker_tracebacks(tmp_path):
+    argv = [*SWEEP[:-2], "--workers", "2", "--progress", "-o", str(tmp_path / "out")]
+    argv[3] = "quarter_car.d=1000:3000:60"  # long enough to be running when interrupted
+    trial = _interrupt(argv, 1.0)
+    assert trial.returncode == 130, trial.stderr[-2000:]
+    assert "interrupted; finished runs are kept" in trial.stderr
+    assert "Traceback" not in trial.stderr and "KeyboardInterrupt" not in trial.stderr
+    assert all(row["status"] == "completed" for row in _finished_rows(tmp_path / "out"))

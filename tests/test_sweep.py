@@ -6,6 +6,7 @@ import argparse
 import json
 import math
 import re
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -248,3 +249,21 @@ def test_progress_bar_shows_runs_per_second_and_time_left(capsys):
     bar.close()
     assert "4/10" in text and "run/s" in text
     assert re.search(r"\[\d\d:\d\d<\d\d:\d\d", text)  # elapsed<left
+
+
+def test_shipped_fmu_bytes_are_checked_against_their_sha256(fmu_paths, tmp_path):
+    import hashlib
+
+    from orchestrate.sweep.shipping import read_fmus, store_fmus
+
+    shipped, blobs = read_fmus(quarter_car_case(fmu_paths).system)
+    paths = store_fmus(shipped, blobs, tmp_path / "kept")
+    for name in ("road_profile", "quarter_car"):
+        data = Path(fmu_paths[name]).read_bytes()
+        assert paths[name].read_bytes() == data
+        assert paths[name].parent.name == hashlib.sha256(data).hexdigest()
+    sha = shipped["quarter_car"].sha256
+    damaged = {**blobs, sha: blobs[sha][:-1] + b"x"}
+    with pytest.raises(SweepError, match="FMU quarter_car.fmu arrived damaged"):
+        store_fmus(shipped, damaged, tmp_path / "other")
+    assert not (tmp_path / "other" / sha).exists()  # nothing half-written

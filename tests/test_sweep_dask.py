@@ -226,3 +226,20 @@ def test_runs_are_submitted_in_bounded_batches(fmu_paths, dask_address, serial_t
     # 3 submitted, plus at most a release or two still on its way to the scheduler; not 12
     assert len(in_flight) == 12 and max(in_flight) <= 5
     pd.testing.assert_frame_equal(outcome.table, serial_table)
+
+
+def test_ssp_sweep_on_a_worker_without_the_fmu_files(fmu_paths, isolated_address, tmp_path):
+    from orchestrate import ssp
+
+    address, _ = isolated_address
+    base = _sweep(fmu_paths).base
+    package = ssp.export_ssp(base.system, tmp_path / "car.ssp", stop_time=0.3, step_size=0.001)
+
+    def sweep() -> Sweep:
+        return Sweep(BaseCase.from_ssp(package), ["quarter_car.d=800,1600,3200"],
+                     ["rms:quarter_car.a_A", "max:quarter_car.deflection"])
+
+    serial = run_sweep(sweep(), scheduler="serial", progress=False)
+    remote = run_sweep(sweep(), tmp_path / "out", scheduler=address, progress=False)
+    assert list(remote.table["status"]) == ["completed"] * 3
+    pd.testing.assert_frame_equal(remote.table, serial.table)

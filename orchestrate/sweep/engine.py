@@ -460,7 +460,11 @@ def _dask(job: Job, runs: list[Run], client, interrupts: Interrupts, worker_time
     from .payload import SweepPayload, execute_shipped
 
     payload = SweepPayload(job, job.base.system, f"orchestrate-sweep-{os.urandom(8).hex()}")
-    client.register_plugin(payload, name=payload.name)
+    try:
+        client.register_plugin(payload, name=payload.name)
+    except Exception as error:  # a worker that cannot write the files (disk full, permissions)
+        raise SweepError(f"the Dask workers could not take the sweep's FMU files: "
+                         f"{_one_line(f'{type(error).__name__}: {error}')}") from None
     limit = in_flight or in_flight_limit(client)
     queue = iter(runs)
     futures: dict = {}
@@ -481,9 +485,9 @@ def _dask(job: Job, runs: list[Run], client, interrupts: Interrupts, worker_time
     no_worker_since = None
     try:
         while futures:
+            interrupts.check()
             batch = completed.next_batch(block=False)
             if not batch:
-                interrupts.check()
                 if _workers(client):
                     no_worker_since = None
                 elif no_worker_since is None:
