@@ -64,7 +64,7 @@ def main() -> None:
     from distributed import Client
 
     from orchestrate.sweep import Sweep
-    from orchestrate.sweep.engine import local_cluster
+    from orchestrate.sweep.cluster import local_cluster
     from orchestrate.sweep.studies import suspension_design_case
 
     base = suspension_design_case(stop_time=args.stop_time)

@@ -197,12 +197,14 @@ def test_sweep_whose_workers_are_all_gone_gives_up_and_resumes(fmu_paths, serial
                             progress=False, worker_timeout=2, on_record=kill_worker)
         assert time.monotonic() - began < 60
         assert "no worker for 2 s" in outcome.message
-        assert outcome.lost == 11 and (outcome.table["status"] == "lost").sum() == 11
+        lost = outcome.lost  # all but the runs that ended before the kill took effect
+        assert 8 <= lost <= 11 and (outcome.table["status"] == "lost").sum() == lost
+        assert len(outcome.table) == 12
         cluster.worker("replacement", cwd=REPO)
         cluster.wait_for_workers(1)
         resumed = run_sweep(_sweep(fmu_paths), tmp_path / "out", scheduler=cluster.address,
                             progress=False)
-        assert resumed.skipped == 1 and resumed.executed == 11
+        assert resumed.skipped == 12 - lost and resumed.executed == lost
         pd.testing.assert_frame_equal(resumed.table, serial_table)
     finally:
         cluster.stop()
@@ -211,9 +213,9 @@ def test_sweep_whose_workers_are_all_gone_gives_up_and_resumes(fmu_paths, serial
 def test_runs_are_submitted_in_bounded_batches(fmu_paths, dask_address, serial_table, monkeypatch):
     from distributed import Client
 
-    from orchestrate.sweep import engine
+    from orchestrate.sweep import cluster
 
-    monkeypatch.setattr(engine, "in_flight_limit", lambda client: 3)
+    monkeypatch.setattr(cluster, "in_flight_limit", lambda client: 3)
     with Client(dask_address, timeout="10s") as client:
         in_flight = []
 

@@ -9,7 +9,9 @@
 
 See docs/sweeps.md.  :mod:`.params` (axes), :mod:`.metrics` (reducers),
 :mod:`.engine` (runs, executors), :mod:`.store` (output folder, resume),
-:mod:`.pool` (instance reuse), :mod:`.studies` (the fishing map and the
+:mod:`.pool` (instance reuse), :mod:`.cluster` (Dask: scheduler, bounded batches),
+:mod:`.shipping` and :mod:`.payload` (the FMU files sent to the workers),
+:mod:`.worker_check` (worker environments), :mod:`.studies` (the fishing map and the
 suspension design), :mod:`.command` (``orchestrate sweep``).
 """
 

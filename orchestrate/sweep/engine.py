@@ -11,19 +11,17 @@ process's :class:`~orchestrate.sweep.pool.SlavePool` (FMUs extracted once per
 process, instances reused with fmi2Reset) and reduces the trajectory to the
 metrics.  A run that fails is a row with ``status`` ``failed`` and its error in
 ``message``; the sweep goes on.  Rows do not depend on where a run ran: a
-serial sweep and a Dask sweep give identical tables.
+serial sweep and a Dask sweep give identical tables.  Runs go to Dask through
+:mod:`.cluster`; ``--serial`` runs them here, stopping between steps on Ctrl-C
+(:mod:`orchestrate.interrupts`).
 """
 
 from __future__ import annotations
 
 import copy
-import logging
 import math
 import os
-import signal
-import socket
 import sys
-import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -41,7 +39,6 @@ from .metrics import as_metric
 from .params import (Axis, ParameterError, as_axis, check_axes, check_size, grid, grid_size,
                      random_sample)
 from .pool import process_pool
-from .worker_check import check_workers
 from .store import SweepError, SweepStore, clean_value
 
 #: Run-level columns after the parameters and metrics.
@@ -288,7 +285,8 @@ class Job:
     keep_trajectory: bool
 
 
-def _one_line(text: str) -> str:
+def one_line(text: str) -> str:
+    """``text`` on one line (its non-empty lines joined with ' | ')."""
     return " | ".join(line.strip() for line in str(text).splitlines() if line.strip())
 
 
@@ -316,7 +314,7 @@ def execute_run(job: Job, run: Run, fmu_paths: dict[str, Path] | None = None) ->
                               progress=False, algorithm_options=base.algorithm_options or None,
                               slave_pool=process_pool())
         result = execution.run()
-        status, message = result.status, _one_line(result.message)
+        status, message = result.status, one_line(result.message)
         errors = []
         for metric in job.metrics:
             try:
@@ -324,11 +322,11 @@ def execute_run(job: Job, run: Run, fmu_paths: dict[str, Path] | None = None) ->
             except Exception as error:  # a metric that cannot be computed for this run
                 errors.append(f"{metric.column}: {error}")
         if errors:
-            status, message = "failed", _one_line("; ".join(errors))
+            status, message = "failed", one_line("; ".join(errors))
         end_time = float(result.info.get("end_time", result.time[-1] if len(result.time) else math.nan))
     except Exception as error:  # recorded in the table; the sweep goes on
         partial = getattr(error, "result", None)
-        status, message = "failed", _one_line(f"{type(error).__name__}: {error}")
+        status, message = "failed", one_line(f"{type(error).__name__}: {error}")
         end_time = float(partial.time[-1]) if partial is not None and len(partial.time) else math.nan
         result = partial
     row.update(status=status, end_time=end_time, message=message)
@@ -340,7 +338,7 @@ def execute_run(job: Job, run: Run, fmu_paths: dict[str, Path] | None = None) ->
 def lost_record(run: Run, job: Job, reason: str) -> dict:
     """The record of a run whose worker died (or was cancelled): status ``lost``, retried on resume."""
     row = {"run": run.index, **run.parameters, **{m.column: math.nan for m in job.metrics},
-           "status": "lost", "end_time": math.nan, "message": _one_line(reason)}
+           "status": "lost", "end_time": math.nan, "message": one_line(reason)}
     return {"row": {k: clean_value(v) for k, v in row.items()}, "wall_time_s": math.nan,
             "pid": None, "result": None}
 
@@ -350,173 +348,6 @@ def _serial(job: Job, runs: list[Run], interrupts: Interrupts):
     for run in runs:
         interrupts.check()
         yield execute_run(job, run)
-
-
-def check_address(scheduler: str, timeout: float = 5.0) -> None:
-    """Refuse a malformed scheduler address, or a TCP one nothing listens on (SweepError).
-
-    Checked before a Client exists: a Client whose connection failed times out
-    again while it is garbage collected, with a traceback.
-    """
-    from distributed.comm import parse_address
-    from distributed.comm.addressing import parse_host_port
-
-    example = "give it as tcp://HOST:PORT, e.g. tcp://127.0.0.1:8786"
-    try:
-        scheme, location = parse_address(scheduler)
-        host, port = parse_host_port(location)
-    except (ValueError, TypeError) as error:
-        raise SweepError(f"--scheduler {scheduler!r} is not a Dask scheduler address "
-                         f"({_one_line(str(error))}): {example}") from None
-    if scheme != "tcp":
-        return
-    try:
-        socket.create_connection((host, port), timeout=timeout).close()
-    except OSError as error:
-        raise SweepError(f"cannot reach the Dask scheduler at {scheduler} within {timeout:g} s "
-                         f"({error.strerror or type(error).__name__}): is `dask scheduler` "
-                         "running there? " + example) from None
-
-
-def connect(scheduler: str, timeout: float = 5.0):
-    """A distributed Client for ``scheduler`` (an address); SweepError if unreachable."""
-    from distributed import Client
-
-    check_address(scheduler, timeout)
-    try:
-        client = Client(scheduler, timeout=f"{timeout}s", set_as_default=False)
-    except (OSError, TimeoutError, ValueError) as error:
-        reason = _one_line(str(error)) or type(error).__name__
-        raise SweepError(f"cannot reach the Dask scheduler at {scheduler} within {timeout:g} s "
-                         f"({reason[:160]})") from None
-    try:
-        client.wait_for_workers(1, timeout=timeout)
-    except (TimeoutError, OSError):
-        client.close()
-        raise SweepError(f"the Dask scheduler at {scheduler} has no workers (waited "
-                         f"{timeout:g} s): start some with `dask worker {scheduler}`") from None
-    return client
-
-
-def local_cluster(workers: int = 2):
-    """LocalCluster of ``workers`` worker processes, one thread each, on this machine.
-
-    The worker processes ignore SIGINT: a Ctrl-C in the terminal stops the sweep
-    from this process, not each worker with a traceback of its own.
-    """
-    from distributed import LocalCluster
-
-    main = threading.current_thread() is threading.main_thread()
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
-    try:  # the processes started now inherit the ignored signal
-        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                            dashboard_address=":0", silence_logs=logging.ERROR)
-    finally:
-        if main:
-            signal.signal(signal.SIGINT, previous)
-
-
-def _open_client(scheduler, workers: int, timeout: float):
-    """(client, local cluster or None, whether the client is ours to close) for ``scheduler``."""
-    if scheduler is None or scheduler == "local":
-        from distributed import Client
-
-        cluster = local_cluster(workers)
-        return Client(cluster, set_as_default=False), cluster, True
-    if isinstance(scheduler, str):
-        return connect(scheduler, timeout), None, True
-    return scheduler, None, False
-
-
-def _free_worker_instances(client) -> None:
-    """Free the FMU instances on every worker of a cluster about to stop."""
-    from .pool import close_process_pool
-
-    try:
-        client.run(close_process_pool)
-    except Exception:  # a worker that is gone has nothing left to free
-        pass
-
-
-def in_flight_limit(client) -> int:
-    """How many runs to keep submitted at once: four per worker thread, at least 16."""
-    threads = sum(w.get("nthreads", 1) for w in client.scheduler_info().get("workers", {}).values())
-    return max(16, 4 * threads)
-
-
-def _workers(client) -> int:
-    return len(client.scheduler_info().get("workers", {}))
-
-
-def _dask(job: Job, runs: list[Run], client, interrupts: Interrupts, worker_timeout: float,
-          notes: list[str], in_flight: int | None = None):
-    """Run on a Dask cluster, ``in_flight`` runs submitted at a time; yield records as runs end.
-
-    Gives up when the cluster has had no worker for ``worker_timeout`` seconds: every
-    run not done is then a ``lost`` record (redone on resume) and ``notes`` says why.
-    """
-    from distributed import as_completed
-
-    from .payload import SweepPayload, execute_shipped
-
-    payload = SweepPayload(job, job.base.system, f"orchestrate-sweep-{os.urandom(8).hex()}")
-    try:
-        client.register_plugin(payload, name=payload.name)
-    except Exception as error:  # a worker that cannot write the files (disk full, permissions)
-        raise SweepError(f"the Dask workers could not take the sweep's FMU files: "
-                         f"{_one_line(f'{type(error).__name__}: {error}')}") from None
-    limit = in_flight or in_flight_limit(client)
-    queue = iter(runs)
-    futures: dict = {}
-    # results are gathered in the background: a gather that waits on a dead worker must not
-    # block the loop that notices the cluster has no worker left
-    completed = as_completed(loop=client.loop, with_results=True, raise_errors=False)
-
-    def submit_next() -> None:
-        run = next(queue, None)
-        if run is not None:
-            future = client.submit(execute_shipped, payload.name, run, pure=False,
-                                   key=f"sweep-run-{run.index}-{os.urandom(4).hex()}")
-            futures[future] = run
-            completed.add(future)
-
-    for _ in range(limit):
-        submit_next()
-    no_worker_since = None
-    try:
-        while futures:
-            interrupts.check()
-            batch = completed.next_batch(block=False)
-            if not batch:
-                if _workers(client):
-                    no_worker_since = None
-                elif no_worker_since is None:
-                    no_worker_since = time.monotonic()
-                elif time.monotonic() - no_worker_since > worker_timeout:
-                    break
-                time.sleep(0.02)
-                continue
-            for future, outcome in batch:
-                run = futures.pop(future)
-                if isinstance(outcome, dict):
-                    yield outcome
-                else:  # the task's exception (its worker died, or it was cancelled)
-                    yield lost_record(run, job, f"{type(outcome).__name__}: {outcome}")
-                future.release()
-                submit_next()
-        if futures:
-            reason = (f"the Dask cluster had no worker for {worker_timeout:g} s (all workers "
-                      "gone); run again with workers to redo these runs")
-            notes.append(f"gave up: {reason}")
-            for run in [*futures.values(), *queue]:
-                yield lost_record(run, job, reason)
-    finally:
-        for future in futures:
-            future.cancel()
-        try:
-            client.unregister_worker_plugin(payload.name)
-        except Exception:  # workers gone or the scheduler unreachable: nothing left to free
-            pass
 
 
 @dataclass
@@ -612,7 +443,10 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, w
     with defer_interrupts() as interrupts:
         try:
             if todo and scheduler != "serial":
-                client, cluster, owned = _open_client(scheduler, workers, timeout)
+                from .cluster import execute_on_cluster, free_worker_instances, open_client
+                from .worker_check import check_workers
+
+                client, cluster, owned = open_client(scheduler, workers, timeout)
                 if cluster is None:
                     check_workers(client)
             if store is not None:
@@ -620,7 +454,8 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, w
             if client is None:
                 records = _serial(sweep.job(), todo, interrupts)
             else:
-                records = _dask(sweep.remote_job(), todo, client, interrupts, worker_timeout, notes)
+                records = execute_on_cluster(sweep.remote_job(), todo, client, interrupts,
+                                             worker_timeout, notes)
             bar = _progress_bar(len(todo), progress)
             try:
                 for record in records:
@@ -639,7 +474,7 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, w
                 bar.close()
         finally:
             if cluster is not None:
-                _free_worker_instances(client)
+                free_worker_instances(client)
             if owned:
                 client.close()
             if cluster is not None:
