@@ -3,7 +3,7 @@
  *
  * build_fmus.py installs this library as binaries/linux64/<modelIdentifier>.so
  * and the pythonfmu binary beside it as <modelIdentifier>_pythonfmu.so.  Every
- * FMI call is forwarded; four behaviours of pythonfmu 0.7 are corrected:
+ * FMI call is forwarded; five behaviours of pythonfmu 0.7 are corrected:
  *
  *  1. Status.  pythonfmu returns fmi2OK from fmi2ExitInitializationMode and
  *     fmi2Discard from fmi2DoStep whatever went wrong in Python.  A call during
@@ -20,6 +20,8 @@
  *  4. Exit.  pythonfmu releases a static interpreter state twice at process
  *     exit (a use after free).  An atexit handler registered after the core is
  *     loaded releases it once, before the two faulty releases run.
+ *  5. Freeing twice.  A second fmi2FreeInstance of an instance (a host error)
+ *     would free it again (a crash); live instances are listed, so it does nothing.
  *
  * And a host that has no libpython loaded (a C or C++ tool) gets one: when the
  * core cannot be loaded for undefined symbols, the library named by the
