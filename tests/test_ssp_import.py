@@ -316,3 +316,21 @@ def test_an_input_fed_twice_is_refused(fmu_paths, tmp_path):
 def test_fixture_folders_exist():
     assert (DATA / "nested_vehicle" / "SystemStructure.ssd").is_file()
     assert (DATA / "linear_fishing" / "SystemStructure.ssd").is_file()
+
+
+def test_a_start_value_bound_to_a_connected_input_is_dropped_with_a_warning(fmu_paths, tmp_path):
+    """SSP tools bind start values to connected inputs too; the connection decides the value."""
+    def bind_u(ssd: str) -> str:
+        return ssd.replace('<ssv:Parameter name="x1_0">',
+                           '<ssv:Parameter name="u"><ssv:Real value="42"/></ssv:Parameter>\n'
+                           '<ssv:Parameter name="x1_0">', 1)
+
+    bound = pack_fixture("linear_fishing", tmp_path / "bound.ssp", edit=bind_u)
+    plain = pack_fixture("linear_fishing", tmp_path / "plain.ssp")
+    system, experiment, warned = _load(bound)
+    assert "u" not in system.instances["lake"].parameters
+    assert any("connected inputs are not used" in m and "lake.u" in m for m in warned)
+    result = simulate(system, **experiment.simulate_kwargs(), progress=False)
+    reference_system, reference_experiment, _ = _load(plain)
+    reference = simulate(reference_system, **reference_experiment.simulate_kwargs(), progress=False)
+    assert np.array_equal(result["lake.x1"], reference["lake.x1"])

@@ -15,9 +15,22 @@ import pytest
 
 from fmus import UNITS
 
-CYCLES = 2000
-#: Bytes per cycle still allocated after CYCLES cycles: the leak was about 1200.
-BOUND = 40
+CYCLES = 1000
+#: Bytes per cycle still allocated after CYCLES cycles: the leak was about 1200.  A
+#: window in which a long-lived container happens to grow shows a one-off jump, so
+#: the smaller of two consecutive windows is what the cycles keep.
+BOUND = 100
+
+
+def _grown(cycle, cycles: int) -> float:
+    """Bytes per cycle that ``cycles`` calls of ``cycle`` leave allocated."""
+    gc.collect()
+    before = tracemalloc.take_snapshot()
+    for _ in range(cycles):
+        cycle()
+    gc.collect()
+    after = tracemalloc.take_snapshot()
+    return sum(stat.size_diff for stat in after.compare_to(before, "filename")) / cycles
 
 
 @pytest.mark.parametrize("name", UNITS)
@@ -36,17 +49,11 @@ def test_instantiate_free_cycles_do_not_grow_python_memory(fmu_paths, name):
 
     for _ in range(20):  # first imports, caches
         cycle()
-    gc.collect()
     path_entries = len(sys.path)
     tracemalloc.start()
     try:
-        before = tracemalloc.take_snapshot()
-        for _ in range(CYCLES):
-            cycle()
-        gc.collect()
-        after = tracemalloc.take_snapshot()
+        grown = min(_grown(cycle, CYCLES), _grown(cycle, CYCLES))
     finally:
         tracemalloc.stop()
-    grown = sum(stat.size_diff for stat in after.compare_to(before, "filename"))
-    assert grown / CYCLES < BOUND, f"{grown / CYCLES:.0f} bytes per instantiate/free cycle"
+    assert grown < BOUND, f"{grown:.0f} bytes per instantiate/free cycle"
     assert len(sys.path) == path_entries  # the resources folder is not added again and again

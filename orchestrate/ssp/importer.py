@@ -515,7 +515,26 @@ def _flatten(loader: _Loader, root: _Node) -> System:
             system.connect(f"{SEPARATOR.join(source_node.path)}.{source_key[1]}",
                            f"{SEPARATOR.join(component.path)}.{connector_name}", factor, offset,
                            convert_units=False)  # the chain's conversion is in factor/offset
+    _drop_start_values_of_connected_inputs(system)
     return system
+
+
+def _drop_start_values_of_connected_inputs(system: System) -> None:
+    """Remove bound start values of inputs that a connection feeds (the connection decides).
+
+    SSP tools often bind a start value to every connector, connected or not; in
+    FMI an input's start value is used only while nothing feeds it, so such a
+    value is dropped, with one warning listing them.
+    """
+    dropped = []
+    for connection in system.connections:
+        instance, _, variable = connection.sink.partition(".")
+        if system.instances[instance].parameters.pop(variable, None) is not None:
+            dropped.append(connection.sink)
+    if dropped:
+        shown = ", ".join(dropped[:5]) + (f" and {len(dropped) - 5} more" if len(dropped) > 5 else "")
+        warnings.warn(f"start values bound to connected inputs are not used (the connection feeds "
+                      f"them): {shown}", SSPWarning, stacklevel=4)
 
 
 def _trace(key, incoming, nodes):
