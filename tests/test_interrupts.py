@@ -24,7 +24,8 @@ from orchestrate.interrupts import defer_interrupts
 
 ORCHESTRATE = str(Path(sys.executable).with_name("orchestrate"))
 ENV = {**os.environ, "MPLBACKEND": "Agg"}
-SWEEP = ["sweep", "quarter_car_step", "--param", "quarter_car.d=1000:3000:6",
+RUNS = 40  # about 3 s of sweep on an idle machine: still running when the signal comes
+SWEEP = ["sweep", "quarter_car_step", "--param", f"quarter_car.d=1000:3000:{RUNS}",
          "--metric", "max:quarter_car.y_R", "--stop-time", "3", "--serial", "--progress"]
 
 
@@ -81,7 +82,7 @@ def test_interrupted_serial_sweep_keeps_finished_runs_and_resumes(tmp_path):
     resumed = subprocess.run([ORCHESTRATE, *SWEEP, "--no-progress", "-o", str(partly_done)],
                              capture_output=True, text=True, env=ENV, timeout=300)
     assert resumed.returncode == 0, resumed.stderr
-    assert f"({6 - kept} executed, {kept} already in" in resumed.stdout
+    assert f"({RUNS - kept} executed, {kept} already in" in resumed.stdout
     pd.testing.assert_frame_equal(pd.read_csv(partly_done / "results.csv"), expected)
 
 
@@ -104,7 +105,6 @@ def test_deferred_interrupt_is_raised_at_the_check_and_at_the_end():
 
 def test_interrupted_dask_sweep_exits_130_without_worker_tracebacks(tmp_path):
     argv = [*SWEEP[:-2], "--workers", "2", "--progress", "-o", str(tmp_path / "out")]
-    argv[3] = "quarter_car.d=1000:3000:60"  # long enough to be running when interrupted
     trial = _interrupt(argv, 1.0)
     assert trial.returncode == 130, trial.stderr[-2000:]
     assert "interrupted; finished runs are kept" in trial.stderr
