@@ -267,3 +267,17 @@ def test_shipped_fmu_bytes_are_checked_against_their_sha256(fmu_paths, tmp_path)
     with pytest.raises(SweepError, match="FMU quarter_car.fmu arrived damaged"):
         store_fmus(shipped, damaged, tmp_path / "other")
     assert not (tmp_path / "other" / sha).exists()  # nothing half-written
+
+
+def test_worker_environment_mismatches_are_each_named():
+    from orchestrate.sweep.worker_check import environment_problems, worker_environment
+
+    mine = worker_environment()
+    assert mine["import_error"] == "" and mine["versions"]["fmu-course"] == "0.1.0"
+    assert environment_problems(mine, mine) == []
+    theirs = {**mine, "python": "3.9", "versions": {**mine["versions"], "fmu-course": "0.0.9"},
+              "import_error": "ModuleNotFoundError: No module named 'orchestrate'"}
+    assert environment_problems(mine, theirs) == [
+        "cannot import orchestrate (ModuleNotFoundError: No module named 'orchestrate')",
+        f"runs Python 3.9, the client {mine['python']}",
+        "has fmu-course 0.0.9, the client 0.1.0"]
