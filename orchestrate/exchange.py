@@ -124,9 +124,10 @@ class Exchange:
         for port in self.ports:
             port.read()
         self._pass()
-        if not self.loops:
+        # the numbers decide convergence: a String takes its source's text in every pass
+        inputs = [c.array for p in self.ports for c in p.inputs.values() if c.type != "String"]
+        if not self.loops or not inputs:
             return
-        inputs = [c.array for p in self.ports for c in p.inputs.values()]
         change = np.inf
         for _ in range(LOOP_ITERATIONS):
             before = np.concatenate(inputs)

@@ -31,6 +31,7 @@ from fmpy.fmi2 import (
     fmi2Integer,
     fmi2LastSuccessfulTime,
     fmi2Real,
+    fmi2String,
     fmi2Terminated,
     fmi2ValueReference,
 )
@@ -39,6 +40,7 @@ from fmpy.fmi2 import defaultCallbacks
 
 from . import pythonfmu_exit
 from .errors import FMUError, FMULoadError, LogMessage
+from .strings import StringValues, copying_get
 from .units import Unit, fmu_units
 from .unpacking import oversized
 
@@ -46,7 +48,7 @@ pythonfmu_exit.install()
 
 STATUS_NAMES = ("ok", "warning", "discard", "error", "fatal", "pending")
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)
-_C_TYPES = {"Real": fmi2Real, "Integer": fmi2Integer, "Boolean": fmi2Boolean}
+_C_TYPES = {"Real": fmi2Real, "Integer": fmi2Integer, "Boolean": fmi2Boolean, "String": fmi2String}
 
 
 @dataclass(frozen=True)
@@ -246,7 +248,8 @@ def _drop_repeated_path_entries() -> None:
 class Channel:
     """Prepared transfer of a fixed list of variables of one type to or from a slave.
 
-    ``values`` is a ctypes array (given, or a new one); ``array`` a numpy view on the same memory.
+    ``values`` is a ctypes array (given, or a new one); ``array`` a numpy view on the same memory
+    (for String, a :class:`~orchestrate.strings.StringValues` over it: see :mod:`orchestrate.strings`).
     """
 
     def __init__(self, slave: "Slave", names: list[str], type_name: str, direction: str,
@@ -259,10 +262,15 @@ class Channel:
         c_type = _C_TYPES[fmi_type]
         self.vrs = (fmi2ValueReference * n)(*[slave.fmu.variables[k].value_reference for k in self.names])
         self.values = (c_type * n)() if values is None else values
-        self.array = np.ctypeslib.as_array(self.values) if n else np.zeros(0)
+        if fmi_type == "String":
+            self.array = StringValues(self.values)
+        else:
+            self.array = np.ctypeslib.as_array(self.values) if n else np.zeros(0)
         self.size = n
         prefix = "fmi2Get" if direction == "get" else "fmi2Set"
         self._function = getattr(slave.dll, prefix + fmi_type)
+        if fmi_type == "String" and direction == "get":
+            self._function = copying_get(self._function, n)
         self._call = f"{prefix}{fmi_type}"
         #: The prepared raw call: (function, component, vrs, n, values, channel).
         self.call = (self._function, slave.component, self.vrs, n, self.values, self)

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="typed_echo"
-    guid="{9b4f2a6c-1e7d-4c30-8f95-3d6e0a2b7c18}" description="Real/Integer/Boolean/String inputs echoed and integrated"
+    guid="{9b4f2a6c-1e7d-4c30-8f95-3d6e0a2b7c18}" description="Real/Integer/Boolean/String inputs echoed, the numbers integrated"
     generationTool="fmu-course conformance suite" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="typed_echo" canHandleVariableCommunicationStepSize="true"
       canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
@@ -23,6 +23,7 @@
     <ScalarVariable name="s_in" valueReference="0" causality="input" variability="discrete"><String start=""/></ScalarVariable>
     <ScalarVariable name="mode" valueReference="4" causality="input" variability="discrete"><Enumeration declaredType="Mode" start="1"/></ScalarVariable>
     <ScalarVariable name="mode_out" valueReference="5" causality="output" variability="discrete" initial="calculated"><Integer/></ScalarVariable>
+    <ScalarVariable name="s_out" valueReference="1" causality="output" variability="discrete" initial="calculated"><String/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -35,6 +36,7 @@
       <Unknown index="9" dependencies="12"/>
       <Unknown index="11" dependencies="10"/>
       <Unknown index="14" dependencies="13"/>
+      <Unknown index="15" dependencies="12"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="2" dependencies="1"/>
@@ -43,6 +45,7 @@
       <Unknown index="9" dependencies="12"/>
       <Unknown index="11" dependencies="10"/>
       <Unknown index="14" dependencies="13"/>
+      <Unknown index="15" dependencies="12"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
