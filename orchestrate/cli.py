@@ -8,6 +8,8 @@
 
 Bad input ends with a one-line message naming the problem and status 2; an FMU
 that fails during a run ends it with status 1 and the FMU's own messages.
+Warnings are one line each on stderr (``warning: ...``); ``run`` names the
+algebraic loops of what it runs before running (``note: algebraic loop ...``).
 """
 
 from __future__ import annotations
@@ -15,10 +17,11 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+import warnings
 from pathlib import Path
 
 from .algorithms import ALGORITHMS
-from .errors import FMUError, OrchestrateError, ValidationError
+from .errors import AlgebraicLoopWarning, FMUError, OrchestrateError, ValidationError
 from .files import output_path
 
 PROGRAM = "orchestrate"
@@ -36,6 +39,23 @@ def _assignment(text: str) -> tuple[str, str]:
 def _fail(command: str, message: str, status: int = 2) -> int:
     print(f"{PROGRAM} {command}: error: {message}", file=sys.stderr)
     return status
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """Print a warning as one line, ``warning: <message>``, on stderr (a ``warnings.showwarning``)."""
+    print(f"warning: {message}", file=sys.stderr if file is None else file)
+
+
+def _note_algebraic_loops(systems: list) -> None:
+    """Name the algebraic loops of ``systems`` on stderr, once each, before anything runs.
+
+    The run's own :class:`~orchestrate.errors.AlgebraicLoopWarning` is then silenced.
+    """
+    from .exchange import loop_note
+
+    for loop in dict.fromkeys(loop for system in systems for loop in system.algebraic_loops()):
+        print(f"note: {loop_note(loop)}", file=sys.stderr)
+    warnings.simplefilter("ignore", AlgebraicLoopWarning)
 
 
 def _settings(args: argparse.Namespace) -> dict[str, object]:
@@ -57,6 +77,7 @@ def _run_ssp(args: argparse.Namespace) -> int:
     settings.update(_settings(args))
     if args.input_file is not None:
         settings["inputs"] = _input_table(args, [system])
+    _note_algebraic_loops([system])
     result = simulate(system, progress=args.progress, **settings)
     path = result.to_csv(Path(args.output) / f"{Path(args.target).stem}.csv")
     _print_case(Path(args.target).name, result)
@@ -95,9 +116,10 @@ def _run(args: argparse.Namespace) -> int:
             return _fail("run", f"--set {reference}: no instance {reference.partition('.')[0]!r} "
                                 f"in {args.target}; its instances are {', '.join(sorted(instances))}")
     settings = _settings(args)
+    cases = [case for scenario_id in ids for case in get_scenario(scenario_id).cases()]
     if args.input_file is not None:  # every case must take the file before the first one runs
-        cases = [case for scenario_id in ids for case in get_scenario(scenario_id).cases()]
         settings["inputs"] = _input_table(args, [case.system for case in cases])
+    _note_algebraic_loops([case.system for case in cases])
     began = time.perf_counter()
     for scenario_id in ids:
         run = run_scenario(scenario_id, args.output, dict(args.set), args.progress,
@@ -165,6 +187,13 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``orchestrate`` console script; returns the exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    with warnings.catch_warnings():  # restores Python's own display when main returns
+        warnings.showwarning = _show_warning
+        return _dispatch(args)
+
+
+def _dispatch(args: argparse.Namespace) -> int:
+    """Run the chosen command; errors become one message and an exit status."""
     try:
         return args.func(args)
     except ValidationError as error:

@@ -110,3 +110,7 @@ class NonFiniteValueError(FMUError):
 
 class OrchestrateWarning(UserWarning):
     """A run goes ahead, but probably not as meant (a step coarser than the run, an algebraic loop)."""
+
+
+class AlgebraicLoopWarning(OrchestrateWarning):
+    """A system closes an algebraic loop: allowed, and solved at initialization only."""

@@ -45,6 +45,19 @@ LOOP_TOLERANCE = 1e-12
 LOOP_ITERATIONS = 1000
 
 
+def loop_note(loop: str) -> str:
+    """What orchestrate does with the algebraic loop ``loop``, as one line of text.
+
+    Parameters
+    ----------
+    loop : str
+        The loop as :func:`~orchestrate.feedthrough.describe` writes it (``a.y -> b.u -> b.y -> a.u -> a.y``).
+    """
+    return (f"algebraic loop {loop}: initialization solves it by fixed-point iteration; while "
+            "stepping, one instance of it takes outputs computed from the inputs of the previous "
+            "communication point (see orchestrate.exchange)")
+
+
 def _direct_outputs(port: Port) -> set[str]:
     """Outputs of ``port`` that depend directly on one of its connected inputs."""
     fed = [name for channel in port.inputs.values() for name in channel.names]

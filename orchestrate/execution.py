@@ -18,7 +18,9 @@ from pathlib import Path
 
 from .algorithms import MasterAlgorithm, Terminated, make_algorithm
 from .coupling import build_ports
-from .errors import FMUError, OrchestrateError, OrchestrateWarning, ValidationError, Problem
+from .errors import (AlgebraicLoopWarning, FMUError, OrchestrateError, OrchestrateWarning,
+                     ValidationError, Problem)
+from .exchange import loop_note
 from .feedthrough import describe
 from .fmu import FMUFile, Slave
 from .inputs import FileInputs, InputSource, bind_inputs
@@ -164,11 +166,7 @@ class Execution:
         exchange = self.algorithm.exchange
         self.algebraic_loops = [describe(loop) for loop in exchange.loops]
         for loop in self.algebraic_loops:
-            warnings.warn(f"algebraic loop {loop}: initialization solves it by "
-                          "fixed-point iteration; while stepping, one instance of it takes outputs "
-                          "computed from the inputs of the previous communication point (see "
-                          "orchestrate.exchange)",
-                          OrchestrateWarning, stacklevel=3)
+            warnings.warn(loop_note(loop), AlgebraicLoopWarning, stacklevel=3)
         exchange.initialize(self.start_time)
         for port in self.ports:
             port.slave.exit_initialization_mode()

@@ -13,7 +13,9 @@ import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .coupling import instance_order
 from .errors import FMULoadError, Problem, ValidationError
+from .feedthrough import algebraic_loops, describe
 from .fmu import FMUFile, VariableInfo
 from .units import UnitError, UnitWarning, conversion
 
@@ -199,6 +201,33 @@ class System:
             problems.extend(_check_connection(connection, fmus, self.instances, fed))
         problems.extend(_check_fed_start_values(self.instances, fed))
         return problems
+
+    def algebraic_loops(self) -> list[str]:
+        """The algebraic loops of the system, named before it runs (they are allowed).
+
+        A loop is a cycle of direct-feedthrough dependencies across connections
+        (each FMU's ModelStructure; an output listing none may depend on every
+        input).  Each is given as the closed path that a run also reports in
+        ``result.info["algebraic_loops"]``, e.g. ``g2.y -> g1.u -> g1.y -> g2.u -> g2.y``
+        (how a run treats them: :mod:`orchestrate.exchange`).
+
+        Returns
+        -------
+        list of str
+            Empty when there is none.
+
+        Raises
+        ------
+        ValidationError
+            The system has problems (every one is listed); binaries are not required.
+        """
+        fmus = self.check(binaries=False)
+        connections = [c.split() for c in self.connections]
+        order = instance_order(list(self.instances), [(c[0], c[2]) for c in connections])
+        # listed by sink in instance order, as the exchange of a run lists them
+        connections.sort(key=lambda c: order.index(c[2]))
+        variables = {name: fmu.variables for name, fmu in fmus.items()}
+        return [describe(loop) for loop in algebraic_loops(variables, connections)]
 
     def check(self, binaries: bool = True) -> dict[str, FMUFile]:
         """Validate (see :meth:`validate`) and open the FMUs; raise ValidationError with every problem."""
