@@ -18,8 +18,8 @@ from pathlib import Path
 
 from .algorithms import MasterAlgorithm, Terminated, make_algorithm
 from .coupling import build_ports
-from .errors import (AlgebraicLoopWarning, FMUError, OrchestrateError, OrchestrateWarning,
-                     ValidationError, Problem)
+from .errors import (AlgebraicLoopWarning, FMUError, NonFiniteValueError, OrchestrateError,
+                     OrchestrateWarning, ValidationError, Problem)
 from .exchange import loop_note
 from .feedthrough import describe
 from .fmu import FMUFile, Slave
@@ -137,7 +137,8 @@ class Execution:
         self.inputs = None if inputs is None else FileInputs(bind_inputs(inputs, system, self.fmus),
                                                              self.step_size)
         # the finite check comes before the recorder: a NaN stops the run before it is recorded
-        self.observers = [FiniteCheck(), self.recorder, ProgressBar(progress)]
+        self.finite_check = FiniteCheck()
+        self.observers = [self.finite_check, self.recorder, ProgressBar(progress)]
         if self.inputs is not None:  # first: recorded outputs see the inputs of their time
             self.observers.insert(0, self.inputs)
         self.slaves: dict[str, Slave] = {}
@@ -208,6 +209,11 @@ class Execution:
                     observer.step_complete(t)
                 self._interrupts.check()
         except Terminated as ended:  # its last point is kept, at its last successful time
+            try:  # the values read there are checked as every step's are
+                self.finite_check.step_complete(ended.time)
+            except NonFiniteValueError as error:  # the points before it are kept
+                error.result = self._result(t, "failed", str(error), began)
+                raise error from None
             status, message, t = "terminated", str(ended), ended.time
         except FMUError as error:
             self._interrupts.check()  # an FMU that failed because of the interrupt

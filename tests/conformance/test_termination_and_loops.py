@@ -35,6 +35,17 @@ def test_the_point_where_an_fmu_ends_the_run_is_kept_as_fmpy_keeps_it(c_fmu, out
         assert np.array_equal(result.values[:, result.columns.index("counter.y")], reference["y"])
 
 
+def test_a_non_finite_value_at_the_termination_point_stops_the_run_keeping_the_points_before(c_fmu):
+    # y = rate t: 1.53e308 at t = 0.9, the last grid point; 1.7e308 x 1.1 overflows at t_end = 1.1
+    system = System().add("counter", c_fmu("counter"), parameters={"rate": 1.7e308, "t_end": 1.1})
+    with pytest.raises(NonFiniteValueError, match=r"counter\.y is inf at t = 1\.1") as error:
+        simulate(system, stop_time=2.0, step_size=0.3, progress=False)
+    partial = error.value.result
+    assert partial.status == "failed" and partial.info["end_time"] == pytest.approx(0.9)
+    assert np.allclose(partial.time, [0.0, 0.3, 0.6, 0.9])
+    assert np.allclose(partial["counter.y"], 1.7e308 * partial.time, rtol=1e-15)
+
+
 def gain_loop(path, k1: float, b1: float, k2: float, b2: float) -> System:
     s = System()
     s.add("g1", path, parameters={"k": k1, "b": b1})
