@@ -17,11 +17,10 @@ import numpy as np
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
-from scipy.linalg import expm
 
 from orchestrate import simulate
 
-from .two_mass_oscillator import MASS_1, MASS_2, oscillator_system
+from .two_mass_oscillator import MASS_1, MASS_2, analytic, oscillator_system
 
 STOP = 5.0
 # value references of oscillator_mass.xml
@@ -92,24 +91,6 @@ def gauss_seidel_step(one: FMU2Slave, two: FMU2Slave, t: float, h: float, last: 
     two.doStep(t, h)
     x2, v2, force = two.getReal([X, V, F_OUT])
     return [x1, v1, x2, v2, force]
-
-
-def analytic(t: np.ndarray) -> np.ndarray:
-    """[x1, v1, x2, v2] of the monolithic oscillator, exp(A t) z0 (A diagonalized: V exp(L t) V^-1)."""
-    m1, c1, d1 = MASS_1["m"], MASS_1["c"], MASS_1["d"]
-    m2, c2, d2, ck, dk = MASS_2["m"], MASS_2["c"], MASS_2["d"], MASS_2["c_k"], MASS_2["d_k"]
-    a = np.array([
-        [0, 1, 0, 0],
-        [-(c1 + ck) / m1, -(d1 + dk) / m1, ck / m1, dk / m1],
-        [0, 0, 0, 1],
-        [ck / m2, dk / m2, -(c2 + ck) / m2, -(d2 + dk) / m2],
-    ])
-    z0 = np.array([MASS_1["x0"], MASS_1["v0"], MASS_2["x0"], MASS_2["v0"]])
-    eigenvalues, vectors = np.linalg.eig(a)
-    modes = np.linalg.solve(vectors, z0)
-    z = (vectors @ (modes[:, None] * np.exp(np.outer(eigenvalues, t)))).real.T
-    assert np.allclose(z[-1], expm(a * t[-1]) @ z0, rtol=0, atol=1e-12)
-    return z
 
 
 @pytest.mark.parametrize("algorithm, step", [("jacobi", jacobi_step), ("gauss_seidel", gauss_seidel_step)])
