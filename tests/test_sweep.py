@@ -76,7 +76,8 @@ def test_unknown_or_wrong_parameters_are_refused(fmu_paths):
              "road_profile.seed=1:2:3": "not a whole number",
              "road_profile.iso_class=1:2:2": "list its values",
              "road_profile.seed=1,99999999999": "does not fit an FMI Integer",
-             "road_profile.seed=2147483647:2147483648:2": "2147483647"}
+             "road_profile.seed=2147483647:2147483648:2": "2147483647",
+             "quarter_car.y_S=0:0.1:2": "fed by the connection road_profile.y_S -> quarter_car.y_S"}
     for text, message in cases.items():
         with pytest.raises(SweepError, match=message):
             Sweep(base, [text], METRICS).check()

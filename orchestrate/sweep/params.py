@@ -198,7 +198,8 @@ def check_axes(axes: list[Axis], system: System) -> dict[str, object]:
     ------
     ParameterError
         For an unknown instance or variable, a variable that is not a settable
-        parameter or input, a parameter swept twice, or a value of the wrong type.
+        parameter or input, an input that a connection feeds, a parameter swept
+        twice, or a value of the wrong type.
     """
     infos: dict[str, object] = {}
     for axis in axes:
@@ -221,6 +222,10 @@ def check_axes(axes: list[Axis], system: System) -> dict[str, object]:
         if info.causality not in ("parameter", "input") or info.variability == "constant":
             raise ParameterError(f"{axis.reference} is an {info.causality} ({info.variability}), "
                                  f"not a parameter: sweep one of {', '.join(settable)}")
+        feeding = next((c for c in system.connections if c.sink == axis.reference), None)
+        if feeding is not None:
+            raise ParameterError(f"{axis.reference} is fed by the connection {feeding}, so a swept "
+                                 "value would never be used: sweep a parameter of its source instead")
         if axis.values is not None:
             for value in axis.values:
                 _coerce(info, value, axis.reference)
