@@ -43,11 +43,15 @@ class _Shared(ctypes.Structure):
         ("base", ctypes.POINTER(ctypes.c_double)),
         ("gain", ctypes.POINTER(ctypes.c_double)),
         ("reference", ctypes.POINTER(ctypes.c_double)),
+        ("owner", ctypes.c_void_p),
+        ("step", ctypes.c_void_p),
     ]
 
 
 #: ``Shared *fmu_course_attach(int32_t size)`` of the front end.
 _ATTACH = ctypes.CFUNCTYPE(ctypes.POINTER(_Shared), ctypes.c_int32)
+#: ``void fmu_course_log(void *owner, int status, const char *category, const char *message)``.
+_LOG = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_char_p)
 
 
 def kind(variable: Variable, affine: bool = False) -> int:
@@ -121,8 +125,10 @@ class SharedValues:
         their affine forms, the other outputs and the inputs as values.
     """
 
-    def __init__(self, shared: _Shared, variables: Sequence[Variable], model: UnitModel) -> None:
+    def __init__(self, shared: _Shared, variables: Sequence[Variable], model: UnitModel,
+                 log: Callable[[int, int, bytes, bytes], None] | None = None) -> None:
         self._shared = shared
+        self._log = log
         size = len(variables)
         self._real = (ctypes.c_double * size).from_address(ctypes.addressof(shared.real.contents))
         self._integer = (ctypes.c_int32 * size).from_address(
@@ -195,6 +201,26 @@ class SharedValues:
                 else:
                     setters[INTEGER][vr](int(self._integer[vr]))
 
+    def offer_step(self, step: Callable[[float, float], int]) -> bool:
+        """Let the front end call ``step(t, h) -> FMI status`` directly for fmi2DoStep.
+
+        ``step`` must hand what it logs to :meth:`forward_logs`.  The front end keeps
+        a reference to it until the instance is freed or reset.  False where the
+        front end cannot forward log messages (it then steps through pythonfmu).
+        """
+        if self._log is None:
+            return False
+        ctypes.pythonapi.Py_IncRef(ctypes.py_object(step))  # released by the front end
+        self._shared.step = id(step)
+        return True
+
+    def forward_logs(self, queue: list) -> None:
+        """Pass the messages in ``queue`` (pythonfmu ``LogMsg``) to the host, then empty it."""
+        log, owner = self._log, self._shared.owner
+        for message in queue:
+            log(owner, int(message.status), str(message.category).encode(), str(message.msg).encode())
+        queue.clear()
+
     def open(self) -> None:
         """Let the front end serve published outputs and take inputs (after publishing)."""
         self._shared.serving = 1
@@ -227,6 +253,10 @@ def attach(resources: str | None, model_identifier: str, variables: Sequence[Var
         pointer = _ATTACH(_ctypes.dlsym(handle, "fmu_course_attach"))(len(variables))
     except OSError:  # a front end without shared values
         pointer = None
+    try:
+        log = _LOG(_ctypes.dlsym(handle, "fmu_course_log")) if pointer else None
+    except OSError:  # a front end that cannot step the unit directly
+        log = None
     finally:
         _ctypes.dlclose(handle)  # balance the RTLD_NOLOAD open; the host keeps it loaded
-    return SharedValues(pointer.contents, variables, model) if pointer else None
+    return SharedValues(pointer.contents, variables, model, log) if pointer else None

@@ -169,6 +169,8 @@ class UnitSlave(Fmi2Slave):
                 self._setters[v.type][vr] = setter
         #: Values shared with the Linux front end (None: every get and set comes here).
         self._shared = exchange.attach(self.resources, spec.name, spec.variables, self.model)
+        if self._shared is not None:
+            self._shared.offer_step(self._direct_step)
         self.lifecycle = Lifecycle()
         self._names = {vr: v.name for vr, v in enumerate(spec.variables)}
         # What can be set, by state (see lifecycle.py): swapping the tables costs
@@ -240,6 +242,14 @@ class UnitSlave(Fmi2Slave):
         if not ok:
             shared.stop_inputs()
         return ok
+
+    def _direct_step(self, current_time: float, step_size: float) -> int:
+        """fmi2DoStep as the front end calls it (bypassing pythonfmu): the FMI status
+        pythonfmu would return, after handing the log messages to the front end."""
+        ok = self.do_step(current_time, step_size)
+        if self.log_queue:
+            self._shared.forward_logs(self.log_queue)
+        return 0 if ok else 2  # fmi2OK, fmi2Discard
 
     def _step(self, current_time: float, step_size: float) -> bool:
         if self.refusal:

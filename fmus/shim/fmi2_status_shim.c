@@ -25,7 +25,8 @@
  * fmi2GetReal/Integer/Boolean of outputs are served from values the unit
  * publishes into a buffer shared with this library, and fmi2SetReal/Integer/
  * Boolean of inputs are kept there until the unit's next fmi2DoStep.  Only
- * fmi2DoStep and set-up calls enter Python.  FMU_COURSE_PURE_PYTHONFMU=1 in the
+ * fmi2DoStep and set-up calls enter Python, and fmi2DoStep calls the unit's own
+ * step function directly through the CPython C API (see "the step in C").  FMU_COURSE_PURE_PYTHONFMU=1 in the
  * environment at fmi2Instantiate turns this off for that instance.
  *
  * And a host that has no libpython loaded (a C or C++ tool) gets one: when the
@@ -112,6 +113,9 @@ typedef struct {
     double *base;           /* [size] ROLE_AFFINE: base + gain * (input - reference) */
     double *gain;
     double *reference;
+    void *owner;            /* the Wrapper (set by C): fmu_course_log's first argument */
+    void *step;             /* a Python callable step(t, h) -> int status, or NULL: set by Python
+                             * with one reference for C, released by drop_step (see "the step in C") */
 } Shared;
 
 /* One instance: the core's component, the host's callbacks and ours. */
@@ -120,6 +124,9 @@ typedef struct Wrapper {
     Shared *shared;         /* NULL: every call goes to Python (no unit attached, or switched off) */
     int offer_shared;       /* fmi2Instantiate found FMU_COURSE_PURE_PYTHONFMU unset */
     unsigned long python_entries; /* calls forwarded to the core (each enters Python) */
+    unsigned long direct_steps; /* fmi2DoStep calls that went past the core to the unit's step */
+    double last_successful; /* fmi2LastSuccessfulTime, as the core keeps it */
+    int wants_to_terminate; /* fmi2Terminated, as the core keeps it */
     fmi2CallbackFunctions host;
     fmi2CallbackFunctions own;
     fmi2Status worst;       /* worst status logged since the current call began */
@@ -235,6 +242,64 @@ static fmi2Status checked(Wrapper *w, fmi2Status status)
     w->worst = fmi2OK
 #define MISSING(name) do { host_log(w, fmi2Error, "pythonfmu core has no " #name); return fmi2Error; } while (0)
 
+/* -- the step in C -------------------------------------------------------------------
+ * pythonfmu's fmi2DoStep takes the interpreter lock, calls the method "do_step" by
+ * name with new Python objects, converts the result back and then fetches the unit's
+ * log queue with another call by name.  A unit that offers ``Shared.step`` (a
+ * callable step(t, h) -> FMI status as an int, which forwards its own log messages
+ * through fmu_course_log) is stepped here instead: one call with the lock taken
+ * once.  The CPython functions are those of the libpython the process has loaded
+ * (the core needs it too); without them every step goes through the core. */
+typedef int PyLockState;
+typedef struct {
+    PyLockState (*ensure)(void);
+    void (*release)(PyLockState);
+    void *(*from_double)(double);
+    void *(*call)(void *callable, ...); /* PyObject_CallFunctionObjArgs, NULL-terminated */
+    long (*as_long)(void *);
+    void *(*occurred)(void);
+    void (*clear)(void);
+    void (*decref)(void *);
+    void (*fetch)(void **type, void **value, void **traceback);
+    void *(*text)(void *);              /* PyObject_Str */
+    const char *(*utf8)(void *);        /* PyUnicode_AsUTF8 */
+} CPython;
+
+static const CPython *cpython(void)
+{
+    static CPython api;
+    static int state = 0; /* 0: not looked up, 1: found, -1: missing */
+    if (state == 0) {
+        api.ensure = (PyLockState (*)(void))dlsym(RTLD_DEFAULT, "PyGILState_Ensure");
+        api.release = (void (*)(PyLockState))dlsym(RTLD_DEFAULT, "PyGILState_Release");
+        api.from_double = (void *(*)(double))dlsym(RTLD_DEFAULT, "PyFloat_FromDouble");
+        api.call = (void *(*)(void *, ...))dlsym(RTLD_DEFAULT, "PyObject_CallFunctionObjArgs");
+        api.as_long = (long (*)(void *))dlsym(RTLD_DEFAULT, "PyLong_AsLong");
+        api.occurred = (void *(*)(void))dlsym(RTLD_DEFAULT, "PyErr_Occurred");
+        api.clear = (void (*)(void))dlsym(RTLD_DEFAULT, "PyErr_Clear");
+        api.decref = (void (*)(void *))dlsym(RTLD_DEFAULT, "Py_DecRef");
+        api.fetch = (void (*)(void **, void **, void **))dlsym(RTLD_DEFAULT, "PyErr_Fetch");
+        api.text = (void *(*)(void *))dlsym(RTLD_DEFAULT, "PyObject_Str");
+        api.utf8 = (const char *(*)(void *))dlsym(RTLD_DEFAULT, "PyUnicode_AsUTF8");
+        state = api.ensure && api.release && api.from_double && api.call && api.as_long
+                && api.occurred && api.clear && api.decref && api.fetch && api.text && api.utf8
+                ? 1 : -1;
+    }
+    return state == 1 ? &api : NULL;
+}
+
+/* Release C's reference to the unit's step callable (takes the interpreter lock). */
+static void drop_step(Shared *s)
+{
+    const CPython *api = s && s->step ? cpython() : NULL;
+    if (api) {
+        PyLockState lock = api->ensure();
+        api->decref(s->step);
+        api->release(lock);
+    }
+    if (s) s->step = NULL;
+}
+
 /* -- values in C: attaching, serving, accepting, handing inputs over ------------------- */
 static __thread Wrapper *attaching = NULL; /* the instance whose Python object is being made */
 
@@ -276,6 +341,8 @@ EXPORT Shared *fmu_course_attach(int32_t size)
         w->shared = s;
     }
     Shared *s = w->shared;
+    s->owner = w;
+    drop_step(s); /* the object that offered it is being replaced */
     s->serving = s->accepting = s->pending = 0;
     memset(s->kind, 0, (size_t)size);
     memset(s->dirty, 0, (size_t)size);
@@ -286,6 +353,12 @@ EXPORT Shared *fmu_course_attach(int32_t size)
 EXPORT unsigned long fmu_course_python_entries(fmi2Component c)
 {
     return c ? ((Wrapper *)c)->python_entries : 0;
+}
+
+/* How many fmi2DoStep calls of this instance called the unit's step directly so far. */
+EXPORT unsigned long fmu_course_direct_steps(fmi2Component c)
+{
+    return c ? ((Wrapper *)c)->direct_steps : 0;
 }
 
 /* The mode changes: every value goes to Python until the unit raises the flags again. */
@@ -394,6 +467,7 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, 
     attaching = NULL;
     w->python_entries++;
     if (!w->inner) {
+        drop_step(w->shared);
         release_shared(w->shared);
         free(w);
         return NULL;
@@ -410,6 +484,7 @@ EXPORT void fmi2FreeInstance(fmi2Component c)
     if (w->fatal) return; /* the core already released its objects: freeing again would crash */
     CORE(fmi2FreeInstance, F);
     if (core_fmi2FreeInstance) core_fmi2FreeInstance(w->inner);
+    drop_step(w->shared); /* the last reference to the Python object, when it offered its step */
     release_shared(w->shared); /* after the core: its Python object is gone, nothing reads it */
     free(w);
 }
@@ -457,9 +532,7 @@ FORWARD(fmi2GetRealOutputDerivatives, (fmi2Component c, const fmi2ValueReference
         (INNER, vr, n, order, v))
 FORWARD(fmi2CancelStep, (fmi2Component c), (INNER))
 FORWARD(fmi2GetStatus, (fmi2Component c, const fmi2StatusKind s, fmi2Status *v), (INNER, s, v))
-FORWARD(fmi2GetRealStatus, (fmi2Component c, const fmi2StatusKind s, fmi2Real *v), (INNER, s, v))
 FORWARD(fmi2GetIntegerStatus, (fmi2Component c, const fmi2StatusKind s, fmi2Integer *v), (INNER, s, v))
-FORWARD(fmi2GetBooleanStatus, (fmi2Component c, const fmi2StatusKind s, fmi2Boolean *v), (INNER, s, v))
 FORWARD(fmi2GetStringStatus, (fmi2Component c, const fmi2StatusKind s, fmi2String *v), (INNER, s, v))
 
 /* The unit raises the flags itself when it has left initialization and published. */
@@ -501,10 +574,55 @@ EXPORT fmi2Status fmi2Reset(fmi2Component c)
         w->shared->pending = 0;
         memset(w->shared->dirty, 0, (size_t)w->shared->size);
     }
+    drop_step(w->shared); /* the old Python object goes away */
     attaching = w;
     w->python_entries++;
     fmi2Status status = checked(w, core_fmi2Reset(INNER));
     attaching = NULL;
+    return status;
+}
+
+/* Called by the unit's step (holding the interpreter lock) for each message it logged. */
+EXPORT void fmu_course_log(void *owner, int status, const char *category, const char *message)
+{
+    Wrapper *w = (Wrapper *)owner;
+    if (w) shim_logger(w, w->name, (fmi2Status)status, category, message);
+}
+
+/* Log the pending Python exception (fmi2Fatal, as pythonfmu reports one) and clear it. */
+static void log_exception(Wrapper *w, const CPython *api)
+{
+    void *type = NULL, *value = NULL, *traceback = NULL;
+    char message[1200];
+    api->fetch(&type, &value, &traceback);
+    void *text = value ? api->text(value) : NULL;
+    const char *utf8 = text ? api->utf8(text) : NULL;
+    snprintf(message, sizeof message, "the unit's step raised an exception: %s",
+             utf8 ? utf8 : "(no message)");
+    if (api->occurred()) api->clear(); /* from formatting it */
+    if (text) api->decref(text);
+    if (type) api->decref(type);
+    if (value) api->decref(value);
+    if (traceback) api->decref(traceback);
+    host_log(w, fmi2Fatal, message);
+}
+
+/* The unit's own step, called directly: the status it returns, fmi2Fatal if it raised. */
+static fmi2Status direct_step(Wrapper *w, const CPython *api, fmi2Real t, fmi2Real h)
+{
+    fmi2Status status = fmi2Fatal;
+    PyLockState lock = api->ensure();
+    void *time = api->from_double(t), *size = api->from_double(h);
+    void *result = time && size ? api->call(w->shared->step, time, size, NULL) : NULL;
+    if (result) {
+        long value = api->as_long(result);
+        if (value >= fmi2OK && value <= fmi2Fatal) status = (fmi2Status)value;
+        api->decref(result);
+    }
+    if (time) api->decref(time);
+    if (size) api->decref(size);
+    if (api->occurred()) log_exception(w, api);
+    api->release(lock);
     return status;
 }
 
@@ -515,9 +633,38 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
     BEGIN(c); CORE(fmi2DoStep, F);
     if (!core_fmi2DoStep) MISSING(fmi2DoStep);
     w->python_entries++;
-    fmi2Status status = checked(w, core_fmi2DoStep(INNER, t, h, noSetPrior));
+    const CPython *api = w->shared && w->shared->step ? cpython() : NULL;
+    fmi2Status raw = api ? direct_step(w, api, t, h) : core_fmi2DoStep(INNER, t, h, noSetPrior);
+    /* the core's step statuses: the end of a step that went well, else its start */
+    if (raw == fmi2OK) w->last_successful = t + h;
+    if (raw == fmi2Discard) { w->last_successful = t; w->wants_to_terminate = 1; }
+    if (api) w->direct_steps++;
+    fmi2Status status = checked(w, raw);
     if (status >= fmi2Error) stop_serving(w);
     return status;
+}
+
+/* The step statuses: kept here once a step went past the core, else the core's. */
+EXPORT fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *v)
+{
+    typedef fmi2Status (*F)(fmi2Component, const fmi2StatusKind, fmi2Real *);
+    BEGIN(c);
+    if (w->direct_steps && s == fmi2LastSuccessfulTime && v) { *v = w->last_successful; return fmi2OK; }
+    CORE(fmi2GetRealStatus, F);
+    if (!core_fmi2GetRealStatus) MISSING(fmi2GetRealStatus);
+    w->python_entries++;
+    return checked(w, core_fmi2GetRealStatus(INNER, s, v));
+}
+
+EXPORT fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *v)
+{
+    typedef fmi2Status (*F)(fmi2Component, const fmi2StatusKind, fmi2Boolean *);
+    BEGIN(c);
+    if (w->direct_steps && s == fmi2Terminated && v) { *v = w->wants_to_terminate; return fmi2OK; }
+    CORE(fmi2GetBooleanStatus, F);
+    if (!core_fmi2GetBooleanStatus) MISSING(fmi2GetBooleanStatus);
+    w->python_entries++;
+    return checked(w, core_fmi2GetBooleanStatus(INNER, s, v));
 }
 
 /* The rest of a get or set that Python answers: pending inputs first, then the call. */
