@@ -17,7 +17,6 @@ from __future__ import annotations
 import ctypes
 import operator
 import os
-import struct
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -90,17 +89,6 @@ def _front_end(resources: str | None, model_identifier: str) -> int | None:
         return None
 
 
-def _runs(items: list[tuple[int, str]]) -> list[tuple[int, list[str]]]:
-    """``(vr, name)`` in increasing vr, grouped into runs of consecutive value references."""
-    runs: list[tuple[int, list[str]]] = []
-    for vr, name in items:
-        if runs and runs[-1][0] + len(runs[-1][1]) == vr:
-            runs[-1][1].append(name)
-        else:
-            runs.append((vr, [name]))
-    return runs
-
-
 def _getter(names: list[str]) -> Callable[[object], tuple]:
     """``f(model)`` -> the attributes ``names`` of the model, as a tuple, in one call."""
     if not names:
@@ -109,6 +97,32 @@ def _getter(names: list[str]) -> Callable[[object], tuple]:
         single = operator.attrgetter(names[0])
         return lambda model: (single(model),)
     return operator.attrgetter(*names)
+
+
+def _publisher(published: list[tuple[int, Variable]], affine: list[tuple[int, str]],
+               arrays: dict[str, memoryview]) -> Callable[[UnitModel], None]:
+    """``publish(model)``: one function, made once, that writes the values of ``published``
+    (value reference, variable) and the forms of the ``affine`` outputs (value reference,
+    name) of a model into the front end's ``arrays`` (``real``, ``integer``, ``base``,
+    ``gain``, ``reference``), with no loop or lookup of the plan at each call."""
+    reals = [(vr, v.name) for vr, v in published if v.type == REAL]
+    integers = [(vr, v) for vr, v in published if v.type != REAL]
+    namespace: dict[str, object] = {"real_values": _getter([name for _, name in reals]),
+                                    "integer_values": _getter([v.name for _, v in integers]),
+                                    **arrays}
+    lines = ["def publish(model):"]
+    if affine:
+        lines.append("    forms = model.affine_outputs()")
+        lines += [f"    _, base[{vr}], gain[{vr}], reference[{vr}] = forms[{name!r}]" for vr, name in affine]
+    if reals:
+        lines.append("    " + "".join(f"real[{vr}], " for vr, _ in reals) + "= real_values(model)")
+    if integers:
+        lines.append("    values = integer_values(model)")
+        lines += [f"    integer[{vr}] = (1 if values[{i}] else 0)" if v.type == BOOLEAN
+                  else f"    integer[{vr}] = int(values[{i}])" for i, (vr, v) in enumerate(integers)]
+    lines.append("    return None")
+    exec(compile("\n".join(lines), "<exchange.publish>", "exec"), namespace)  # noqa: S102
+    return namespace["publish"]  # type: ignore[return-value]
 
 
 class SharedValues:
@@ -130,14 +144,16 @@ class SharedValues:
         self._shared = shared
         self._log = log
         size = len(variables)
-        self._real = (ctypes.c_double * size).from_address(ctypes.addressof(shared.real.contents))
-        self._integer = (ctypes.c_int32 * size).from_address(
-            ctypes.addressof(shared.integer.contents))
-        self._dirty = (ctypes.c_ubyte * size).from_address(ctypes.addressof(shared.dirty.contents))
-        self._affine_form = [(ctypes.c_double * size).from_address(
-            ctypes.addressof(getattr(shared, name).contents)) for name in ("base", "gain", "reference")]
-        source = (ctypes.c_int32 * size).from_address(ctypes.addressof(shared.source.contents))
-        kinds = (ctypes.c_ubyte * size).from_address(ctypes.addressof(shared.kind.contents))
+
+        def view(field: str, ctype: type, code: str) -> memoryview:
+            """The front end's array ``field`` as a flat memoryview of ``code`` items."""
+            array = (ctype * size).from_address(ctypes.addressof(getattr(shared, field).contents))
+            return memoryview(array).cast("B").cast(code)
+
+        self._real = view("real", ctypes.c_double, "d")
+        self._integer = view("integer", ctypes.c_int32, "i")
+        self._dirty = view("dirty", ctypes.c_ubyte, "B")
+        source, kinds = view("source", ctypes.c_int32, "i"), view("kind", ctypes.c_ubyte, "B")
         index = {v.name: vr for vr, v in enumerate(variables)}
         affine = model.affine_outputs()
         for vr, v in enumerate(variables):
@@ -145,44 +161,24 @@ class SharedValues:
             if v.name in affine:
                 source[vr] = index[affine[v.name].input]
         self._model = model
-        self._affine = [(index[name], name) for name in affine]
         published = [(vr, v) for vr, v in enumerate(variables) if kind(v) and v.name not in affine]
-        #: (struct, byte offset, count) per run of Real value references, getter, (vr,
-        #: is Boolean) of the others: for the outputs alone (after a step, which
-        #: changes no input or parameter) and for every variable.
-        self._plans = {everything: self._plan([(vr, v) for vr, v in published
-                                               if everything or v.causality == "output"])
-                       for everything in (False, True)}
+        arrays = {"real": self._real, "integer": self._integer, "base": view("base", ctypes.c_double, "d"),
+                  "gain": view("gain", ctypes.c_double, "d"),
+                  "reference": view("reference", ctypes.c_double, "d")}
+        affine_vrs = [(index[name], name) for name in affine]
+        #: publish(model) for the outputs alone (after a step, which changes no input or
+        #: parameter) and for every variable.
+        self._publishers = {everything: _publisher(
+            [(vr, v) for vr, v in published if everything or v.causality == "output"], affine_vrs, arrays)
+            for everything in (False, True)}
         self._inputs = [(vr, v.type) for vr, v in enumerate(variables)
                         if v.causality == "input" and kind(v)]
-
-    @staticmethod
-    def _plan(published: list[tuple[int, Variable]]) -> tuple:
-        reals = [(vr, v.name) for vr, v in published if v.type == REAL]
-        real_runs = [(struct.Struct(f"{len(run)}d"), vr0 * 8, len(run)) for vr0, run in _runs(reals)]
-        integers = [(vr, v) for vr, v in published if v.type != REAL]
-        return (real_runs, _getter([name for _, name in reals]),
-                [(vr, v.type == BOOLEAN) for vr, v in integers], _getter([v.name for _, v in integers]))
 
     def publish(self, everything: bool = True) -> None:
         """Write every output's current value and the affine outputs' forms into the
         buffer, and the inputs' and parameters' values unless ``everything`` is false
         (after a step)."""
-        model = self._model
-        real_runs, real_values, integer_vrs, integer_values = self._plans[everything]
-        if self._affine:
-            base, gain, reference = self._affine_form
-            forms = model.affine_outputs()
-            for vr, name in self._affine:
-                form = forms[name]
-                base[vr], gain[vr], reference[vr] = form.base, form.gain, form.reference
-        values, start = real_values(model), 0
-        for packer, offset, count in real_runs:
-            packer.pack_into(self._real, offset, *values[start:start + count])
-            start += count
-        integer = self._integer
-        for (vr, boolean), value in zip(integer_vrs, integer_values(model)):
-            integer[vr] = (1 if value else 0) if boolean else int(value)
+        self._publishers[everything](self._model)
 
     def take_inputs(self, setters: dict[str, dict[int, Callable[[object], None]]]) -> None:
         """Hand the inputs set in C since the last call to ``setters[type][vr](value)``."""

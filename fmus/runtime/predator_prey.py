@@ -113,6 +113,13 @@ def rates(u: float, p: dict[str, float],
     K = p.get("K", 0.0)
     prey_alive, predator_alive = alive[0], alive[1]
 
+    if K == 0.0 and prey_alive and predator_alive:  # the common case, in fewer operations
+        def coexisting(_t: float, x: list[float]) -> list[float]:
+            x1, x2 = x  # a1 x1 is a1 x1 * 1.0 exactly: the same bits as below
+            return [a1 * x1 - b1 * x1 * x2 - c1 * x1 - harvest1, b2 * x1 * x2 - c2 * x2 - harvest2]
+
+        return coexisting
+
     def f(_t: float, x: list[float]) -> list[float]:
         x1, x2 = x
         logistic = 1.0 - x1 / K if K > 0.0 else 1.0
@@ -166,6 +173,16 @@ class PredatorPreyModel(UnitModel):
         self._p = self.parameters()
         self._solver = DormandPrince(self.rtol, self.atol)
         self._feedthrough: dict[tuple[bool, bool], tuple] = {}  # by alive
+        self._rates_made_for: tuple | None = None  # (u, alive) of the cached :func:`rates`
+
+    def _rates(self) -> Callable[[float, list[float]], list[float]]:
+        """:func:`rates` at the current input and living species (made again only when
+        either changed)."""
+        u = self.u
+        key = (u, math.copysign(1.0, u), self.alive)  # the sign too: -0.0 == 0.0
+        if key != self._rates_made_for:
+            self._rates_made_for, self._rates_now = key, rates(u, self._p, self.alive)
+        return self._rates_now
 
     def _unfished(self) -> tuple[Callable[[float, list[float]], list[float]], float, float]:
         """:func:`rates` at u = 0 and the gains d(dx1)/du, d(dx2)/du [thousand/month] for the
@@ -193,29 +210,31 @@ class PredatorPreyModel(UnitModel):
 
     def step(self, t: float, h: float) -> bool:
         """Advance from t to t + h [month]; return False (with ``message``) to end the run."""
-        start = self.save_state()
+        # The state lists are replaced, never changed in place, so the state at the
+        # start is kept by reference (no copies in a step).
+        start = (self.x, self.alive, self.t_extinct, self.h_next)
         t_end = t + h
         advance, extinction = self._solver.advance, self._extinction
         try:
             while True:
                 t, self.x, index, self.h_next = advance(
-                    rates(self.u, self._p, self.alive), t, self.x, t_end, self.h_next, extinction)
+                    self._rates(), t, self.x, t_end, self.h_next, extinction)
                 if index is None:
                     break
-                self.x[index] = 0.0
-                self.alive[index] = False
-                self.t_extinct[index] = t
+                self.x = [0.0 if i == index else v for i, v in enumerate(self.x)]
+                self.alive = [False if i == index else a for i, a in enumerate(self.alive)]
+                self.t_extinct = [t if i == index else v for i, v in enumerate(self.t_extinct)]
         except TooManySteps as failure:
             self.message = (
                 f"the step from t = {t_end - h:g} to {t_end:g} month is too long: {failure}, "
                 f"set by the dynamics and rtol/atol; take communication steps of at most "
                 f"{failure.steps * failure.h / 10:.3g} month (a run needs about "
                 f"{1 / failure.h:.3g} internal steps per month)")
-            self.load_state(start)
+            self.x, self.alive, self.t_extinct, self.h_next = start
             return False
         except StepFailure as failure:
             self.message = f"integration failed: {failure}"
-            self.load_state(start)
+            self.x, self.alive, self.t_extinct, self.h_next = start
             return False
         if max(self.x) > self.max_population:
             self.message = (
@@ -224,7 +243,7 @@ class PredatorPreyModel(UnitModel):
                 f"{t_end:g} month: the simulation ends at t = {t_end - h:g} month "
                 f"(raise max_population or set a carrying capacity K)"
             )
-            self.load_state(start)
+            self.x, self.alive, self.t_extinct, self.h_next = start
             return False
         return True
 
