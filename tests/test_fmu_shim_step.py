@@ -14,21 +14,12 @@ import sys
 
 import pytest
 
-from fmus.runtime import predator_prey as pp
-from test_fmu_shim_values import PURE, Unit, stepped_quarter_car_step
+from test_fmu_shim_values import PURE, Unit, direct_steps
 
 pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"),
                                 reason="the front end is the Linux binary")
 
 FMI2_TERMINATED, FMI2_LAST_SUCCESSFUL_TIME = 3, 2
-
-
-def direct_steps(dll, component) -> int:
-    """fmi2DoStep calls of this instance that called the unit's step directly."""
-    function = dll.fmu_course_direct_steps
-    function.restype = ctypes.c_ulong
-    function.argtypes = [ctypes.c_void_p]
-    return function(component)
 
 
 def step_statuses(unit: Unit) -> tuple[bool, float]:
@@ -37,19 +28,6 @@ def step_statuses(unit: Unit) -> tuple[bool, float]:
     assert unit.dll.fmi2GetBooleanStatus(unit.component, FMI2_TERMINATED, ctypes.byref(terminated)) == 0
     assert unit.dll.fmi2GetRealStatus(unit.component, FMI2_LAST_SUCCESSFUL_TIME, ctypes.byref(time)) == 0
     return bool(terminated.value), time.value
-
-
-@pytest.mark.parametrize("pure", [False, True])
-def test_every_step_of_quarter_car_step_goes_past_pythonfmu_unless_switched_off(fmu_paths, monkeypatch, pure):
-    if pure:
-        monkeypatch.setenv(PURE, "1")
-    else:
-        monkeypatch.delenv(PURE, raising=False)
-    execution, _, per_step = stepped_quarter_car_step(200)
-    counts = [direct_steps(s.dll, s.component) for s in execution.slaves.values()]
-    execution.close()
-    assert per_step == (2 if not pure else 5)
-    assert counts == ([0, 0] if pure else [200, 200])
 
 
 def run_until_the_unit_ends_it(fmu_paths, capfd) -> dict:
@@ -94,19 +72,4 @@ def test_the_step_statuses_after_steps_that_went_well(fmu_paths):
         assert unit.dll.fmi2DoStep(unit.component, k * h, h, 1) == 0
     assert step_statuses(unit) == (False, 10 * h)
     assert direct_steps(unit.dll, unit.component) == 10
-    unit.free()
-
-
-def test_after_a_reset_the_new_object_is_stepped_directly(fmu_paths):
-    unit = Unit(fmu_paths)
-    unit.initialize()
-    for k in range(5):
-        unit.dll.fmi2DoStep(unit.component, k * 0.01, 0.01, 1)
-    assert unit.dll.fmi2Reset(unit.component) == 0
-    unit.initialize()
-    p = pp.PARAMETER_SETS["report_text"]
-    assert (unit.real("x1"), unit.real("x2")) == (p["x1_0"], p["x2_0"])  # the old state is gone
-    assert unit.dll.fmi2DoStep(unit.component, 0.0, 0.01, 1) == 0
-    assert direct_steps(unit.dll, unit.component) == 6
-    assert unit.real("x1") != p["x1_0"]
     unit.free()

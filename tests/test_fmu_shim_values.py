@@ -35,6 +35,14 @@ def python_entries(dll, component) -> int:
     return function(component)
 
 
+def direct_steps(dll, component) -> int:
+    """fmi2DoStep calls of this instance that called the unit's step directly."""
+    function = dll.fmu_course_direct_steps
+    function.restype = ctypes.c_ulong
+    function.argtypes = [ctypes.c_void_p]
+    return function(component)
+
+
 def stepped_quarter_car_step(steps: int):
     """orchestrate's quarter_car_step system (Jacobi, every output recorded) after ``steps``
     steps: the Execution and the Python entries per step of both instances together."""
@@ -61,8 +69,10 @@ def test_quarter_car_step_enters_python_only_for_the_two_steps(monkeypatch, pure
     else:
         monkeypatch.delenv(PURE, raising=False)
     execution, _, per_step = stepped_quarter_car_step(1500)
+    direct = [direct_steps(s.dll, s.component) for s in execution.slaves.values()]
     execution.close()
     assert per_step == entries
+    assert direct == ([0, 0] if pure else [1500, 1500])  # every fmi2DoStep past pythonfmu's dispatch
 
 
 def test_served_values_are_the_pure_pythonfmu_values_bit_for_bit(monkeypatch):
@@ -229,4 +239,7 @@ def test_reset_starts_over_and_serves_again(fmu_paths):
     assert (unit.real("x1"), unit.real("x2")) == (p["x1_0"], p["x2_0"])
     assert unit.real("dx1") == pp.derivatives([p["x1_0"], p["x2_0"]], 0.0, p)[0]
     assert unit.entries() == before
+    assert unit.dll.fmi2DoStep(unit.component, 0.0, 0.01, 1) == 0
+    assert direct_steps(unit.dll, unit.component) == 11  # the new object is stepped directly too
+    assert unit.real("x1") != p["x1_0"]
     unit.free()

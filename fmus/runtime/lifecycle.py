@@ -72,6 +72,8 @@ class Lifecycle:
 
     def do_step(self, t: float, h: float) -> str | None:
         """fmi2DoStep from t [time unit] over h: allowed after initialization, from the unit's time."""
+        if t == self.time and 0.0 <= h < math.inf and self.state == STEP_COMPLETE:
+            return None  # the usual step, decided in three comparisons
         if self.state != STEP_COMPLETE:
             return self._refused("fmi2DoStep", "after fmi2ExitInitializationMode and before "
                                  "fmi2Terminate")

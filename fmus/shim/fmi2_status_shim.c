@@ -645,27 +645,17 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
 }
 
 /* The step statuses: kept here once a step went past the core, else the core's. */
-EXPORT fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *v)
-{
-    typedef fmi2Status (*F)(fmi2Component, const fmi2StatusKind, fmi2Real *);
-    BEGIN(c);
-    if (w->direct_steps && s == fmi2LastSuccessfulTime && v) { *v = w->last_successful; return fmi2OK; }
-    CORE(fmi2GetRealStatus, F);
-    if (!core_fmi2GetRealStatus) MISSING(fmi2GetRealStatus);
-    w->python_entries++;
-    return checked(w, core_fmi2GetRealStatus(INNER, s, v));
-}
-
-EXPORT fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *v)
-{
-    typedef fmi2Status (*F)(fmi2Component, const fmi2StatusKind, fmi2Boolean *);
-    BEGIN(c);
-    if (w->direct_steps && s == fmi2Terminated && v) { *v = w->wants_to_terminate; return fmi2OK; }
-    CORE(fmi2GetBooleanStatus, F);
-    if (!core_fmi2GetBooleanStatus) MISSING(fmi2GetBooleanStatus);
-    w->python_entries++;
-    return checked(w, core_fmi2GetBooleanStatus(INNER, s, v));
-}
+#define STEP_STATUS(name, ctype, asked, value) \
+    EXPORT fmi2Status name(fmi2Component c, const fmi2StatusKind s, ctype *v) { \
+        typedef fmi2Status (*F)(fmi2Component, const fmi2StatusKind, ctype *); \
+        BEGIN(c); \
+        if (w->direct_steps && s == (asked) && v) { *v = (ctype)(value); return fmi2OK; } \
+        CORE(name, F); \
+        if (!core_##name) MISSING(name); \
+        w->python_entries++; \
+        return checked(w, core_##name(INNER, s, v)); }
+STEP_STATUS(fmi2GetRealStatus, fmi2Real, fmi2LastSuccessfulTime, w->last_successful)
+STEP_STATUS(fmi2GetBooleanStatus, fmi2Boolean, fmi2Terminated, w->wants_to_terminate)
 
 /* The rest of a get or set that Python answers: pending inputs first, then the call. */
 #define TO_PYTHON(name, F, args) \
