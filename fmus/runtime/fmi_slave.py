@@ -246,9 +246,11 @@ class UnitSlave(Fmi2Slave):
     def _direct_step(self, current_time: float, step_size: float) -> int:
         """fmi2DoStep as the front end calls it (bypassing pythonfmu): the FMI status
         pythonfmu would return, after handing the log messages to the front end."""
-        ok = self.do_step(current_time, step_size)
-        if self.log_queue:
-            self._shared.forward_logs(self.log_queue)
+        try:
+            ok = self.do_step(current_time, step_size)
+        finally:  # also what was logged before an exception (the front end reports it)
+            if self.log_queue:
+                self._shared.forward_logs(self.log_queue)
         return 0 if ok else 2  # fmi2OK, fmi2Discard
 
     def _step(self, current_time: float, step_size: float) -> bool:

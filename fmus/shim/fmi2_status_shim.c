@@ -16,7 +16,9 @@
  *     logging on.
  *  3. Fatal.  After fmi2Fatal pythonfmu has released its Python objects, and
  *     fmi2FreeInstance would release them again (a crash).  The instance is
- *     then left allocated instead: a small leak, no crash of the host.
+ *     then left allocated instead: a small leak, no crash of the host.  (A
+ *     fatal error in the unit's step called directly leaves them intact: that
+ *     instance is freed.)
  *  4. Exit.  pythonfmu releases a static interpreter state twice at process
  *     exit (a use after free).  An atexit handler registered after the core is
  *     loaded releases it once, before the two faulty releases run.
@@ -130,7 +132,8 @@ typedef struct Wrapper {
     fmi2CallbackFunctions host;
     fmi2CallbackFunctions own;
     fmi2Status worst;       /* worst status logged since the current call began */
-    int fatal;              /* the core returned fmi2Fatal once */
+    int fatal;              /* the core (or the unit's step called directly) returned fmi2Fatal */
+    int fatal_in_step;      /* ... in the unit's step called directly: the core is intact */
     int host_logging;       /* the host asked for debug logging */
     char name[256];
     struct Wrapper *next;   /* the next live instance */
@@ -481,7 +484,8 @@ EXPORT void fmi2FreeInstance(fmi2Component c)
     typedef void (*F)(fmi2Component);
     Wrapper *w = (Wrapper *)c;
     if (!w || !remove_live(w)) return; /* freed already, or not an instance of this library */
-    if (w->fatal) return; /* the core already released its objects: freeing again would crash */
+    /* the core already released its objects: freeing again would crash */
+    if (w->fatal && !w->fatal_in_step) return;
     CORE(fmi2FreeInstance, F);
     if (core_fmi2FreeInstance) core_fmi2FreeInstance(w->inner);
     drop_step(w->shared); /* the last reference to the Python object, when it offered its step */
@@ -623,6 +627,7 @@ static fmi2Status direct_step(Wrapper *w, const CPython *api, fmi2Real t, fmi2Re
     if (size) api->decref(size);
     if (api->occurred()) log_exception(w, api);
     api->release(lock);
+    if (status == fmi2Fatal) w->fatal_in_step = 1; /* pythonfmu's objects are all still there */
     return status;
 }
 
