@@ -397,9 +397,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  {name:44s} {fast / pure:5.2f}{goal}")
     t_raw = best_time["raw ctypes FMI calls, no master [C]"]
     t_floor = best_time["floor: slave classes, no FMI"]
-    print("\nwhere a step's time goes, C path (2 of the 5 FMI calls a step enter Python: the doSteps):")
+    print("\nwhere a step's time goes, C path (2 of the 5 FMI calls a step enter Python: the doSteps,"
+          " which call the units' steps directly):")
     print(f"  models and slave classes in Python (floor)        {t_floor * per:6.2f} us")
-    print(f"  crossing FMI: ctypes, front end, pythonfmu, GIL   {(t_raw - t_floor) * per:6.2f} us")
+    print(f"  crossing FMI: ctypes, front end, C API call, GIL  {(t_raw - t_floor) * per:6.2f} us")
     print(f"  orchestrate: propagation, grid, recorder          {(t_orch - t_raw) * per:6.2f} us")
     return 0
 

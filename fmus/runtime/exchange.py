@@ -2,8 +2,10 @@
 
 The front end (``fmus/shim/fmi2_status_shim.c``) answers fmi2GetReal/Integer/
 Boolean of outputs from a buffer this module fills, and keeps fmi2SetReal/
-Integer/Boolean of inputs there until the next ``do_step`` takes them.  The
-layout below is the C struct ``Shared``; the roles and types are its ``KIND``.
+Integer/Boolean of inputs there until the next ``do_step`` takes them.  It calls
+the step function the unit offers (:meth:`SharedValues.offer_step`) directly for
+fmi2DoStep, past pythonfmu.  The layout below is the C struct ``Shared``; the
+roles and types are its ``KIND``.
 
 Where there is no front end (pythonfmu's own binary, Windows) or it was switched
 off (``FMU_COURSE_PURE_PYTHONFMU=1`` at fmi2Instantiate), :func:`attach` returns
