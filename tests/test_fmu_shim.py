@@ -73,5 +73,6 @@ print("freed")
                                timeout=120)
     assert completed.returncode == 0, completed.stderr[-2000:]
     assert "step status 4" in completed.stdout  # fmi2Fatal
+    assert "boom" in completed.stdout  # with the exception's message
     assert "after fatal fmi2GetReal 4" in completed.stdout  # refuses further calls
     assert "freed" in completed.stdout
