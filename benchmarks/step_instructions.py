@@ -8,10 +8,11 @@ Instruction counts do not depend on the machine's load, so the ratio is
 comparable between runs on a shared machine (time per instruction is not the
 same in both paths: read the timed benchmarks too).  Each mode runs twice, for
 --short and --long steps, and the difference is divided by the extra steps, so
-start-up and imports cancel out (the interpreter's garbage collections do not quite:
-a longer run evens them out).
+start-up and imports cancel out; the objects made by the imports are frozen
+(``gc.freeze``) so that a full garbage collection of them, whose cost does not depend
+on the path, does not fall at random into one run.
 
-Run:  python benchmarks/step_instructions.py [--short 200] [--long 2200]
+Run:  python benchmarks/step_instructions.py [--short 200] [--long 1200]
 """
 
 from __future__ import annotations
@@ -30,9 +31,13 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def run_steps(steps: int) -> None:
     """quarter_car_step in orchestrate for ``steps`` steps (what valgrind measures)."""
+    import gc
+
     sys.path.insert(0, str(ROOT / "tests"))
     from test_fmu_shim_values import stepped_quarter_car_step
 
+    gc.collect()
+    gc.freeze()  # what the imports made: a full collection would scan it, at random steps
     execution, _, _ = stepped_quarter_car_step(steps)
     execution.close()
 
@@ -57,7 +62,7 @@ def instructions(steps: int, pure: bool, folder: Path) -> int:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--short", type=int, default=200, help="steps of the shorter run")
-    parser.add_argument("--long", type=int, default=2200, help="steps of the longer run")
+    parser.add_argument("--long", type=int, default=1200, help="steps of the longer run")
     parser.add_argument("--child", type=int, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.child is not None:
