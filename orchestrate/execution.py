@@ -11,13 +11,13 @@ input holds its source's value at the start time.
 
 from __future__ import annotations
 
-import math
 import time as wallclock
 import warnings
 from pathlib import Path
 
 from .algorithms import MasterAlgorithm, Terminated, make_algorithm
 from .coupling import build_ports
+from .experiment import Experiment
 from .errors import (AlgebraicLoopWarning, FMUError, NonFiniteValueError, OrchestrateError,
                      OrchestrateWarning, ValidationError, Problem)
 from .exchange import loop_note
@@ -29,28 +29,6 @@ from .observers import FiniteCheck, ProgressBar, Recorder
 from .parameter_sets import resolve_parameters
 from .results import Result
 from .structure import System, coerce_value
-
-
-def _from_fmus(fmus: dict[str, FMUFile], attribute: str, pick, what: str) -> float:
-    """``pick`` (min or max) of a DefaultExperiment attribute over the FMUs that state it."""
-    values = [getattr(f, attribute) for f in fmus.values() if getattr(f, attribute) is not None]
-    if not values:
-        raise OrchestrateError(f"no {what} given and no FMU has a DefaultExperiment {what}: "
-                               f"pass {what.replace(' ', '_')}")
-    return pick(values)
-
-
-def _experiment_defaults(fmus: dict[str, FMUFile], start_time, stop_time, step_size):
-    if start_time is None:
-        start_time = next((f.default_start for f in fmus.values()), 0.0)
-    if stop_time is None:
-        stop_time = _from_fmus(fmus, "default_stop", max, "stop time")
-    if step_size is None:
-        step_size = _from_fmus(fmus, "default_step", min, "step size")
-    if not (math.isfinite(start_time) and math.isfinite(stop_time) and stop_time > start_time):
-        raise OrchestrateError(f"stop time {stop_time!r} must be a number greater than the start "
-                               f"time {start_time!r}")
-    return float(start_time), float(stop_time), float(step_size)
 
 
 def _recorded_variables(system: System, fmus: dict[str, FMUFile],
@@ -96,6 +74,10 @@ class Execution:
         Show a progress bar (None: only on a terminal).
     algorithm_options : dict, optional
         Options of the algorithm (``rtol``, ``atol``, ``min_step``, ``max_step`` for adaptive).
+    experiment : Experiment, optional
+        The whole experiment in one value; if given, ``stop_time``, ``step_size``,
+        ``start_time``, ``algorithm``, ``output_interval`` and ``algorithm_options``
+        must be left at their defaults.
     slave_pool : optional
         Where instances come from and go back to, for many runs in one process
         (see :class:`orchestrate.sweep.pool.SlavePool`): an object with
@@ -111,13 +93,25 @@ class Execution:
                  start_time: float | None = None, algorithm: str | type | MasterAlgorithm = "jacobi",
                  output_interval: float | None = None, variables: list[str] | None = None,
                  progress: bool | None = None, algorithm_options: dict | None = None,
-                 slave_pool=None, inputs: InputSource | None = None) -> None:
+                 slave_pool=None, inputs: InputSource | None = None,
+                 experiment: Experiment | None = None) -> None:
         self.system = system
         self.slave_pool = slave_pool
         self.fmus = system.check()
-        self.start_time, self.stop_time, self.step_size = _experiment_defaults(
-            self.fmus, start_time, stop_time, step_size)
-        self.algorithm = make_algorithm(algorithm, self.step_size, **(algorithm_options or {}))
+        if experiment is None:
+            experiment = Experiment(start_time, stop_time, step_size, algorithm,
+                                    algorithm_options or {}, output_interval)
+        elif (stop_time, step_size, start_time, algorithm, output_interval, algorithm_options) != (
+                None, None, None, "jacobi", None, None):
+            raise OrchestrateError("pass either an experiment or its settings as keywords, not "
+                                   "both: put every setting into the Experiment")
+        #: The experiment with every default filled in from the FMUs.
+        self.experiment = experiment.with_defaults(self.fmus)
+        self.start_time, self.stop_time, self.step_size = (
+            self.experiment.start_time, self.experiment.stop_time, self.experiment.step_size)
+        output_interval = self.experiment.output_interval
+        self.algorithm = make_algorithm(self.experiment.algorithm, self.step_size,
+                                        **self.experiment.algorithm_options)
         if self.algorithm.needs_state:
             lacking = [n for n, f in self.fmus.items() if not f.can_get_set_state]
             if lacking:
@@ -245,6 +239,7 @@ class Execution:
                 units[column] = unit
         info = {
             "algorithm": self.algorithm.name, "step_size": self.step_size,
+            "time_unit": self.experiment.time_unit,
             "start_time": self.start_time, "stop_time": self.stop_time, "end_time": t,
             "fmu_steps": self.algorithm.fmu_steps, "rejected_steps": self.algorithm.rejected,
             "algebraic_loops": self.algebraic_loops,
@@ -270,7 +265,7 @@ def simulate(system: System, stop_time: float | None = None, step_size: float | 
              start_time: float | None = None, algorithm: str | type | MasterAlgorithm = "jacobi",
              output_interval: float | None = None, variables: list[str] | None = None,
              progress: bool | None = None, algorithm_options: dict | None = None,
-             inputs: InputSource | None = None) -> Result:
+             inputs: InputSource | None = None, experiment: Experiment | None = None) -> Result:
     """Simulate a system and return its :class:`~orchestrate.results.Result`.
 
     Parameters
@@ -293,6 +288,8 @@ def simulate(system: System, stop_time: float | None = None, step_size: float | 
     inputs : str, Path, numpy structured array or mapping, optional
         Inputs from a table: a CSV file with ``time`` and ``instance.variable``
         columns (see :mod:`orchestrate.inputs`), as ``fmpy simulate --input-file``.
+    experiment : Experiment, optional
+        The experiment in one value, instead of the keywords above it.
 
     Raises
     ------
@@ -303,4 +300,5 @@ def simulate(system: System, stop_time: float | None = None, step_size: float | 
         messages, and carries the partial result as ``.result``.
     """
     return Execution(system, stop_time, step_size, start_time, algorithm, output_interval,
-                     variables, progress, algorithm_options, inputs=inputs).run()
+                     variables, progress, algorithm_options, inputs=inputs,
+                     experiment=experiment).run()

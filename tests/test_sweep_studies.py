@@ -10,6 +10,7 @@ four continuous-fishing cases against scipy's solve_ivp with extinction events.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -44,7 +45,7 @@ def test_lyapunov_equals_the_white_noise_frequency_integral():
 @pytest.fixture(scope="module")
 def suspension_table(fmu_paths):
     study = suspension_design_study()
-    study.base.stop_time = T2
+    study.base.experiment = replace(study.base.experiment, stop_time=T2)
     designs = [{"quarter_car.c_A": 16000.0, "quarter_car.d": 1000.0},
                {"quarter_car.c_A": 30000.0, "quarter_car.d": 2500.0}]
     sweep = study.sweep(points=designs, metrics=[m.replace("@6", f"@{T1:g}") for m in study.metrics])

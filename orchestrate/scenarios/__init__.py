@@ -12,37 +12,57 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from ..execution import simulate
+from ..experiment import Experiment, HoldsExperiment
 from ..results import Result
 from ..structure import System
 
 
-@dataclass
-class Case:
-    """One simulation of a scenario: a system and its experiment settings."""
+@dataclass(init=False)
+class Case(HoldsExperiment):
+    """One simulation of a scenario: a system and its experiment.
+
+    Parameters
+    ----------
+    name : str
+        Name of the case (and of its CSV file).
+    system : System
+        What to simulate.
+    start_time, stop_time, step_size : float
+        Span and step [time unit].
+    algorithm : str
+        Master algorithm.
+    output_interval : float, optional
+        Recording interval [time unit]; None: every communication point.
+    label : str
+        Legend of the case in the figures.
+    time_unit : str, optional
+        Unit of the times; None: the unit the FMUs declare (``s`` if none does).
+    inputs : optional
+        Inputs from a table (see :mod:`orchestrate.inputs`), or None.
+    """
 
     name: str
     system: System
-    start_time: float
-    stop_time: float
-    step_size: float
-    algorithm: str = "breakpoints"
-    output_interval: float | None = None
-    label: str = ""
-    #: Unit of the models' time (FMI 2.0 cannot say it): written to the result's sidecar.
-    time_unit: str = "s"
-    #: Inputs from a table (see :mod:`orchestrate.inputs`), or None.
-    inputs: object = None
+    experiment: Experiment
+    label: str
+    inputs: object
+
+    def __init__(self, name: str, system: System, start_time: float, stop_time: float,
+                 step_size: float, algorithm: str = "breakpoints",
+                 output_interval: float | None = None, label: str = "",
+                 time_unit: str | None = None, inputs: object = None) -> None:
+        self.name, self.system, self.label, self.inputs = name, system, label, inputs
+        self.experiment = Experiment(start_time, stop_time, step_size, algorithm,
+                                     output_interval=output_interval, time_unit=time_unit)
 
     def run(self, progress: bool | None = None) -> Result:
         """Simulate this case."""
-        result = simulate(self.system, self.stop_time, self.step_size, start_time=self.start_time,
-                          algorithm=self.algorithm, output_interval=self.output_interval,
-                          progress=progress, inputs=self.inputs)
-        result.info["time_unit"] = self.time_unit
+        result = simulate(self.system, experiment=self.experiment, progress=progress,
+                          inputs=self.inputs)
         result.info["start_values"] = {name: dict(spec.parameters)
                                        for name, spec in self.system.instances.items()}
         return result
@@ -151,8 +171,7 @@ def run_scenario(scenario_id: str, directory: str | Path, overrides: dict[str, o
     results: dict[str, Result] = {}
     files: list[Path] = []
     for case in cases:
-        for key, value in (settings or {}).items():
-            setattr(case, key, value)
+        case.experiment = replace(case.experiment, **(settings or {}))
         result = case.run(progress)
         results[case.name] = result
         stem = scenario.id if len(cases) == 1 else f"{scenario.id}_{case.name}"

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from ..experiment import Experiment
+
 
 @dataclass(frozen=True)
 class DefaultExperimentInfo:
@@ -39,6 +41,12 @@ class DefaultExperimentInfo:
     output_interval: float | None = None
     parameter_set: str | None = None
     ignored: tuple[str, ...] = field(default_factory=tuple)
+
+    @property
+    def experiment(self) -> Experiment:
+        """The experiment the SSP states (unstated values None, the algorithm jacobi if unnamed)."""
+        return Experiment(self.start_time, self.stop_time, self.step_size, self.algorithm,
+                          output_interval=self.output_interval)
 
     def simulate_kwargs(self) -> dict[str, object]:
         """Keyword arguments for :func:`orchestrate.simulate` (only those the SSP states)."""

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 from ..errors import OrchestrateError
@@ -147,9 +148,9 @@ def build(args) -> tuple[Sweep, object]:
                          "final:predator_prey.x1 (or use a study)")
     stop, step = _number(args.stop_time, "--stop-time"), _number(args.step_size, "--step-size")
     if stop is not None:
-        base.stop_time = stop
+        base.experiment = replace(base.experiment, stop_time=stop)
     if step is not None:
-        base.step_size = step
+        base.experiment = replace(base.experiment, step_size=step)
     if samples is not None:
         for axis in axes:
             if axis.count is not None and axis.count > 1:

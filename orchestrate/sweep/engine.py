@@ -30,7 +30,7 @@ from typing import Callable
 from ..errors import OrchestrateError
 from ..algorithms import make_algorithm
 from ..execution import Execution
-from ..execution import _experiment_defaults as experiment_defaults  # the checks Execution makes
+from ..experiment import Experiment, HoldsExperiment
 from ..fmu import FMUFile
 from ..inputs import InputSource, bind_inputs, read_table
 from ..interrupts import Interrupts, defer_interrupts
@@ -46,36 +46,42 @@ from .store import SweepError, SweepStore, clean_value
 STATUS_COLUMNS = ("status", "end_time", "message")
 
 
-@dataclass
-class BaseCase:
+@dataclass(init=False)
+class BaseCase(HoldsExperiment):
     """A system and its experiment: what every run of a sweep starts from.
 
-    Has the attributes of a scenario case (``name``, ``system``, ``start_time``,
-    ``stop_time``, ``step_size``, ``algorithm``, ``output_interval``), so a case of
-    :mod:`orchestrate.scenarios` can be used directly, and :meth:`from_case` copies one.
+    Parameters
+    ----------
+    system : System
+        What every run simulates (each run sets its parameters on a copy).
+    stop_time, step_size, start_time, algorithm, output_interval, algorithm_options : optional
+        The experiment as keywords, a convenience that builds ``experiment``.
+    name : str
+        Name of the case.
+    inputs : optional
+        Inputs from a table for every run (see :mod:`orchestrate.inputs`), or None.
+    experiment : Experiment, optional
+        The experiment in one value (instead of the keywords).
     """
 
     system: System
-    stop_time: float | None = None
-    step_size: float | None = None
-    start_time: float | None = None
-    algorithm: str = "jacobi"
-    output_interval: float | None = None
-    algorithm_options: dict = field(default_factory=dict)
-    name: str = "case"
-    #: Inputs from a table for every run (see :mod:`orchestrate.inputs`), or None.
-    inputs: InputSource | None = None
+    experiment: Experiment
+    name: str
+    inputs: InputSource | None
+
+    def __init__(self, system: System, stop_time: float | None = None,
+                 step_size: float | None = None, start_time: float | None = None,
+                 algorithm: str = "jacobi", output_interval: float | None = None,
+                 algorithm_options: dict | None = None, name: str = "case",
+                 inputs: InputSource | None = None, experiment: Experiment | None = None) -> None:
+        self.system, self.name, self.inputs = system, name, inputs
+        self.experiment = experiment if experiment is not None else Experiment(
+            start_time, stop_time, step_size, algorithm, algorithm_options or {}, output_interval)
 
     @classmethod
     def from_case(cls, case) -> "BaseCase":
-        """A base case from any object with a scenario case's attributes."""
-        return cls(system=case.system, stop_time=getattr(case, "stop_time", None),
-                   step_size=getattr(case, "step_size", None),
-                   start_time=getattr(case, "start_time", None),
-                   algorithm=getattr(case, "algorithm", None) or "jacobi",
-                   output_interval=getattr(case, "output_interval", None),
-                   algorithm_options=dict(getattr(case, "algorithm_options", None) or {}),
-                   name=getattr(case, "name", "case"), inputs=getattr(case, "inputs", None))
+        """A base case from a scenario case (or any object with ``system`` and ``experiment``)."""
+        return cls(case.system, name=case.name, inputs=case.inputs, experiment=case.experiment)
 
     @classmethod
     def from_ssp(cls, path: str | Path) -> "BaseCase":
@@ -85,12 +91,8 @@ class BaseCase:
         except ImportError:
             raise SweepError("SSP files need orchestrate.ssp, which this installation does "
                              "not have yet") from None
-        system, experiment = load_ssp(path)
-        get = (experiment.get if isinstance(experiment, dict)
-               else lambda k, d=None: getattr(experiment, k, d))
-        return cls(system=system, start_time=get("start_time", None), stop_time=get("stop_time", None),
-                   step_size=get("step_size", None), algorithm=get("algorithm", None) or "jacobi",
-                   output_interval=get("output_interval", None), name=Path(path).stem)
+        system, info = load_ssp(path)
+        return cls(system, name=Path(path).stem, experiment=info.experiment)
 
     def describe(self) -> dict:
         """JSON-able description (also fingerprints the FMU builds by GUID)."""
@@ -218,8 +220,9 @@ class Sweep:
         base = self.base
         try:
             fmus = base.system.check()
-            _, _, step = experiment_defaults(fmus, base.start_time, base.stop_time, base.step_size)
-            make_algorithm(base.algorithm, step, **(base.algorithm_options or {}))
+            experiment = base.experiment.with_defaults(fmus)
+            make_algorithm(experiment.algorithm, experiment.step_size,
+                           **experiment.algorithm_options)
         except (OrchestrateError, TypeError) as error:
             raise SweepError(f"experiment of {base.name}: {error}") from None
 
@@ -317,11 +320,8 @@ def execute_run(job: Job, run: Run, fmu_paths: dict[str, Path] | None = None) ->
         for reference, value in run.parameters.items():
             system.set(reference, value)
         base = job.base
-        execution = Execution(system, stop_time=base.stop_time, step_size=base.step_size,
-                              start_time=base.start_time, algorithm=base.algorithm,
-                              output_interval=base.output_interval, variables=job.variables,
-                              progress=False, algorithm_options=base.algorithm_options or None,
-                              slave_pool=process_pool(), inputs=base.inputs)
+        execution = Execution(system, experiment=base.experiment, variables=job.variables,
+                              progress=False, slave_pool=process_pool(), inputs=base.inputs)
         result = execution.run()
         status, message = result.status, one_line(result.message)
         errors = []

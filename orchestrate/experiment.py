@@ -1,0 +1,177 @@
+"""The experiment of a run: its time span, step, master algorithm, recording and time unit.
+
+One :class:`Experiment` value is what a scenario case, a sweep's base case, an
+SSP's DefaultExperiment and :func:`orchestrate.simulate` share.  Unset values
+(None) come from the FMUs with :meth:`Experiment.with_defaults`, which also
+checks the whole experiment once.
+
+>>> from orchestrate.experiment import Experiment
+>>> Experiment(stop_time=10.0, step_size=1e-3).algorithm
+'jacobi'
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+
+from .errors import OrchestrateError
+from .fmu import FMUFile
+
+#: Time unit of FMUs that declare no independent variable with a unit.
+DEFAULT_TIME_UNIT = "s"
+
+
+def _from_fmus(fmus: Mapping[str, FMUFile], attribute: str, pick, what: str) -> float:
+    """``pick`` (min or max) of a DefaultExperiment attribute over the FMUs that state it."""
+    values = [getattr(f, attribute) for f in fmus.values() if getattr(f, attribute) is not None]
+    if not values:
+        raise OrchestrateError(f"no {what} given and no FMU has a DefaultExperiment {what}: "
+                               f"pass {what.replace(' ', '_')}")
+    return pick(values)
+
+
+def declared_time_unit(fmu: FMUFile) -> str | None:
+    """Unit of the FMU's independent variable (FMI 2.0 ``causality="independent"``), or None.
+
+    Parameters
+    ----------
+    fmu : FMUFile
+        An opened FMU.
+
+    Returns
+    -------
+    str or None
+        The unit (e.g. ``"s"``, ``"month"``); None if the FMU declares no
+        independent variable or gives it no unit.
+    """
+    return next((v.unit for v in fmu.variables.values()
+                 if v.causality == "independent" and v.unit), None)
+
+
+def time_unit_of(fmus: Mapping[str, FMUFile]) -> str:
+    """The time unit the FMUs declare, :data:`DEFAULT_TIME_UNIT` if none declares one.
+
+    Parameters
+    ----------
+    fmus : mapping of str to FMUFile
+        Instance name -> FMU.
+
+    Returns
+    -------
+    str
+        The one unit of every FMU that declares its independent variable's unit.
+
+    Raises
+    ------
+    OrchestrateError
+        Two FMUs declare different time units (the message names them and says
+        to pass ``time_unit``).
+    """
+    declared = {name: unit for name, fmu in fmus.items()
+                if (unit := declared_time_unit(fmu)) is not None}
+    units = set(declared.values())
+    if len(units) > 1:
+        listed = ", ".join(f"{name} in {unit}" for name, unit in declared.items())
+        raise OrchestrateError(f"the FMUs count time in different units ({listed}): pass "
+                               "time_unit to say which unit the experiment's times are in")
+    return units.pop() if units else DEFAULT_TIME_UNIT
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """When and how a system is simulated.
+
+    Attributes
+    ----------
+    start_time, stop_time : float or None
+        Span of the run [time unit]; None: from the FMUs' DefaultExperiment
+        (start: the first FMU's, 0 if none; stop: the latest).
+    step_size : float or None
+        Communication step [time unit]; None: the smallest DefaultExperiment stepSize.
+    algorithm : str, class or MasterAlgorithm
+        Master algorithm (see :mod:`orchestrate.algorithms`).
+    algorithm_options : mapping
+        Options of the algorithm (``rtol``, ``atol``, ``min_step``, ``max_step`` for adaptive).
+    output_interval : float or None
+        Recording interval [time unit]; None records every communication point.
+    time_unit : str or None
+        Unit of every time above; None: the unit the FMUs declare for their
+        independent variable (``s`` if none does).
+    """
+
+    start_time: float | None = None
+    stop_time: float | None = None
+    step_size: float | None = None
+    algorithm: object = "jacobi"
+    algorithm_options: Mapping[str, object] = field(default_factory=dict)
+    output_interval: float | None = None
+    time_unit: str | None = None
+
+    def __post_init__(self) -> None:
+        # a copy: the caller's dict changing later does not change this experiment
+        object.__setattr__(self, "algorithm_options", dict(self.algorithm_options or {}))
+        if self.algorithm is None:
+            object.__setattr__(self, "algorithm", "jacobi")
+
+    def with_defaults(self, fmus: Mapping[str, FMUFile]) -> "Experiment":
+        """This experiment with every unset value taken from the FMUs, checked.
+
+        Parameters
+        ----------
+        fmus : mapping of str to FMUFile
+            Instance name -> FMU (e.g. from :meth:`orchestrate.System.check`).
+
+        Returns
+        -------
+        Experiment
+            Start, stop and step as floats and a time unit, never None.
+
+        Raises
+        ------
+        OrchestrateError
+            A value is missing everywhere, the stop time is not after the start
+            time, or the FMUs disagree on the time unit.
+        """
+        start = self.start_time
+        if start is None:
+            start = next((f.default_start for f in fmus.values()), 0.0)
+        stop = self.stop_time
+        if stop is None:
+            stop = _from_fmus(fmus, "default_stop", max, "stop time")
+        step = self.step_size
+        if step is None:
+            step = _from_fmus(fmus, "default_step", min, "step size")
+        unit = self.time_unit if self.time_unit is not None else time_unit_of(fmus)
+        resolved = replace(self, start_time=float(start), stop_time=float(stop),
+                           step_size=float(step), time_unit=unit)
+        resolved.validate()
+        return resolved
+
+    def validate(self) -> None:
+        """Check the values that are set.
+
+        Raises
+        ------
+        OrchestrateError
+            The stop time is not a number greater than the start time.
+        """
+        start = 0.0 if self.start_time is None else self.start_time
+        if self.stop_time is not None and not (
+                math.isfinite(start) and math.isfinite(self.stop_time) and self.stop_time > start):
+            raise OrchestrateError(f"stop time {self.stop_time!r} must be a number greater than "
+                                   f"the start time {self.start_time!r}")
+
+
+class HoldsExperiment:
+    """Read-only views of an ``experiment`` attribute, for code that reads a case's settings."""
+
+    experiment: Experiment
+    start_time = property(lambda self: self.experiment.start_time)
+    stop_time = property(lambda self: self.experiment.stop_time)
+    step_size = property(lambda self: self.experiment.step_size)
+    algorithm = property(lambda self: self.experiment.algorithm)
+    algorithm_options = property(lambda self: self.experiment.algorithm_options)
+    output_interval = property(lambda self: self.experiment.output_interval)
+    time_unit = property(lambda self: self.experiment.time_unit)
