@@ -22,6 +22,7 @@ from pathlib import Path
 from xml.etree.ElementTree import Element, SubElement, register_namespace, tostring
 
 from ..errors import OrchestrateError
+from ..experiment import Experiment
 from ..files import atomic_path
 from ..fmu import FMUFile
 from ..parameter_sets import resolve_parameters
@@ -109,7 +110,8 @@ def _safe_name(name: str) -> str:
 def export_ssp(system: System, path: str | Path, start_time: float = 0.0,
                stop_time: float | None = None, step_size: float | None = None,
                parameter_values: str = "ssv", algorithm: str | None = None,
-               output_interval: float | None = None, name: str | None = None) -> Path:
+               output_interval: float | None = None, name: str | None = None,
+               experiment: Experiment | None = None) -> Path:
     """Write ``system`` and its experiment as an SSP 1.0 package; return its path.
 
     Parameters
@@ -132,6 +134,8 @@ def export_ssp(system: System, path: str | Path, start_time: float = 0.0,
         Recorded in orchestrate's annotation (other tools ignore them).
     name : str, optional
         Name of the SSD and its system (default: the file's stem).
+    experiment : Experiment, optional
+        The experiment in one value, instead of the five keywords above.
 
     Raises
     ------
@@ -142,6 +146,10 @@ def export_ssp(system: System, path: str | Path, start_time: float = 0.0,
     """
     if parameter_values not in ("ssv", "inline"):
         raise SSPError(f"parameter_values must be 'ssv' or 'inline', not {parameter_values!r}")
+    if experiment is not None:
+        start_time = 0.0 if experiment.start_time is None else experiment.start_time
+        stop_time, step_size = experiment.stop_time, experiment.step_size
+        algorithm, output_interval = str(experiment.algorithm), experiment.output_interval
     fmus = system.check(binaries=False)  # a package may carry FMUs for other platforms
     path = Path(path)
     name = name or path.stem

@@ -1,0 +1,146 @@
+"""The Experiment value: defaults from the FMUs, its checks, its time unit and who holds it."""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import zipfile
+from pathlib import Path
+
+import pytest
+from fmpy import read_model_description
+
+from orchestrate import System, simulate
+from orchestrate.errors import OrchestrateError
+from orchestrate.execution import Execution
+from orchestrate.experiment import DEFAULT_TIME_UNIT, Experiment, time_unit_of
+from orchestrate.fmu import FMUFile
+from orchestrate.scenarios import Case
+from orchestrate.ssp import export_ssp, load_ssp
+from orchestrate.sweep import BaseCase
+from ssp_helpers import predator_prey_system
+
+
+def _declaring_time(fmu: Path, unit: str, target: Path) -> Path:
+    """A copy of ``fmu`` whose model description declares ``time`` independent, in ``unit``.
+
+    The variable goes last, so the ModelStructure's 1-based indices stay right.
+    """
+    with zipfile.ZipFile(fmu) as source, zipfile.ZipFile(target, "w") as copy:
+        for item in source.infolist():
+            data = source.read(item)
+            if item.filename == "modelDescription.xml":
+                text = data.decode()
+                text = text.replace("</ModelVariables>",
+                                    '\t<ScalarVariable name="time" valueReference="999999" '
+                                    'causality="independent" variability="continuous">\n'
+                                    f'\t\t\t<Real unit="{unit}"/>\n\t\t</ScalarVariable>\n'
+                                    "\t</ModelVariables>", 1)
+                if f'<Unit name="{unit}">' not in text:
+                    text = re.sub(r"<UnitDefinitions>", f'<UnitDefinitions>\n\t\t<Unit name="{unit}"/>',
+                                  text, count=1)
+                data = text.encode()
+            copy.writestr(item, data)
+    return target
+
+
+def _alone(path: Path, name: str = "unit") -> System:
+    system = System()
+    system.add(name, path)
+    return system
+
+
+def test_defaults_come_from_the_fmus_default_experiment(fmu_paths):
+    described = read_model_description(str(fmu_paths["predator_prey"])).defaultExperiment
+    resolved = Experiment().with_defaults({"pp": FMUFile.open(fmu_paths["predator_prey"])})
+    assert resolved.start_time == float(described.startTime)
+    assert resolved.stop_time == float(described.stopTime)
+    assert resolved.step_size == float(described.stepSize)
+    assert resolved.algorithm == "jacobi"
+    assert resolved.output_interval is None
+
+
+def test_given_values_win_over_the_fmus_and_the_value_is_frozen(fmu_paths):
+    options = {"rtol": 1e-6}
+    experiment = Experiment(1.0, 5.0, 0.5, "adaptive", options, 0.25, "month")
+    options["rtol"] = 1.0  # the caller's dict changing later does not change the experiment
+    resolved = experiment.with_defaults({"pp": FMUFile.open(fmu_paths["predator_prey"])})
+    assert resolved == experiment
+    assert resolved.algorithm_options == {"rtol": 1e-6}
+    with pytest.raises(AttributeError):
+        experiment.stop_time = 3.0
+
+
+@pytest.mark.parametrize("start, stop", [(0.0, 0.0), (2.0, 1.0), (0.0, float("nan")),
+                                         (0.0, float("inf"))])
+def test_a_stop_time_not_after_the_start_is_refused(fmu_paths, start, stop):
+    fmus = {"pp": FMUFile.open(fmu_paths["predator_prey"])}
+    with pytest.raises(OrchestrateError, match="must be a number greater than the start time"):
+        Experiment(start, stop, 0.1).with_defaults(fmus)
+
+
+def test_a_missing_stop_time_names_the_keyword(fmu_paths, tmp_path):
+    bare = tmp_path / "bare.fmu"
+    with zipfile.ZipFile(fmu_paths["predator_prey"]) as source, zipfile.ZipFile(bare, "w") as copy:
+        for item in source.infolist():
+            data = source.read(item)
+            if item.filename == "modelDescription.xml":
+                data = re.sub(rb"<DefaultExperiment[^>]*/>", b"", data)
+            copy.writestr(item, data)
+    with pytest.raises(OrchestrateError, match="no stop time given .* pass stop_time"):
+        Experiment(step_size=0.1).with_defaults({"pp": FMUFile(bare)})
+
+
+def test_execution_takes_the_experiment_or_the_keywords_not_both(fmu_paths):
+    system = predator_prey_system()
+    with pytest.raises(OrchestrateError, match="not both"):
+        Execution(system, stop_time=1.0, experiment=Experiment(stop_time=2.0))
+    by_value = simulate(system, experiment=Experiment(0.0, 1.0, 0.1, "gauss_seidel"))
+    by_keywords = simulate(system, 1.0, 0.1, algorithm="gauss_seidel")
+    assert (by_value.values == by_keywords.values).all()
+    assert by_value.info["algorithm"] == "gauss_seidel" and by_value.info["stop_time"] == 1.0
+
+
+def test_fmus_declaring_no_time_unit_count_seconds(fmu_paths):
+    # our units do not declare an independent variable: the default applies
+    for unit in ("quarter_car", "predator_prey"):
+        described = read_model_description(str(fmu_paths[unit]))
+        assert not [v for v in described.modelVariables if v.causality == "independent"]
+    assert time_unit_of({"pp": FMUFile.open(fmu_paths["predator_prey"])}) == DEFAULT_TIME_UNIT == "s"
+
+
+def test_a_plain_simulate_labels_time_in_the_unit_the_fmu_declares(fmu_paths, tmp_path):
+    months = _declaring_time(fmu_paths["predator_prey"], "month", tmp_path / "pp_month.fmu")
+    seconds = _declaring_time(fmu_paths["quarter_car"], "s", tmp_path / "qc_s.fmu")
+    result = simulate(_alone(months), 1.0, 0.1)
+    assert result.info["time_unit"] == "month"
+    sidecar = json.loads(result.to_csv(tmp_path / "pp.csv").with_suffix(".json").read_text())
+    assert sidecar["units"]["time"] == "month"
+    assert simulate(_alone(seconds), 0.01, 0.001).info["time_unit"] == "s"
+
+
+def test_fmus_that_disagree_on_time_need_the_experiment_to_say(fmu_paths, tmp_path):
+    months = _declaring_time(fmu_paths["predator_prey"], "month", tmp_path / "pp_month.fmu")
+    seconds = _declaring_time(fmu_paths["fishing_input"], "s", tmp_path / "fi_s.fmu")
+    fmus = {"predator_prey": FMUFile(months), "fishing_input": FMUFile(seconds)}
+    with pytest.raises(OrchestrateError, match=r"different units \(predator_prey in month, "
+                                               r"fishing_input in s\): pass time_unit"):
+        Experiment(0.0, 1.0, 0.1).with_defaults(fmus)
+    assert Experiment(0.0, 1.0, 0.1, time_unit="month").with_defaults(fmus).time_unit == "month"
+
+
+def test_the_experiment_survives_ssp_export_and_import(fmu_paths, tmp_path):
+    experiment = Experiment(0.5, 6.0, 0.02, "gauss_seidel", output_interval=0.1)
+    path = export_ssp(predator_prey_system(), tmp_path / "pp.ssp", experiment=experiment)
+    _, info = load_ssp(path)
+    assert info.experiment == experiment
+
+
+def test_a_sweep_base_case_holds_the_scenario_case_experiment(fmu_paths):
+    case = Case("c", predator_prey_system(), 0.0, 3.0, 0.05, algorithm="jacobi",
+                output_interval=0.5, time_unit="month")
+    base = BaseCase.from_case(case)
+    assert base.experiment is case.experiment
+    assert (base.stop_time, base.step_size, base.time_unit) == (3.0, 0.05, "month")
+    assert case.run().info["time_unit"] == "month"
