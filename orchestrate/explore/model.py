@@ -21,6 +21,7 @@ from fmus.runtime import fishing_input, predator_prey, quarter_car, road_profile
 from fmus.runtime.spec import BOOLEAN, INTEGER, STRING, Variable
 
 from ..errors import OrchestrateError
+from ..experiment import Experiment, HoldsExperiment
 from ..execution import simulate
 from ..results import Result
 from ..structure import System
@@ -153,7 +154,7 @@ def make_control(setup: Setup, instance: str, name: str, value: object,
                    integer=variable.type == INTEGER)
 
 
-class ExplorerModel:
+class ExplorerModel(HoldsExperiment):
     """State of the explorer and the simulations behind it.
 
     Parameters
@@ -205,19 +206,21 @@ class ExplorerModel:
             base = setup.unit_spec.parameter_set(self.parameter_set)
         except KeyError as error:
             raise ExploreError(error.args[0]) from None
-        self.start_time = float(start_time)
-        self.stop_time = float(stop_time if stop_time is not None else setup.stop_time)
-        self.step_size = float(step_size if step_size is not None else setup.step_size)
-        if not (math.isfinite(self.start_time) and math.isfinite(self.stop_time)
-                and self.stop_time > self.start_time):
-            raise ExploreError(f"stop time {self.stop_time:g} must be greater than the start "
-                               f"time {self.start_time:g}")
-        if not (math.isfinite(self.step_size)
-                and 0 < self.step_size <= self.stop_time - self.start_time):
-            raise ExploreError(f"step size {self.step_size:g} must be positive and at most the "
-                               f"simulated time {self.stop_time - self.start_time:g}")
-        self.algorithm = algorithm or setup.algorithm
-        self.output_interval = output_interval
+        experiment = Experiment(float(start_time),
+                                float(stop_time if stop_time is not None else setup.stop_time),
+                                float(step_size if step_size is not None else setup.step_size),
+                                algorithm or setup.algorithm, output_interval=output_interval,
+                                time_unit=setup.time_unit)
+        try:
+            experiment.validate()
+        except OrchestrateError as error:
+            raise ExploreError(str(error)) from None
+        span = experiment.stop_time - experiment.start_time
+        if not (math.isfinite(experiment.step_size) and 0 < experiment.step_size <= span):
+            raise ExploreError(f"step size {experiment.step_size:g} must be positive and at most "
+                               f"the simulated time {span:g}")
+        #: What every simulation of the model runs.
+        self.experiment = experiment
         self.values: dict[str, dict[str, object]] = {
             setup.unit: {v.name: v.start for v in setup.unit_spec.by_causality("parameter")},
             setup.generator: {v.name: v.start
@@ -445,16 +448,10 @@ class ExplorerModel:
             system.connect(source, sink)
         return system
 
-    def simulation_arguments(self) -> dict[str, object]:
-        """Keyword arguments of :func:`orchestrate.simulate` besides the system."""
-        return {"stop_time": self.stop_time, "step_size": self.step_size,
-                "start_time": self.start_time, "algorithm": self.algorithm,
-                "output_interval": self.output_interval}
-
     def simulate(self) -> Result:
         """Simulate the current values through the FMUs; store and return the result."""
         began = time.perf_counter()
-        result = simulate(self.system(), progress=False, **self.simulation_arguments())
+        result = simulate(self.system(), progress=False, experiment=self.experiment)
         if len(result.time) < 2:
             raise ExploreError(f"the simulation ended at once: {result.message or result.status}")
         self.update_seconds = time.perf_counter() - began
@@ -465,9 +462,9 @@ class ExplorerModel:
     def describe(self) -> str:
         """One line: unit, set, input kind and experiment."""
         return (f"{self.unit} ({self.parameter_set}) driven by {self.generator} ({self.kind}), "
-                f"{self.experiment()}")
+                f"{self.experiment_in_words()}")
 
-    def experiment(self) -> str:
+    def experiment_in_words(self) -> str:
         """The experiment in words: ``8 s at steps of 0.005 s``, ``60 months at ...``."""
         unit = self.setup.time_unit
 

@@ -255,7 +255,7 @@ class ExplorerView:
         self.status.set_color("black")
         self.status.set_text(
             f"re-simulated through the FMUs in {1000 * m.update_seconds:.0f} ms "
-            f"({m.experiment()}, {m.algorithm}){ended}"[:160])
+            f"({m.experiment_in_words()}, {m.algorithm}){ended}"[:160])
 
     # -- time ---------------------------------------------------------------------------
     def show_time(self, t: float) -> None:
