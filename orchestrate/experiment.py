@@ -150,19 +150,30 @@ class Experiment:
         return resolved
 
     def validate(self) -> None:
-        """Check the values that are set.
+        """Check the values that are set (unset ones are checked once filled in).
 
         Raises
         ------
         OrchestrateError
-            The stop time is not a number greater than the start time.
+            The stop time is not a number greater than the start time, the
+            start time is not a finite number, or the step size or output
+            interval is not a positive number.
         """
         start = 0.0 if self.start_time is None else self.start_time
         if self.stop_time is not None and not (
-                math.isfinite(start) and math.isfinite(self.stop_time) and self.stop_time > start):
+                _is_finite(start) and _is_finite(self.stop_time) and self.stop_time > start):
             raise OrchestrateError(f"stop time {self.stop_time!r} must be a number greater than "
                                    f"the start time {self.start_time!r}")
+        if not _is_finite(start):
+            raise OrchestrateError(f"start time {self.start_time!r} must be a finite number")
+        for label, value in (("step size", self.step_size), ("output interval", self.output_interval)):
+            if value is not None and not (_is_finite(value) and value > 0):
+                raise OrchestrateError(f"{label} {value!r} must be a positive number")
 
+
+def _is_finite(value: object) -> bool:
+    """Whether ``value`` is a finite real number (not a bool, not a text)."""
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 class HoldsExperiment:
     """Read-only views of an ``experiment`` attribute, for code that reads a case's settings."""

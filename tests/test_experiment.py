@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import re
-import shutil
 import zipfile
 from pathlib import Path
 
@@ -155,3 +154,34 @@ def test_the_explorer_model_holds_its_experiment_and_checks_it_the_same_way(fmu_
                                            "start time 0.0"):
         ExplorerModel("predator_prey", stop_time=-1.0, simulate_now=False)
     assert model.simulate().info["time_unit"] == "month"
+
+
+@pytest.mark.parametrize("settings, message", [
+    ({"step_size": 0.0}, "step size 0.0 must be a positive number"),
+    ({"step_size": float("nan")}, "step size nan must be a positive number"),
+    ({"output_interval": -1.0}, "output interval -1.0 must be a positive number"),
+    ({"start_time": float("nan")}, "start time nan must be a finite number"),
+    ({"stop_time": "10"}, "stop time '10' must be a number greater than the start time None"),
+])
+def test_each_bad_setting_is_named(settings, message):
+    with pytest.raises(OrchestrateError, match=re.escape(message)):
+        Experiment(**settings).validate()
+
+
+def test_export_and_import_refuse_a_bad_experiment_with_the_same_check(fmu_paths, tmp_path):
+    from orchestrate.ssp import SSPError
+
+    with pytest.raises(SSPError, match="step size 0 must be a positive number"):
+        export_ssp(predator_prey_system(), tmp_path / "bad.ssp", 0.0, 1.0, 0)
+    assert not (tmp_path / "bad.ssp").exists()
+    good = export_ssp(predator_prey_system(), tmp_path / "good.ssp", 0.0, 4.0, 0.1)
+    edited = tmp_path / "edited.ssp"
+    with zipfile.ZipFile(good) as source, zipfile.ZipFile(edited, "w") as copy:
+        for item in source.infolist():
+            data = source.read(item)
+            if item.filename == "SystemStructure.ssd":
+                data = data.replace(b'stopTime="4.0"', b'stopTime="-4.0"')
+            copy.writestr(item, data)
+    with pytest.raises(SSPError, match=r"ssd:DefaultExperiment: stop time -4.0 must be a number "
+                                       r"greater than the start time 0.0"):
+        load_ssp(edited)

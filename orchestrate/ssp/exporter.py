@@ -15,7 +15,6 @@ written atomically and its bytes depend only on the inputs.
 
 from __future__ import annotations
 
-import math
 import re
 import zipfile
 from pathlib import Path
@@ -156,14 +155,10 @@ def export_ssp(system: System, path: str | Path, start_time: float = 0.0,
     if stop_time is None:
         stops = [f.default_stop for f in fmus.values() if f.default_stop is not None]
         stop_time = max(stops) if stops else None
-    for label, value in (("start time", start_time), ("stop time", stop_time),
-                         ("step size", step_size), ("output interval", output_interval)):
-        if value is not None and not (isinstance(value, (int, float)) and math.isfinite(value)):
-            raise SSPError(f"the {label} must be a finite number, got {value!r}")
-    if stop_time is not None and stop_time <= start_time:
-        raise SSPError(f"stop time {stop_time!r} must be greater than the start time {start_time!r}")
-    if step_size is not None and step_size <= 0:
-        raise SSPError(f"step size {step_size!r} must be positive")
+    try:
+        Experiment(start_time, stop_time, step_size, output_interval=output_interval).validate()
+    except OrchestrateError as error:
+        raise SSPError(str(error)) from None
 
     resources = _resource_names(system)
     files: dict[str, bytes | Path] = {}

@@ -33,7 +33,6 @@ What is refused (UnsupportedSSPError naming the element)
 from __future__ import annotations
 
 import atexit
-import math
 import shutil
 import tempfile
 import warnings
@@ -41,7 +40,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from xml.etree.ElementTree import Element
 
-from ..errors import FMULoadError
+from ..errors import FMULoadError, OrchestrateError
+from ..experiment import Experiment
 from ..fmu import FMUFile
 from ..structure import System
 from .archive import SSD_NAME, extract_package, resolve_reference
@@ -186,13 +186,10 @@ class _Loader:
             else:
                 self.ignore(f"ssd:DefaultExperiment: ssc:Annotation type={kind!r} is not understood "
                             "and was ignored")
-        for label, value in (("startTime", start), ("stopTime", stop), ("step size", step)):
-            if value is not None and not math.isfinite(value):
-                raise SSPError(f"{where}: {label} {value!r} is not a finite number")
-        if step is not None and step <= 0:
-            raise SSPError(f"{where}: step size {step!r} must be positive")
-        if start is not None and stop is not None and stop <= start:
-            raise SSPError(f"{where}: stopTime {stop!r} must be greater than startTime {start!r}")
+        try:
+            Experiment(start, stop, step, output_interval=interval).validate()
+        except OrchestrateError as error:
+            raise SSPError(f"{where}: {error}") from None
         return DefaultExperimentInfo(name, start, stop, step, algorithm, interval, parameter_set,
                                      tuple(self.ignored))
 
