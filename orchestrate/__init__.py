@@ -12,11 +12,12 @@
 from .algorithms import ALGORITHMS, MasterAlgorithm
 from .errors import FMUError, FMULoadError, OrchestrateError, Problem, ValidationError
 from .execution import Execution, simulate
+from .experiment import Experiment
 from .results import Result
 from .structure import Connection, InstanceSpec, System
 
 __all__ = [
-    "ALGORITHMS", "Connection", "Execution", "FMUError", "FMULoadError", "InstanceSpec",
+    "ALGORITHMS", "Connection", "Execution", "Experiment", "FMUError", "FMULoadError", "InstanceSpec",
     "MasterAlgorithm", "OrchestrateError", "Problem", "Result", "System", "ValidationError",
     "simulate",
 ]
