@@ -15,9 +15,13 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING
 
 from .errors import OrchestrateError
 from .fmu import FMUFile
+
+if TYPE_CHECKING:
+    from .algorithms import MasterAlgorithm
 
 #: Time unit of FMUs that declare no independent variable with a unit.
 DEFAULT_TIME_UNIT = "s"
@@ -104,7 +108,7 @@ class Experiment:
     start_time: float | None = None
     stop_time: float | None = None
     step_size: float | None = None
-    algorithm: object = "jacobi"
+    algorithm: "str | type | MasterAlgorithm" = "jacobi"
     algorithm_options: Mapping[str, object] = field(default_factory=dict)
     output_interval: float | None = None
     time_unit: str | None = None
@@ -144,10 +148,10 @@ class Experiment:
         if step is None:
             step = _from_fmus(fmus, "default_step", min, "step size")
         unit = self.time_unit if self.time_unit is not None else time_unit_of(fmus)
-        resolved = replace(self, start_time=float(start), stop_time=float(stop),
-                           step_size=float(step), time_unit=unit)
-        resolved.validate()
-        return resolved
+        resolved = replace(self, start_time=start, stop_time=stop, step_size=step, time_unit=unit)
+        resolved.validate()  # before converting: a text is refused, not read as a number
+        return replace(resolved, start_time=float(start), stop_time=float(stop),
+                       step_size=float(step))
 
     def validate(self) -> None:
         """Check the values that are set (unset ones are checked once filled in).

@@ -185,3 +185,8 @@ def test_export_and_import_refuse_a_bad_experiment_with_the_same_check(fmu_paths
     with pytest.raises(SSPError, match=r"ssd:DefaultExperiment: stop time -4.0 must be a number "
                                        r"greater than the start time 0.0"):
         load_ssp(edited)
+
+
+def test_a_text_is_refused_not_read_as_a_number(fmu_paths):
+    with pytest.raises(OrchestrateError, match="step size '0.1' must be a positive number"):
+        simulate(predator_prey_system(), 1.0, "0.1")
