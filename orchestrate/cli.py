@@ -15,6 +15,7 @@ algebraic loops of what it runs before running (``note: algebraic loop ...``).
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 import time
 import warnings
@@ -70,15 +71,14 @@ def _run_ssp(args: argparse.Namespace) -> int:
     from .execution import simulate
     from .ssp import load_ssp
 
-    system, experiment = load_ssp(args.target)
+    system, info = load_ssp(args.target)
     for reference, value in args.set:
         system.set(reference, value)
-    settings = experiment.simulate_kwargs()  # what the SSP states; the command line wins
-    settings.update(_settings(args))
-    if args.input_file is not None:
-        settings["inputs"] = _input_table(args, [system])
+    # what the SSP states; the command line wins
+    experiment = dataclasses.replace(info.experiment, **_settings(args))
+    inputs = _input_table(args, [system]) if args.input_file is not None else None
     _note_algebraic_loops([system])
-    result = simulate(system, progress=args.progress, **settings)
+    result = simulate(system, progress=args.progress, inputs=inputs, experiment=experiment)
     path = result.to_csv(Path(args.output) / f"{Path(args.target).stem}.csv")
     _print_case(Path(args.target).name, result)
     print(f"  -> {path}")
