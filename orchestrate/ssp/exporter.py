@@ -15,13 +15,13 @@ written atomically and its bytes depend only on the inputs.
 
 from __future__ import annotations
 
-import math
 import re
 import zipfile
 from pathlib import Path
 from xml.etree.ElementTree import Element, SubElement, register_namespace, tostring
 
 from ..errors import OrchestrateError
+from ..experiment import Experiment
 from ..files import atomic_path
 from ..fmu import FMUFile
 from ..parameter_sets import resolve_parameters
@@ -109,7 +109,8 @@ def _safe_name(name: str) -> str:
 def export_ssp(system: System, path: str | Path, start_time: float = 0.0,
                stop_time: float | None = None, step_size: float | None = None,
                parameter_values: str = "ssv", algorithm: str | None = None,
-               output_interval: float | None = None, name: str | None = None) -> Path:
+               output_interval: float | None = None, name: str | None = None,
+               experiment: Experiment | None = None) -> Path:
     """Write ``system`` and its experiment as an SSP 1.0 package; return its path.
 
     Parameters
@@ -132,6 +133,8 @@ def export_ssp(system: System, path: str | Path, start_time: float = 0.0,
         Recorded in orchestrate's annotation (other tools ignore them).
     name : str, optional
         Name of the SSD and its system (default: the file's stem).
+    experiment : Experiment, optional
+        The experiment in one value, instead of the five keywords above.
 
     Raises
     ------
@@ -142,20 +145,20 @@ def export_ssp(system: System, path: str | Path, start_time: float = 0.0,
     """
     if parameter_values not in ("ssv", "inline"):
         raise SSPError(f"parameter_values must be 'ssv' or 'inline', not {parameter_values!r}")
+    if experiment is not None:
+        start_time = 0.0 if experiment.start_time is None else experiment.start_time
+        stop_time, step_size = experiment.stop_time, experiment.step_size
+        algorithm, output_interval = str(experiment.algorithm), experiment.output_interval
     fmus = system.check(binaries=False)  # a package may carry FMUs for other platforms
     path = Path(path)
     name = name or path.stem
     if stop_time is None:
         stops = [f.default_stop for f in fmus.values() if f.default_stop is not None]
         stop_time = max(stops) if stops else None
-    for label, value in (("start time", start_time), ("stop time", stop_time),
-                         ("step size", step_size), ("output interval", output_interval)):
-        if value is not None and not (isinstance(value, (int, float)) and math.isfinite(value)):
-            raise SSPError(f"the {label} must be a finite number, got {value!r}")
-    if stop_time is not None and stop_time <= start_time:
-        raise SSPError(f"stop time {stop_time!r} must be greater than the start time {start_time!r}")
-    if step_size is not None and step_size <= 0:
-        raise SSPError(f"step size {step_size!r} must be positive")
+    try:
+        Experiment(start_time, stop_time, step_size, output_interval=output_interval).validate()
+    except OrchestrateError as error:
+        raise SSPError(str(error)) from None
 
     resources = _resource_names(system)
     files: dict[str, bytes | Path] = {}
