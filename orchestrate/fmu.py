@@ -51,6 +51,26 @@ OK, WARNING, DISCARD, ERROR, FATAL = range(5)
 _C_TYPES = {"Real": fmi2Real, "Integer": fmi2Integer, "Boolean": fmi2Boolean, "String": fmi2String}
 
 
+def _to_c(fmi_type: str, value: object):
+    """``value`` as the C value of FMI 2 type ``fmi_type`` (Real, Integer, Boolean, String)."""
+    if fmi_type == "Real":
+        return fmi2Real(float(value))
+    if fmi_type == "Integer":
+        return fmi2Integer(int(value))
+    if fmi_type == "Boolean":
+        return fmi2Boolean(bool(value))
+    return fmi2String(str(value).encode("utf-8"))
+
+
+def _from_c(fmi_type: str, c_value) -> object:
+    """The Python value of a C value of FMI 2 type ``fmi_type``."""
+    if fmi_type == "Boolean":
+        return bool(c_value.value)
+    if fmi_type == "String":
+        return (c_value.value or b"").decode("utf-8")
+    return c_value.value
+
+
 @dataclass(frozen=True)
 class VariableInfo:
     """What a master needs to know of one FMU variable.
@@ -348,18 +368,27 @@ class Slave:
             self.fail(call, status)
         return status
 
+    def _call(self, call: str, *arguments: object, check: bool = True) -> int:
+        """Call the FMI function ``call`` of this instance with ``arguments``; return its status.
+
+        The one way a Slave reaches its library: a status worse than warning
+        raises :class:`FMUError` naming the instance, the call, the time and the
+        FMU's messages (unless ``check`` is False, for calls whose failure is an answer).
+        """
+        status = getattr(self.dll, call)(self.component, *arguments)
+        return self._check(call, status) if check else status
+
     # -- life cycle -----------------------------------------------------------
     def setup_experiment(self, start: float, stop: float | None = None,
                          tolerance: float | None = None) -> None:
         """fmi2SetupExperiment."""
         self.time = start
-        self._check("fmi2SetupExperiment", self.dll.fmi2SetupExperiment(
-            self.component, tolerance is not None, tolerance or 0.0, start,
-            stop is not None, stop if stop is not None else 0.0))
+        self._call("fmi2SetupExperiment", tolerance is not None, tolerance or 0.0, start,
+                   stop is not None, stop if stop is not None else 0.0)
 
     def enter_initialization_mode(self) -> None:
         """fmi2EnterInitializationMode."""
-        self._check("fmi2EnterInitializationMode", self.dll.fmi2EnterInitializationMode(self.component))
+        self._call("fmi2EnterInitializationMode")
 
     def exit_initialization_mode(self) -> None:
         """fmi2ExitInitializationMode; an error-status log message also counts as failure.
@@ -369,7 +398,7 @@ class Slave:
         returned: some exporters cannot return fmi2Error from this call.
         """
         before = len(self.errors_logged())
-        status = self.dll.fmi2ExitInitializationMode(self.component)
+        status = self._call("fmi2ExitInitializationMode", check=False)
         if status <= WARNING and len(self.errors_logged()) > before:
             status = ERROR
         self._check("fmi2ExitInitializationMode", status)
@@ -377,11 +406,11 @@ class Slave:
     def terminate(self) -> None:
         """fmi2Terminate (errors ignored: used while cleaning up)."""
         if not self.fatal:
-            self.dll.fmi2Terminate(self.component)
+            self._call("fmi2Terminate", check=False)
 
     def reset(self) -> None:
         """fmi2Reset: back to the state right after instantiation."""
-        self._check("fmi2Reset", self.dll.fmi2Reset(self.component))
+        self._call("fmi2Reset")
         self.messages.clear()
 
     def free(self) -> None:
@@ -391,40 +420,45 @@ class Slave:
         their objects on a fatal error, and freeing again would crash the host.
         """
         if self.component is not None and not self.fatal:
-            self.dll.fmi2FreeInstance(self.component)
+            self._call("fmi2FreeInstance", check=False)
         self.component = None
         _INSTANCES.pop(self._key, None)
 
     # -- values by name (set-up, not the stepping loop) --------------------------
     def set(self, values: dict[str, object]) -> None:
-        """Set variables by name; strings, booleans, integers and reals are converted."""
+        """Set variables by name; strings, booleans, integers and reals are converted.
+
+        Raises
+        ------
+        FMUError
+            If the FMU refuses a value (status error or fatal).
+        """
         for name, value in values.items():
-            info = self.fmu.variable(name)
-            vr = [info.value_reference]
-            if info.type == "Real":
-                self._fmu2.setReal(vr, [float(value)])
-            elif info.type in ("Integer", "Enumeration"):
-                self._fmu2.setInteger(vr, [int(value)])
-            elif info.type == "Boolean":
-                self._fmu2.setBoolean(vr, [bool(value)])
-            else:
-                self._fmu2.setString(vr, [str(value)])
+            fmi_type, vr = self._reference(name)
+            c_value = _to_c(fmi_type, value)
+            self._call(f"fmi2Set{fmi_type}", ctypes.byref(vr), 1, ctypes.byref(c_value))
 
     def get(self, names: list[str]) -> dict[str, object]:
-        """Get variables by name, as Python values."""
+        """Get variables by name, as Python values.
+
+        Raises
+        ------
+        FMUError
+            If the FMU fails to return a value (status error or fatal).
+        """
         result = {}
         for name in names:
-            info = self.fmu.variable(name)
-            vr = [info.value_reference]
-            if info.type == "Real":
-                result[name] = self._fmu2.getReal(vr)[0]
-            elif info.type in ("Integer", "Enumeration"):
-                result[name] = self._fmu2.getInteger(vr)[0]
-            elif info.type == "Boolean":
-                result[name] = bool(self._fmu2.getBoolean(vr)[0])
-            else:
-                result[name] = self._fmu2.getString(vr)[0].decode("utf-8")
+            fmi_type, vr = self._reference(name)
+            c_value = _C_TYPES[fmi_type]()
+            self._call(f"fmi2Get{fmi_type}", ctypes.byref(vr), 1, ctypes.byref(c_value))
+            result[name] = _from_c(fmi_type, c_value)
         return result
+
+    def _reference(self, name: str) -> tuple[str, fmi2ValueReference]:
+        """The FMI 2 type (Enumeration read as Integer) and value reference of variable ``name``."""
+        info = self.fmu.variable(name)
+        fmi_type = "Integer" if info.type == "Enumeration" else info.type
+        return fmi_type, fmi2ValueReference(info.value_reference)
 
     def channel(self, names: list[str], type_name: str, direction: str,
                 values: ctypes.Array | None = None) -> Channel:
@@ -438,27 +472,27 @@ class Slave:
     # -- stepping ---------------------------------------------------------------
     def terminated(self) -> bool:
         """fmi2GetBooleanStatus(fmi2Terminated): the FMU asks to end the simulation."""
-        status = self.dll.fmi2GetBooleanStatus(self.component, fmi2Terminated,
-                                               ctypes.byref(self._terminated))
+        status = self._call("fmi2GetBooleanStatus", fmi2Terminated, ctypes.byref(self._terminated),
+                            check=False)
         return status == OK and bool(self._terminated.value)
 
     def last_successful_time(self) -> float | None:
         """fmi2GetRealStatus(fmi2LastSuccessfulTime), or None if the FMU cannot tell it."""
         value = fmi2Real()
-        status = self.dll.fmi2GetRealStatus(self.component, fmi2LastSuccessfulTime, ctypes.byref(value))
+        status = self._call("fmi2GetRealStatus", fmi2LastSuccessfulTime, ctypes.byref(value), check=False)
         return float(value.value) if status == OK else None
 
     # -- FMU state ----------------------------------------------------------------
     def get_state(self) -> fmi2FMUstate:
         """fmi2GetFMUstate into a new state handle (free it with :meth:`free_state`)."""
         state = fmi2FMUstate()
-        self._check("fmi2GetFMUstate", self.dll.fmi2GetFMUstate(self.component, ctypes.byref(state)))
+        self._call("fmi2GetFMUstate", ctypes.byref(state))
         return state
 
     def set_state(self, state: fmi2FMUstate) -> None:
         """fmi2SetFMUstate."""
-        self._check("fmi2SetFMUstate", self.dll.fmi2SetFMUstate(self.component, state))
+        self._call("fmi2SetFMUstate", state)
 
     def free_state(self, state: fmi2FMUstate) -> None:
         """fmi2FreeFMUstate."""
-        self._check("fmi2FreeFMUstate", self.dll.fmi2FreeFMUstate(self.component, ctypes.byref(state)))
+        self._call("fmi2FreeFMUstate", ctypes.byref(state))

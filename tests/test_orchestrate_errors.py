@@ -20,6 +20,7 @@ from broken_fmus import write_broken_fmus
 from fmus import fmu_path
 from fmus.build import RUNTIME_DIR, build_unit
 from orchestrate import FMUError, Problem, System, ValidationError, simulate
+from orchestrate.fmu import FMUFile, Slave
 
 DATA = write_broken_fmus(Path(tempfile.mkdtemp(prefix="broken_fmus_")))
 atexit.register(shutil.rmtree, DATA, True)
@@ -221,6 +222,53 @@ def test_a_failing_read_mid_run_names_the_time_it_was_made(failing_reads_car, al
     assert error.time == pytest.approx(FAIL_AT, abs=1e-12)
     assert "t = 2" in str(error)
     assert error.result.time[-1] == pytest.approx(FAIL_AT - 1e-3, abs=1e-12)
+
+
+REFUSED = 1234.5  # the value the refusing car rejects
+POISON = 777.0  # the value after which the refusing car's reads fail
+
+
+@pytest.fixture(scope="session")
+def refusing_car(fmu_paths, tmp_path_factory) -> Path:
+    """quarter_car whose fmi2SetReal refuses REFUSED, and whose fmi2GetReal fails once
+    POISON has been set."""
+    write = "    def set_real(self, vrs: list[int], values: list[float]) -> None:\n"
+    read = "    def get_real(self, vrs: list[int]) -> list[float]:\n"
+    refuse = (f"        if {REFUSED!r} in values:\n"
+              "            self.log('deliberate refusal of a set', Fmi2Status.error)\n"
+              "            raise RuntimeError('deliberate refusal')\n"
+              f"        self.poisoned = {POISON!r} in values\n")
+    fail = ("        if getattr(self, 'poisoned', False):\n"
+            "            self.log('deliberate failure of a get', Fmi2Status.error)\n"
+            "            raise RuntimeError('deliberate failure')\n")
+    return _patched_car(tmp_path_factory, "refusing_car", [(write, write + refuse), (read, read + fail)])
+
+
+def _failure_by_name(car: Path, action) -> FMUError:
+    """The FMUError that ``action(slave)`` raises on a fresh instance of ``car`` set up at t = 0.5."""
+    slave = Slave(FMUFile(car), "wheel")
+    try:
+        slave.setup_experiment(0.5)
+        slave.set({"m_R": 40.0})
+        assert slave.get(["m_R"]) == {"m_R": 40.0}
+        with pytest.raises(FMUError) as caught:
+            action(slave)
+        return caught.value
+    finally:
+        slave.free()
+
+
+def test_a_failing_set_or_get_by_name_raises_fmuerror(refusing_car, monkeypatch):
+    # set/get by name reach the unit's Python set_real/get_real on the pure-pythonfmu path only
+    monkeypatch.setenv("FMU_COURSE_PURE_PYTHONFMU", "1")
+    refused = _failure_by_name(refusing_car, lambda slave: slave.set({"m_R": REFUSED}))
+    failed = _failure_by_name(refusing_car, lambda slave: (slave.set({"m_R": POISON}), slave.get(["m_R"])))
+    for error, call, said in ((refused, "fmi2SetReal", "deliberate refusal of a set"),
+                              (failed, "fmi2GetReal", "deliberate failure of a get")):
+        assert (error.instance, error.call, error.time) == ("wheel", call, 0.5)
+        assert error.status in ("error", "fatal")
+        assert any(said in m.message for m in error.messages)
+        assert "wheel" in str(error) and call in str(error) and "t = 0.5" in str(error)
 
 
 def test_an_fmu_ending_the_run_the_fmi_way_keeps_the_results(fmu_paths):
