@@ -23,6 +23,8 @@ import ecospy  # noqa: E402,F401  (a test dependency: the Ecos engine must be he
 from fmus.host_env import host_environment  # noqa: E402
 from orchestrate.ssp.ecos import CSV_RESOLUTION, ecos_executable, run_ecos, run_ecos_cli  # noqa: E402
 
+pytestmark = pytest.mark.ecos
+
 CASES = {
     # name: (system factory, step, stop for the test, variables)
     "quarter_car_step": (quarter_car_system, 1e-3, 1.5,

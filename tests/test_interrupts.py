@@ -103,6 +103,7 @@ def test_deferred_interrupt_is_raised_at_the_check_and_at_the_end():
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
 
 
+@pytest.mark.dask
 def test_interrupted_dask_sweep_exits_130_without_worker_tracebacks(tmp_path):
     argv = [*SWEEP[:-2], "--workers", "2", "--progress", "-o", str(tmp_path / "out")]
     trial = _interrupt(argv, 1.0)

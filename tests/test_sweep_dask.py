@@ -19,6 +19,8 @@ import pytest
 from orchestrate import System
 from orchestrate.sweep import BaseCase, Sweep, SweepError, run_sweep
 
+pytestmark = pytest.mark.dask
+
 from dask_processes import DaskProcesses
 
 REPO = Path(__file__).resolve().parents[1]

@@ -104,6 +104,7 @@ def test_host_env_module_prints_shell_exports():
 
 # -- ecos ------------------------------------------------------------------------------------
 
+@pytest.mark.ecos
 def test_ecos_runs_quarter_car_alone(ecos, fmu_paths, tmp_path):
     """Defaults (unconnected road 0.1 m: a step at t = 0) match the closed form in ecos."""
     run = run_ecos(ecos, fmu_paths["quarter_car"], tmp_path, stop=2.0, step=0.01)
@@ -116,6 +117,7 @@ def test_ecos_runs_quarter_car_alone(ecos, fmu_paths, tmp_path):
     assert np.max(np.abs(data["instance::v_R[REAL]"] - v)) <= CSV_RESOLUTION + 1e-8
 
 
+@pytest.mark.ecos
 def test_ecos_runs_road_and_car_from_an_ssp(ecos, fmu_paths, tmp_path):
     """A two-FMU SSP (road_profile -> quarter_car): the report's step response in ecos."""
     ssp = tmp_path / "step_road"
@@ -164,6 +166,7 @@ def _ecos_without_environment(ecos: Path, fmu: Path, cwd: Path, stop: float = 0.
                           timeout=120)
 
 
+@pytest.mark.ecos
 def test_ecos_runs_the_fmu_without_any_environment(ecos, fmu_paths, tmp_path):
     """The FMU's Linux front end loads the building Python's libpython when the host has none."""
     run = _ecos_without_environment(ecos, fmu_paths["quarter_car"], tmp_path, stop=2.0,
@@ -175,6 +178,7 @@ def test_ecos_runs_the_fmu_without_any_environment(ecos, fmu_paths, tmp_path):
     assert float(rows[-1]["instance::y_R[REAL]"]) == pytest.approx(0.1 * 20000 / 22000, abs=1e-6)
 
 
+@pytest.mark.ecos
 def test_without_a_libpython_to_load_the_fmu_says_how_to_fix_it(ecos, tmp_path, monkeypatch):
     """fmi2Instantiate returns NULL with an fmi2Fatal message naming the cause and the fix.
 
