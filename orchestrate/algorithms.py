@@ -72,7 +72,14 @@ class MasterAlgorithm:
     """
 
     name = "base"
+    #: Saves and restores FMU state (fmi2GetFMUstate/fmi2SetFMUstate): every FMU must be able to.
     needs_state = False
+    #: Chooses its own step sizes: the execution limits each step to the recorder's next
+    #: sample time, so samples fall on communication points.
+    variable_step = False
+    #: Places communication points on breakpoints: the execution also limits each step to the
+    #: next row of an input table.
+    lands_on_breakpoints = False
 
     def __init__(self, step_size: float, **options: float) -> None:
         if not (isinstance(step_size, (int, float)) and math.isfinite(step_size) and step_size > 0):
@@ -211,6 +218,7 @@ class Breakpoints(MasterAlgorithm):
     """Fixed-step Jacobi whose communication points also land on published breakpoints."""
 
     name = "breakpoints"
+    lands_on_breakpoints = True
 
     def advance(self, t: float, t_limit: float) -> float:
         t_new = self._next_grid_time(t, t_limit)
@@ -236,6 +244,8 @@ class Adaptive(MasterAlgorithm):
 
     name = "adaptive"
     needs_state = True
+    variable_step = True
+    lands_on_breakpoints = True
 
     def __init__(self, step_size: float, rtol: float = 1e-4, atol: float = 1e-6,
                  min_step: float | None = None, max_step: float | None = None) -> None:

@@ -25,7 +25,7 @@ from .feedthrough import describe
 from .fmu import FMUFile, Slave
 from .inputs import FileInputs, InputSource, bind_inputs
 from .interrupts import defer_interrupts
-from .observers import FiniteCheck, ProgressBar, Recorder
+from .observers import FiniteCheck, Observer, ProgressBar, Recorder
 from .parameter_sets import resolve_parameters
 from .results import Result
 from .structure import System, coerce_value
@@ -105,13 +105,17 @@ class Execution:
     inputs : str, Path, array or mapping, optional
         Inputs from a table (CSV file: ``time`` and ``instance.variable`` columns),
         set before every step; see :mod:`orchestrate.inputs`.
+    observers : list of Observer, optional
+        More :class:`~orchestrate.observers.Observer` objects, told of the run after
+        the built-in ones (see :mod:`orchestrate.observers`).
     """
 
     def __init__(self, system: System, stop_time: float | None = None, step_size: float | None = None,
                  start_time: float | None = None, algorithm: str | type | MasterAlgorithm = "jacobi",
                  output_interval: float | None = None, variables: list[str] | None = None,
                  progress: bool | None = None, algorithm_options: dict | None = None,
-                 slave_pool=None, inputs: InputSource | None = None) -> None:
+                 slave_pool=None, inputs: InputSource | None = None,
+                 observers: list[Observer] | None = None) -> None:
         self.system = system
         self.slave_pool = slave_pool
         self.fmus = system.check()
@@ -138,9 +142,10 @@ class Execution:
                                                              self.step_size)
         # the finite check comes before the recorder: a NaN stops the run before it is recorded
         self.finite_check = FiniteCheck()
-        self.observers = [self.finite_check, self.recorder, ProgressBar(progress)]
+        self.observers = [self.finite_check, self.recorder, ProgressBar(progress), *(observers or [])]
         if self.inputs is not None:  # first: recorded outputs see the inputs of their time
             self.observers.insert(0, self.inputs)
+        self._started: list[Observer] = []  # the observers told of the initialization
         self.slaves: dict[str, Slave] = {}
         #: The algebraic loops of the system (known after initialization).
         self.algebraic_loops: list[str] = []
@@ -173,7 +178,8 @@ class Execution:
             port.slave.exit_initialization_mode()
         exchange.initialize(self.start_time)
         for observer in self.observers:
-            observer.setup(self.ports, self.start_time, self.stop_time, self.step_size)
+            self._started.append(observer)
+            observer.simulation_initialized(self.ports, self.start_time, self.stop_time, self.step_size)
 
     def run(self) -> Result:
         """Run to the stop time (or until an FMU ends the run) and return the result.
@@ -187,19 +193,15 @@ class Execution:
     def _run(self) -> Result:
         began = wallclock.perf_counter()
         status, message, t = "completed", "", self.start_time
-        initialized = False
         try:
             self.initialize()
-            initialized = True
             stop, recorder, observers = self.stop_time, self.recorder, self.observers
-            for observer in observers:  # the first sample, through the sampling rule
-                observer.step_complete(t)
             algorithm = self.algorithm
-            limit_by_samples = algorithm.name == "adaptive"
+            # a variable step is limited by the recorder's sample times, so it lands on them
+            limit_by_samples = algorithm.variable_step
             end = stop - 1e-9 * self.step_size
-            # variable-step algorithms also land on the rows of an input table
-            rows = self.inputs if self.inputs is not None and algorithm.name in ("adaptive", "breakpoints") \
-                else None
+            # an algorithm landing on breakpoints also lands on the rows of an input table
+            rows = self.inputs if self.inputs is not None and algorithm.lands_on_breakpoints else None
             while t < end:
                 t_limit = min(stop, recorder.next_sample_time()) if limit_by_samples else stop
                 if rows is not None:
@@ -220,17 +222,12 @@ class Execution:
             error.result = self._result(t, "failed", str(error), began)
             raise
         finally:
-            if initialized:
-                for observer in self.observers:
-                    observer.finish(t)
+            for observer in self._started:
+                observer.simulation_finished(t)
             self.close()
         return self._result(t, status, message, began)
 
     def _result(self, t: float, status: str, message: str, began: float) -> Result:
-        if not hasattr(self.recorder, "columns"):
-            import numpy as np
-
-            return Result(np.zeros(0), [], np.zeros((0, 0)), status=status, message=message)
         times, values = self.recorder.data()
         # The recorder groups columns by instance and type for speed; a result lists
         # them as requested (or in each FMU's model-description order).
@@ -270,7 +267,7 @@ def simulate(system: System, stop_time: float | None = None, step_size: float | 
              start_time: float | None = None, algorithm: str | type | MasterAlgorithm = "jacobi",
              output_interval: float | None = None, variables: list[str] | None = None,
              progress: bool | None = None, algorithm_options: dict | None = None,
-             inputs: InputSource | None = None) -> Result:
+             inputs: InputSource | None = None, observers: list[Observer] | None = None) -> Result:
     """Simulate a system and return its :class:`~orchestrate.results.Result`.
 
     Parameters
@@ -293,6 +290,8 @@ def simulate(system: System, stop_time: float | None = None, step_size: float | 
     inputs : str, Path, numpy structured array or mapping, optional
         Inputs from a table: a CSV file with ``time`` and ``instance.variable``
         columns (see :mod:`orchestrate.inputs`), as ``fmpy simulate --input-file``.
+    observers : list of Observer, optional
+        More observers of the run, told after the built-in ones (see :mod:`orchestrate.observers`).
 
     Raises
     ------
@@ -303,4 +302,4 @@ def simulate(system: System, stop_time: float | None = None, step_size: float | 
         messages, and carries the partial result as ``.result``.
     """
     return Execution(system, stop_time, step_size, start_time, algorithm, output_interval,
-                     variables, progress, algorithm_options, inputs=inputs).run()
+                     variables, progress, algorithm_options, inputs=inputs, observers=observers).run()

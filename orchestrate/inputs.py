@@ -337,8 +337,9 @@ class FileInputs:
         """The values of ``instance``'s file inputs at the start time ``t`` (set in initialization)."""
         return {s.variable: s.value_at(t, self._tolerance) for s in self.signals if s.instance == instance}
 
-    def setup(self, ports: list[Port], start: float, stop: float, step_size: float) -> None:
-        """Prepare a set-channel per instance and type; values propagate from the first fed port on."""
+    def simulation_initialized(self, ports: list[Port], start: float, stop: float, step_size: float) -> None:
+        """Prepare a set-channel per instance and type (values propagate from the first fed port
+        on); set the values of the start time."""
         self._writes = []
         order = [p.name for p in ports]
         by_name = {p.name: p for p in ports}
@@ -356,6 +357,7 @@ class FileInputs:
                 else:
                     self._writes.append((slave.channel([s.variable for s in chosen], type_name, "set"),
                                          chosen, slave))
+        self.step_complete(start)
 
     def step_complete(self, t: float) -> None:
         """Set every file input at ``t``; outputs depending on them are read again and passed on."""
@@ -375,5 +377,5 @@ class FileInputs:
             port.pull()
             port.read()
 
-    def finish(self, t: float) -> None:
+    def simulation_finished(self, t: float) -> None:
         """Nothing to close."""

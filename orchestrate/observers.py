@@ -1,6 +1,9 @@
 """Observers: they read the simulation, never change it.
 
-:class:`Recorder` samples chosen variables at an output interval independent of
+An :class:`Observer` (libcosim's observer) is told of three moments of an
+:class:`~orchestrate.execution.Execution`: the simulation initialized (every
+input holds its source's value at the start time), each communication point
+reached, and the end.  :class:`Recorder` samples chosen variables at an output interval independent of
 the step size; :class:`ProgressBar` shows progress on a terminal;
 :class:`FiniteCheck` stops the run at the first NaN or infinite Real value.
 """
@@ -13,12 +16,43 @@ import warnings
 
 import numpy as np
 
-from .coupling import Port, Ports
+from .coupling import Ports
 from .errors import NonFiniteValueError
 from .memory import check_recording_fits
 
 
-class Recorder:
+class Observer:
+    """Base of everything that watches an execution; each method does nothing by default.
+
+    Subclass it and pass instances as ``Execution(..., observers=[...])`` or
+    ``simulate(..., observers=[...])``: they are told after the built-in ones
+    (file inputs, finite check, recorder, progress bar), so they see the values
+    those have checked and recorded.  An observer reads values (``port.outputs``,
+    ``port.inputs``, ``port.slave.get``); it never sets them.
+    """
+
+    def simulation_initialized(self, ports: Ports, start: float, stop: float, step_size: float) -> None:
+        """The FMUs left initialization mode; every value holds at the start time.
+
+        Parameters
+        ----------
+        ports : Ports
+            The instances' ports, in instance order (:mod:`orchestrate.coupling`).
+        start, stop : float
+            Start and stop time of the run, in the models' time unit (s or month).
+        step_size : float
+            Communication step of the algorithm (its first step when it varies), same unit.
+        """
+
+    def step_complete(self, t: float) -> None:
+        """Every instance reached the communication point ``t`` (models' time unit) and values
+        were exchanged there."""
+
+    def simulation_finished(self, t: float) -> None:
+        """The run ended at ``t`` (models' time unit): stop time reached, terminated, or failed."""
+
+
+class Recorder(Observer):
     """Time-series recorder; its memory grows with the samples taken, in chunks.
 
     Parameters
@@ -37,12 +71,16 @@ class Recorder:
             raise OrchestrateError(f"output interval {interval!r} must be a positive number")
         self.variables = variables
         self.interval = interval
+        self.columns: list[str] = []  # known once the simulation is initialized
+        self._chunks: list[np.ndarray] = []
+        self._buffer = np.empty((0, 1))
+        self._count = 0
 
     #: Rows of one chunk of the recording (a run's first chunk is smaller when it needs less).
     CHUNK_ROWS = 65536
 
-    def setup(self, ports: list[Port], start: float, stop: float, step_size: float) -> None:
-        """Prepare the buffer and the mapping from port channels to columns."""
+    def simulation_initialized(self, ports: Ports, start: float, stop: float, step_size: float) -> None:
+        """Prepare the buffer and the mapping from port channels to columns; take the first sample."""
         by_name = {p.name: p for p in ports}
         self.columns: list[str] = []
         self._copies: list[tuple[np.ndarray, int, int]] = []  # (channel array, first column, count)
@@ -66,6 +104,7 @@ class Recorder:
         self._k = 0
         self._tolerance = 1e-9 * min(spacing, step_size)
         self._next = start
+        self.step_complete(start)  # the first sample, through the sampling rule
 
     @property
     def nbytes(self) -> int:
@@ -118,7 +157,7 @@ class Recorder:
         """Next time at which a sample is due (inf when every point is recorded)."""
         return math.inf if self.interval is None else self._next
 
-    def finish(self, t: float) -> None:
+    def simulation_finished(self, t: float) -> None:
         """Make sure the last time reached is recorded."""
         if self._last_time < t - self._tolerance:
             self.record(t)
@@ -133,7 +172,7 @@ class Recorder:
 warnings.filterwarnings("ignore", "invalid value encountered in dot", RuntimeWarning, __name__)
 
 
-class FiniteCheck:
+class FiniteCheck(Observer):
     """Stops the run with :class:`~orchestrate.errors.NonFiniteValueError` at the first NaN or inf.
 
     After every communication step it checks every Real output read from the
@@ -143,15 +182,18 @@ class FiniteCheck:
     copied unchanged from an output is checked with that output.
     """
 
-    def setup(self, ports: Ports, start: float, stop: float, step_size: float) -> None:
+    def simulation_initialized(self, ports: Ports, start: float, stop: float, step_size: float) -> None:
+        """Prepare the arrays checked after every step, and check the start values."""
         # (array, zeros of its size, [(port, variable)]): transformed inputs first, as the
         # cause of the outputs' values when they are non-finite, then every output
         self._checked = [(p.inputs["Real"].array, [(p, n) for n in p.inputs["Real"].names])
                          for p in ports if p.scaled_feeds]
         self._checked.append((ports.real_outputs, ports.real_output_names))
         self._checked = [(a, np.zeros(a.size), names) for a, names in self._checked if a.size]
+        self.step_complete(start)
 
     def step_complete(self, t: float) -> None:
+        """Raise NonFiniteValueError naming the first NaN or infinite value checked."""
         # x . 0 is 0 for finite x and NaN when any x is NaN or infinite: one cheap call
         for array, zeros, names in self._checked:
             if array.dot(zeros) != 0.0:
@@ -160,11 +202,8 @@ class FiniteCheck:
                 raise NonFiniteValueError(port.name, variable, t, float(array[bad]),
                                           port.slave.messages[-20:])
 
-    def finish(self, t: float) -> None:
-        pass
 
-
-class ProgressBar:
+class ProgressBar(Observer):
     """A tqdm progress bar over simulated time; silent when stderr is not a terminal."""
 
     def __init__(self, enabled: bool | None = None, label: str = "simulating") -> None:
@@ -172,7 +211,8 @@ class ProgressBar:
         self.label = label
         self._bar = None
 
-    def setup(self, ports: list[Port], start: float, stop: float, step_size: float) -> None:
+    def simulation_initialized(self, ports: Ports, start: float, stop: float, step_size: float) -> None:
+        """Open the bar (on a terminal, or when enabled)."""
         if not self.enabled:
             return
         from tqdm import tqdm
@@ -183,12 +223,14 @@ class ProgressBar:
         self._next = start
 
     def step_complete(self, t: float) -> None:
+        """Advance the bar, by whole tenths of a percent."""
         if self._bar is not None and t >= self._next:
             done = int(1000 * (t - self._start) / self._span)
             self._bar.update(done - self._shown)
             self._shown = done
             self._next = self._start + (done + 1) * self._span / 1000
 
-    def finish(self, t: float) -> None:
+    def simulation_finished(self, t: float) -> None:
+        """Close the bar."""
         if self._bar is not None:
             self._bar.close()

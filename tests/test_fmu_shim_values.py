@@ -45,7 +45,6 @@ def stepped_quarter_car_step(steps: int):
     slaves = list(execution.slaves.values())
     before = sum(python_entries(s.dll, s.component) for s in slaves)
     t = execution.start_time
-    execution.recorder.step_complete(t)
     for _ in range(steps):
         t = execution.algorithm.advance(t, execution.stop_time)
         for observer in execution.observers:

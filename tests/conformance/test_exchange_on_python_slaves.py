@@ -185,7 +185,7 @@ def test_the_first_non_finite_output_stops_the_run_naming_instance_variable_and_
     ports = python_ports([ok, broken], [])
     master, check = make_algorithm("jacobi", 0.1), FiniteCheck()
     master.setup(ports, 0.0)
-    check.setup(ports, 0.0, 1.0, 0.1)
+    check.simulation_initialized(ports, 0.0, 1.0, 0.1)
     t = 0.0
     with pytest.raises(NonFiniteValueError) as error:
         while t < 1.0:
