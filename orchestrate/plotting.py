@@ -4,11 +4,15 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from matplotlib.axes import Axes
-from matplotlib.figure import Figure
-from matplotlib.legend import Legend
+from .extras import require_extra
 
-from .files import atomic_path
+require_extra("plot", "orchestrate's figures")
+
+from matplotlib.axes import Axes  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.legend import Legend  # noqa: E402
+
+from .files import atomic_path  # noqa: E402
 
 DPI = 130
 #: One colour per signal, used in every figure.

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .extras import require_extra
 from .files import atomic_path
 
 
@@ -61,6 +62,7 @@ class Result:
 
     def to_pandas(self):
         """The result as a pandas DataFrame indexed by time; units in ``df.attrs['units']``."""
+        require_extra("plot", "Result.to_pandas")
         import pandas as pd
 
         frame = pd.DataFrame(self.values, columns=self.columns, index=pd.Index(self.time, name="time"))
@@ -104,6 +106,7 @@ class Result:
 
     def plot(self, variables: list[str] | None = None, ax=None):
         """Plot columns over time (all by default); return the matplotlib Figure."""
+        require_extra("plot", "Result.plot")
         import matplotlib.pyplot as plt
 
         variables = variables or self.columns

@@ -10,6 +10,10 @@ corrections of the report; :mod:`.command` is the ``orchestrate analyze`` comman
 
 import importlib
 
+from ..extras import require_extra
+
+require_extra("analysis", "orchestrate.analysis")
+
 from .errors import AnalysisError
 
 #: Public names and the module that defines each; imported on first use, so that

@@ -16,6 +16,10 @@
 
 import importlib
 
+from ..extras import require_extra
+
+require_extra("explore", "orchestrate.explore")
+
 from .model import Control, ExploreError, ExplorerModel
 from .setups import SETUPS, Setup, get_setup
 

@@ -10,6 +10,10 @@ how unit conversions and linear transformations are applied, and
 :mod:`orchestrate.ssp.ecos` to run the same SSP in the Ecos engine.
 """
 
+from ..extras import require_extra
+
+require_extra("ssp", "orchestrate.ssp")
+
 from .errors import SSPError, SSPWarning, UnsupportedSSPError
 from .experiment import DefaultExperimentInfo
 from .exporter import PARAMETER_SET_NAME, export_ssp

@@ -15,6 +15,10 @@ See docs/sweeps.md.  :mod:`.params` (axes), :mod:`.metrics` (reducers),
 suspension design), :mod:`.command` (``orchestrate sweep``).
 """
 
+from ..extras import require_extra
+
+require_extra("sweep", "orchestrate.sweep")
+
 from .engine import BaseCase, Run, Sweep, SweepError, SweepOutcome, execute_run, run_sweep
 from .metrics import Metric, MetricError, parse_metric
 from .params import Axis, ParameterError, parse_axis

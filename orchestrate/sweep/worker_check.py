@@ -73,5 +73,5 @@ def check_workers(client) -> None:
     if lacking:
         raise SweepError("Dask workers cannot run this sweep: " + "; ".join(lacking)
                          + ". Install the same version of this project in each worker's Python "
-                           "(pip install fmu-course==" + str(mine["versions"]["fmu-course"])
-                         + ") and restart the workers")
+                           "(pip install 'fmu-course[sweep]==" + str(mine["versions"]["fmu-course"])
+                         + "') and restart the workers")
