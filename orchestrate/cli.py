@@ -15,6 +15,7 @@ algebraic loops of what it runs before running (``note: algebraic loop ...``).
 from __future__ import annotations
 
 import argparse
+import importlib
 import sys
 import time
 import warnings
@@ -22,6 +23,7 @@ from pathlib import Path
 
 from .algorithms import ALGORITHMS
 from .errors import AlgebraicLoopWarning, FMUError, OrchestrateError, ValidationError
+from .extras import MissingExtraError
 from .files import output_path
 
 PROGRAM = "orchestrate"
@@ -142,14 +144,35 @@ def _list(args: argparse.Namespace) -> int:
     return 0
 
 
-def _registered_commands() -> list:
-    """Modules that add their own subcommands with ``register(subparsers)``."""
-    from .analysis import command as analysis
-    from .explore import command as explore
-    from .ssp import command as ssp
-    from .sweep import command as sweep
+#: Modules that add their own subcommands with ``register(subparsers)``: the extra each
+#: needs and the subcommands it adds (offered, with the fix, when the extra is missing).
+REGISTERED_COMMANDS = {
+    "orchestrate.analysis.command": ("analysis", ("analyze",)),
+    "orchestrate.ssp.command": ("ssp", ("export-ssp", "host-env")),
+    "orchestrate.sweep.command": ("sweep", ("sweep",)),
+    "orchestrate.explore.command": ("explore", ("explore", "animate")),
+}
 
-    return [analysis, ssp, sweep, explore]
+
+def _register_commands(sub) -> None:
+    """Add every registered module's subcommands; one whose extra is missing says so when used."""
+    for module_name, (extra, commands) in REGISTERED_COMMANDS.items():
+        try:
+            module = importlib.import_module(module_name)
+        except MissingExtraError as missing:
+            for command in commands:
+                parser = sub.add_parser(command, help=f"(needs the {extra!r} extra, not installed)")
+                parser.add_argument("arguments", nargs=argparse.REMAINDER)
+                parser.set_defaults(func=_unavailable(missing))
+            continue
+        module.register(sub)
+
+
+def _unavailable(missing: MissingExtraError):
+    """The ``func`` of a subcommand whose extra is missing: it raises the error saying so."""
+    def run(args: argparse.Namespace) -> int:
+        raise missing
+    return run
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -178,8 +201,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.set_defaults(func=_run)
     listing = sub.add_parser("list", help="list the scenarios and algorithms")
     listing.set_defaults(func=_list)
-    for module in _registered_commands():
-        module.register(sub)
+    _register_commands(sub)
     return parser
 
 

@@ -63,3 +63,16 @@ def test_every_extra_named_in_errors_is_declared_and_all_holds_them():
     assert set(EXTRA_MODULES) <= set(extras)
     (everything,) = extras["all"]
     assert set(everything.removeprefix("fmu-course[").removesuffix("]").split(",")) == set(EXTRA_MODULES)
+
+
+def test_the_command_line_offers_a_missing_extras_commands_and_says_how_to_get_them():
+    run = _python(["dask"], (
+        "from orchestrate.cli import main\n"
+        "sys.exit(main(['sweep', 'quarter_car_step', '--param', 'quarter_car.d=1000:2000:2']))\n"))
+    assert run.returncode == 2
+    assert "Traceback" not in run.stderr
+    assert "orchestrate sweep: error: orchestrate.sweep needs dask" in run.stderr
+    assert "pip install 'fmu-course[sweep]'" in run.stderr
+    listing = _python(["dask"], "from orchestrate.cli import main\nsys.exit(main(['list']))\n")
+    assert listing.returncode == 0, listing.stderr
+    assert "quarter_car_step" in listing.stdout

@@ -97,6 +97,9 @@ class ScenarioRun:
 
 
 def _registry() -> dict[str, Scenario]:
+    from ..extras import require_extra
+
+    require_extra("plot", "orchestrate.scenarios")
     from . import predator_prey, quarter_car
 
     return {s.id: s for s in (*quarter_car.SCENARIOS, *predator_prey.SCENARIOS)}
