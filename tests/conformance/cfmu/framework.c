@@ -138,69 +138,42 @@ static fmi2Status before_get(Instance *m) {
     return fmi2OK;
 }
 
-FMI2_EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real v[]) {
-    Instance *m = c;
-    if (check_refs(m, "fmi2GetReal", vr, n, MODEL.n_real)) return fmi2Error;
-    before_get(m);
-    for (size_t k = 0; k < n; k++) v[k] = m->r[vr[k]];
-    return fmi2OK;
-}
-
-FMI2_EXPORT fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer v[]) {
-    Instance *m = c;
-    if (check_refs(m, "fmi2GetInteger", vr, n, MODEL.n_integer)) return fmi2Error;
-    before_get(m);
-    for (size_t k = 0; k < n; k++) v[k] = m->i[vr[k]];
-    return fmi2OK;
-}
-
-FMI2_EXPORT fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[]) {
-    Instance *m = c;
-    if (check_refs(m, "fmi2GetBoolean", vr, n, MODEL.n_boolean)) return fmi2Error;
-    before_get(m);
-    for (size_t k = 0; k < n; k++) v[k] = m->b[vr[k]];
-    return fmi2OK;
-}
-
-FMI2_EXPORT fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String v[]) {
-    Instance *m = c;
-    if (check_refs(m, "fmi2GetString", vr, n, MODEL.n_string)) return fmi2Error;
-    before_get(m);
-    for (size_t k = 0; k < n; k++) v[k] = m->s[vr[k]];
-    return fmi2OK;
-}
-
-FMI2_EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real v[]) {
-    Instance *m = c;
-    if (check_refs(m, "fmi2SetReal", vr, n, MODEL.n_real)) return fmi2Error;
-    for (size_t k = 0; k < n; k++) m->r[vr[k]] = v[k];
-    return fmi2OK;
-}
-
-FMI2_EXPORT fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[]) {
-    Instance *m = c;
-    if (check_refs(m, "fmi2SetInteger", vr, n, MODEL.n_integer)) return fmi2Error;
-    for (size_t k = 0; k < n; k++) m->i[vr[k]] = v[k];
-    return fmi2OK;
-}
-
-FMI2_EXPORT fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Boolean v[]) {
-    Instance *m = c;
-    if (check_refs(m, "fmi2SetBoolean", vr, n, MODEL.n_boolean)) return fmi2Error;
-    for (size_t k = 0; k < n; k++) m->b[vr[k]] = v[k] ? fmi2True : fmi2False;
-    return fmi2OK;
-}
-
-FMI2_EXPORT fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String v[]) {
-    Instance *m = c;
-    if (check_refs(m, "fmi2SetString", vr, n, MODEL.n_string)) return fmi2Error;
-    for (size_t k = 0; k < n; k++) {
-        char *copy = copy_string(v[k]);
-        free(m->s[vr[k]]);
-        m->s[vr[k]] = copy;
+/* The eight accessors share one shape: check the references, then copy element by
+ * element; getters first let the model refresh its outputs, setters store with STORE. */
+#define DEFINE_GET(TYPE, FIELD, COUNT)                                                              \
+    FMI2_EXPORT fmi2Status fmi2Get##TYPE(fmi2Component c, const fmi2ValueReference vr[], size_t n, \
+                                         fmi2##TYPE v[]) {                                         \
+        Instance *m = c;                                                                           \
+        if (check_refs(m, "fmi2Get" #TYPE, vr, n, MODEL.COUNT)) return fmi2Error;                  \
+        before_get(m);                                                                             \
+        for (size_t k = 0; k < n; k++) v[k] = m->FIELD[vr[k]];                                     \
+        return fmi2OK;                                                                             \
     }
-    return fmi2OK;
+
+#define DEFINE_SET(TYPE, COUNT, STORE)                                                             \
+    FMI2_EXPORT fmi2Status fmi2Set##TYPE(fmi2Component c, const fmi2ValueReference vr[], size_t n, \
+                                         const fmi2##TYPE v[]) {                                   \
+        Instance *m = c;                                                                           \
+        if (check_refs(m, "fmi2Set" #TYPE, vr, n, MODEL.COUNT)) return fmi2Error;                  \
+        for (size_t k = 0; k < n; k++) { STORE; }                                                  \
+        return fmi2OK;                                                                             \
+    }
+
+static void store_string(Instance *m, fmi2ValueReference vr, fmi2String value) {
+    char *copy = copy_string(value);
+    free(m->s[vr]);
+    m->s[vr] = copy;
 }
+
+DEFINE_GET(Real, r, n_real)
+DEFINE_GET(Integer, i, n_integer)
+DEFINE_GET(Boolean, b, n_boolean)
+DEFINE_GET(String, s, n_string)
+
+DEFINE_SET(Real, n_real, m->r[vr[k]] = v[k])
+DEFINE_SET(Integer, n_integer, m->i[vr[k]] = v[k])
+DEFINE_SET(Boolean, n_boolean, m->b[vr[k]] = v[k] ? fmi2True : fmi2False)
+DEFINE_SET(String, n_string, store_string(m, vr[k], v[k]))
 
 /* -- FMU state: a copy of the instance ------------------------------------------ */
 static Instance *snapshot(const Instance *m) {
