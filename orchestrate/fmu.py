@@ -51,6 +51,11 @@ OK, WARNING, DISCARD, ERROR, FATAL = range(5)
 _C_TYPES = {"Real": fmi2Real, "Integer": fmi2Integer, "Boolean": fmi2Boolean, "String": fmi2String}
 
 
+def call_type(type_name: str) -> str:
+    """The FMI 2 type whose get/set calls serve variables of ``type_name`` (an Enumeration is an Integer)."""
+    return "Integer" if type_name == "Enumeration" else type_name
+
+
 def _to_c(fmi_type: str, value: object):
     """``value`` as the C value of FMI 2 type ``fmi_type`` (Real, Integer, Boolean, String)."""
     if fmi_type == "Real":
@@ -278,7 +283,7 @@ class Channel:
         self.names = list(names)
         self.type = type_name
         n = len(self.names)
-        fmi_type = "Integer" if type_name == "Enumeration" else type_name  # FMI 2: fmi2GetInteger
+        fmi_type = call_type(type_name)
         c_type = _C_TYPES[fmi_type]
         self.vrs = (fmi2ValueReference * n)(*[slave.fmu.variables[k].value_reference for k in self.names])
         self.values = (c_type * n)() if values is None else values
@@ -457,7 +462,7 @@ class Slave:
     def _reference(self, name: str) -> tuple[str, fmi2ValueReference]:
         """The FMI 2 type (Enumeration read as Integer) and value reference of variable ``name``."""
         info = self.fmu.variable(name)
-        fmi_type = "Integer" if info.type == "Enumeration" else info.type
+        fmi_type = call_type(info.type)
         return fmi_type, fmi2ValueReference(info.value_reference)
 
     def channel(self, names: list[str], type_name: str, direction: str,

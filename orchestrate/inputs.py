@@ -40,14 +40,12 @@ import numpy as np
 
 from .coupling import Port
 from .errors import Problem, ValidationError
-from .fmu import WARNING, FMUFile
+from .fmu import WARNING, FMUFile, call_type
 from .structure import System, coerce_value
 
 #: Column suffix that holds a Real input between rows instead of interpolating it.
 HOLD_SUFFIX = ":hold"
 TIME_COLUMN = "time"
-#: FMI types set through another type's call (an enumeration is set as an integer).
-_SET_AS = {"Enumeration": "Integer"}
 
 
 @dataclass(frozen=True)
@@ -349,7 +347,7 @@ class FileInputs:
             slave = by_name[instance].slave
             for type_name in ("Real", "Integer", "Boolean", "String"):
                 chosen = [s for s in self.signals if s.instance == instance and
-                          _SET_AS.get(s.type, s.type) == type_name]
+                          call_type(s.type) == type_name]
                 if not chosen:
                     continue
                 if type_name == "String":
