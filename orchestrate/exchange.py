@@ -113,8 +113,7 @@ class Exchange:
         """Exchange after a step: read the outputs, then set the inputs in feedthrough order."""
         for read in self._first:
             read()
-        for call in self._then:
-            call()
+        self._pass()
 
     def initialize(self, time: float) -> None:
         """Exchange at an initialization point; iterate algebraic loops to a fixed point.
@@ -157,5 +156,6 @@ class Exchange:
             "instance whose outputs do not depend directly on its inputs")
 
     def _pass(self) -> None:
+        """Set the inputs in feedthrough order, reading again the outputs that depend on them."""
         for call in self._then:
             call()
