@@ -94,12 +94,10 @@ class Recorder(Observer):
                     self._copies.append((channel.array, len(self.columns) + 1, len(recorded)))
                     self.columns.extend(f"{instance}.{n}" for n in recorded)
         spacing = self.interval or step_size
-        self.expected_rows = self.rows_expected(start, stop, step_size)
-        self._chunk_rows = max(1, min(self.expected_rows, self.CHUNK_ROWS))
+        self._chunk_rows = max(1, min(self.rows_expected(start, stop, step_size), self.CHUNK_ROWS))
         self._chunks: list[np.ndarray] = []
         self._buffer = np.empty((self._chunk_rows, len(self.columns) + 1))
         self._count = 0  # rows used in self._buffer
-        self._last_time = -math.inf
         self._start = start
         self._k = 0
         self._tolerance = 1e-9 * min(spacing, step_size)
@@ -141,7 +139,6 @@ class Recorder(Observer):
         for array, first, count in self._copies:
             row[first:first + count] = array[:count]
         self._count += 1
-        self._last_time = t
 
     def step_complete(self, t: float) -> None:
         """Called after every communication step; samples when a record time is reached."""
@@ -159,7 +156,8 @@ class Recorder(Observer):
 
     def simulation_finished(self, t: float) -> None:
         """Make sure the last time reached is recorded."""
-        if self._last_time < t - self._tolerance:
+        last = self._buffer[self._count - 1, 0] if self._count else -math.inf
+        if last < t - self._tolerance:
             self.record(t)
 
     def data(self) -> tuple[np.ndarray, np.ndarray]:
