@@ -91,20 +91,6 @@ class UnitModel:
         names += ["start_time", *self.STATE]
         return {name: copy.deepcopy(getattr(self, name)) for name in names}
 
-    def save_state(self) -> list[object]:
-        """The internal state (:attr:`STATE`) alone, cheaply: what a step changes.
-
-        Lists are copied one level deep; parameters and inputs are left out (a
-        step does not change them).  Undo a failed step with :meth:`load_state`.
-        """
-        return [list(value) if isinstance(value, list) else value
-                for value in (getattr(self, name) for name in self.STATE)]
-
-    def load_state(self, state: list[object]) -> None:
-        """Go back to a :meth:`save_state`."""
-        for name, value in zip(self.STATE, state):
-            setattr(self, name, list(value) if isinstance(value, list) else value)
-
     def restore(self, state: dict[str, object]) -> None:
         """Restore a :meth:`snapshot` (also one that went through JSON)."""
         for name, value in state.items():
