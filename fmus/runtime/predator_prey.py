@@ -230,22 +230,19 @@ class PredatorPreyModel(UnitModel):
                 f"set by the dynamics and rtol/atol; take communication steps of at most "
                 f"{failure.steps * failure.h / 10:.3g} month (a run needs about "
                 f"{1 / failure.h:.3g} internal steps per month)")
-            self.x, self.alive, self.t_extinct, self.h_next = start
-            return False
         except StepFailure as failure:
             self.message = f"integration failed: {failure}"
-            self.x, self.alive, self.t_extinct, self.h_next = start
-            return False
-        if max(self.x) > self.max_population:
+        else:
+            if not max(self.x) > self.max_population:
+                return True
             self.message = (
                 f"population {max(self.x):.6g} thousand exceeds max_population = "
                 f"{self.max_population:g} thousand in the step from t = {t_end - h:g} to "
                 f"{t_end:g} month: the simulation ends at t = {t_end - h:g} month "
                 f"(raise max_population or set a carrying capacity K)"
             )
-            self.x, self.alive, self.t_extinct, self.h_next = start
-            return False
-        return True
+        self.x, self.alive, self.t_extinct, self.h_next = start
+        return False
 
     # -- outputs --------------------------------------------------------------
     @property
