@@ -174,7 +174,7 @@ class UnitSlave(Fmi2Slave):
         self.lifecycle = Lifecycle()
         self._names = {vr: v.name for vr, v in enumerate(spec.variables)}
         # What can be set, by state (see lifecycle.py): swapping the tables costs
-        # the stepping loop nothing; a refused set falls to _unknown.
+        # the stepping loop nothing; a refused set falls to _unknown_set.
         inputs = {vr for vr, v in enumerate(spec.variables) if v.causality == "input"}
         self._setters_by_phase = {
             "parameters": self._setters,
@@ -277,15 +277,20 @@ class UnitSlave(Fmi2Slave):
     # -- variable access (typed tables instead of pythonfmu's isinstance loop) --
     def _unknown(self, what: str, vrs: list[int], table: dict[int, object]) -> None:
         bad = [vr for vr in vrs if vr not in table]
-        type_name = what.split()[-1]
-        refused = [vr for vr in bad if vr in self._setters_by_phase["parameters"].get(type_name, ())]
-        if what.startswith("set") and refused:
+        self.log(f"cannot {what} value reference(s) {bad}: not variables "
+                 f"of that type or not settable", Fmi2Status.error)
+
+    def _unknown_set(self, type_name: str, vrs: list[int], setters: dict[int, object]) -> None:
+        """A set that reached a value reference missing from ``setters``: refused in
+        the current state (a variable settable before), or not settable at all."""
+        settable = self._setters_by_phase["parameters"][type_name]
+        refused = [vr for vr in vrs if vr not in setters and vr in settable]
+        if refused:
             self.log(self.lifecycle.refused_set(f"fmi2Set{type_name}",
                                                 [self._names[vr] for vr in refused]),
                      Fmi2Status.error)
-            return
-        self.log(f"cannot {what} value reference(s) {bad}: not variables "
-                 f"of that type or not settable", Fmi2Status.error)
+        else:
+            self._unknown(f"set {type_name}", vrs, setters)
 
     def _get(self, type_name: str, convert, vrs: list[int]) -> list:
         getters = self._getters[type_name]
@@ -301,7 +306,7 @@ class UnitSlave(Fmi2Slave):
             for vr, value in zip(vrs, values):
                 setters[vr](convert(value))
         except KeyError:
-            self._unknown(f"set {type_name}", vrs, setters)
+            self._unknown_set(type_name, vrs, setters)
         self._republish()
 
     def _republish(self) -> None:
@@ -322,7 +327,7 @@ class UnitSlave(Fmi2Slave):
             for vr, value in zip(vrs, values):
                 setters[vr](value)
         except KeyError:
-            self._unknown(f"set {REAL}", vrs, setters)
+            self._unknown_set(REAL, vrs, setters)
         self._republish()
 
     def get_integer(self, vrs: list[int]) -> list[int]:
