@@ -163,7 +163,7 @@ class SharedValues:
             if v.name in affine:
                 source[vr] = index[affine[v.name].input]
         self._model = model
-        published = [(vr, v) for vr, v in enumerate(variables) if kind(v) and v.name not in affine]
+        published = [(vr, v) for vr, v in enumerate(variables) if kinds[vr] and v.name not in affine]
         arrays = {"real": self._real, "integer": self._integer, "base": view("base", ctypes.c_double, "d"),
                   "gain": view("gain", ctypes.c_double, "d"),
                   "reference": view("reference", ctypes.c_double, "d")}
@@ -174,7 +174,7 @@ class SharedValues:
             [(vr, v) for vr, v in published if everything or v.causality == "output"], affine_vrs, arrays)
             for everything in (False, True)}
         self._inputs = [(vr, v.type) for vr, v in enumerate(variables)
-                        if v.causality == "input" and kind(v)]
+                        if v.causality == "input" and kinds[vr]]
 
     def publish(self, everything: bool = True) -> None:
         """Write every output's current value and the affine outputs' forms into the
