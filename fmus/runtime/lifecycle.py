@@ -32,17 +32,11 @@ TIME_TOLERANCE = 1e-9
 
 
 class Lifecycle:
-    """State and time of one FMI instance.
+    """State and time of one FMI instance (time 0 until fmi2SetupExperiment)."""
 
-    Parameters
-    ----------
-    start_time : float
-        Time of the instance before fmi2SetupExperiment [the model's time unit].
-    """
-
-    def __init__(self, start_time: float = 0.0) -> None:
+    def __init__(self) -> None:
         self.state = INSTANTIATED
-        self.time = float(start_time)
+        self.time = 0.0
 
     # -- the calls ------------------------------------------------------------------
     def setup_experiment(self, start_time: float) -> str | None:
