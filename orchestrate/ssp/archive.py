@@ -43,7 +43,7 @@ def _check_unpacked_size(archive: Path, entries: list[zipfile.ZipInfo]) -> None:
                        "is genuine, unpack it yourself and run the folder (orchestrate run FOLDER)")
 
 
-def _unpack(package: zipfile.ZipFile, destinations: list[tuple[zipfile.ZipInfo, Path]], archive: Path) -> None:
+def _unpack(package: zipfile.ZipFile, destinations: list[tuple[zipfile.ZipInfo, Path]]) -> None:
     """Write every entry to its destination; on failure remove the files written so far."""
     written: list[Path] = []
     try:
@@ -96,7 +96,7 @@ def extract_package(archive: Path, target: Path) -> Path:
                     raise SSPError(f"{archive}: refused: archive entry {info.filename!r} would be "
                                    "written outside the package")
                 destinations.append((info, destination))
-            _unpack(package, destinations, archive)
+            _unpack(package, destinations)
     except (zipfile.BadZipFile, zipfile.LargeZipFile, NotImplementedError, OSError) as error:
         raise SSPError(f"{archive}: cannot unpack the SSP archive: {error}") from None
     return target
