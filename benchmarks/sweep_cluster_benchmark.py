@@ -35,7 +35,7 @@ def message_bytes(sweep, workers: int) -> dict:
     from orchestrate.sweep.payload import SweepPayload, execute_shipped
 
     job = sweep.remote_job()
-    payload = SweepPayload(job, job.base.system, "orchestrate-sweep-benchmark")
+    payload = SweepPayload(job, "orchestrate-sweep-benchmark")
     run = sweep.runs[0]
     return {"fmus": payload.sent_bytes, "plugin": len(dumps(payload)),
             "task": len(dumps((execute_shipped, payload.name, run))),

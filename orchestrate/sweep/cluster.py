@@ -131,7 +131,7 @@ def execute_on_cluster(job: Job, runs: list[Run], client, interrupts: Interrupts
 
     from .payload import SweepPayload, execute_shipped
 
-    payload = SweepPayload(job, job.base.system, f"orchestrate-sweep-{os.urandom(8).hex()}")
+    payload = SweepPayload(job, f"orchestrate-sweep-{os.urandom(8).hex()}")
     try:
         client.register_plugin(payload, name=payload.name)
     except Exception as error:  # a worker that cannot write the files (disk full, permissions)

@@ -24,17 +24,16 @@ class SweepPayload(WorkerPlugin):
     Parameters
     ----------
     job : Job
-        What every run needs (its FMU paths are the client's and are not used).
-    system : System
-        The base system, whose FMU files are read here, once each.
+        What every run needs; the FMU files of its base system are read here, once
+        each (its FMU paths are the client's and are not used on the workers).
     name : str
         Unique name of this sweep's payload.
     """
 
-    def __init__(self, job, system, name: str) -> None:
+    def __init__(self, job, name: str) -> None:
         self.job = job
         self.name = name
-        self.shipped, self.blobs = read_fmus(system)
+        self.shipped, self.blobs = read_fmus(job.base.system)
 
     @property
     def sent_bytes(self) -> int:
