@@ -23,7 +23,7 @@ import math
 import os
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable
 
@@ -284,7 +284,7 @@ class Sweep:
                 fmu = FMUFile.open(spec.path)
                 spec.parameters = resolve_parameters(fmu, spec.parameter_set, spec.parameters)
                 spec.parameter_set = None
-        return Job(base, self.metrics, self.recorded_variables(), bool(self.trajectories))
+        return replace(self.job(), base=base)
 
 
 @dataclass(frozen=True)
