@@ -18,7 +18,6 @@ import os
 import statistics
 import sys
 import time
-from pathlib import Path
 
 from ..errors import OrchestrateError
 from ..files import output_path
