@@ -28,6 +28,8 @@ from .spec import BOOLEAN, INTEGER, REAL, Variable
 
 ROLE_OUTPUT, ROLE_INPUT, ROLE_FEEDTHROUGH, ROLE_AFFINE, ROLE_PARAMETER = 1, 2, 3, 4, 5
 _TYPE_CODES = {REAL: 0, INTEGER: 1, BOOLEAN: 2}
+#: Causalities of the variables a step changes (published after every step).
+_STEPPED = ("output", "independent")
 
 
 class _Shared(ctypes.Structure):
@@ -63,7 +65,7 @@ def kind(variable: Variable, affine: bool = False) -> int:
     """
     if variable.type not in _TYPE_CODES:
         return 0
-    if variable.causality == "output":
+    if variable.causality in _STEPPED:  # the independent variable: served as an output
         if not variable.depends_on:
             role = ROLE_OUTPUT
         else:
@@ -171,7 +173,7 @@ class SharedValues:
         #: publish(model) for the outputs alone (after a step, which changes no input or
         #: parameter) and for every variable.
         self._publishers = {everything: _publisher(
-            [(vr, v) for vr, v in published if everything or v.causality == "output"], affine_vrs, arrays)
+            [(vr, v) for vr, v in published if everything or v.causality in _STEPPED], affine_vrs, arrays)
             for everything in (False, True)}
         self._inputs = [(vr, v.type) for vr, v in enumerate(variables)
                         if v.causality == "input" and kinds[vr]]

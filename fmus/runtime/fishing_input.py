@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 
 from .signals import NO_BREAKPOINT, Generator, hold, next_breakpoint, reached, snap
-from .spec import STRING, UnitSpec, Variable
+from .spec import STRING, UnitSpec, Variable, independent_time
 
 KINDS = ("constant", "window", "periodic", "table")
 
@@ -34,6 +34,7 @@ SPEC = UnitSpec(
         Variable("u", "output", unit="1", description="Fishing effort"),
         Variable("t_next", "output", unit="month",
                  description="Next breakpoint of the schedule (largest double if none)"),
+        independent_time("month"),
     ),
     parameter_sets={
         "report_window": {"kind": "window", "value": 1.0, "t_start": 100.0, "t_end": 150.0},
@@ -43,7 +44,6 @@ SPEC = UnitSpec(
     start_time=0.0,
     stop_time=600.0,
     step_size=0.1,
-    time_unit="month",
 )
 
 

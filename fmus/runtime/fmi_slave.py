@@ -78,7 +78,7 @@ def model_description(spec: UnitSpec, build_id: str, log_categories: dict[str, s
         "canSerializeFMUstate": "true",
         "providesDirectionalDerivative": "false",
     })
-    used_units = sorted({v.unit for v in spec.variables if v.unit} | {spec.time_unit})
+    used_units = sorted({v.unit for v in spec.variables if v.unit})
     units = SubElement(root, "UnitDefinitions")
     for name in used_units:
         factor, exponents = UNIT_DEFINITIONS[name]
@@ -131,7 +131,7 @@ def _scalar_variable(v: Variable, vr: int) -> Element:
             typed["min"] = _format(v.minimum, v.type)
         if v.maximum is not None:
             typed["max"] = _format(v.maximum, v.type)
-    if v.causality != "output":
+    if v.settable:
         typed["start"] = _format(v.start, v.type)
     SubElement(node, v.type, typed)
     return node
@@ -154,10 +154,12 @@ class UnitSlave(Fmi2Slave):
         self._setters: dict[str, dict[int, object]] = {t: {} for t in _VARIABLE_CLASSES}
         for vr, v in enumerate(spec.variables):
             getter = partial(getattr, self.model, v.name)
-            setter = None if v.causality == "output" else partial(setattr, self.model, v.name)
+            setter = partial(setattr, self.model, v.name) if v.settable else None
             variable = _VARIABLE_CLASSES[v.type](
                 v.name,
-                causality=getattr(Fmi2Causality, v.causality),
+                # pythonfmu 0.7 has no Fmi2Causality.independent; only its own
+                # model description (replaced by to_xml here) reads the causality
+                causality=getattr(Fmi2Causality, v.causality, None),
                 variability=getattr(Fmi2Variability, v.fmi_variability),
                 description=v.description,
                 getter=getter,
@@ -207,7 +209,7 @@ class UnitSlave(Fmi2Slave):
                          tolerance: float | None = None) -> None:
         if self._refuse(self.lifecycle.setup_experiment(start_time)):
             return
-        self.model.start_time = float(start_time)
+        self.model.start_time = self.model.time = float(start_time)
 
     def enter_initialization_mode(self) -> None:
         if self._refuse(self.lifecycle.enter_initialization_mode()):
@@ -267,7 +269,8 @@ class UnitSlave(Fmi2Slave):
         if not ok:
             self.log(self.model.message, Fmi2Status.discard)
         else:
-            self.lifecycle.stepped(current_time + step_size)
+            self.model.time = current_time + step_size
+            self.lifecycle.stepped(self.model.time)
         return ok
 
     def terminate(self) -> None:

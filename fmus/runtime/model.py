@@ -42,10 +42,12 @@ class UnitModel:
     STATE: tuple[str, ...] = ()
     #: Start time of the experiment, set by the host before initialization.
     start_time = 0.0
+    #: The time the unit has reached [the spec's time unit]: its independent variable.
+    time = 0.0
 
     def __init__(self) -> None:
         for v in self.SPEC.variables:
-            if v.causality != "output":
+            if v.settable:
                 setattr(self, v.name, v.start)
         self.message = ""
         self.reset_state()
@@ -87,8 +89,8 @@ class UnitModel:
 
     def snapshot(self) -> dict[str, object]:
         """Everything that determines future behaviour, as plain JSON-able values."""
-        names = [v.name for v in self.SPEC.variables if v.causality != "output"]
-        names += ["start_time", *self.STATE]
+        names = [v.name for v in self.SPEC.variables if v.settable]
+        names += ["start_time", "time", *self.STATE]
         return {name: copy.deepcopy(getattr(self, name)) for name in names}
 
     def restore(self, state: dict[str, object]) -> None:

@@ -22,7 +22,7 @@ from collections.abc import Callable
 
 from .model import Affine, UnitModel
 from .ode import DormandPrince, StepFailure, TooManySteps
-from .spec import BOOLEAN, UnitSpec, Variable
+from .spec import BOOLEAN, UnitSpec, Variable, independent_time
 
 _TEXT = {
     "a1": 1.5, "b1": 1.0, "c1": 0.1, "b2": 1.0, "c2": 3.0, "v1": 0.01, "v2": 0.02,
@@ -76,12 +76,12 @@ SPEC = UnitSpec(
         Variable("V", "output", unit="1/month",
                  description="First integral b2 x1 - c2 ln x1 + b1 x2 - (a1 - c1) ln x2 "
                              "(0 once a species is extinct)"),
+        independent_time("month"),
     ),
     parameter_sets=PARAMETER_SETS,
     start_time=0.0,
     stop_time=12.0,
     step_size=0.01,
-    time_unit="month",
 )
 
 

@@ -22,7 +22,7 @@ import math
 
 from .linalg import expm, matvec
 from .model import Affine, UnitModel
-from .spec import BOOLEAN, UnitSpec, Variable
+from .spec import BOOLEAN, UnitSpec, Variable, independent_time
 
 #: Body mass used for the report's parameter set in the two-mass case [kg]: a
 #: quarter of a 1000 kg compact-car body (the report analyses a fixed body only).
@@ -96,6 +96,7 @@ SPEC = UnitSpec(
         Variable("deflection", "output", unit="m", description="Suspension deflection y_A - y_R"),
         Variable("F_tyre", "output", unit="N", depends_on=("y_S",),
                  description="Dynamic tyre force c_R (y_S - y_R)"),
+        independent_time("s"),
     ),
     parameter_sets=PARAMETER_SETS,
     start_time=0.0,

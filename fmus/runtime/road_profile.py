@@ -22,7 +22,7 @@ import math
 import random
 
 from .signals import NO_BREAKPOINT, Generator, interpolate, next_breakpoint, reached
-from .spec import INTEGER, STRING, UnitSpec, Variable
+from .spec import INTEGER, STRING, UnitSpec, Variable, independent_time
 
 KINDS = ("step", "sine", "bump", "iso8608", "table")
 BUMP_SHAPES = ("half_sine", "haversine")
@@ -103,6 +103,7 @@ SPEC = UnitSpec(
         Variable("dy_S", "output", unit="m/s", description="Rate of change of the road height"),
         Variable("t_next", "output", unit="s",
                  description="Next breakpoint of the profile (largest double if none)"),
+        independent_time("s"),
     ),
     parameter_sets={"report_step": {"kind": "step", "amplitude": 0.1, "t_start": 1.0, "t_end": 4.0}},
     start_time=0.0,

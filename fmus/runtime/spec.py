@@ -47,11 +47,13 @@ class Variable:
     name : str
         FMI name, also the attribute name on the model object.
     causality : str
-        ``"parameter"``, ``"input"`` or ``"output"``.
+        ``"parameter"``, ``"input"``, ``"output"`` or ``"independent"`` (the unit's
+        time: FMI 2.0 allows one such variable, Real, continuous, without start).
     type : str
         ``"Real"``, ``"Integer"``, ``"Boolean"`` or ``"String"``.
     start : float, int, bool or str, optional
-        Start value of parameters and inputs (outputs have none: they are calculated).
+        Start value of parameters and inputs (outputs and the independent variable
+        have none: they are calculated).
     unit : str, optional
         Unit name, a key of :data:`UNIT_DEFINITIONS` (Real variables only).
     description : str
@@ -82,6 +84,11 @@ class Variable:
     choices: tuple[str, ...] | None = None
     depends_on: tuple[str, ...] = field(default_factory=tuple)
     variability: str | None = None
+
+    @property
+    def settable(self) -> bool:
+        """True for parameters and inputs: the variables a host sets, which have a start value."""
+        return self.causality in ("parameter", "input")
 
     @property
     def fmi_variability(self) -> str:
@@ -133,6 +140,24 @@ class Variable:
         return f"parameter {self.name} = {value!r}{unit} {problem}: it must be {self.allowed_range()}"
 
 
+def independent_time(unit: str) -> Variable:
+    """The unit's time as its FMI 2.0 independent variable, counted in ``unit``.
+
+    Parameters
+    ----------
+    unit : str
+        A key of :data:`UNIT_DEFINITIONS` (``s``, ``month``): the unit of the
+        DefaultExperiment, of ``fmi2DoStep``'s times and of a get of ``time``.
+
+    Returns
+    -------
+    Variable
+        ``time``, causality ``independent``, continuous, Real, without start.
+    """
+    return Variable("time", "independent", unit=unit,
+                    description=f"Simulation time [{unit}]: the time the unit has reached")
+
+
 @dataclass(frozen=True)
 class UnitSpec:
     """Everything a host needs to know about a unit, besides its behaviour.
@@ -149,9 +174,7 @@ class UnitSpec:
         Named parameter sets: set name -> {parameter name: value}.  The first is the
         default and equals the variables' start values.
     start_time, stop_time, step_size : float
-        DefaultExperiment of the FMU.
-    time_unit : str
-        Unit of the independent variable (``s`` or ``month``).
+        DefaultExperiment of the FMU [:attr:`time_unit`].
     """
 
     name: str
@@ -161,7 +184,11 @@ class UnitSpec:
     start_time: float
     stop_time: float
     step_size: float
-    time_unit: str = "s"
+
+    @property
+    def time_unit(self) -> str:
+        """Unit of the independent variable (:func:`independent_time`), ``s`` if none is declared."""
+        return next((v.unit for v in self.variables if v.causality == "independent" and v.unit), "s")
 
     def variable(self, name: str) -> Variable:
         """Return the variable called ``name``; raise KeyError naming the known ones."""
