@@ -7,38 +7,33 @@ import re
 import zipfile
 from pathlib import Path
 
+import matplotlib.pyplot as plt
 import pytest
 from fmpy import read_model_description
 
 from orchestrate import System, simulate
 from orchestrate.errors import OrchestrateError
 from orchestrate.execution import Execution
-from orchestrate.experiment import DEFAULT_TIME_UNIT, Experiment, time_unit_of
+from orchestrate.experiment import Experiment, time_unit_of
 from orchestrate.fmu import FMUFile
+from orchestrate.results import Result
 from orchestrate.scenarios import Case
 from orchestrate.ssp import export_ssp, load_ssp
 from orchestrate.sweep import BaseCase
 from ssp_helpers import predator_prey_system
 
 
-def _declaring_time(fmu: Path, unit: str, target: Path) -> Path:
-    """A copy of ``fmu`` whose model description declares ``time`` independent, in ``unit``.
-
-    The variable goes last, so the ModelStructure's 1-based indices stay right.
-    """
+def _counting_time_in(fmu: Path, unit: str, target: Path) -> Path:
+    """A copy of one of our FMUs whose independent variable ``time`` is declared in ``unit``."""
     with zipfile.ZipFile(fmu) as source, zipfile.ZipFile(target, "w") as copy:
         for item in source.infolist():
             data = source.read(item)
             if item.filename == "modelDescription.xml":
-                text = data.decode()
-                text = text.replace("</ModelVariables>",
-                                    '\t<ScalarVariable name="time" valueReference="999999" '
-                                    'causality="independent" variability="continuous">\n'
-                                    f'\t\t\t<Real unit="{unit}"/>\n\t\t</ScalarVariable>\n'
-                                    "\t</ModelVariables>", 1)
+                text, count = re.subn(r'(<ScalarVariable name="time"[^>]*causality="independent"'
+                                      r'[^>]*>\s*<Real unit=")[^"]*"', rf'\g<1>{unit}"', data.decode())
+                assert count == 1
                 if f'<Unit name="{unit}">' not in text:
-                    text = re.sub(r"<UnitDefinitions>", f'<UnitDefinitions>\n\t\t<Unit name="{unit}"/>',
-                                  text, count=1)
+                    text = text.replace("<UnitDefinitions>", f'<UnitDefinitions>\n\t\t<Unit name="{unit}"/>', 1)
                 data = text.encode()
             copy.writestr(item, data)
     return target
@@ -101,32 +96,40 @@ def test_execution_takes_the_experiment_or_the_keywords_not_both(fmu_paths):
     assert by_value.info["algorithm"] == "gauss_seidel" and by_value.info["stop_time"] == 1.0
 
 
-def test_fmus_declaring_no_time_unit_count_seconds(fmu_paths):
-    # our units do not declare an independent variable: the default applies
-    for unit in ("quarter_car", "predator_prey"):
-        described = read_model_description(str(fmu_paths[unit]))
-        assert not [v for v in described.modelVariables if v.causality == "independent"]
-    assert time_unit_of({"pp": FMUFile.open(fmu_paths["predator_prey"])}) == DEFAULT_TIME_UNIT == "s"
+@pytest.mark.parametrize("name", ["quarter_car", "road_profile", "predator_prey", "fishing_input"])
+def test_a_plain_simulate_labels_time_in_the_unit_the_fmu_declares(fmu_paths, tmp_path, name):
+    described = read_model_description(str(fmu_paths[name]))
+    (declared,) = [v.unit for v in described.modelVariables if v.causality == "independent"]
+    assert time_unit_of({name: FMUFile.open(fmu_paths[name])}) == declared
+    result = simulate(_alone(fmu_paths[name], name), stop_time=0.5, step_size=0.1)
+    assert result.info["time_unit"] == declared
+    assert "time" not in result.columns and f"{name}.time" not in result.columns
+    csv = result.to_csv(tmp_path / f"{name}.csv")
+    sidecar = json.loads(csv.with_suffix(".json").read_text())
+    assert sidecar["units"]["time"] == declared
+    assert sidecar["columns"] == ["time", *result.columns]
+    assert Result.read_csv(csv).info["time_unit"] == declared
+    figure = result.plot()
+    assert figure.axes[0].get_xlabel() == f"time [{declared}]"
+    plt.close(figure)
 
 
-def test_a_plain_simulate_labels_time_in_the_unit_the_fmu_declares(fmu_paths, tmp_path):
-    months = _declaring_time(fmu_paths["predator_prey"], "month", tmp_path / "pp_month.fmu")
-    seconds = _declaring_time(fmu_paths["quarter_car"], "s", tmp_path / "qc_s.fmu")
-    result = simulate(_alone(months), 1.0, 0.1)
-    assert result.info["time_unit"] == "month"
-    sidecar = json.loads(result.to_csv(tmp_path / "pp.csv").with_suffix(".json").read_text())
-    assert sidecar["units"]["time"] == "month"
-    assert simulate(_alone(seconds), 0.01, 0.001).info["time_unit"] == "s"
+def test_predator_prey_counts_months_without_being_told(fmu_paths):
+    assert simulate(predator_prey_system(), stop_time=1.0, step_size=0.1).info["time_unit"] == "month"
 
 
 def test_fmus_that_disagree_on_time_need_the_experiment_to_say(fmu_paths, tmp_path):
-    months = _declaring_time(fmu_paths["predator_prey"], "month", tmp_path / "pp_month.fmu")
-    seconds = _declaring_time(fmu_paths["fishing_input"], "s", tmp_path / "fi_s.fmu")
-    fmus = {"predator_prey": FMUFile(months), "fishing_input": FMUFile(seconds)}
+    seconds = _counting_time_in(fmu_paths["fishing_input"], "s", tmp_path / "fi_s.fmu")
+    fmus = {"predator_prey": FMUFile(fmu_paths["predator_prey"]), "fishing_input": FMUFile(seconds)}
     with pytest.raises(OrchestrateError, match=r"different units \(predator_prey in month, "
                                                r"fishing_input in s\): pass time_unit"):
         Experiment(0.0, 1.0, 0.1).with_defaults(fmus)
     assert Experiment(0.0, 1.0, 0.1, time_unit="month").with_defaults(fmus).time_unit == "month"
+
+
+def test_a_given_time_unit_wins_over_the_declared_one(fmu_paths):
+    result = simulate(predator_prey_system(), experiment=Experiment(0.0, 1.0, 0.1, time_unit="day"))
+    assert result.info["time_unit"] == "day"
 
 
 def test_the_experiment_survives_ssp_export_and_import(fmu_paths, tmp_path):
@@ -138,10 +141,10 @@ def test_the_experiment_survives_ssp_export_and_import(fmu_paths, tmp_path):
 
 def test_a_sweep_base_case_holds_the_scenario_case_experiment(fmu_paths):
     case = Case("c", predator_prey_system(), 0.0, 3.0, 0.05, algorithm="jacobi",
-                output_interval=0.5, time_unit="month")
+                output_interval=0.5)
     base = BaseCase.from_case(case)
     assert base.experiment is case.experiment
-    assert (base.stop_time, base.step_size, base.time_unit) == (3.0, 0.05, "month")
+    assert (base.stop_time, base.step_size, base.time_unit) == (3.0, 0.05, None)
     assert case.run().info["time_unit"] == "month"
 
 
