@@ -50,19 +50,18 @@ def _case_name(v1: float, v2: float) -> str:
 def _fishing_cases(fishing: dict[str, object]) -> list[Case]:
     return [Case(_case_name(v1, v2),
                  fishing_system(fishing, {**equilibrium_start(), "v1": v1, "v2": v2}),
-                 0.0, LONG_RUN, LONG_STEP, label=f"v1 = {v1:g}, v2 = {v2:g}", time_unit="month")
+                 0.0, LONG_RUN, LONG_STEP, label=f"v1 = {v1:g}, v2 = {v2:g}")
             for v1, v2 in FISHING_RATES]
 
 
 def _report_cases() -> list[Case]:
     return [Case("report", fishing_system({"kind": "constant", "value": 1.0}), 0.0, 12.0, 0.01,
-                 label="report_text, x0 = (6, 2), u = 1", time_unit="month")]
+                 label="report_text, x0 = (6, 2), u = 1")]
 
 
 def _steady_cases() -> list[Case]:
     return [Case("equilibrium", fishing_system({"kind": "constant", "value": 0.0}, equilibrium_start()),
-                 0.0, LONG_RUN, LONG_STEP, label="start at (3, 1.4), no fishing",
-                 time_unit="month")]
+                 0.0, LONG_RUN, LONG_STEP, label="start at (3, 1.4), no fishing")]
 
 
 def _continuous_cases() -> list[Case]:
