@@ -1,6 +1,10 @@
 """One execution owns the simulation loop: initialize, step, observe, clean up.
 
-    algorithm.advance(t, t_limit) -> t_new;  observers.step_complete(t_new)
+    algorithm.advance(t, t_limit) -> t_new;  hooks.communication_point(t_new);
+    observers.step_complete(t_new)
+
+Hooks (:class:`CommunicationHook`, e.g. the file inputs) act on the simulation
+at each accepted communication point, before the observers, which only read it.
 
 Initialization sets parameters, enters initialization mode, exchanges the
 initial values (:meth:`orchestrate.exchange.Exchange.initialize`: every output
@@ -14,9 +18,10 @@ from __future__ import annotations
 import time as wallclock
 import warnings
 from pathlib import Path
+from typing import Protocol
 
 from .algorithms import MasterAlgorithm, Terminated, make_algorithm
-from .coupling import build_ports
+from .coupling import Ports, build_ports
 from .experiment import Experiment
 from .errors import (AlgebraicLoopWarning, FMUError, NonFiniteValueError, OrchestrateError,
                      OrchestrateWarning, ValidationError, Problem)
@@ -53,6 +58,20 @@ def _recorded_variables(system: System, fmus: dict[str, FMUFile],
     if problems:
         raise ValidationError(problems)
     return recorded
+
+
+class CommunicationHook(Protocol):
+    """What acts on the simulation at every accepted communication point (file inputs).
+
+    Unlike an :class:`~orchestrate.observers.Observer` a hook may set values; it
+    is called before the observers, so they see what it set.
+    """
+
+    def prepare(self, ports: Ports, start: float) -> None:
+        """The FMUs left initialization mode at ``start`` [the models' time unit]."""
+
+    def communication_point(self, t: float) -> None:
+        """The algorithm accepted the communication point ``t`` [the models' time unit]."""
 
 
 class Execution:
@@ -134,11 +153,12 @@ class Execution:
                                  sum(len(names) for names in self.recorded.values()))
         self.inputs = None if inputs is None else FileInputs(bind_inputs(inputs, system, self.fmus),
                                                              self.step_size)
+        #: Called at each accepted communication point before the observers, so that
+        #: recorded outputs see the inputs of their time.
+        self.hooks: list[CommunicationHook] = [] if self.inputs is None else [self.inputs]
         # the finite check comes before the recorder: a NaN stops the run before it is recorded
         self.finite_check = FiniteCheck()
         self.observers = [self.finite_check, self.recorder, ProgressBar(progress), *(observers or [])]
-        if self.inputs is not None:  # first: recorded outputs see the inputs of their time
-            self.observers.insert(0, self.inputs)
         self._started: list[Observer] = []  # the observers told of the initialization
         self.slaves: dict[str, Slave] = {}
         #: The algebraic loops of the system (known after initialization).
@@ -171,6 +191,8 @@ class Execution:
         for port in self.ports:
             port.slave.exit_initialization_mode()
         exchange.initialize(self.start_time)
+        for hook in self.hooks:
+            hook.prepare(self.ports, self.start_time)
         for observer in self.observers:
             self._started.append(observer)
             observer.simulation_initialized(self.ports, self.start_time, self.stop_time, self.step_size)
@@ -189,7 +211,7 @@ class Execution:
         status, message, t = "completed", "", self.start_time
         try:
             self.initialize()
-            stop, recorder, observers = self.stop_time, self.recorder, self.observers
+            stop, recorder, hooks, observers = self.stop_time, self.recorder, self.hooks, self.observers
             algorithm = self.algorithm
             # a variable step is limited by the recorder's sample times, so it lands on them
             limit_by_samples = algorithm.variable_step
@@ -201,6 +223,8 @@ class Execution:
                 if rows is not None:
                     t_limit = min(t_limit, rows.next_row_time(t))
                 t = algorithm.advance(t, t_limit)
+                for hook in hooks:
+                    hook.communication_point(t)
                 for observer in observers:
                     observer.step_complete(t)
                 self._interrupts.check()

@@ -311,7 +311,8 @@ def _resolve(name: str, system: System, fmus: dict[str, FMUFile]) -> tuple[str, 
 
 
 class FileInputs:
-    """Sets the table's inputs at every communication point (an observer of an Execution).
+    """Sets the table's inputs at every accepted communication point (a hook of an Execution,
+    see :class:`~orchestrate.execution.CommunicationHook`).
 
     Parameters
     ----------
@@ -335,9 +336,9 @@ class FileInputs:
         """The values of ``instance``'s file inputs at the start time ``t`` (set in initialization)."""
         return {s.variable: s.value_at(t, self._tolerance) for s in self.signals if s.instance == instance}
 
-    def simulation_initialized(self, ports: list[Port], start: float, stop: float, step_size: float) -> None:
+    def prepare(self, ports: list[Port], start: float) -> None:
         """Prepare a set-channel per instance and type (values propagate from the first fed port
-        on); set the values of the start time."""
+        on); set the values of the start time [the models' time unit]."""
         self._writes = []
         order = [p.name for p in ports]
         by_name = {p.name: p for p in ports}
@@ -355,10 +356,11 @@ class FileInputs:
                 else:
                     self._writes.append((slave.channel([s.variable for s in chosen], type_name, "set"),
                                          chosen, slave))
-        self.step_complete(start)
+        self.communication_point(start)
 
-    def step_complete(self, t: float) -> None:
-        """Set every file input at ``t``; outputs depending on them are read again and passed on."""
+    def communication_point(self, t: float) -> None:
+        """Set every file input at ``t`` [the models' time unit]; outputs depending on them are
+        read again and passed on."""
         if not self.signals:
             return
         for channel, chosen, slave in self._writes:
@@ -374,6 +376,3 @@ class FileInputs:
         for port in self._propagate:
             port.pull()
             port.read()
-
-    def simulation_finished(self, t: float) -> None:
-        """Nothing to close."""

@@ -26,9 +26,11 @@ class Observer:
 
     Subclass it and pass instances as ``Execution(..., observers=[...])`` or
     ``simulate(..., observers=[...])``: they are told after the built-in ones
-    (file inputs, finite check, recorder, progress bar), so they see the values
-    those have checked and recorded.  An observer reads values (``port.outputs``,
-    ``port.inputs``, ``port.slave.get``); it never sets them.
+    (finite check, recorder, progress bar), so they see the values those have
+    checked and recorded, and after the execution's hooks have set the file
+    inputs of the point (:class:`~orchestrate.execution.CommunicationHook`).
+    An observer reads values (``port.outputs``, ``port.inputs``,
+    ``port.slave.get``); it never sets them.
     """
 
     def simulation_initialized(self, ports: Ports, start: float, stop: float, step_size: float) -> None:
