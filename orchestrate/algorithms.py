@@ -46,7 +46,7 @@ from fmpy.fmi2 import fmi2True
 from .coupling import Port
 from .errors import FMUError, OrchestrateError, OrchestrateWarning
 from .exchange import Exchange
-from .fmu import DISCARD, WARNING
+from .fmu import DISCARD, WARNING, Clock
 
 
 class Terminated(Exception):
@@ -96,6 +96,11 @@ class MasterAlgorithm:
         self.ports = ports
         self.exchange = Exchange(ports)
         self.start_time = start_time
+        #: The time of the values being exchanged, which a failing get or set names:
+        #: shared by every slave, moved once per step.
+        self.clock = Clock(start_time)
+        for port in ports:
+            port.slave.clock = self.clock
         self.n = 0
         self._breakpoint_ports = [p for p in ports if p.breakpoint_index is not None]
         #: Warn (once) when a fixed step passes over a published breakpoint.
@@ -149,13 +154,14 @@ class MasterAlgorithm:
         outputs, and every other instance's as they are, read at its last
         successful time, which :class:`Terminated` carries.
         """
-        port.slave.time = t
         if status == WARNING:
             return
+        self.clock.time = t  # the step that failed started at t
         if status == DISCARD:
             if port.slave.terminated():
                 end = port.slave.last_successful_time()
                 if end is not None and t < end <= t + h:  # else the FMU cannot tell
+                    self.clock.time = end
                     for each in self.ports:
                         each.read()
                 else:
@@ -171,19 +177,20 @@ class MasterAlgorithm:
             status = do_step(component, t, h, fmi2True)
             if status:
                 self._stepped(port, status, t, h)
-            port.slave.time = t + h  # so that a failing get or set names the time it was made
+        self.clock.time = t + h  # so that a failing get or set names the time it was made
         self.fmu_steps += len(self._steppers)
         self.exchange()
 
     def gauss_seidel_step(self, t: float, h: float) -> None:
         """Instances step one after another: each sets its inputs from its sources' newest
         outputs, steps, and reads its outputs."""
-        for do_step, component, port in self._steppers:
+        for k, (do_step, component, port) in enumerate(self._steppers):
             port.pull()
             status = do_step(component, t, h, fmi2True)
             if status:
                 self._stepped(port, status, t, h)
-            port.slave.time = t + h
+            if not k:  # from the first instance's step on, the values exchanged are of t + h
+                self.clock.time = t + h
             port.read()
         self.fmu_steps += len(self._steppers)
 
@@ -280,7 +287,7 @@ class Adaptive(MasterAlgorithm):
             try:
                 self.jacobi_step(t, h)
                 whole = self._values()
-                self._restore(states, saved_values)
+                self._restore(states, saved_values, t)
                 self.jacobi_step(t, h / 2)
                 self.jacobi_step(t + h / 2, h / 2)
                 halves = self._values()
@@ -293,15 +300,17 @@ class Adaptive(MasterAlgorithm):
                         self.h = min(self.max_step, max(self.min_step, h * factor))
                     return t + h
                 self.rejected += 1
-                self._restore(states, saved_values)
+                self._restore(states, saved_values, t)
                 self.h = max(self.min_step, h * max(0.2, 0.9 / math.sqrt(error)))
             finally:
                 for p, s in zip(self.ports, states):
                     p.slave.free_state(s)
 
-    def _restore(self, states: list, saved_values: list) -> None:
+    def _restore(self, states: list, saved_values: list, t: float) -> None:
+        """Set every FMU back to its state saved at ``t``, and the exchanged values with it."""
         for p, s in zip(self.ports, states):
             p.slave.set_state(s)
+        self.clock.time = t
         for a, v in zip(self._arrays, saved_values):
             a[:] = v
 

@@ -305,6 +305,19 @@ class Channel:
         self.slave.fail(self._call, status)
 
 
+class Clock:
+    """The time a master has reached [the models' time unit]; a failing call names it.
+
+    A :class:`Slave` has its own clock from fmi2SetupExperiment on; a master
+    algorithm gives all its slaves one shared clock and moves it once per step.
+    """
+
+    __slots__ = ("time",)
+
+    def __init__(self, time: float = 0.0) -> None:
+        self.time = time
+
+
 class Slave:
     """One instance of an FMU.
 
@@ -320,7 +333,7 @@ class Slave:
         self.fmu = fmu
         self.name = name
         self.messages: list[LogMessage] = []
-        self.time = 0.0
+        self.clock = Clock()
         self.fatal = False
         try:
             self._fmu2 = FMU2Slave(guid=fmu.description.guid, unzipDirectory=fmu.unzip_dir,
@@ -347,6 +360,11 @@ class Slave:
         #: The raw fmi2DoStep(component, t, h, noSetFMUStatePriorToCurrentPoint).
         self.do_step_function = self.dll.fmi2DoStep
         self._terminated = fmi2Boolean()
+
+    @property
+    def time(self) -> float:
+        """The time its failing calls name: its clock's [the models' time unit]."""
+        return self.clock.time
 
     def log(self, instance: bytes, status: int, category: bytes, message: bytes) -> None:
         """Keep a message the FMU sent to its logger."""
@@ -386,8 +404,8 @@ class Slave:
     # -- life cycle -----------------------------------------------------------
     def setup_experiment(self, start: float, stop: float | None = None,
                          tolerance: float | None = None) -> None:
-        """fmi2SetupExperiment."""
-        self.time = start
+        """fmi2SetupExperiment; the slave's own clock starts at ``start``."""
+        self.clock = Clock(start)
         self._call("fmi2SetupExperiment", tolerance is not None, tolerance or 0.0, start,
                    stop is not None, stop if stop is not None else 0.0)
 

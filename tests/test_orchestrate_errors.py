@@ -20,6 +20,7 @@ from broken_fmus import write_broken_fmus
 from fmus import fmu_path
 from fmus.build import RUNTIME_DIR, build_unit
 from orchestrate import FMUError, Problem, System, ValidationError, simulate
+from orchestrate.execution import Execution
 from orchestrate.fmu import FMUFile, Slave
 
 DATA = write_broken_fmus(Path(tempfile.mkdtemp(prefix="broken_fmus_")))
@@ -211,7 +212,7 @@ def failing_reads_car(fmu_paths, tmp_path_factory) -> Path:
         (STEP, "        self.reached = current_time + step_size\n" + STEP), (read, read + failure)])
 
 
-@pytest.mark.parametrize("algorithm", ["jacobi", "gauss_seidel"])
+@pytest.mark.parametrize("algorithm", ["jacobi", "gauss_seidel", "breakpoints"])
 def test_a_failing_read_mid_run_names_the_time_it_was_made(failing_reads_car, algorithm, monkeypatch):
     # the read fails in the unit's Python get_real, which only the pure-pythonfmu path enters
     monkeypatch.setenv("FMU_COURSE_PURE_PYTHONFMU", "1")
@@ -222,6 +223,22 @@ def test_a_failing_read_mid_run_names_the_time_it_was_made(failing_reads_car, al
     assert error.time == pytest.approx(FAIL_AT, abs=1e-12)
     assert "t = 2" in str(error)
     assert error.result.time[-1] == pytest.approx(FAIL_AT - 1e-3, abs=1e-12)
+
+
+@pytest.mark.parametrize("algorithm", ["jacobi", "gauss_seidel", "breakpoints", "adaptive"])
+def test_every_instance_names_the_time_the_algorithm_reached(fmu_paths, algorithm):
+    execution = Execution(_car_on_road(fmu_path("quarter_car")), 1.0, 0.01, algorithm=algorithm,
+                          progress=False)
+    execution.initialize()
+    try:
+        t = execution.start_time
+        assert [s.time for s in execution.slaves.values()] == [t, t]
+        for _ in range(5):
+            t = execution.algorithm.advance(t, execution.stop_time)
+            assert [s.time for s in execution.slaves.values()] == pytest.approx([t, t], abs=1e-12)
+        assert t > 0.04
+    finally:
+        execution.close()
 
 
 REFUSED = 1234.5  # the value the refusing car rejects
