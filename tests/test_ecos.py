@@ -20,7 +20,7 @@ from orchestrate.ssp import export_ssp, load_ssp
 from ssp_helpers import pack_fixture, predator_prey_system, quarter_car_system
 
 import ecospy  # noqa: E402,F401  (a test dependency: the Ecos engine must be here)
-from fmus.host_env import host_environment  # noqa: E402
+from orchestrate.host_env import host_environment  # noqa: E402
 from orchestrate.ssp.ecos import CSV_RESOLUTION, ecos_executable, run_ecos, run_ecos_cli  # noqa: E402
 
 pytestmark = pytest.mark.ecos

@@ -1,9 +1,9 @@
-"""The FMUs in a non-Python host: the ``ecos`` command line of ecospy, and fmus.host_env.
+"""The FMUs in a non-Python host: the ``ecos`` command line of ecospy, and orchestrate.host_env.
 
 ``ecos simulate --path X --stopTime T --stepSize H`` takes one FMU or an SSP
 (a folder or .ssp archive with SystemStructure.ssd) and writes ``<name>.csv`` into
 the working directory with columns ``iterations, time, <instance>::<variable>[REAL]``
-(six decimals).  The host loads libpython only through :func:`fmus.host_env.host_environment`.
+(six decimals).  The host loads libpython only through :func:`orchestrate.host_env.host_environment`.
 """
 
 from __future__ import annotations
@@ -20,8 +20,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fmus import host_env
-from fmus.host_env import HostEnvironmentError, host_environment
+from orchestrate import host_env
+from orchestrate.host_env import HostEnvironmentError, host_environment
 
 from test_units_quarter_car import REPORT, fixed_body_response
 
@@ -95,7 +95,7 @@ def test_host_environment_refuses_a_static_interpreter(monkeypatch):
 
 
 def test_host_env_module_prints_shell_exports():
-    run = subprocess.run([sys.executable, "-m", "fmus.host_env"], capture_output=True, text=True,
+    run = subprocess.run([sys.executable, "-m", "orchestrate.host_env"], capture_output=True, text=True,
                          timeout=60, cwd=Path(__file__).resolve().parents[1])
     assert run.returncode == 0, run.stderr
     assert [line.split("=")[0] for line in run.stdout.splitlines()] == [

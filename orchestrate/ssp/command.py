@@ -17,6 +17,7 @@ from pathlib import Path
 
 from ..errors import OrchestrateError
 from ..files import output_path
+from ..host_env import HostEnvironmentError, host_environment
 
 
 def _fail(command: str, message: str) -> int:
@@ -105,10 +106,8 @@ def host_env_command(args: argparse.Namespace) -> int:
     """``orchestrate host-env [--shell sh|powershell]``."""
     shell = args.shell
     try:
-        from fmus.host_env import host_environment
-
         environment = host_environment()
-    except Exception as error:  # ImportError, HostEnvironmentError (no shared libpython)
+    except HostEnvironmentError as error:  # no shared libpython
         if shell != "powershell":
             return _fail("host-env", str(error))
         environment = {}  # Windows needs no shared-library preload: build the rest here

@@ -6,7 +6,7 @@ fixed-step master that steps every instance on the inputs of the step's start
 and then exchanges values: orchestrate's ``jacobi``.
 
 The command line is a non-Python host: it needs libpython preloaded and the
-embedded interpreter's paths (:func:`fmus.host_env.host_environment`).  Its CSV
+embedded interpreter's paths (:func:`orchestrate.host_env.host_environment`).  Its CSV
 writer prints Reals with 6 decimals (``std::to_string``), so trajectories read
 from it agree with other tools only to :data:`CSV_RESOLUTION`; the
 ``linearTransformation`` of Ecos' CsvConfig schema, which could scale values
@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import OrchestrateError
+from ..host_env import host_environment
 from ..results import Result
 
 #: Largest rounding error of a value in the ``ecos simulate`` CSV (6 decimals).
@@ -127,7 +128,7 @@ def run_ecos_cli(ssp: str | Path, step_size: float, stop_time: float, variables:
     workdir : str or Path
         Folder for the CsvConfig and the CSV Ecos writes.
     environment : dict, optional
-        Extra environment (default: :func:`fmus.host_env.host_environment`).
+        Extra environment (default: :func:`orchestrate.host_env.host_environment`).
 
     Returns
     -------
@@ -140,8 +141,6 @@ def run_ecos_cli(ssp: str | Path, step_size: float, stop_time: float, variables:
     workdir = Path(workdir).resolve()
     workdir.mkdir(parents=True, exist_ok=True)
     if environment is None:
-        from fmus.host_env import host_environment
-
         environment = host_environment()
     config = _csv_config(variables, workdir / "CsvConfig.xml")
     command = [str(executable), "simulate", "--path", str(Path(ssp).resolve()),

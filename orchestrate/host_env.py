@@ -1,4 +1,4 @@
-"""Environment a non-Python FMI host needs to run the project's pythonfmu FMUs.
+"""Environment a non-Python FMI host needs to run pythonfmu FMUs.
 
 pythonfmu's binary does not link libpython.  A Python host (fmpy) already has an
 interpreter loaded; a C or C++ host (the ``ecos`` command line, OMSimulator, ...)
