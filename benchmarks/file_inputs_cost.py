@@ -46,11 +46,11 @@ def run_table():
 
 def run_fmpy():
     import fmpy
-    from orchestrate.parameter_sets import lookup
+    from orchestrate.fmu import FMUFile
 
     return fmpy.simulate_fmu(str(fmu_path("quarter_car")), stop_time=STOP, step_size=STEP,
                              output_interval=STEP, input=TABLE, output=["y_R"],
-                             start_values=dict(lookup("quarter_car", "report")))
+                             start_values=FMUFile.open(fmu_path("quarter_car")).parameter_set("report"))
 
 
 def main() -> None:

@@ -6,6 +6,10 @@ matching unique name, because all pythonfmu FMUs in one process share one
 ``sys.modules``: with shared names the second FMU would silently run the first
 one's code.  The GUID is derived from the same hash, so an unchanged source gives
 the same FMU and a rebuild is skipped.
+
+Each named parameter set of a unit travels in its FMU as an SSP 1.0 parameter
+value file, ``resources/<set>.ssv``, so that orchestrate and any SSP tool find the
+sets in the FMU itself.
 """
 
 from __future__ import annotations
@@ -14,6 +18,7 @@ import hashlib
 import html
 import importlib
 import os
+import re
 import shutil
 import sys
 import tempfile
@@ -29,13 +34,11 @@ from .runtime.fmi_slave import build_guid
 
 RUNTIME_DIR = Path(__file__).resolve().parent / "runtime"
 
-#: Slave class name of each unit in :mod:`fmus.runtime.slaves`.
-SLAVE_CLASSES = {
-    "quarter_car": "QuarterCar",
-    "predator_prey": "PredatorPrey",
-    "road_profile": "RoadProfile",
-    "fishing_input": "FishingInput",
-}
+#: Version of what a build adds to the runtime sources (parameter set files, ...):
+#: part of the source hash, so changing it rebuilds every FMU.
+LAYOUT = "resources-ssv-1"
+#: Names a parameter set may have: it becomes the file name ``resources/<set>.ssv``.
+SET_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*")
 
 
 class BuildError(Exception):
@@ -56,7 +59,7 @@ def source_hash(name: str, runtime_dir: Path = RUNTIME_DIR) -> str:
     script and pythonfmu version."""
     import pythonfmu
 
-    digest = hashlib.sha256(f"{name}\0{pythonfmu.__version__}\0".encode())
+    digest = hashlib.sha256(f"{name}\0{pythonfmu.__version__}\0{LAYOUT}\0".encode())
     digest.update(_entry_point(name, "PACKAGE").encode() + b"\0")
     for path in sorted(runtime_dir.glob("*.py")):
         digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
@@ -114,6 +117,45 @@ def _documentation(name: str, module) -> str:
     )
 
 
+def parameter_set_files(spec, folder: Path) -> list[Path]:
+    """Write each named parameter set of a unit as ``folder/<set>.ssv``; return the files.
+
+    The files are SSP 1.0 parameter values (``ssv:ParameterSet`` named after the set),
+    checked against the SSP 1.0 schema.  Reals carry no ``unit`` attribute: they are in
+    the unit of their variable in the FMU's model description.
+
+    Parameters
+    ----------
+    spec : fmus.runtime.spec.UnitSpec
+        The unit's declaration (its ``parameter_sets`` and variable types).
+    folder : Path
+        A folder that does not exist yet.
+
+    Raises
+    ------
+    BuildError
+        If a set's name cannot be a file name, or a file is not valid SSP 1.0.
+    """
+    from orchestrate.ssp.exporter import parameter_values_file
+    from orchestrate.ssp.schema import validate_ssv
+
+    folder.mkdir()
+    files = []
+    for set_name, values in spec.parameter_sets.items():
+        if not SET_NAME.fullmatch(set_name):
+            raise BuildError(f"{spec.name}: parameter set {set_name!r} cannot be a file name "
+                             "(resources/<set>.ssv): rename it with letters, digits, '_', '.' and '-'")
+        file = folder / f"{set_name}.ssv"
+        typed = ((k, spec.variable(k).type, value, None) for k, value in values.items())
+        file.write_bytes(parameter_values_file(set_name, typed))
+        problems = validate_ssv(file)
+        if problems:
+            raise BuildError(f"{spec.name}: parameter set {set_name!r} is not valid SSP 1.0 "
+                             f"({problems[0]}); fix its values in the unit's source")
+        files.append(file)
+    return files
+
+
 def _entry_point(name: str, package: str) -> str:
     """Source of the FMU's entry-point script (the module named in slavemodule.txt).
 
@@ -129,7 +171,7 @@ def _entry_point(name: str, package: str) -> str:
         "\n"
         "# The slave class under the name \"\", and one reference to these globals: see\n"
         "# fmus/runtime/pythonfmu_refs.py (without it a second instance crashes the host).\n"
-        f"{package}.pythonfmu_refs.prepare_entry_point(globals(), {package}.slaves.{SLAVE_CLASSES[name]})\n"
+        f"{package}.pythonfmu_refs.prepare_entry_point(globals(), {package}.slaves.SLAVES[{name!r}])\n"
     )
 
 
@@ -156,7 +198,7 @@ def build_unit(name: str, out_dir: Path = FMU_DIR, force: bool = False,
     BuildError
         If the name is unknown or a source does not compile or import.
     """
-    if name not in SLAVE_CLASSES:
+    if name not in UNITS:
         raise BuildError(f"unknown unit {name!r}: choose from {', '.join(UNITS)}")
     from pythonfmu.builder import FmuBuilder
 
@@ -180,9 +222,10 @@ def build_unit(name: str, out_dir: Path = FMU_DIR, force: bool = False,
             docs = temp_dir / "documentation"
             docs.mkdir()
             (docs / "index.html").write_text(_documentation(name, module), encoding="utf-8")
+            sets = parameter_set_files(module.SPEC, temp_dir / "parameter_sets")
             out_dir.mkdir(parents=True, exist_ok=True)
             partial = out_dir / f".{name}.partial.fmu"
-            FmuBuilder.build_FMU(script, dest=partial, project_files=[temp_dir / package],
+            FmuBuilder.build_FMU(script, dest=partial, project_files=[temp_dir / package, *sets],
                                  documentation_folder=docs)
             if shim.available():
                 shim.install_shim(partial, name)

@@ -38,7 +38,7 @@ from fmpy.fmi2 import (
 from fmpy.fmi1 import printLogMessage
 from fmpy.fmi2 import defaultCallbacks
 
-from . import pythonfmu_exit
+from . import parameter_sets, pythonfmu_exit
 from .errors import FMUError, FMULoadError, LogMessage
 from .strings import StringValues, copying_get
 from .units import Unit, fmu_units
@@ -125,6 +125,8 @@ class FMUFile:
             raise FMULoadError(f"{path}: cannot read its modelDescription.xml: {error}") from None
         with zipfile.ZipFile(self.path) as archive:
             problem = oversized(self.path, archive.infolist())
+            #: Names of the named parameter sets the FMU ships (``resources/<set>.ssv``), sorted.
+            self.parameter_sets: tuple[str, ...] = parameter_sets.set_names(archive.namelist())
         if problem:
             raise FMULoadError(f"{path}: refused: {problem}: a genuine FMU is not this large unpacked; "
                                "rebuild it without that file")
@@ -156,6 +158,7 @@ class FMUFile:
         self._unzip_dir: str | None = None
         self._binary_problem: str | None | bool = False  # False: not checked yet
         self._units: dict[str, Unit] | None = None
+        self._set_values: dict[str, dict[str, object]] = {}
 
     @classmethod
     def open(cls, path: str | Path) -> "FMUFile":
@@ -187,6 +190,22 @@ class FMUFile:
         if self._units is None:
             self._units = fmu_units(self.description)
         return self._units
+
+    def parameter_set(self, name: str) -> dict[str, object]:
+        """The values of the named parameter set ``name`` (a new dict), typed as their variables.
+
+        Raises
+        ------
+        KeyError
+            If the FMU has no such set (the message names the sets it has).
+        FMULoadError
+            If the set's file is broken (see :func:`orchestrate.parameter_sets.read_set`).
+        """
+        if name not in self.parameter_sets:
+            raise parameter_sets.unknown_set(self, name)
+        if name not in self._set_values:
+            self._set_values[name] = parameter_sets.read_set(self, name)
+        return dict(self._set_values[name])
 
     def binary_problem(self) -> str | None:
         """Why this FMU cannot run here, or None if its binary for this platform loads.

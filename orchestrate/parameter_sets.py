@@ -1,40 +1,112 @@
-"""Named parameter sets of the project's units, looked up by an FMU's model name."""
+"""Named parameter sets that an FMU ships as SSP 1.0 parameter value files.
+
+A set called ``<set>`` is the file ``resources/<set>.ssv`` inside the FMU: one
+``ssv:ParameterSet`` (SSP 1.0 SystemStructureParameterValues) whose parameters are
+start values of the FMU's variables, in the units of its model description.  The
+project's units are built that way (``fmus/build.py``), and any other FMU that
+carries such files has named sets too; SSP tools read the same files.
+"""
 
 from __future__ import annotations
 
-from .fmu import FMUFile
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
+
+from .errors import FMULoadError
+
+if TYPE_CHECKING:
+    from .fmu import FMUFile
+
+#: Folder of the FMU archive that holds the parameter value files.
+FOLDER = "resources/"
+#: File name ending of a parameter value file.
+SUFFIX = ".ssv"
 
 
-def unit_specs() -> dict:
-    """The specs of the project's units (``fmus.runtime``), by model name.
+def member_name(set_name: str) -> str:
+    """Archive member of the parameter set ``set_name`` (``resources/<set>.ssv``)."""
+    return f"{FOLDER}{set_name}{SUFFIX}"
 
-    Imported on first use: a process that runs FMUs by explicit values (a sweep's
-    Dask worker) needs only orchestrate, not the ``fmus`` package.
+
+def set_names(members: Iterable[str]) -> tuple[str, ...]:
+    """Names of the parameter sets among an FMU archive's member names, sorted.
+
+    Only files directly in ``resources/`` count (an FMU's own resources may hold
+    other ``.ssv`` files in sub-folders).
     """
-    from fmus.runtime import fishing_input, predator_prey, quarter_car, road_profile
+    names = (m[len(FOLDER):-len(SUFFIX)] for m in members
+             if m.startswith(FOLDER) and m.endswith(SUFFIX) and "/" not in m[len(FOLDER):])
+    return tuple(sorted(n for n in names if n))
 
-    return {m.SPEC.name: m.SPEC for m in (quarter_car, predator_prey, road_profile, fishing_input)}
+
+def read_set(fmu: "FMUFile", set_name: str) -> dict[str, object]:
+    """The values of one parameter set file of ``fmu``, each of its variable's FMI type.
+
+    The file is read with :func:`fmpy.ssp.ssd.read_ssv`, which checks it against the
+    SSP 1.0 schema.
+
+    Returns
+    -------
+    dict
+        Variable name -> value (float for Real, int for Integer and Enumeration,
+        bool for Boolean, str for String), in the file's order.
+
+    Raises
+    ------
+    FMULoadError
+        If the file is not valid SSP 1.0 parameter values, names a variable the FMU
+        does not have, or holds a value its variable's type cannot take.
+    """
+    from fmpy.ssp.ssd import read_ssv
+
+    from .structure import coerce_value
+
+    member = member_name(set_name)
+    where = f"{fmu.path.name}: {member}"
+    try:
+        parameter_set = read_ssv(str(fmu.path), resource=member)
+    except Exception as error:  # lxml's parse error, or fmpy's schema report (a bare Exception)
+        first = (str(error).strip().splitlines() or ["unreadable"])[-1].strip()
+        raise FMULoadError(f"{where} is not a valid SSP 1.0 parameter value file ({first}): "
+                           "fix it or remove it from the FMU") from None
+    values: dict[str, object] = {}
+    for parameter in parameter_set.parameters:
+        info = fmu.variables.get(parameter.name)
+        if info is None:
+            raise FMULoadError(f"{where} sets {parameter.name!r}, which the FMU does not have: "
+                               "remove it from the file, or use the FMU it was written for")
+        if parameter.type == "Binary":
+            raise FMULoadError(f"{where}: {parameter.name!r} has a binary value, which an FMI 2.0 "
+                               f"variable cannot take: give it as ssv:{info.type}")
+        try:
+            values[parameter.name] = coerce_value(info, parameter.value)
+        except ValueError as error:
+            raise FMULoadError(f"{where}: {parameter.name} ({info.type}) {error}") from None
+    return values
 
 
-def lookup(model_name: str, set_name: str) -> dict[str, object]:
-    """The parameter set ``set_name`` of the unit ``model_name``.
+def unknown_set(fmu: "FMUFile", set_name: str) -> KeyError:
+    """The error for a set ``fmu`` does not ship: it names the sets it has, or says it has none."""
+    if fmu.parameter_sets:
+        return KeyError(f"{fmu.path.name} (model {fmu.model_name!r}) has no parameter set "
+                        f"{set_name!r}: choose one of its sets: {', '.join(fmu.parameter_sets)}")
+    return KeyError(f"parameter set {set_name!r}: {fmu.path.name} (model {fmu.model_name!r}) "
+                    f"ships no named parameter sets (no {FOLDER}<set>{SUFFIX} files): give the "
+                    f"values instead, or add {member_name(set_name)} (SSP 1.0 parameter values) "
+                    "to the FMU")
+
+
+def resolve_parameters(fmu: "FMUFile", set_name: str | None,
+                       overrides: dict[str, object]) -> dict[str, object]:
+    """Start values for an instance: its named set (if any), then the explicit values.
 
     Raises
     ------
     KeyError
-        With a message naming the known sets (or saying the FMU has none).
+        If ``fmu`` has no set ``set_name`` (see :func:`unknown_set`).
+    FMULoadError
+        If the set's file is broken (see :func:`read_set`).
     """
-    specs = unit_specs()
-    spec = specs.get(model_name)
-    if spec is None:
-        raise KeyError(f"parameter set {set_name!r}: FMU model {model_name!r} has no named "
-                       f"parameter sets (only {', '.join(specs)} do); give the values instead")
-    return spec.parameter_set(set_name)
-
-
-def resolve_parameters(fmu: FMUFile, set_name: str | None,
-                       overrides: dict[str, object]) -> dict[str, object]:
-    """Start values for an instance: its named set (if any), then the explicit values."""
-    values = lookup(fmu.model_name, set_name) if set_name else {}
+    values = fmu.parameter_set(set_name) if set_name else {}
     values.update(overrides)
     return values

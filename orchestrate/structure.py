@@ -191,7 +191,7 @@ class System:
                 problems.append(Problem(spec.name, unusable))
             try:
                 values = resolve_parameters(fmu, spec.parameter_set, spec.parameters)
-            except KeyError as error:
+            except (KeyError, FMULoadError) as error:
                 problems.append(Problem(spec.name, str(error.args[0])))
                 values = dict(spec.parameters)
             for name, value in values.items():

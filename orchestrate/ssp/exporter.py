@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import re
 import zipfile
+from collections.abc import Iterable
 from pathlib import Path
 from xml.etree.ElementTree import Element, SubElement, register_namespace, tostring
 
@@ -60,14 +61,34 @@ def _ssv_value(parameter: Element, type_name: str, value: object, unit: str | No
         SubElement(parameter, q("ssv", "String"), value=str(value))
 
 
-def _parameter_set(fmu: FMUFile, values: dict[str, object]) -> Element:
-    root = Element(q("ssv", "ParameterSet"), version="1.0", name=PARAMETER_SET_NAME)
-    parameters = SubElement(root, q("ssv", "Parameters"))
-    for name, value in values.items():
-        info = fmu.variables[name]
-        parameter = SubElement(parameters, q("ssv", "Parameter"), name=name)
-        _ssv_value(parameter, info.type, value, info.unit if info.type == "Real" else None)
+def parameter_set_element(name: str, parameters: Iterable[tuple[str, str, object, str | None]]) -> Element:
+    """An ``ssv:ParameterSet`` (SSP 1.0 SystemStructureParameterValues).
+
+    Parameters
+    ----------
+    name : str
+        The set's ``name`` attribute.
+    parameters : iterable of (str, str, object, str or None)
+        Variable name, FMI type (``Real``, ``Integer``, ``Enumeration``, ``Boolean``,
+        ``String``), value and unit (written for Reals only; None for the unit of the
+        variable itself).
+    """
+    root = Element(q("ssv", "ParameterSet"), version="1.0", name=name)
+    elements = SubElement(root, q("ssv", "Parameters"))
+    for variable, type_name, value, unit in parameters:
+        parameter = SubElement(elements, q("ssv", "Parameter"), name=variable)
+        _ssv_value(parameter, type_name, value, unit if type_name == "Real" else None)
     return root
+
+
+def parameter_values_file(name: str, parameters: Iterable[tuple[str, str, object, str | None]]) -> bytes:
+    """The bytes of an ``.ssv`` file holding one :func:`parameter_set_element`."""
+    return _xml(parameter_set_element(name, parameters))
+
+
+def _parameter_set(fmu: FMUFile, values: dict[str, object]) -> Element:
+    return parameter_set_element(PARAMETER_SET_NAME, (
+        (name, fmu.variables[name].type, value, fmu.variables[name].unit) for name, value in values.items()))
 
 
 def _xml(element: Element) -> bytes:

@@ -47,6 +47,24 @@ def validate_ssp(path: str | Path, schema_dir: str | Path | None = None) -> list
             return [f"{SSD_NAME} is missing"]
         files = [(ssd, ssd_schema)] + [(p, ssv_schema) for p in sorted(root.rglob("*.ssv"))]
         for file, schema in files:
-            for error in schema.iter_errors(str(file)):
-                problems.append(f"{file.relative_to(root)}: {error.reason} at {error.path}")
+            problems.extend(_problems(schema, file, str(file.relative_to(root))))
     return problems
+
+
+def validate_ssv(path: str | Path, schema_dir: str | Path | None = None) -> list[str]:
+    """Problems of one parameter value file (``.ssv``) against the SSP 1.0 schema (empty if valid).
+
+    Parameters
+    ----------
+    path : str or Path
+        The ``.ssv`` file.
+    schema_dir : str or Path, optional
+        Folder of the ``.xsd`` files (default: :func:`default_schema_dir`).
+    """
+    schema_dir = Path(schema_dir) if schema_dir else default_schema_dir()
+    schema = _schema(str(schema_dir / "SystemStructureParameterValues.xsd"))
+    return _problems(schema, Path(path), Path(path).name)
+
+
+def _problems(schema, file: Path, label: str) -> list[str]:
+    return [f"{label}: {error.reason} at {error.path}" for error in schema.iter_errors(str(file))]

@@ -275,8 +275,8 @@ class Sweep:
     def remote_job(self) -> "Job":
         """The job for workers that see none of this machine's files or packages.
 
-        Parameter sets are resolved here into explicit values (looking one up needs
-        the ``fmus`` package), so a worker needs only orchestrate.
+        Parameter sets are resolved here into explicit values (read from the FMUs'
+        ``resources/<set>.ssv``), so a worker reads no parameter set files.
         """
         base = copy.deepcopy(self.base)
         for spec in base.system.instances.values():
