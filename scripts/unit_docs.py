@@ -14,7 +14,6 @@ Usage: python scripts/unit_docs.py [--check] [--out DIR]
 from __future__ import annotations
 
 import argparse
-import importlib
 import sys
 from pathlib import Path
 
@@ -59,7 +58,9 @@ def _start(v) -> str:
 
 def render(name: str) -> str:
     """The Markdown page of unit ``name``."""
-    module = importlib.import_module(f"fmus.runtime.{name}")
+    from fmus import unit_module
+
+    module = unit_module(name)
     spec = module.SPEC
     lines = [
         f"# {spec.name}",

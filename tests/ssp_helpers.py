@@ -6,7 +6,7 @@ import shutil
 import zipfile
 from pathlib import Path
 
-from fmus import fmu_path
+from fmus import UNITS, fmu_path
 from orchestrate import System
 
 DATA = Path(__file__).resolve().parent / "data" / "ssp"
@@ -44,9 +44,7 @@ def pack_fixture(name: str, target: Path, fmus: dict[str, str] | None = None,
     if edit is not None:
         ssd = edit(ssd)
     if fmus is None:
-        fmus = {f"resources/{unit}.fmu": unit for unit in
-                ("road_profile", "quarter_car", "fishing_input", "predator_prey")
-                if f"resources/{unit}.fmu" in ssd}
+        fmus = {f"resources/{unit}.fmu": unit for unit in UNITS if f"resources/{unit}.fmu" in ssd}
     with zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as archive:
         archive.writestr("SystemStructure.ssd", ssd)
         for file in sorted(folder.rglob("*")):

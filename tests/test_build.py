@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from fmus import UNITS
+from fmus import UNITS, unit_module
 from fmus.build import BuildError, build_unit
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -116,3 +116,12 @@ def test_broken_source_gives_exit_status_1(tmp_path):
 def test_unknown_unit_in_build_unit():
     with pytest.raises(BuildError, match="unknown unit 'tractor'"):
         build_unit("tractor")
+
+
+def test_the_unit_list_names_each_unit_once_with_its_slave_and_spec():
+    from fmus.runtime.slaves import SLAVES
+
+    assert len(set(UNITS)) == len(UNITS) and tuple(SLAVES) == UNITS
+    assert [unit_module(name).SPEC.name for name in UNITS] == list(UNITS)
+    with pytest.raises(KeyError, match="unknown unit 'quarter_bus': choose from quarter_car, "):
+        unit_module("quarter_bus")

@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 from fmpy.ssp.ssd import read_ssv
 
-from fmus import UNITS
+from fmus import UNITS, unit_module
 from fmus.build import BuildError, parameter_set_files
-from fmus.runtime import fishing_input, predator_prey, quarter_car, road_profile
+from fmus.runtime import predator_prey, quarter_car
 from orchestrate import System, simulate
 from orchestrate.errors import FMULoadError
 from orchestrate.fmu import FMUFile
@@ -24,7 +24,7 @@ from orchestrate.ssp import load_ssp
 from orchestrate.ssp.schema import validate_ssv
 from ssp_helpers import schema_dir
 
-SPECS = {m.SPEC.name: m.SPEC for m in (quarter_car, predator_prey, road_profile, fishing_input)}
+SPECS = {unit: unit_module(unit).SPEC for unit in UNITS}
 ALL_SETS = [(unit, name) for unit in UNITS for name in SPECS[unit].parameter_sets]
 
 

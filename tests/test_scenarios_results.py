@@ -20,7 +20,7 @@ import pandas as pd
 import pytest
 from fmpy.util import read_csv
 
-from fmus import fmu_path
+from fmus import UNITS, fmu_path
 from orchestrate import System, simulate
 from orchestrate.scenarios import run_scenario, scenarios
 from test_orchestrate_references import (
@@ -83,8 +83,7 @@ def test_csv_is_read_alike_by_pandas_and_fmpy(exported, stem):
     traj = read_csv(str(path))
     assert list(frame.columns) == list(traj.dtype.names)
     assert frame.columns[0] == "time"
-    assert all(c.count(".") >= 1 and c.split(".")[0] in {
-        "road_profile", "quarter_car", "fishing_input", "predator_prey"} for c in frame.columns[1:])
+    assert all(c.count(".") >= 1 and c.split(".")[0] in UNITS for c in frame.columns[1:])
     for name in frame.columns:
         np.testing.assert_array_equal(frame[name].to_numpy(), traj[name])
     assert np.all(np.diff(frame["time"].to_numpy()) > 0)

@@ -17,7 +17,7 @@ import time
 from dataclasses import dataclass
 
 from fmus import fmu_path
-from fmus.runtime import fishing_input, predator_prey, quarter_car, road_profile
+from fmus.runtime.slaves import SLAVES
 from fmus.runtime.spec import BOOLEAN, INTEGER, STRING, Variable
 
 from ..errors import OrchestrateError
@@ -29,12 +29,7 @@ from .setups import Setup, get_setup
 
 #: Runtime model classes, to check a parameter combination before simulating
 #: (the very code the FMU runs at initialization).
-_MODEL_CLASSES = {
-    "quarter_car": quarter_car.QuarterCarModel,
-    "predator_prey": predator_prey.PredatorPreyModel,
-    "road_profile": road_profile.RoadProfileModel,
-    "fishing_input": fishing_input.FishingInputModel,
-}
+_MODEL_CLASSES = {name: slave.MODEL for name, slave in SLAVES.items()}
 
 #: Generator parameters that are times: their slider range is [start, stop].
 TIME_PARAMETERS = ("t_start", "t_end")
