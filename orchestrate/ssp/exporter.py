@@ -7,8 +7,9 @@ The package holds::
     resources/<fmu>.fmu        every FMU the system uses (once per file)
     resources/<instance>.ssv   the start values of each instance (ssv:ParameterSet)
 
-Values are written fully resolved (a named parameter set of orchestrate's units
-is expanded into its values), because other tools do not know the sets.  Reals
+Values are written fully resolved (a named parameter set, which the FMU ships as
+``resources/<set>.ssv``, is expanded into its values), because an SSP binding
+cannot point into an FMU.  Reals
 are written with ``repr`` so that they read back bit-identical.  The archive is
 written atomically and its bytes depend only on the inputs.
 """
