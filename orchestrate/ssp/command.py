@@ -133,7 +133,7 @@ def register(subparsers) -> None:
                         help="write start values inline in the SSD instead of .ssv files")
     export.set_defaults(func=export_ssp_command)
     host = subparsers.add_parser(
-        "host-env", help="print the environment a non-Python FMI tool needs for our FMUs",
+        "host-env", help="print the environment a non-Python FMI tool needs for pythonfmu FMUs",
         description="Print shell lines that let a non-Python FMI host (the ecos command line, "
                     "OMSimulator, ...) run pythonfmu FMUs: libpython preloaded globally, "
                     "PYTHONHOME and PYTHONPATH of this interpreter.  Use: eval \"$(orchestrate host-env)\".")
