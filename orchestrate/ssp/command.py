@@ -17,6 +17,7 @@ from pathlib import Path
 
 from ..errors import OrchestrateError
 from ..files import output_path
+from ..host_env import HostEnvironmentError, host_environment
 
 
 def _fail(command: str, message: str) -> int:
@@ -105,10 +106,8 @@ def host_env_command(args: argparse.Namespace) -> int:
     """``orchestrate host-env [--shell sh|powershell]``."""
     shell = args.shell
     try:
-        from fmus.host_env import host_environment
-
         environment = host_environment()
-    except Exception as error:  # ImportError, HostEnvironmentError (no shared libpython)
+    except HostEnvironmentError as error:  # no shared libpython
         if shell != "powershell":
             return _fail("host-env", str(error))
         environment = {}  # Windows needs no shared-library preload: build the rest here
@@ -134,7 +133,7 @@ def register(subparsers) -> None:
                         help="write start values inline in the SSD instead of .ssv files")
     export.set_defaults(func=export_ssp_command)
     host = subparsers.add_parser(
-        "host-env", help="print the environment a non-Python FMI tool needs for our FMUs",
+        "host-env", help="print the environment a non-Python FMI tool needs for pythonfmu FMUs",
         description="Print shell lines that let a non-Python FMI host (the ecos command line, "
                     "OMSimulator, ...) run pythonfmu FMUs: libpython preloaded globally, "
                     "PYTHONHOME and PYTHONPATH of this interpreter.  Use: eval \"$(orchestrate host-env)\".")
