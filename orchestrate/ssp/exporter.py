@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import re
 import zipfile
+from dataclasses import dataclass
 from pathlib import Path
 from xml.etree.ElementTree import Element, SubElement, register_namespace, tostring
 
@@ -25,7 +26,7 @@ from ..experiment import Experiment
 from ..files import atomic_path
 from ..fmu import FMUFile
 from ..parameter_sets import resolve_parameters
-from ..structure import System
+from ..structure import Connection, InstanceSpec, System
 from .archive import SSD_NAME
 from .errors import SSPError
 from .units import BASE_UNITS, fmu_units
@@ -151,31 +152,131 @@ def export_ssp(system: System, path: str | Path, start_time: float = 0.0,
         algorithm, output_interval = str(experiment.algorithm), experiment.output_interval
     fmus = system.check(binaries=False)  # a package may carry FMUs for other platforms
     path = Path(path)
-    name = name or path.stem
     if stop_time is None:
-        stops = [f.default_stop for f in fmus.values() if f.default_stop is not None]
-        stop_time = max(stops) if stops else None
-    try:
-        Experiment(start_time, stop_time, step_size, output_interval=output_interval).validate()
-    except OrchestrateError as error:
-        raise SSPError(str(error)) from None
+        stop_time = _latest_default_stop(fmus)
+    settings = _PackageExperiment(start_time, stop_time, step_size, algorithm, output_interval)
+    settings.validate()
+    files = _SystemStructureWriter(system, fmus, parameter_values).files(name or path.stem, settings)
+    _write_archive(path, files)
+    return path
 
-    resources = _resource_names(system)
-    files: dict[str, bytes | Path] = {}
-    root = Element(q("ssd", "SystemStructureDescription"), version="1.0", name=name,
-                   generationTool="orchestrate (fmu-course)")
-    ssd_system = SubElement(root, q("ssd", "System"), name=name)
-    elements = SubElement(ssd_system, q("ssd", "Elements"))
-    units_used: dict[str, object] = {}
-    for spec in system.instances.values():
-        fmu = fmus[spec.name]
-        source = resources[Path(spec.path).resolve()]
-        files[source] = Path(spec.path)
+
+def _latest_default_stop(fmus: dict[str, FMUFile]) -> float | None:
+    """The latest DefaultExperiment stopTime of the FMUs [time unit]; None if none states one."""
+    stops = [f.default_stop for f in fmus.values() if f.default_stop is not None]
+    return max(stops) if stops else None
+
+
+@dataclass(frozen=True)
+class _PackageExperiment:
+    """What a package's ``ssd:DefaultExperiment`` and its annotations state.
+
+    Attributes
+    ----------
+    start_time : float
+        ``startTime`` [time unit].
+    stop_time : float or None
+        ``stopTime`` [time unit]; None: not written.
+    step_size : float or None
+        Communication step [time unit], written as orchestrate's and OSP's annotations.
+    algorithm : str or None
+        Master algorithm, written in orchestrate's annotation.
+    output_interval : float or None
+        Recording interval [time unit], written in orchestrate's annotation.
+    """
+
+    start_time: float
+    stop_time: float | None
+    step_size: float | None
+    algorithm: str | None
+    output_interval: float | None
+
+    def validate(self) -> None:
+        """Raise SSPError if a time is not a number or the span or a step is not positive."""
+        try:
+            Experiment(self.start_time, self.stop_time, self.step_size,
+                       output_interval=self.output_interval).validate()
+        except OrchestrateError as error:
+            raise SSPError(str(error)) from None
+
+    def write(self, root: Element) -> None:
+        """Append ``ssd:DefaultExperiment`` (with its annotations) to the SSD ``root``."""
+        experiment = SubElement(root, q("ssd", "DefaultExperiment"), startTime=_number(self.start_time))
+        if self.stop_time is not None:
+            experiment.set("stopTime", _number(self.stop_time))
+        if self.step_size is None and not self.algorithm and self.output_interval is None:
+            return
+        annotations = SubElement(experiment, q("ssd", "Annotations"))
+        if self.step_size is not None:
+            osp = SubElement(annotations, q("ssc", "Annotation"), type=OSP_ANNOTATION_TYPE)
+            SubElement(SubElement(osp, q("osp", "Algorithm")), q("osp", "FixedStepAlgorithm"),
+                       baseStepSize=_number(self.step_size))
+        ours = SubElement(annotations, q("ssc", "Annotation"), type=ANNOTATION_TYPE)
+        settings = SubElement(ours, q("orc", "Experiment"))
+        if self.step_size is not None:
+            settings.set("stepSize", _number(self.step_size))
+        if self.algorithm:
+            settings.set("algorithm", str(self.algorithm))
+        if self.output_interval is not None:
+            settings.set("outputInterval", _number(self.output_interval))
+
+
+class _SystemStructureWriter:
+    """The SSD of one system and the package files it refers to, written section by section.
+
+    Parameters
+    ----------
+    system : System
+        The system to write (already checked).
+    fmus : dict of str to FMUFile
+        Instance name -> its opened FMU (from :meth:`System.check`).
+    parameter_values : {"ssv", "inline"}
+        Where the start values go (see :func:`export_ssp`).
+    """
+
+    def __init__(self, system: System, fmus: dict[str, FMUFile], parameter_values: str) -> None:
+        self.system, self.fmus, self.parameter_values = system, fmus, parameter_values
+        self.resources = _resource_names(system)
+        #: Archive name -> content: bytes, or the Path of a file to copy (an FMU).
+        self.package: dict[str, bytes | Path] = {}
+        #: Unit name -> its definition in the FMU that first uses it (None: it has none).
+        self.units_used: dict[str, object] = {}
+
+    def files(self, name: str, experiment: _PackageExperiment) -> dict[str, bytes | Path]:
+        """Every file of the package, the SSD first: archive name -> bytes or a file to copy."""
+        root = Element(q("ssd", "SystemStructureDescription"), version="1.0", name=name,
+                       generationTool="orchestrate (fmu-course)")
+        ssd_system = SubElement(root, q("ssd", "System"), name=name)
+        elements = SubElement(ssd_system, q("ssd", "Elements"))
+        for spec in self.system.instances.values():
+            self._component(elements, spec)
+        if self.system.connections:
+            _write_connections(SubElement(ssd_system, q("ssd", "Connections")), self.system.connections)
+        if self.units_used:
+            _write_units(SubElement(root, q("ssd", "Units")), self.units_used)
+        experiment.write(root)
+        return {SSD_NAME: _xml(root), **self.package}
+
+    def _component(self, elements: Element, spec: InstanceSpec) -> None:
+        """``ssd:Component`` of one instance: its FMU, connectors and parameter bindings."""
+        fmu = self.fmus[spec.name]
+        source = self.resources[Path(spec.path).resolve()]
+        self.package[source] = Path(spec.path)
         component = SubElement(elements, q("ssd", "Component"), name=spec.name, source=source,
                                type="application/x-fmu-sharedlibrary",
                                implementation="CoSimulation")
-        connectors = SubElement(component, q("ssd", "Connectors"))
         definitions = fmu_units(fmu.description)
+        self._connectors(SubElement(component, q("ssd", "Connectors")), fmu, definitions)
+        values = resolve_parameters(fmu, spec.parameter_set, spec.parameters)
+        if values:
+            self._bindings(SubElement(component, q("ssd", "ParameterBindings")), spec, fmu, values)
+            for value_name in values:
+                variable = fmu.variables[value_name]
+                if variable.unit and variable.type == "Real":
+                    self.units_used.setdefault(variable.unit, definitions.get(variable.unit))
+
+    def _connectors(self, connectors: Element, fmu: FMUFile, definitions: dict[str, object]) -> None:
+        """One typed ``ssd:Connector`` per input, output and parameter of ``fmu``."""
         for variable in fmu.variables.values():
             if variable.causality not in ("input", "output", "parameter"):
                 continue
@@ -187,67 +288,66 @@ def export_ssp(system: System, path: str | Path, start_time: float = 0.0,
             type_element = SubElement(connector, q("ssc", type_name))
             if variable.type == "Real" and variable.unit:
                 type_element.set("unit", variable.unit)
-                units_used.setdefault(variable.unit, definitions.get(variable.unit))
-        values = resolve_parameters(fmu, spec.parameter_set, spec.parameters)
-        if values:
-            bindings = SubElement(component, q("ssd", "ParameterBindings"))
-            parameter_set = _parameter_set(fmu, values)
-            if parameter_values == "ssv":
-                ssv_name = f"resources/{_safe_name(spec.name)}.ssv"
-                files[ssv_name] = _xml(parameter_set)
-                SubElement(bindings, q("ssd", "ParameterBinding"), source=ssv_name)
-            else:
-                binding = SubElement(bindings, q("ssd", "ParameterBinding"))
-                SubElement(binding, q("ssd", "ParameterValues")).append(parameter_set)
-            for value_name in values:
-                unit = fmu.variables[value_name].unit
-                if unit and fmu.variables[value_name].type == "Real":
-                    units_used.setdefault(unit, definitions.get(unit))
-    if system.connections:
-        connections = SubElement(ssd_system, q("ssd", "Connections"))
-        for connection in system.connections:
-            src, src_var, dst, dst_var = connection.split()
-            element = SubElement(connections, q("ssd", "Connection"), startElement=src,
-                                 startConnector=src_var, endElement=dst, endConnector=dst_var)
-            if connection.transformed or not connection.convert_units:
-                # the factor states the whole conversion: no unit conversion on top of it
-                element.set("suppressUnitConversion", "true")
-            if connection.transformed:
-                SubElement(element, q("ssc", "LinearTransformation"),
-                           factor=_number(connection.factor), offset=_number(connection.offset))
-    if units_used:
-        units = SubElement(root, q("ssd", "Units"))
-        for unit_name in sorted(units_used):
-            unit = units_used[unit_name]
-            element = SubElement(units, q("ssc", "Unit"), name=unit_name)
-            base = SubElement(element, q("ssc", "BaseUnit"))
-            if unit is None:
-                raise SSPError(f"unit {unit_name!r} is used but its FMU has no UnitDefinition for it")
-            for base_name, exponent in zip(BASE_UNITS, unit.exponents):
-                if exponent:
-                    base.set(base_name, str(exponent))
-            if unit.factor != 1.0:
-                base.set("factor", _number(unit.factor))
-            if unit.offset != 0.0:
-                base.set("offset", _number(unit.offset))
-    experiment = SubElement(root, q("ssd", "DefaultExperiment"), startTime=_number(start_time))
-    if stop_time is not None:
-        experiment.set("stopTime", _number(stop_time))
-    if step_size is not None or algorithm or output_interval is not None:
-        annotations = SubElement(experiment, q("ssd", "Annotations"))
-        if step_size is not None:
-            osp = SubElement(annotations, q("ssc", "Annotation"), type=OSP_ANNOTATION_TYPE)
-            SubElement(SubElement(osp, q("osp", "Algorithm")), q("osp", "FixedStepAlgorithm"),
-                       baseStepSize=_number(step_size))
-        ours = SubElement(annotations, q("ssc", "Annotation"), type=ANNOTATION_TYPE)
-        settings = SubElement(ours, q("orc", "Experiment"))
-        if step_size is not None:
-            settings.set("stepSize", _number(step_size))
-        if algorithm:
-            settings.set("algorithm", str(algorithm))
-        if output_interval is not None:
-            settings.set("outputInterval", _number(output_interval))
-    files = {SSD_NAME: _xml(root), **files}
+                self.units_used.setdefault(variable.unit, definitions.get(variable.unit))
+
+    def _bindings(self, bindings: Element, spec: InstanceSpec, fmu: FMUFile,
+                  values: dict[str, object]) -> None:
+        """The instance's start values: a ``.ssv`` file it refers to, or inline."""
+        parameter_set = _parameter_set(fmu, values)
+        if self.parameter_values == "ssv":
+            ssv_name = f"resources/{_safe_name(spec.name)}.ssv"
+            self.package[ssv_name] = _xml(parameter_set)
+            SubElement(bindings, q("ssd", "ParameterBinding"), source=ssv_name)
+        else:
+            binding = SubElement(bindings, q("ssd", "ParameterBinding"))
+            SubElement(binding, q("ssd", "ParameterValues")).append(parameter_set)
+
+
+def _write_connections(connections: Element, system_connections: list[Connection]) -> None:
+    """One ``ssd:Connection`` each, with its LinearTransformation if it scales or shifts."""
+    for connection in system_connections:
+        src, src_var, dst, dst_var = connection.split()
+        element = SubElement(connections, q("ssd", "Connection"), startElement=src,
+                             startConnector=src_var, endElement=dst, endConnector=dst_var)
+        if connection.transformed or not connection.convert_units:
+            # the factor states the whole conversion: no unit conversion on top of it
+            element.set("suppressUnitConversion", "true")
+        if connection.transformed:
+            SubElement(element, q("ssc", "LinearTransformation"),
+                       factor=_number(connection.factor), offset=_number(connection.offset))
+
+
+def _write_units(units: Element, units_used: dict[str, object]) -> None:
+    """One ``ssc:Unit`` per unit used, by name, with its SI base-unit exponents.
+
+    Raises
+    ------
+    SSPError
+        A unit is used but no FMU defines it.
+    """
+    for unit_name in sorted(units_used):
+        unit = units_used[unit_name]
+        element = SubElement(units, q("ssc", "Unit"), name=unit_name)
+        base = SubElement(element, q("ssc", "BaseUnit"))
+        if unit is None:
+            raise SSPError(f"unit {unit_name!r} is used but its FMU has no UnitDefinition for it")
+        for base_name, exponent in zip(BASE_UNITS, unit.exponents):
+            if exponent:
+                base.set(base_name, str(exponent))
+        if unit.factor != 1.0:
+            base.set("factor", _number(unit.factor))
+        if unit.offset != 0.0:
+            base.set("offset", _number(unit.offset))
+
+
+def _write_archive(path: Path, files: dict[str, bytes | Path]) -> None:
+    """Zip ``files`` into ``path`` atomically, with fixed dates so that the bytes repeat.
+
+    Raises
+    ------
+    OrchestrateError
+        The file cannot be written (nothing is left behind).
+    """
     try:
         with atomic_path(path) as tmp:
             with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as package:
@@ -259,4 +359,3 @@ def export_ssp(system: System, path: str | Path, start_time: float = 0.0,
                     package.writestr(info, data)
     except OSError as error:
         raise OrchestrateError(f"cannot write the SSP {path}: {error}") from None
-    return path
