@@ -36,7 +36,8 @@ import atexit
 import shutil
 import tempfile
 import warnings
-from dataclasses import dataclass, field
+from collections.abc import Iterator
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from xml.etree.ElementTree import Element
 
@@ -74,6 +75,12 @@ class _Connector:
     unit: str | None
 
 
+#: A bound value read from an ssv:ParameterSet: (name, value, unit or None, SSV type name).
+_BoundValue = tuple[str, object, "str | None", str]
+#: A connection end in the flattened tree: (path of its node, connector name).
+_End = tuple[tuple[str, ...], str]
+
+
 @dataclass
 class _Node:
     """A component or a system of the SSD, with its hierarchical path."""
@@ -81,7 +88,7 @@ class _Node:
     name: str
     path: tuple[str, ...]
     connectors: dict[str, _Connector]
-    bindings: list[tuple[str, list[tuple[str, object, str | None, str]]]] = field(default_factory=list)
+    bindings: list[tuple[str, list[_BoundValue]]] = field(default_factory=list)
     # component only
     fmu: FMUFile | None = None
     # system only
@@ -96,72 +103,129 @@ class _Node:
     def label(self) -> str:
         return ".".join(self.path) or self.name
 
+    def walk(self) -> Iterator["_Node"]:
+        """This node, then every node inside it, depth first in document order."""
+        yield self
+        for element in self.elements.values():
+            yield from element.walk()
 
-class _Loader:
-    def __init__(self, root: Path, ssd: Path, strict: bool, origin: str = "") -> None:
-        self.root, self.ssd, self.strict = root, ssd, strict
-        self.origin = origin or str(ssd)
-        self.where = ssd.name
+    def unit_of(self, connector: str) -> str | None:
+        """The connector's declared unit; for a component, else its FMU variable's unit."""
+        declared = self.connectors[connector].unit
+        if declared or self.is_system:
+            return declared
+        return self.fmu.variables[connector].unit
+
+
+class _ImportReport:
+    """What an import says about its SSP: what it ignored (warnings) and what it refuses.
+
+    Parameters
+    ----------
+    where : str
+        Name of the SSD, the start of every message.
+    strict : bool
+        Refuse what would be ignored.
+    origin : str
+        The file the warnings are attributed to (the package the user named).
+    """
+
+    def __init__(self, where: str, strict: bool, origin: str) -> None:
+        self.where, self.strict, self.origin = where, strict, origin
+        #: The messages of everything ignored, in order.
         self.ignored: list[str] = []
-        self.units: dict[str, Unit] = {}
-        self.parameter_set_names: list[str] = []
 
-    # -- messages ---------------------------------------------------------------
     def ignore(self, message: str) -> None:
+        """Warn that something was ignored (UnsupportedSSPError instead if strict)."""
         if self.strict:
             raise UnsupportedSSPError(f"{self.where}: {message} (strict import)")
         self.ignored.append(message)
         # attributed to the SSP file, not to this module (no source line is shown)
         warnings.warn_explicit(f"{self.where}: {message}", SSPWarning, self.origin, 0)
 
-    def check_annotations(self, element: Element, owner: str, honoured: tuple[str, ...] = ()) -> None:
+    def check_annotations(self, element: Element, owner: str) -> None:
+        """Refuse the unhonoured annotations of ``element`` and ignore the others."""
         annotations = child(element, "ssd", "Annotations")
         if annotations is None:
             return
         for annotation in children(annotations, "ssc", "Annotation"):
-            kind = annotation.get("type", "")
-            if kind in UNHONOURED_ANNOTATIONS:
-                raise UnsupportedSSPError(
-                    f"{self.where}: {owner}: ssc:Annotation type={kind!r} ({UNHONOURED_ANNOTATIONS[kind]}) "
-                    "cannot be honoured by orchestrate; remove it or run the SSP in its own tool")
-            if kind not in honoured:
-                self.ignore(f"{owner}: ssc:Annotation type={kind!r} is not understood and was ignored")
+            self.unknown_annotation(annotation, owner)
+
+    def unknown_annotation(self, annotation: Element, owner: str) -> None:
+        """An annotation nothing reads: refused if it changes the simulation, else ignored."""
+        kind = annotation.get("type", "")
+        if kind in UNHONOURED_ANNOTATIONS:
+            raise UnsupportedSSPError(
+                f"{self.where}: {owner}: ssc:Annotation type={kind!r} ({UNHONOURED_ANNOTATIONS[kind]}) "
+                "cannot be honoured by orchestrate; remove it or run the SSP in its own tool")
+        self.ignore(f"{owner}: ssc:Annotation type={kind!r} is not understood and was ignored")
 
     def unsupported(self, element: Element, owner: str, what: str) -> None:
+        """Refuse ``element``: UnsupportedSSPError naming it, its owner and why."""
         raise UnsupportedSSPError(f"{self.where}: {owner}: {pretty(element.tag)} ({what}) is not "
                                   "supported by orchestrate")
 
-    # -- reading ------------------------------------------------------------------
+
+class _DocumentReader:
+    """Reads an SSD and the parameter sets it refers to into a tree of :class:`_Node`.
+
+    Parameters
+    ----------
+    root : Path
+        Root folder of the (unpacked) package: references may not leave it.
+    ssd : Path
+        The SystemStructureDescription file.
+    report : _ImportReport
+        Where warnings and refusals go.
+    """
+
+    def __init__(self, root: Path, ssd: Path, report: _ImportReport) -> None:
+        self.root, self.ssd, self.report = root, ssd, report
+        #: Units of the SSD and of its parameter sets, by name.
+        self.units: dict[str, Unit] = {}
+        #: Names of the ssv:ParameterSets read, in order.
+        self.parameter_set_names: list[str] = []
+
     def read(self) -> tuple[_Node, DefaultExperimentInfo]:
-        document = parse_xml(self.ssd.read_bytes(), self.where)
+        """The top-level system and the default experiment of the SSD."""
+        where = self.report.where
+        document = parse_xml(self.ssd.read_bytes(), where)
         if document.tag != q("ssd", "SystemStructureDescription"):
-            raise SSPError(f"{self.where}: the root element is {pretty(document.tag)}, not "
+            raise SSPError(f"{where}: the root element is {pretty(document.tag)}, not "
                            "ssd:SystemStructureDescription (SSP 1.0)")
         version = document.get("version")
         if version != "1.0":
-            raise UnsupportedSSPError(f"{self.where}: SSP version {version!r}: orchestrate reads SSP 1.0")
-        self.units = read_ssc_units(child(document, "ssd", "Units"), self.where)
-        if child(document, "ssd", "Enumerations") is not None:
-            pass  # enumeration names are only needed for ssc:Enumeration connectors
+            raise UnsupportedSSPError(f"{where}: SSP version {version!r}: orchestrate reads SSP 1.0")
+        self.units = read_ssc_units(child(document, "ssd", "Units"), where)
+        # ssd:Enumerations are not read: their names are only needed for ssc:Enumeration connectors
         system_element = child(document, "ssd", "System")
         if system_element is None:
-            raise SSPError(f"{self.where}: has no ssd:System")
+            raise SSPError(f"{where}: has no ssd:System")
         system = self.read_system(system_element, ())
-        self.check_annotations(document, "ssd:SystemStructureDescription")
-        experiment = self.read_experiment(document)
-        return system, experiment
+        self.report.check_annotations(document, "ssd:SystemStructureDescription")
+        return system, self.read_experiment(document)
 
     def read_experiment(self, document: Element) -> DefaultExperimentInfo:
+        """``ssd:DefaultExperiment`` with the step, algorithm and interval of its annotations."""
         element = child(document, "ssd", "DefaultExperiment")
         name = document.get("name", "")
         names = list(dict.fromkeys(self.parameter_set_names))
         parameter_set = names[0] if len(names) == 1 else None
         if element is None:
-            return DefaultExperimentInfo(name=name, parameter_set=parameter_set,
-                                         ignored=tuple(self.ignored))
-        where = f"{self.where}: ssd:DefaultExperiment"
+            return DefaultExperimentInfo(name=name, parameter_set=parameter_set)
+        where = f"{self.report.where}: ssd:DefaultExperiment"
         start = real(element, "startTime", where)
         stop = real(element, "stopTime", where)
+        step, algorithm, interval = self._experiment_annotations(element, where)
+        try:
+            Experiment(start, stop, step, output_interval=interval).validate()
+        except OrchestrateError as error:
+            raise SSPError(f"{where}: {error}") from None
+        return DefaultExperimentInfo(name, start, stop, step, algorithm, interval, parameter_set)
+
+    def _experiment_annotations(self, element: Element,
+                                where: str) -> tuple[float | None, str | None, float | None]:
+        """(step size, algorithm, output interval) of orchestrate's and OSP's annotations."""
         step = algorithm = interval = None
         annotations = child(element, "ssd", "Annotations")
         for annotation in children(annotations, "ssc", "Annotation") if annotations is not None else []:
@@ -177,68 +241,50 @@ class _Loader:
                 if fixed is not None and step is None:
                     step = real(fixed, "baseStepSize", where)
                 elif fixed is None:
-                    self.ignore("ssd:DefaultExperiment: OSP annotation without "
-                                "osp:FixedStepAlgorithm was ignored")
-            elif kind in UNHONOURED_ANNOTATIONS:
-                raise UnsupportedSSPError(
-                    f"{where}: ssc:Annotation type={kind!r} ({UNHONOURED_ANNOTATIONS[kind]}) cannot be "
-                    "honoured by orchestrate; remove it or run the SSP in its own tool")
+                    self.report.ignore("ssd:DefaultExperiment: OSP annotation without "
+                                       "osp:FixedStepAlgorithm was ignored")
             else:
-                self.ignore(f"ssd:DefaultExperiment: ssc:Annotation type={kind!r} is not understood "
-                            "and was ignored")
-        try:
-            Experiment(start, stop, step, output_interval=interval).validate()
-        except OrchestrateError as error:
-            raise SSPError(f"{where}: {error}") from None
-        return DefaultExperimentInfo(name, start, stop, step, algorithm, interval, parameter_set,
-                                     tuple(self.ignored))
+                self.report.unknown_annotation(annotation, "ssd:DefaultExperiment")
+        return step, algorithm, interval
 
     def read_connectors(self, element: Element, owner: str) -> dict[str, _Connector]:
+        """The ``ssd:Connector`` elements of a component or system, by name."""
         result: dict[str, _Connector] = {}
         connectors = child(element, "ssd", "Connectors")
         for connector in children(connectors, "ssd", "Connector") if connectors is not None else []:
             name = connector.get("name")
             if not name:
-                raise SSPError(f"{self.where}: {owner}: an ssd:Connector has no name")
+                raise SSPError(f"{self.report.where}: {owner}: an ssd:Connector has no name")
             type_name = unit = None
             for candidate in _TYPES:
                 type_element = child(connector, "ssc", candidate)
                 if type_element is not None:
                     type_name, unit = candidate, type_element.get("unit")
                     if candidate == "Binary":
-                        self.unsupported(type_element, f"{owner} connector {name!r}", "binary values")
-            self.check_annotations(connector, f"{owner} connector {name!r}")
+                        self.report.unsupported(type_element, f"{owner} connector {name!r}",
+                                                "binary values")
+            self.report.check_annotations(connector, f"{owner} connector {name!r}")
             result[name] = _Connector(name, connector.get("kind", ""), type_name, unit)
         return result
 
     def read_system(self, element: Element, path: tuple[str, ...]) -> _Node:
+        """An ``ssd:System`` and, recursively, its elements."""
         name = element.get("name", "")
         label = ".".join(path) or name
         owner = f"system {label!r}"
         if len(path) > MAX_SYSTEM_DEPTH:
-            raise UnsupportedSSPError(f"{self.where}: systems are nested more than {MAX_SYSTEM_DEPTH} deep "
-                                      f"(at {'/'.join(path[:3])}/.../{path[-1]}); orchestrate reads at most "
-                                      f"{MAX_SYSTEM_DEPTH} levels: move the inner systems' elements up")
+            raise UnsupportedSSPError(
+                f"{self.report.where}: systems are nested more than {MAX_SYSTEM_DEPTH} deep "
+                f"(at {'/'.join(path[:3])}/.../{path[-1]}); orchestrate reads at most "
+                f"{MAX_SYSTEM_DEPTH} levels: move the inner systems' elements up")
         node = _Node(name, path, self.read_connectors(element, owner))
-        for tag in ("SignalDictionaries",):
-            found = child(element, "ssd", tag)
-            if found is not None:
-                self.unsupported(found, owner, "signal dictionaries")
-        self.check_annotations(element, owner)
+        found = child(element, "ssd", "SignalDictionaries")
+        if found is not None:
+            self.report.unsupported(found, owner, "signal dictionaries")
+        self.report.check_annotations(element, owner)
         elements = child(element, "ssd", "Elements")
         for item in list(elements) if elements is not None else []:
-            item_name = item.get("name", "")
-            if item.tag == q("ssd", "SignalDictionaryReference"):
-                self.unsupported(item, owner, "signal dictionaries")
-            if item.tag not in (q("ssd", "Component"), q("ssd", "System")):
-                raise SSPError(f"{self.where}: {owner}: unexpected element {pretty(item.tag)} in ssd:Elements")
-            if not item_name:
-                raise SSPError(f"{self.where}: {owner}: an {pretty(item.tag)} has no name")
-            if "." in item_name or SEPARATOR in item_name:
-                raise SSPError(f"{self.where}: {owner}: element name {item_name!r} contains '.' or "
-                               f"'{SEPARATOR}', which orchestrate uses in hierarchical names")
-            if item_name in node.elements:
-                raise SSPError(f"{self.where}: {owner}: two elements are named {item_name!r}")
+            item_name = self._element_name(item, owner, node)
             if item.tag == q("ssd", "System"):
                 node.elements[item_name] = self.read_system(item, path + (item_name,))
             else:
@@ -248,35 +294,53 @@ class _Loader:
         node.bindings = self.read_bindings(element, owner)
         return node
 
+    def _element_name(self, item: Element, owner: str, system: _Node) -> str:
+        """The name of an element of ``system``, checked: a unique component or system name."""
+        where = self.report.where
+        item_name = item.get("name", "")
+        if item.tag == q("ssd", "SignalDictionaryReference"):
+            self.report.unsupported(item, owner, "signal dictionaries")
+        if item.tag not in (q("ssd", "Component"), q("ssd", "System")):
+            raise SSPError(f"{where}: {owner}: unexpected element {pretty(item.tag)} in ssd:Elements")
+        if not item_name:
+            raise SSPError(f"{where}: {owner}: an {pretty(item.tag)} has no name")
+        if "." in item_name or SEPARATOR in item_name:
+            raise SSPError(f"{where}: {owner}: element name {item_name!r} contains '.' or "
+                           f"'{SEPARATOR}', which orchestrate uses in hierarchical names")
+        if item_name in system.elements:
+            raise SSPError(f"{where}: {owner}: two elements are named {item_name!r}")
+        return item_name
+
     def read_component(self, element: Element, path: tuple[str, ...]) -> _Node:
+        """An ``ssd:Component``: its FMU, opened, and its connectors checked against it."""
         name = element.get("name", "")
         owner = f"component {'.'.join(path)!r}"
         kind = element.get("type", "application/x-fmu-sharedlibrary")
         if kind != "application/x-fmu-sharedlibrary":
-            self.unsupported(element, owner, f"type {kind!r}: only FMUs (application/x-fmu-sharedlibrary) "
+            self.report.unsupported(element, owner, f"type {kind!r}: only FMUs (application/x-fmu-sharedlibrary) "
                                              "can be components")
         if element.get("implementation", "any") == "ModelExchange":
-            self.unsupported(element, owner, "implementation='ModelExchange': orchestrate runs "
+            self.report.unsupported(element, owner, "implementation='ModelExchange': orchestrate runs "
                                              "Co-Simulation FMUs")
         source = element.get("source")
         if not source:
-            raise SSPError(f"{self.where}: {owner} has no source")
-        fmu_path = resolve_reference(self.root, self.ssd.parent, source, f"{self.where}: {owner}")
+            raise SSPError(f"{self.report.where}: {owner} has no source")
+        fmu_path = resolve_reference(self.root, self.ssd.parent, source, f"{self.report.where}: {owner}")
         try:
             fmu = FMUFile.open(fmu_path)
         except FMULoadError as error:
-            raise SSPError(f"{self.where}: {owner}: {error}") from None
+            raise SSPError(f"{self.report.where}: {owner}: {error}") from None
         node = _Node(name, path, self.read_connectors(element, owner), fmu=fmu)
         for connector in node.connectors.values():
             variable = fmu.variables.get(connector.name)
             if variable is None:
-                raise SSPError(f"{self.where}: {owner}: connector {connector.name!r} is not a variable "
+                raise SSPError(f"{self.report.where}: {owner}: connector {connector.name!r} is not a variable "
                                f"of {fmu_path.name}; its variables are {', '.join(fmu.variables)}")
             declared = "Integer" if variable.type == "Enumeration" else variable.type
             if connector.type and connector.type not in (variable.type, declared):
-                raise SSPError(f"{self.where}: {owner}: connector {connector.name!r} is declared "
+                raise SSPError(f"{self.report.where}: {owner}: connector {connector.name!r} is declared "
                                f"{connector.type} but the FMU variable is {variable.type}")
-        self.check_annotations(element, owner)
+        self.report.check_annotations(element, owner)
         node.bindings = self.read_bindings(element, owner)
         return node
 
@@ -284,16 +348,16 @@ class _Loader:
         bindings = child(element, "ssd", "ParameterBindings")
         result = []
         for binding in children(bindings, "ssd", "ParameterBinding") if bindings is not None else []:
-            where = f"{self.where}: {owner} ssd:ParameterBinding"
+            where = f"{self.report.where}: {owner} ssd:ParameterBinding"
             kind = binding.get("type", "application/x-ssp-parameter-set")
             if kind != "application/x-ssp-parameter-set":
-                self.unsupported(binding, owner, f"type {kind!r}: only ssv parameter sets are read")
+                self.report.unsupported(binding, owner, f"type {kind!r}: only ssv parameter sets are read")
             mapping = child(binding, "ssd", "ParameterMapping")
             if mapping is not None:
-                self.unsupported(mapping, owner, "parameter mappings")
+                self.report.unsupported(mapping, owner, "parameter mappings")
             if binding.get("sourceBase", "SSD") != "SSD":
-                self.unsupported(binding, owner, "sourceBase='component'")
-            self.check_annotations(binding, f"{owner} ssd:ParameterBinding")
+                self.report.unsupported(binding, owner, "sourceBase='component'")
+            self.report.check_annotations(binding, f"{owner} ssd:ParameterBinding")
             source = binding.get("source")
             inline = child(binding, "ssd", "ParameterValues")
             if source:
@@ -302,7 +366,7 @@ class _Loader:
                 file_label = str(file.relative_to(self.root))
             elif inline is not None:
                 parameter_set = child(inline, "ssv", "ParameterSet")
-                file_label = f"{self.where} (inline in {owner})"
+                file_label = f"{self.report.where} (inline in {owner})"
                 if parameter_set is None:
                     raise SSPError(f"{where}: ssd:ParameterValues holds no ssv:ParameterSet")
             else:
@@ -327,7 +391,7 @@ class _Loader:
             else:
                 raise SSPError(f"{where}: ssv:Parameter {name!r} has no value element (ssv:Real, ...)")
             if type_name == "Binary":
-                self.unsupported(typed, f"parameter {name!r}", "binary values")
+                self.report.unsupported(typed, f"parameter {name!r}", "binary values")
             text = typed.get("value")
             if text is None:
                 raise SSPError(f"{where}: ssv:Parameter {name!r}: {pretty(typed.tag)} has no value")
@@ -342,34 +406,224 @@ class _Loader:
         return values
 
 
-def _apply(loader: _Loader, node: _Node, name: str, value: object, unit: str | None,
-           type_name: str, params: dict[str, dict[str, object]], where: str) -> bool:
-    """Apply a hierarchical parameter ``name`` at ``node``; False if nothing matches."""
-    if not node.is_system:
+class _ConnectionGraph:
+    """The connections of every system level as edges between connection ends.
+
+    An end is ``(node path, connector)``; chains through system connectors are
+    followed by :meth:`trace`.
+    """
+
+    def __init__(self) -> None:
+        #: End -> the (start end, ssd:Connection, where) of each connection into it.
+        self.incoming: dict[_End, list[tuple[_End, Element, str]]] = {}
+        #: End -> the node it belongs to.
+        self.nodes: dict[_End, _Node] = {}
+
+    def add(self, start: tuple[_Node, str], end: tuple[_Node, str], connection: Element,
+            where: str) -> None:
+        """One connection, from its source end ``start`` to its sink end ``end``."""
+        start_key, end_key = (start[0].path, start[1]), (end[0].path, end[1])
+        self.nodes[start_key], self.nodes[end_key] = start[0], end[0]
+        self.incoming.setdefault(end_key, []).append((start_key, connection, where))
+
+    def trace(self, key: _End) -> list[tuple[_End, Element, str, _End]] | None:
+        """The chain (start, element, where, end) of connections from a component output to ``key``.
+
+        None if the chain starts at a system connector nothing feeds.
+
+        Raises
+        ------
+        SSPError
+            A connector is fed twice, or the chain runs in a loop.
+        """
+        chain = []
+        seen = {key}
+        while True:
+            edges = self.incoming.get(key, [])
+            if not edges:
+                return None  # reached a system connector nothing feeds
+            if len(edges) > 1:
+                raise SSPError(f"{edges[1][2]}: the connector is already fed by another connection "
+                               f"({edges[0][2].rpartition(': ')[2]}); an input takes one connection")
+            start_key, connection, where = edges[0]
+            chain.append((start_key, connection, where, key))
+            if not self.nodes[start_key].is_system:
+                chain.reverse()
+                return chain
+            if start_key in seen:
+                raise SSPError(f"{where}: the connections through system connectors form a loop")
+            seen.add(start_key)
+            key = start_key
+
+
+class _SystemBuilder:
+    """Builds the flat :class:`System` of a tree read from an SSD.
+
+    Instances are the components, named by their path (``axle/wheel``); their
+    start values are the bindings of every level; each input fed through a chain
+    of connections gets one connection with the chain's affine map.
+
+    Parameters
+    ----------
+    report : _ImportReport
+        Where warnings and refusals go.
+    units : dict of str to Unit
+        Units of the SSD and its parameter sets.
+    """
+
+    def __init__(self, report: _ImportReport, units: dict[str, Unit]) -> None:
+        self.report, self.units = report, units
+        #: Instance name -> start values bound to it.
+        self.start_values: dict[str, dict[str, object]] = {}
+
+    def build(self, root: _Node) -> System:
+        """The System of the top-level system ``root``."""
+        nodes = list(root.walk())
+        graph = _ConnectionGraph()
+        for system in nodes:
+            for connection in system.connections:
+                self._add_connection(graph, system, connection)
+        self._collect_parameters(root)
+        components = [node for node in nodes if not node.is_system]
+        system = System()
+        for component in components:
+            name = SEPARATOR.join(component.path)
+            system.add(name, component.fmu.path, self.start_values.get(name, {}))
+        for component in components:
+            for connector in component.connectors.values():
+                self._connect_input(system, graph, component, connector)
+        _drop_start_values_of_connected_inputs(system)
+        return system
+
+    # -- parameters -------------------------------------------------------------------
+    def _collect_parameters(self, node: _Node) -> None:
+        """Bottom-up: elements first, then this node's bindings (which take precedence)."""
+        if node.is_system:
+            for element in node.elements.values():
+                self._collect_parameters(element)
+        else:
+            self.start_values.setdefault(SEPARATOR.join(node.path), {})
+        for prefix, values in node.bindings:
+            for name, value, unit, type_name in values:
+                if not self._apply(node, prefix + name, value, unit, type_name):
+                    self.report.ignore(f"parameter {prefix + name!r} bound to {node.label!r} matches "
+                                       "no variable and was ignored")
+
+    def _apply(self, node: _Node, name: str, value: object, unit: str | None, type_name: str) -> bool:
+        """Apply a hierarchical parameter ``name`` at ``node``; False if nothing matches."""
+        if not node.is_system:
+            return self._apply_to_component(node, name, value, unit, type_name)
+        head, dot, rest = name.partition(".")
+        if dot and head in node.elements:
+            return self._apply(node.elements[head], rest, value, unit, type_name)
+        if name in node.connectors:  # a system connector: parameterize what it feeds inside
+            applied = False
+            for connection in node.connections:
+                if not connection.get("startElement") and connection.get("startConnector") == name:
+                    target = node.elements.get(connection.get("endElement", ""))
+                    if target is not None:
+                        applied |= self._apply(target, connection.get("endConnector", ""), value,
+                                               unit, type_name)
+            return applied
+        return False
+
+    def _apply_to_component(self, node: _Node, name: str, value: object, unit: str | None,
+                            type_name: str) -> bool:
+        """Store a value of the component's variable ``name``, in its unit; False if none."""
         variable = node.fmu.variables.get(name)
         if variable is None:
             return False
+        where = self.report.where
         if type_name == "Enumeration":
             value = _enumeration_value(node.fmu, name, value, where)
         if unit and variable.type == "Real" and variable.unit and unit != variable.unit:
-            factor, offset = conversion(unit, variable.unit, loader.units, fmu_units(node.fmu.description),
+            factor, offset = conversion(unit, variable.unit, self.units, fmu_units(node.fmu.description),
                                         where=f"{where}: parameter {name!r}")
             value = factor * value + offset
-        params[SEPARATOR.join(node.path)][name] = value
+        self.start_values[SEPARATOR.join(node.path)][name] = value
         return True
-    head, dot, rest = name.partition(".")
-    if dot and head in node.elements:
-        return _apply(loader, node.elements[head], rest, value, unit, type_name, params, where)
-    if name in node.connectors:  # a system connector: parameterize what it feeds inside
-        applied = False
-        for connection in node.connections:
-            if not connection.get("startElement") and connection.get("startConnector") == name:
-                target = node.elements.get(connection.get("endElement", ""))
-                if target is not None:
-                    applied |= _apply(loader, target, connection.get("endConnector", ""), value, unit,
-                                      type_name, params, where)
-        return applied
-    return False
+
+    # -- connections ------------------------------------------------------------------
+    def _add_connection(self, graph: _ConnectionGraph, system: _Node, connection: Element) -> None:
+        """Check one ssd:Connection of ``system`` and add it to ``graph``, source end first."""
+        for tag in _TRANSFORMATIONS:
+            found = child(connection, "ssc", tag)
+            if found is not None:
+                self.report.unsupported(found, f"system {system.label!r}", "mapping transformations")
+        start, where = self._endpoint(system, connection, "start")
+        end, _ = self._endpoint(system, connection, "end")
+        if _flows_backwards(system, start, end, where):
+            start, end = end, start
+        self.report.check_annotations(connection, where.partition(": ")[2])
+        graph.add(start, end, connection, where)
+
+    def _endpoint(self, system: _Node, connection: Element, end: str) -> tuple[tuple[_Node, str], str]:
+        """((node, connector), where) of one end (``"start"``, ``"end"``) of a connection in ``system``."""
+        element_name = connection.get(f"{end}Element") or ""
+        connector_name = connection.get(f"{end}Connector") or ""
+        where = (f"{self.report.where}: system {system.label!r}: ssd:Connection "
+                 f"{connection.get('startElement', '')}.{connection.get('startConnector', '')} -> "
+                 f"{connection.get('endElement', '')}.{connection.get('endConnector', '')}")
+        if not element_name:
+            target = system
+        elif element_name in system.elements:
+            target = system.elements[element_name]
+        else:
+            raise SSPError(f"{where}: connects unknown element {element_name!r}; the elements are "
+                           f"{', '.join(system.elements) or 'none'}")
+        if connector_name not in target.connectors:
+            raise SSPError(f"{where}: {target.label!r} has no connector {connector_name!r}; its "
+                           f"connectors are {', '.join(target.connectors) or 'none'}")
+        return (target, connector_name), where
+
+    def _connect_input(self, system: System, graph: _ConnectionGraph, component: _Node,
+                       connector: _Connector) -> None:
+        """Connect the component's connector to the output at the start of its chain, if any."""
+        key = (component.path, connector.name)
+        if key not in graph.incoming:
+            return
+        if connector.kind in ("parameter", "calculatedParameter"):
+            raise UnsupportedSSPError(
+                f"{graph.incoming[key][0][2]}: feeds the {connector.kind} {connector.name!r}; "
+                "connections into parameters are not supported (bind its value with a "
+                "ParameterBinding)")
+        chain = graph.trace(key)
+        if chain is None:
+            return  # fed only by an unconnected system connector: keeps its start value
+        source_key = chain[0][0]
+        source_node = graph.nodes[source_key]
+        variable = source_node.fmu.variables[source_key[1]]
+        if variable.causality != "output":
+            raise SSPError(f"{chain[0][2]}: its source {'.'.join(source_node.path)}.{source_key[1]} is an "
+                           f"{variable.causality} of the FMU, not an output")
+        factor, offset = self._chain_transform(chain, graph.nodes)
+        system.connect(f"{SEPARATOR.join(source_node.path)}.{source_key[1]}",
+                       f"{SEPARATOR.join(component.path)}.{connector.name}", factor, offset,
+                       convert_units=False)  # the chain's conversion is in factor/offset
+
+    def _chain_transform(self, chain: list[tuple[_End, Element, str, _End]],
+                         nodes: dict[_End, _Node]) -> tuple[float, float]:
+        """The affine map of a connection chain: unit conversions and LinearTransformations composed."""
+        factor, offset = 1.0, 0.0
+        first = chain[0][0]
+        current_unit = nodes[first].unit_of(first[1])
+        for start_key, connection, where, end_key in chain:
+            end_node = nodes[end_key]
+            target_unit = end_node.unit_of(end_key[1]) or current_unit
+            a, b = 1.0, 0.0
+            if current_unit and target_unit and current_unit != target_unit and \
+                    not boolean(connection.get("suppressUnitConversion")):
+                tables = [self.units] + [fmu_units(n.fmu.description) for n in
+                                         (nodes[start_key], end_node) if not n.is_system]
+                a, b = conversion(current_unit, target_unit, *tables, where=where)
+            linear = child(connection, "ssc", "LinearTransformation")
+            if linear is not None:
+                lf = real(linear, "factor", where, 1.0)
+                lo = real(linear, "offset", where, 0.0)
+                a, b = lf * a, lf * b + lo
+            factor, offset = a * factor, a * offset + b
+            current_unit = target_unit
+        return factor, offset
 
 
 def _enumeration_value(fmu: FMUFile, name: str, value: object, where: str) -> int:
@@ -379,40 +633,6 @@ def _enumeration_value(fmu: FMUFile, name: str, value: object, where: str) -> in
         if item.name == value:
             return int(item.value)
     raise SSPError(f"{where}: parameter {name!r}: {value!r} is not an item of its enumeration")
-
-
-def _collect_parameters(loader: _Loader, node: _Node, params: dict[str, dict[str, object]]) -> None:
-    """Bottom-up: elements first, then this node's bindings (which take precedence)."""
-    if node.is_system:
-        for element in node.elements.values():
-            _collect_parameters(loader, element, params)
-    else:
-        params.setdefault(SEPARATOR.join(node.path), {})
-    for prefix, values in node.bindings:
-        for name, value, unit, type_name in values:
-            if not _apply(loader, node, prefix + name, value, unit, type_name, params, loader.where):
-                loader.ignore(f"parameter {prefix + name!r} bound to {node.label!r} matches no variable "
-                              "and was ignored")
-
-
-def _endpoint(loader: _Loader, system: _Node, connection: Element, end: str):
-    """(node, connector, is_component) of one end of a connection in ``system``."""
-    element_name = connection.get(f"{end}Element") or ""
-    connector_name = connection.get(f"{end}Connector") or ""
-    where = (f"{loader.where}: system {system.label!r}: ssd:Connection "
-             f"{connection.get('startElement', '')}.{connection.get('startConnector', '')} -> "
-             f"{connection.get('endElement', '')}.{connection.get('endConnector', '')}")
-    if not element_name:
-        target = system
-    elif element_name in system.elements:
-        target = system.elements[element_name]
-    else:
-        raise SSPError(f"{where}: connects unknown element {element_name!r}; the elements are "
-                       f"{', '.join(system.elements) or 'none'}")
-    if connector_name not in target.connectors:
-        raise SSPError(f"{where}: {target.label!r} has no connector {connector_name!r}; its "
-                       f"connectors are {', '.join(target.connectors) or 'none'}")
-    return target, connector_name, where
 
 
 def _role(system: _Node, node: _Node, connector: str) -> str | None:
@@ -449,73 +669,6 @@ def _flows_backwards(system: _Node, start: tuple[_Node, str], end: tuple[_Node, 
     return first == "sink" or second == "source"
 
 
-def _unit_of(node: _Node, connector: str) -> str | None:
-    declared = node.connectors[connector].unit
-    if declared or node.is_system:
-        return declared
-    return node.fmu.variables[connector].unit
-
-
-def _flatten(loader: _Loader, root: _Node) -> System:
-    systems: list[_Node] = []
-    components: list[_Node] = []
-
-    def walk(node: _Node) -> None:
-        (systems if node.is_system else components).append(node)
-        for element in node.elements.values():
-            walk(element)
-
-    walk(root)
-    # edges: (end node path, connector) -> list of (start key, connection element, where)
-    incoming: dict[tuple, list[tuple]] = {}
-    nodes: dict[tuple, _Node] = {}
-    for system in systems:
-        for connection in system.connections:
-            for tag in _TRANSFORMATIONS:
-                found = child(connection, "ssc", tag)
-                if found is not None:
-                    loader.unsupported(found, f"system {system.label!r}", "mapping transformations")
-            start, start_connector, where = _endpoint(loader, system, connection, "start")
-            end, end_connector, _ = _endpoint(loader, system, connection, "end")
-            if _flows_backwards(system, (start, start_connector), (end, end_connector), where):
-                (start, start_connector), (end, end_connector) = (end, end_connector), (start, start_connector)
-            loader.check_annotations(connection, where.partition(": ")[2])
-            nodes[(start.path, start_connector)] = start
-            nodes[(end.path, end_connector)] = end
-            incoming.setdefault((end.path, end_connector), []).append(
-                ((start.path, start_connector), connection, where))
-    params: dict[str, dict[str, object]] = {}
-    _collect_parameters(loader, root, params)
-    system = System()
-    for component in components:
-        name = SEPARATOR.join(component.path)
-        system.add(name, component.fmu.path, params.get(name, {}))
-    for component in components:
-        for connector_name, connector in component.connectors.items():
-            key = (component.path, connector_name)
-            if key not in incoming:
-                continue
-            if connector.kind in ("parameter", "calculatedParameter"):
-                raise UnsupportedSSPError(
-                    f"{incoming[key][0][2]}: feeds the {connector.kind} {connector_name!r}; connections "
-                    "into parameters are not supported (bind its value with a ParameterBinding)")
-            chain = _trace(key, incoming, nodes)
-            if chain is None:
-                continue  # fed only by an unconnected system connector: keeps its start value
-            source_key = chain[0][0]
-            source_node = nodes[source_key]
-            variable = source_node.fmu.variables[source_key[1]]
-            if variable.causality != "output":
-                raise SSPError(f"{chain[0][2]}: its source {'.'.join(source_node.path)}.{source_key[1]} is an "
-                               f"{variable.causality} of the FMU, not an output")
-            factor, offset = _chain_transform(loader, chain, nodes)
-            system.connect(f"{SEPARATOR.join(source_node.path)}.{source_key[1]}",
-                           f"{SEPARATOR.join(component.path)}.{connector_name}", factor, offset,
-                           convert_units=False)  # the chain's conversion is in factor/offset
-    _drop_start_values_of_connected_inputs(system)
-    return system
-
-
 def _drop_start_values_of_connected_inputs(system: System) -> None:
     """Remove bound start values of inputs that a connection feeds (the connection decides).
 
@@ -532,52 +685,6 @@ def _drop_start_values_of_connected_inputs(system: System) -> None:
         shown = ", ".join(dropped[:5]) + (f" and {len(dropped) - 5} more" if len(dropped) > 5 else "")
         warnings.warn(f"start values bound to connected inputs are not used (the connection feeds "
                       f"them): {shown}", SSPWarning, stacklevel=4)
-
-
-def _trace(key, incoming, nodes):
-    """The chain of connections (start key, element, where) from a component output to ``key``."""
-    chain = []
-    seen = {key}
-    while True:
-        edges = incoming.get(key, [])
-        if not edges:
-            return None  # reached a system connector nothing feeds
-        if len(edges) > 1:
-            raise SSPError(f"{edges[1][2]}: the connector is already fed by another connection "
-                           f"({edges[0][2].rpartition(': ')[2]}); an input takes one connection")
-        start_key, connection, where = edges[0]
-        chain.append((start_key, connection, where, key))
-        if not nodes[start_key].is_system:
-            chain.reverse()
-            return chain
-        if start_key in seen:
-            raise SSPError(f"{where}: the connections through system connectors form a loop")
-        seen.add(start_key)
-        key = start_key
-
-
-def _chain_transform(loader: _Loader, chain, nodes) -> tuple[float, float]:
-    """The affine map of a connection chain: unit conversions and LinearTransformations composed."""
-    factor, offset = 1.0, 0.0
-    first = chain[0][0]
-    current_unit = _unit_of(nodes[first], first[1])
-    for start_key, connection, where, end_key in chain:
-        end_node = nodes[end_key]
-        target_unit = _unit_of(end_node, end_key[1]) or current_unit
-        a, b = 1.0, 0.0
-        if current_unit and target_unit and current_unit != target_unit and \
-                not boolean(connection.get("suppressUnitConversion")):
-            tables = [loader.units] + [fmu_units(n.fmu.description) for n in
-                                       (nodes[start_key], end_node) if not n.is_system]
-            a, b = conversion(current_unit, target_unit, *tables, where=where)
-        linear = child(connection, "ssc", "LinearTransformation")
-        if linear is not None:
-            lf = real(linear, "factor", where, 1.0)
-            lo = real(linear, "offset", where, 0.0)
-            a, b = lf * a, lf * b + lo
-        factor, offset = a * factor, a * offset + b
-        current_unit = target_unit
-    return factor, offset
 
 
 def load_ssp(path: str | Path, workdir: str | Path | None = None,
@@ -613,7 +720,24 @@ def load_ssp(path: str | Path, workdir: str | Path | None = None,
     >>> system, experiment = load_ssp("quarter_car_step.ssp")      # doctest: +SKIP
     >>> result = simulate(system, **experiment.simulate_kwargs())   # doctest: +SKIP
     """
-    path = Path(path)
+    root, ssd = _find_ssd(Path(path), workdir)
+    report = _ImportReport(ssd.resolve().name, strict, str(path))
+    reader = _DocumentReader(root.resolve(), ssd.resolve(), report)
+    tree, experiment = reader.read()
+    system = _SystemBuilder(report, reader.units).build(tree)
+    if not system.instances:
+        raise SSPError(f"{ssd.name}: the system has no components")
+    return system, replace(experiment, ignored=tuple(report.ignored))
+
+
+def _find_ssd(path: Path, workdir: str | Path | None) -> tuple[Path, Path]:
+    """(package root folder, its SSD) of an archive (unpacked first), a folder or an SSD.
+
+    Raises
+    ------
+    SSPError
+        The package has no SystemStructure.ssd at its root (the message lists what it holds).
+    """
     if path.is_dir():
         root, ssd = path, path / SSD_NAME
     elif path.suffix.lower() == ".ssd":
@@ -628,9 +752,4 @@ def load_ssp(path: str | Path, workdir: str | Path | None = None,
         listing = sorted(str(p.relative_to(root)) for p in root.rglob("*") if p.is_file())[:10]
         raise SSPError(f"{path}: has no {SSD_NAME} at its root (it holds: "
                        f"{', '.join(listing) or 'nothing'})")
-    loader = _Loader(root.resolve(), ssd.resolve(), strict, str(path))
-    tree, experiment = loader.read()
-    system = _flatten(loader, tree)
-    if not system.instances:
-        raise SSPError(f"{ssd.name}: the system has no components")
-    return system, DefaultExperimentInfo(**{**experiment.__dict__, "ignored": tuple(loader.ignored)})
+    return root, ssd
