@@ -148,11 +148,12 @@ def test_a_sweep_base_case_holds_the_scenario_case_experiment(fmu_paths):
 def test_the_explorer_model_holds_its_experiment_and_checks_it_the_same_way(fmu_paths):
     from orchestrate.explore import ExploreError, ExplorerModel
 
-    model = ExplorerModel("predator_prey", stop_time=5.0, step_size=0.1, simulate_now=False)
+    model = ExplorerModel("predator_prey", experiment=Experiment(stop_time=5.0, step_size=0.1),
+                          simulate_now=False)
     assert model.experiment == Experiment(0.0, 5.0, 0.1, model.algorithm, time_unit="month")
     with pytest.raises(ExploreError, match="stop time -1.0 must be a number greater than the "
                                            "start time 0.0"):
-        ExplorerModel("predator_prey", stop_time=-1.0, simulate_now=False)
+        ExplorerModel("predator_prey", experiment=Experiment(stop_time=-1.0), simulate_now=False)
     assert model.simulate().info["time_unit"] == "month"
 
 

@@ -8,6 +8,7 @@ FMUs, so the arrays must be equal, not merely close.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import matplotlib
 
@@ -21,6 +22,7 @@ from PIL import Image, ImageChops  # noqa: E402
 
 from fmus import fmu_path  # noqa: E402
 from orchestrate import System, simulate  # noqa: E402
+from orchestrate.experiment import Experiment  # noqa: E402
 from orchestrate.explore import ExploreError, ExplorerModel, render  # noqa: E402
 from orchestrate.explore import animation as explore_animation  # noqa: E402
 from orchestrate.explore.setups import SETUPS  # noqa: E402
@@ -168,7 +170,7 @@ def test_slider_ranges_lie_inside_the_declared_ranges():
     for unit in SETUPS:
         model = ExplorerModel(unit, simulate_now=False)
         for kind in model.kinds:
-            model._set_kind_value(kind)
+            model.parameters.set_kind(kind)
             for control in model.controls():
                 assert math.isfinite(control.minimum) and math.isfinite(control.maximum)
                 assert control.minimum < control.maximum
@@ -219,6 +221,31 @@ def test_model_from_a_scenario_case_reproduces_it():
     assert model.kind == "sine"
     np.testing.assert_array_equal(model.result.values, direct.values)
     np.testing.assert_array_equal(model.result.time, direct.time)
+
+
+def test_a_case_runs_with_the_experiment_given_instead_of_its_own():
+    case = get_scenario("quarter_car_two_mass").cases()[1]
+    shorter = replace(case.experiment, stop_time=3.0, step_size=0.004)
+    model = ExplorerModel.from_case(case, experiment=shorter)
+    direct = simulate(case.system, 3.0, 0.004, algorithm=case.algorithm, progress=False)
+    assert model.result.time[-1] == pytest.approx(3.0, abs=1e-12)
+    np.testing.assert_array_equal(model.result.values, direct.values)
+
+
+def test_an_experiment_takes_its_unset_times_from_the_setup():
+    model = ExplorerModel("predator_prey", experiment=Experiment(step_size=0.25,
+                                                                 algorithm="gauss_seidel"))
+    assert (model.start_time, model.stop_time, model.time_unit) == (0.0, 60.0, "month")
+    direct = simulate(fishing_system({"kind": "window", "t_start": 20.0, "t_end": 30.0}), 60.0,
+                      0.25, algorithm="gauss_seidel", progress=False)
+    np.testing.assert_array_equal(model.result.values, direct.values)
+    assert model.describe().endswith("60 months at steps of 0.25 months")
+
+
+def test_a_step_longer_than_the_run_is_refused_with_both_numbers():
+    with pytest.raises(ExploreError, match="step size 20 must be positive and at most the "
+                                           "simulated time 8"):
+        ExplorerModel("quarter_car", experiment=Experiment(step_size=20.0), simulate_now=False)
 
 
 def _frames(path):

@@ -20,14 +20,15 @@ from ..extras import require_extra
 
 require_extra("explore", "orchestrate.explore")
 
-from .model import Control, ExploreError, ExplorerModel
+from .model import Control, ExploreError, ExplorerModel, ExplorerParameters
 from .setups import SETUPS, Setup, get_setup
 
 #: Names whose module loads matplotlib: imported on first use, so that the
 #: command line starts fast.
 _LAZY = {"AnimationError": "animation", "Rendered": "animation", "render": "animation"}
 
-__all__ = ["Control", "ExploreError", "ExplorerModel", "SETUPS", "Setup", "get_setup", *_LAZY]
+__all__ = ["Control", "ExploreError", "ExplorerModel", "ExplorerParameters", "SETUPS", "Setup",
+           "get_setup", *_LAZY]
 
 
 def __getattr__(name: str):

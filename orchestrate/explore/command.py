@@ -18,8 +18,10 @@ import os
 import statistics
 import sys
 import time
+from dataclasses import replace
 
 from ..errors import OrchestrateError
+from ..experiment import Experiment
 from ..files import output_path
 from .model import ExploreError, ExplorerModel
 from .setups import SETUPS
@@ -161,12 +163,13 @@ def build_model(args: argparse.Namespace, simulate_now: bool = True,
     if not math.isfinite(args.exaggerate) or args.exaggerate <= 0:
         raise CommandError(f"--exaggerate {args.exaggerate:g} must be a positive number")
     values = parse_params(args.param)
-    options = {"parameter_set": args.parameter_set, "kind": args.kind, "values": values,
-               "stop_time": args.stop_time, "step_size": args.step_size}
+    options = {"parameter_set": args.parameter_set, "kind": args.kind, "values": values}
     if args.target in SETUPS:
         if args.case is not None:
             raise CommandError(f"--case applies to scenarios; {args.target} is a unit")
-        return ExplorerModel(args.target, simulate_now=simulate_now, **options)
+        experiment = _with_times(SETUPS[args.target].experiment, args.stop_time, args.step_size)
+        return ExplorerModel(args.target, experiment=experiment, simulate_now=simulate_now,
+                             **options)
     from ..scenarios import get_scenario
 
     try:
@@ -182,10 +185,20 @@ def build_model(args: argparse.Namespace, simulate_now: bool = True,
             raise CommandError(f"scenario {scenario.id} has no case {args.case!r}; its cases: "
                                f"{', '.join(by_name)}")
         case = by_name[args.case]
-    if live and args.step_size is None:
+    step_size = args.step_size
+    if live and step_size is None:
         setup = SETUPS["quarter_car" if "quarter_car" in case.system.instances else "predator_prey"]
-        options["step_size"] = max(case.step_size, setup.step_size)
-    return ExplorerModel.from_case(case, simulate_now=simulate_now, **options)
+        step_size = max(case.step_size, setup.step_size)
+    experiment = _with_times(case.experiment, args.stop_time, step_size)
+    return ExplorerModel.from_case(case, experiment=experiment, simulate_now=simulate_now,
+                                   **options)
+
+
+def _with_times(experiment: Experiment, stop_time: float | None,
+                step_size: float | None) -> Experiment:
+    """``experiment`` with the stop time and step size given on the command line (None: its own)."""
+    given = {"stop_time": stop_time, "step_size": step_size}
+    return replace(experiment, **{k: v for k, v in given.items() if v is not None})
 
 
 # -- explore --------------------------------------------------------------------------------------

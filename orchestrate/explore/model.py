@@ -1,9 +1,13 @@
 """The explorer's model: parameter values, input kind, last result; no matplotlib.
 
-:class:`ExplorerModel` holds the state the sliders and radio buttons edit and
-re-simulates the coupled system through the FMUs (:func:`orchestrate.simulate`)
-whenever a value changes.  The view (:mod:`.view`) and the animation writer
-(:mod:`.animation`) only read it, so it can be tested headless.
+* :class:`Control`: one slider, a parameter and its allowed range;
+* :class:`ExplorerParameters`: the values of the unit and its generator that the
+  sliders and radio buttons edit, checked as the units check them;
+* :class:`ExplorerModel`: what the view and the animation writer read: the
+  parameters, the experiment (:func:`.simulation.explorer_experiment`) and the
+  last result, re-simulated through the FMUs (:class:`.simulation.Simulator`)
+  whenever a value changes.  The view (:mod:`.view`) and the animation writer
+  (:mod:`.animation`) only read it, so it can be tested headless.
 
 >>> model = ExplorerModel("quarter_car")            # doctest: +SKIP
 >>> model.update("d", 1500.0)                       # doctest: +SKIP
@@ -12,9 +16,11 @@ whenever a value changes.  The view (:mod:`.view`) and the animation writer
 
 from __future__ import annotations
 
+import copy
 import math
-import time
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from fmus import fmu_path
 from fmus.runtime import fishing_input, predator_prey, quarter_car, road_profile
@@ -22,10 +28,14 @@ from fmus.runtime.spec import BOOLEAN, INTEGER, STRING, Variable
 
 from ..errors import OrchestrateError
 from ..experiment import Experiment, HoldsExperiment
-from ..execution import simulate
 from ..results import Result
 from ..structure import System
+from .errors import ExploreError
 from .setups import Setup, get_setup
+from .simulation import Simulator, explorer_experiment
+
+if TYPE_CHECKING:
+    from ..scenarios import Case
 
 #: Runtime model classes, to check a parameter combination before simulating
 #: (the very code the FMU runs at initialization).
@@ -38,10 +48,6 @@ _MODEL_CLASSES = {
 
 #: Generator parameters that are times: their slider range is [start, stop].
 TIME_PARAMETERS = ("t_start", "t_end")
-
-
-class ExploreError(ValueError):
-    """A value the explorer cannot take (out of range, unknown name, refused by a unit)."""
 
 
 @dataclass(frozen=True)
@@ -154,73 +160,39 @@ def make_control(setup: Setup, instance: str, name: str, value: object,
                    integer=variable.type == INTEGER)
 
 
-class ExplorerModel(HoldsExperiment):
-    """State of the explorer and the simulations behind it.
+class ExplorerParameters:
+    """The parameter values of a unit and its generator: what the sliders and buttons edit.
+
+    Starts from the FMUs' start values and the unit's named parameter set; the
+    values set on top of them (:meth:`store`) are the ones :meth:`system` passes
+    on.
 
     Parameters
     ----------
-    unit : str
-        ``quarter_car`` or ``predator_prey``.
+    setup : Setup
+        The unit and its generator.
     parameter_set : str, optional
         Named parameter set of the unit (default: the setup's, ``report`` or
         ``report_text``).
-    kind : str, optional
-        Input kind of the generator (``step``, ``sine``, ``bump``, ``iso8608``;
-        ``constant``, ``window``, ``periodic``).
-    values : dict, optional
-        Further start values: ``name`` or ``instance.name`` -> value, each within
-        its slider range (as with :meth:`update`).
-    stop_time, step_size, start_time : float, optional
-        Experiment (default: the setup's short run, 8 s at 5 ms for the car,
-        60 months at 0.1 month for predator-prey).
-    algorithm : str, optional
-        Master algorithm (default ``breakpoints``).
-    output_interval : float, optional
-        Recording interval (None: every communication point).
-    explorer_defaults : bool
-        Start the generator from the explorer's defaults (a fishing window at 20
-        months that fits the short run) rather than the FMU's own defaults.
-    case_values : dict, optional
-        Start values of a scenario case, applied before ``values``: checked only
-        against the units' declared ranges (a slider widens to show such a value).
-    simulate_now : bool
-        Run the first simulation at once (default true).
+    stop_time : float, optional
+        End of the simulated time [time unit]: the range of the generator's
+        time parameters (``t_start``, ``t_end``).
 
     Attributes
     ----------
-    result : Result or None
-        The last simulation.
-    update_seconds : float
-        Wall time of the last simulation [s].
+    values : dict
+        Instance -> parameter name -> current value.
     """
 
-    def __init__(self, unit: str, parameter_set: str | None = None, kind: str | None = None,
-                 values: dict[str, object] | None = None, stop_time: float | None = None,
-                 step_size: float | None = None, start_time: float = 0.0,
-                 algorithm: str | None = None, output_interval: float | None = None,
-                 explorer_defaults: bool = True, case_values: dict[str, object] | None = None,
-                 simulate_now: bool = True) -> None:
-        self.setup = setup = get_setup(unit)
+    def __init__(self, setup: Setup, parameter_set: str | None = None,
+                 stop_time: float | None = None) -> None:
+        self.setup = setup
         self.parameter_set = parameter_set or setup.parameter_set
+        self.stop_time = stop_time
         try:
             base = setup.unit_spec.parameter_set(self.parameter_set)
         except KeyError as error:
             raise ExploreError(error.args[0]) from None
-        experiment = Experiment(float(start_time),
-                                float(stop_time if stop_time is not None else setup.stop_time),
-                                float(step_size if step_size is not None else setup.step_size),
-                                algorithm or setup.algorithm, output_interval=output_interval,
-                                time_unit=setup.time_unit)
-        try:
-            experiment.validate()
-        except OrchestrateError as error:
-            raise ExploreError(str(error)) from None
-        span = experiment.stop_time - experiment.start_time
-        if not (math.isfinite(experiment.step_size) and 0 < experiment.step_size <= span):
-            raise ExploreError(f"step size {experiment.step_size:g} must be positive and at most "
-                               f"the simulated time {span:g}")
-        #: What every simulation of the model runs.
-        self.experiment = experiment
         self.values: dict[str, dict[str, object]] = {
             setup.unit: {v.name: v.start for v in setup.unit_spec.by_causality("parameter")},
             setup.generator: {v.name: v.start
@@ -230,68 +202,28 @@ class ExplorerModel(HoldsExperiment):
         #: Values set explicitly: they go into the System (the rest are the FMUs'
         #: defaults or the named parameter set).
         self._explicit: dict[str, dict[str, object]] = {setup.unit: {}, setup.generator: {}}
-        if explorer_defaults:
-            for name, value in setup.generator_defaults.items():
-                self._put(setup.generator, name, value)
-            self._put(setup.generator, "kind", setup.default_kind)
-        for reference, value in (case_values or {}).items():
-            instance, name = self._locate(reference)
-            self._store(instance, name, value, strict=False)
-        for reference, value in (values or {}).items():
-            instance, name = self._locate(reference)
-            self._store(instance, name, value, strict=True)
-        if kind is not None:
-            self._set_kind_value(kind)
-        self._check_combination()
-        self.result: Result | None = None
-        self.update_seconds = math.nan
-        self.simulations = 0
-        #: Name of the scenario case this model reproduces (see :meth:`from_case`).
-        self.case_name: str | None = None
-        if simulate_now:
-            self.simulate()
 
-    @classmethod
-    def from_case(cls, case, parameter_set: str | None = None, kind: str | None = None,
-                  values: dict[str, object] | None = None, stop_time: float | None = None,
-                  step_size: float | None = None, simulate_now: bool = True) -> "ExplorerModel":
-        """A model reproducing a scenario Case: its system's values and its experiment.
+    def take_explorer_defaults(self) -> None:
+        """Start the generator from the explorer's defaults rather than the FMU's own.
 
-        The case's system must be one of the explorer's pairs (road_profile ->
-        quarter_car or fishing_input -> predator_prey) with instances named after
-        their FMUs, as the scenarios name them.  The other arguments override the
-        case (as in the constructor).
+        For predator-prey, a fishing window at 20 months that fits the short run.
         """
-        system = case.system
-        names = set(system.instances)
-        for unit in ("quarter_car", "predator_prey"):
-            setup = get_setup(unit)
-            if {setup.unit, setup.generator} <= names:
-                break
-        else:
-            raise ExploreError(f"case {case.name!r} has instances {', '.join(sorted(names))}: "
-                               "the explorer draws road_profile -> quarter_car or "
-                               "fishing_input -> predator_prey")
-        unit_instance = system.instances[setup.unit]
-        generator_instance = system.instances[setup.generator]
-        generator_values = dict(generator_instance.parameters)
-        if generator_instance.parameter_set:
-            generator_values = {
-                **setup.generator_spec.parameter_set(generator_instance.parameter_set),
-                **generator_values}
-        merged = {f"{setup.generator}.{k}": v for k, v in generator_values.items()}
-        merged.update({f"{setup.unit}.{k}": v for k, v in unit_instance.parameters.items()})
-        model = cls(setup.unit, parameter_set or unit_instance.parameter_set or setup.parameter_set,
-                    kind=kind, values=values, case_values=merged,
-                    stop_time=case.stop_time if stop_time is None else stop_time,
-                    step_size=case.step_size if step_size is None else step_size,
-                    start_time=case.start_time, algorithm=case.algorithm,
-                    output_interval=case.output_interval, explorer_defaults=False,
-                    simulate_now=False)
-        model.case_name = case.name
-        if simulate_now:
-            model.simulate()
-        return model
+        for name, value in self.setup.generator_defaults.items():
+            self._put(self.setup.generator, name, value)
+        self._put(self.setup.generator, "kind", self.setup.default_kind)
+
+    def apply(self, values: Mapping[str, object], strict: bool) -> None:
+        """Check and store values ``name`` or ``instance.name`` -> value (see :meth:`store`)."""
+        for reference, value in values.items():
+            instance, name = self.locate(reference)
+            self.store(instance, name, value, strict=strict)
+
+    def copy(self) -> "ExplorerParameters":
+        """An independent copy (to return to if a change is refused)."""
+        twin = copy.copy(self)
+        twin.values = {k: dict(v) for k, v in self.values.items()}
+        twin._explicit = {k: dict(v) for k, v in self._explicit.items()}
+        return twin
 
     # -- what there is ------------------------------------------------------------
     @property
@@ -308,18 +240,13 @@ class ExplorerModel(HoldsExperiment):
         return str(self.values[self.generator]["kind"])
 
     @property
-    def kinds(self) -> tuple[str, ...]:
-        """The input kinds the explorer offers."""
-        return tuple(self.setup.kinds)
-
-    @property
     def fixed_body(self) -> bool:
         """quarter_car: is the body held still (the report's case)?"""
         return bool(self.values[self.unit].get("fixed_body", False))
 
     def value(self, name: str) -> object:
         """Current value of a parameter (``name`` or ``instance.name``)."""
-        instance, name = self._locate(name)
+        instance, name = self.locate(name)
         return self.values[instance][name]
 
     def controls(self) -> list[Control]:
@@ -331,11 +258,12 @@ class ExplorerModel(HoldsExperiment):
 
     def control(self, name: str) -> Control:
         """The control of one parameter (``name`` or ``instance.name``)."""
-        instance, name = self._locate(name)
+        instance, name = self.locate(name)
         return make_control(self.setup, instance, name, self.values[instance][name],
                             self.stop_time)
 
-    def _locate(self, reference: str) -> tuple[str, str]:
+    def locate(self, reference: str) -> tuple[str, str]:
+        """(instance, name) of a parameter given as ``name`` or ``instance.name``."""
         if not isinstance(reference, str):
             raise ExploreError(f"a parameter name is a text, got {reference!r}")
         instance, dot, name = reference.partition(".")
@@ -355,11 +283,11 @@ class ExplorerModel(HoldsExperiment):
         self.values[instance][name] = value
         self._explicit[instance][name] = value
 
-    def _store(self, instance: str, name: str, value: object, strict: bool) -> None:
+    def store(self, instance: str, name: str, value: object, strict: bool) -> None:
         """Check and store one value: in the slider range if ``strict``, else the declared one."""
         if name == "kind" and instance == self.generator:
             if strict:
-                self._set_kind_value(value)
+                self.set_kind(value)
             else:  # a case may use a kind the explorer has no buttons for (table)
                 problem = self.setup.generator_spec.variable("kind").check(value)
                 if problem:
@@ -389,13 +317,14 @@ class ExplorerModel(HoldsExperiment):
                     raise ExploreError(problem)
         self._put(instance, name, value)
 
-    def _set_kind_value(self, kind: object) -> None:
+    def set_kind(self, kind: object) -> None:
+        """Switch the generator's input kind to one the explorer offers."""
         if kind not in self.setup.kinds:
             raise ExploreError(f"unknown input kind {kind!r} for {self.generator}: choose one of "
                                f"{', '.join(self.setup.kinds)}")
         self._put(self.generator, "kind", kind)
 
-    def _check_combination(self) -> None:
+    def check_combination(self) -> None:
         """Check every parameter with the units' own initialization code (no FMU needed)."""
         for instance in (self.unit, self.generator):
             model = _MODEL_CLASSES[instance]()
@@ -405,15 +334,149 @@ class ExplorerModel(HoldsExperiment):
             if problems:
                 raise ExploreError(f"{instance}: {problems[0]}")
 
-    def _change(self, apply) -> Result:
-        saved = {k: dict(v) for k, v in self.values.items()}
-        saved_explicit = {k: dict(v) for k, v in self._explicit.items()}
+    def system(self) -> System:
+        """A new :class:`System` of the generator driving the unit, with these values."""
+        setup = self.setup
+        system = System()
+        system.add(setup.generator, fmu_path(setup.generator),
+                   parameters=dict(self._explicit[setup.generator]))
+        system.add(setup.unit, fmu_path(setup.unit), parameters=dict(self._explicit[setup.unit]),
+                   parameter_set=self.parameter_set)
+        for source, sink in setup.connections:
+            system.connect(source, sink)
+        return system
+
+
+class _ParameterViews:
+    """Read-only views of a ``parameters`` and a ``simulator`` attribute, for the view and drawing."""
+
+    parameters: ExplorerParameters
+    simulator: Simulator
+    unit = property(lambda self: self.parameters.unit, doc="The unit's instance name.")
+    generator = property(lambda self: self.parameters.generator, doc="The generator's instance name.")
+    parameter_set = property(lambda self: self.parameters.parameter_set,
+                             doc="The unit's named parameter set.")
+    values = property(lambda self: self.parameters.values,
+                      doc="Instance -> parameter name -> current value.")
+    kind = property(lambda self: self.parameters.kind, doc="The current input kind.")
+    fixed_body = property(lambda self: self.parameters.fixed_body,
+                          doc="quarter_car: is the body held still (the report's case)?")
+    result = property(lambda self: self.simulator.result, doc="The last simulation (or None).")
+    update_seconds = property(lambda self: self.simulator.update_seconds,
+                              doc="Wall time of the last simulation [s].")
+    simulations = property(lambda self: self.simulator.simulations,
+                           doc="How many simulations have run.")
+
+
+class ExplorerModel(HoldsExperiment, _ParameterViews):
+    """State of the explorer and the simulations behind it.
+
+    Parameters
+    ----------
+    unit : str
+        ``quarter_car`` or ``predator_prey``.
+    parameter_set : str, optional
+        Named parameter set of the unit (default: the setup's, ``report`` or
+        ``report_text``).
+    kind : str, optional
+        Input kind of the generator (``step``, ``sine``, ``bump``, ``iso8608``;
+        ``constant``, ``window``, ``periodic``).
+    values : dict, optional
+        Further start values: ``name`` or ``instance.name`` -> value, each within
+        its slider range (as with :meth:`update`).
+    experiment : Experiment, optional
+        What every simulation runs (default: the setup's short run, 8 s at 5 ms
+        for the car, 60 months at 0.1 month for predator-prey, with
+        ``breakpoints``); unset times come from the setup (see
+        :func:`~.simulation.explorer_experiment`).
+    case_values : dict, optional
+        Start values of a scenario case, applied before ``values`` and instead
+        of the explorer's defaults for the generator (a fishing window at 20
+        months that fits the short run): checked only against the units'
+        declared ranges (a slider widens to show such a value).
+    simulate_now : bool
+        Run the first simulation at once (default true).
+
+    Attributes
+    ----------
+    parameters : ExplorerParameters
+        The values the sliders and buttons edit.
+    simulator : Simulator
+        The simulations run, the last result and its wall time.
+    case_name : str or None
+        Name of the scenario case this model reproduces (see :meth:`from_case`).
+    """
+
+    def __init__(self, unit: str, parameter_set: str | None = None, kind: str | None = None,
+                 values: Mapping[str, object] | None = None, experiment: Experiment | None = None,
+                 case_values: Mapping[str, object] | None = None,
+                 simulate_now: bool = True) -> None:
+        self.setup = get_setup(unit)
+        #: What every simulation of the model runs.
+        self.experiment = explorer_experiment(self.setup, experiment)
+        self.parameters = ExplorerParameters(self.setup, parameter_set, self.experiment.stop_time)
+        if case_values is None:
+            self.parameters.take_explorer_defaults()
+        else:
+            self.parameters.apply(case_values, strict=False)
+        self.parameters.apply(values or {}, strict=True)
+        if kind is not None:
+            self.parameters.set_kind(kind)
+        self.parameters.check_combination()
+        self.simulator = Simulator(self.experiment)
+        self.case_name: str | None = None
+        if simulate_now:
+            self.simulate()
+
+    @classmethod
+    def from_case(cls, case: Case, parameter_set: str | None = None, kind: str | None = None,
+                  values: Mapping[str, object] | None = None, experiment: Experiment | None = None,
+                  simulate_now: bool = True) -> "ExplorerModel":
+        """A model reproducing a scenario Case: its system's values and its experiment.
+
+        The case's system must be one of the explorer's pairs (road_profile ->
+        quarter_car or fishing_input -> predator_prey) with instances named after
+        their FMUs, as the scenarios name them.  The other arguments override the
+        case (as in the constructor; ``experiment`` defaults to the case's).
+        """
+        setup = _setup_of(case)
+        unit_instance = case.system.instances[setup.unit]
+        model = cls(setup.unit, parameter_set or unit_instance.parameter_set or setup.parameter_set,
+                    kind=kind, values=values, case_values=_case_values(setup, case.system),
+                    experiment=case.experiment if experiment is None else experiment,
+                    simulate_now=False)
+        model.case_name = case.name
+        if simulate_now:
+            model.simulate()
+        return model
+
+    # -- what there is ------------------------------------------------------------
+    @property
+    def kinds(self) -> tuple[str, ...]:
+        """The input kinds the explorer offers."""
+        return tuple(self.setup.kinds)
+
+    def value(self, name: str) -> object:
+        """Current value of a parameter (``name`` or ``instance.name``)."""
+        return self.parameters.value(name)
+
+    def controls(self) -> list[Control]:
+        """Sliders for the current kind: the unit's parameters, then the generator's."""
+        return self.parameters.controls()
+
+    def control(self, name: str) -> Control:
+        """The control of one parameter (``name`` or ``instance.name``)."""
+        return self.parameters.control(name)
+
+    # -- changing values ------------------------------------------------------------
+    def _change(self, apply: Callable[[ExplorerParameters], None]) -> Result:
+        saved = self.parameters.copy()
         try:
-            apply()
-            self._check_combination()
+            apply(self.parameters)
+            self.parameters.check_combination()
             return self.simulate()
         except (ExploreError, OrchestrateError) as error:
-            self.values, self._explicit = saved, saved_explicit
+            self.parameters = saved
             if isinstance(error, ExploreError):
                 raise
             raise ExploreError(str(error).splitlines()[0]) from None
@@ -428,36 +491,21 @@ class ExplorerModel(HoldsExperiment):
             refuses (``t_end`` before ``t_start``); the model keeps its previous
             values and result.
         """
-        instance, name = self._locate(name)
-        return self._change(lambda: self._store(instance, name, value, strict=True))
+        instance, name = self.parameters.locate(name)
+        return self._change(lambda parameters: parameters.store(instance, name, value, strict=True))
 
     def set_kind(self, kind: str) -> Result:
         """Switch the generator's input kind and re-simulate."""
-        return self._change(lambda: self._set_kind_value(kind))
+        return self._change(lambda parameters: parameters.set_kind(kind))
 
     # -- simulating -------------------------------------------------------------------
     def system(self) -> System:
         """A new :class:`System` with the current values (what :meth:`simulate` runs)."""
-        setup = self.setup
-        system = System()
-        system.add(setup.generator, fmu_path(setup.generator),
-                   parameters=dict(self._explicit[setup.generator]))
-        system.add(setup.unit, fmu_path(setup.unit), parameters=dict(self._explicit[setup.unit]),
-                   parameter_set=self.parameter_set)
-        for source, sink in setup.connections:
-            system.connect(source, sink)
-        return system
+        return self.parameters.system()
 
     def simulate(self) -> Result:
         """Simulate the current values through the FMUs; store and return the result."""
-        began = time.perf_counter()
-        result = simulate(self.system(), progress=False, experiment=self.experiment)
-        if len(result.time) < 2:
-            raise ExploreError(f"the simulation ended at once: {result.message or result.status}")
-        self.update_seconds = time.perf_counter() - began
-        self.simulations += 1
-        self.result = result
-        return result
+        return self.simulator.run(self.system())
 
     def describe(self) -> str:
         """One line: unit, set, input kind and experiment."""
@@ -473,3 +521,29 @@ class ExplorerModel(HoldsExperiment):
 
         return (f"{amount(self.stop_time - self.start_time)} at steps of "
                 f"{amount(self.step_size)}")
+
+
+def _setup_of(case: Case) -> Setup:
+    """The setup whose unit and generator the case's system holds, by instance name."""
+    names = set(case.system.instances)
+    for unit in ("quarter_car", "predator_prey"):
+        setup = get_setup(unit)
+        if {setup.unit, setup.generator} <= names:
+            return setup
+    raise ExploreError(f"case {case.name!r} has instances {', '.join(sorted(names))}: "
+                       "the explorer draws road_profile -> quarter_car or "
+                       "fishing_input -> predator_prey")
+
+
+def _case_values(setup: Setup, system: System) -> dict[str, object]:
+    """``instance.name`` -> value of the case's generator (its set expanded) and unit."""
+    unit_instance = system.instances[setup.unit]
+    generator_instance = system.instances[setup.generator]
+    generator_values = dict(generator_instance.parameters)
+    if generator_instance.parameter_set:
+        generator_values = {
+            **setup.generator_spec.parameter_set(generator_instance.parameter_set),
+            **generator_values}
+    merged = {f"{setup.generator}.{k}": v for k, v in generator_values.items()}
+    merged.update({f"{setup.unit}.{k}": v for k, v in unit_instance.parameters.items()})
+    return merged

@@ -20,6 +20,8 @@ from dataclasses import dataclass, field
 from fmus.runtime import fishing_input, predator_prey, quarter_car, road_profile
 from fmus.runtime.spec import UnitSpec
 
+from ..experiment import Experiment
+
 
 @dataclass(frozen=True)
 class Plot:
@@ -80,6 +82,12 @@ class Setup:
     algorithm: str = "breakpoints"
     time_unit: str = "s"
     plots: tuple[Plot, ...] = ()
+
+    @property
+    def experiment(self) -> Experiment:
+        """The default experiment: from 0 to ``stop_time`` at ``step_size`` with ``algorithm``."""
+        return Experiment(0.0, self.stop_time, self.step_size, self.algorithm,
+                          time_unit=self.time_unit)
 
 
 QUARTER_CAR = Setup(
