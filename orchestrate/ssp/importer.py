@@ -166,37 +166,51 @@ class _ImportReport:
                                   "supported by orchestrate")
 
 
+@dataclass(frozen=True)
+class _Package:
+    """Where an SSD lies: the root folder of its (unpacked) package and the SSD file."""
+
+    root: Path
+    ssd: Path
+
+    def resolve(self, source: str, where: str) -> Path:
+        """The file a reference of the SSD names, checked to lie inside the package."""
+        return resolve_reference(self.root, self.ssd.parent, source, where)
+
+
 class _DocumentReader:
-    """Reads an SSD and the parameter sets it refers to into a tree of :class:`_Node`.
+    """Reads an SSD into a tree of :class:`_Node` and its default experiment.
 
     Parameters
     ----------
-    root : Path
-        Root folder of the (unpacked) package: references may not leave it.
-    ssd : Path
-        The SystemStructureDescription file.
+    package : _Package
+        The SSD and its package.
     report : _ImportReport
         Where warnings and refusals go.
     """
 
-    def __init__(self, root: Path, ssd: Path, report: _ImportReport) -> None:
-        self.root, self.ssd, self.report = root, ssd, report
-        #: Units of the SSD and of its parameter sets, by name.
-        self.units: dict[str, Unit] = {}
-        #: Names of the ssv:ParameterSets read, in order.
-        self.parameter_set_names: list[str] = []
+    def __init__(self, package: _Package, report: _ImportReport) -> None:
+        self.package, self.report = package, report
+        #: Units of the SSD's ssd:Units, by name.
+        self.ssd_units: dict[str, Unit] = {}
+        self.parameter_sets = _ParameterSetReader(package, report)
+
+    @property
+    def units(self) -> dict[str, Unit]:
+        """Units of the SSD and of its parameter sets, by name (the SSD's win)."""
+        return {**self.parameter_sets.units, **self.ssd_units}
 
     def read(self) -> tuple[_Node, DefaultExperimentInfo]:
         """The top-level system and the default experiment of the SSD."""
         where = self.report.where
-        document = parse_xml(self.ssd.read_bytes(), where)
+        document = parse_xml(self.package.ssd.read_bytes(), where)
         if document.tag != q("ssd", "SystemStructureDescription"):
             raise SSPError(f"{where}: the root element is {pretty(document.tag)}, not "
                            "ssd:SystemStructureDescription (SSP 1.0)")
         version = document.get("version")
         if version != "1.0":
             raise UnsupportedSSPError(f"{where}: SSP version {version!r}: orchestrate reads SSP 1.0")
-        self.units = read_ssc_units(child(document, "ssd", "Units"), where)
+        self.ssd_units = read_ssc_units(child(document, "ssd", "Units"), where)
         # ssd:Enumerations are not read: their names are only needed for ssc:Enumeration connectors
         system_element = child(document, "ssd", "System")
         if system_element is None:
@@ -209,7 +223,7 @@ class _DocumentReader:
         """``ssd:DefaultExperiment`` with the step, algorithm and interval of its annotations."""
         element = child(document, "ssd", "DefaultExperiment")
         name = document.get("name", "")
-        names = list(dict.fromkeys(self.parameter_set_names))
+        names = list(dict.fromkeys(self.parameter_sets.parameter_set_names))
         parameter_set = names[0] if len(names) == 1 else None
         if element is None:
             return DefaultExperimentInfo(name=name, parameter_set=parameter_set)
@@ -291,7 +305,7 @@ class _DocumentReader:
                 node.elements[item_name] = self.read_component(item, path + (item_name,))
         connections = child(element, "ssd", "Connections")
         node.connections = children(connections, "ssd", "Connection") if connections is not None else []
-        node.bindings = self.read_bindings(element, owner)
+        node.bindings = self.parameter_sets.read_bindings(element, owner)
         return node
 
     def _element_name(self, item: Element, owner: str, system: _Node) -> str:
@@ -313,38 +327,59 @@ class _DocumentReader:
 
     def read_component(self, element: Element, path: tuple[str, ...]) -> _Node:
         """An ``ssd:Component``: its FMU, opened, and its connectors checked against it."""
+        where = self.report.where
         name = element.get("name", "")
         owner = f"component {'.'.join(path)!r}"
         kind = element.get("type", "application/x-fmu-sharedlibrary")
         if kind != "application/x-fmu-sharedlibrary":
-            self.report.unsupported(element, owner, f"type {kind!r}: only FMUs (application/x-fmu-sharedlibrary) "
-                                             "can be components")
+            self.report.unsupported(element, owner, f"type {kind!r}: only FMUs "
+                                    "(application/x-fmu-sharedlibrary) can be components")
         if element.get("implementation", "any") == "ModelExchange":
-            self.report.unsupported(element, owner, "implementation='ModelExchange': orchestrate runs "
-                                             "Co-Simulation FMUs")
+            self.report.unsupported(element, owner, "implementation='ModelExchange': orchestrate "
+                                    "runs Co-Simulation FMUs")
         source = element.get("source")
         if not source:
-            raise SSPError(f"{self.report.where}: {owner} has no source")
-        fmu_path = resolve_reference(self.root, self.ssd.parent, source, f"{self.report.where}: {owner}")
+            raise SSPError(f"{where}: {owner} has no source")
+        fmu_path = self.package.resolve(source, f"{where}: {owner}")
         try:
             fmu = FMUFile.open(fmu_path)
         except FMULoadError as error:
-            raise SSPError(f"{self.report.where}: {owner}: {error}") from None
+            raise SSPError(f"{where}: {owner}: {error}") from None
         node = _Node(name, path, self.read_connectors(element, owner), fmu=fmu)
         for connector in node.connectors.values():
             variable = fmu.variables.get(connector.name)
             if variable is None:
-                raise SSPError(f"{self.report.where}: {owner}: connector {connector.name!r} is not a variable "
+                raise SSPError(f"{where}: {owner}: connector {connector.name!r} is not a variable "
                                f"of {fmu_path.name}; its variables are {', '.join(fmu.variables)}")
             declared = "Integer" if variable.type == "Enumeration" else variable.type
             if connector.type and connector.type not in (variable.type, declared):
-                raise SSPError(f"{self.report.where}: {owner}: connector {connector.name!r} is declared "
+                raise SSPError(f"{where}: {owner}: connector {connector.name!r} is declared "
                                f"{connector.type} but the FMU variable is {variable.type}")
         self.report.check_annotations(element, owner)
-        node.bindings = self.read_bindings(element, owner)
+        node.bindings = self.parameter_sets.read_bindings(element, owner)
         return node
 
-    def read_bindings(self, element: Element, owner: str):
+
+class _ParameterSetReader:
+    """Reads the ``ssd:ParameterBindings`` of an element: ssv:ParameterSets, in files or inline.
+
+    Parameters
+    ----------
+    package : _Package
+        The SSD (references are relative to its folder) and its package.
+    report : _ImportReport
+        Where refusals go.
+    """
+
+    def __init__(self, package: _Package, report: _ImportReport) -> None:
+        self.package, self.report = package, report
+        #: Units of the parameter sets, by name (the first definition read wins).
+        self.units: dict[str, Unit] = {}
+        #: Names of the ssv:ParameterSets read, in order.
+        self.parameter_set_names: list[str] = []
+
+    def read_bindings(self, element: Element, owner: str) -> list[tuple[str, list[_BoundValue]]]:
+        """(prefix, values) of each binding of ``element``, in document order."""
         bindings = child(element, "ssd", "ParameterBindings")
         result = []
         for binding in children(bindings, "ssd", "ParameterBinding") if bindings is not None else []:
@@ -361,9 +396,9 @@ class _DocumentReader:
             source = binding.get("source")
             inline = child(binding, "ssd", "ParameterValues")
             if source:
-                file = resolve_reference(self.root, self.ssd.parent, source, where)
-                parameter_set = parse_xml(file.read_bytes(), str(file.relative_to(self.root)))
-                file_label = str(file.relative_to(self.root))
+                file = self.package.resolve(source, where)
+                parameter_set = parse_xml(file.read_bytes(), str(file.relative_to(self.package.root)))
+                file_label = str(file.relative_to(self.package.root))
             elif inline is not None:
                 parameter_set = child(inline, "ssv", "ParameterSet")
                 file_label = f"{self.report.where} (inline in {owner})"
@@ -375,6 +410,7 @@ class _DocumentReader:
         return result
 
     def read_parameter_set(self, element: Element, where: str) -> list[tuple[str, object, str | None, str]]:
+        """The values of an ssv:ParameterSet: (name, value, unit, type) each."""
         if element.tag != q("ssv", "ParameterSet"):
             raise SSPError(f"{where}: the root element is {pretty(element.tag)}, not ssv:ParameterSet")
         self.parameter_set_names.append(element.get("name", ""))
@@ -722,7 +758,7 @@ def load_ssp(path: str | Path, workdir: str | Path | None = None,
     """
     root, ssd = _find_ssd(Path(path), workdir)
     report = _ImportReport(ssd.resolve().name, strict, str(path))
-    reader = _DocumentReader(root.resolve(), ssd.resolve(), report)
+    reader = _DocumentReader(_Package(root.resolve(), ssd.resolve()), report)
     tree, experiment = reader.read()
     system = _SystemBuilder(report, reader.units).build(tree)
     if not system.instances:
