@@ -13,7 +13,8 @@ name               what it does
                    connection order: each sets its inputs from its sources'
                    newest outputs, steps, and reads its outputs
 ``breakpoints``    Jacobi on the fixed grid, plus communication points placed
-                   exactly on the breakpoints the FMUs publish (``t_next``)
+                   exactly on the breakpoints the FMUs publish
+                   (:data:`~orchestrate.coupling.BREAKPOINT_VARIABLE`)
 ``adaptive``       Jacobi with step-doubling error control: each step is taken
                    once whole and once in two halves (FMU state saved and
                    restored), and rejected and retried smaller when the two
@@ -43,7 +44,7 @@ import warnings
 
 from fmpy.fmi2 import fmi2True
 
-from .coupling import Port
+from .coupling import BREAKPOINT_VARIABLE, Port
 from .errors import FMUError, OrchestrateError, OrchestrateWarning
 from .exchange import Exchange
 from .fmu import DISCARD, WARNING
@@ -265,7 +266,7 @@ class Adaptive(MasterAlgorithm):
         super().setup(ports, start_time)
         self._arrays = [c.array for p in ports for c in (*p.outputs.values(), *p.inputs.values())]
         self._compared = [(p.outputs["Real"].array, [i for i, n in enumerate(p.outputs["Real"].names)
-                                                     if n != "t_next"])
+                                                     if n != BREAKPOINT_VARIABLE])
                           for p in ports if "Real" in p.outputs]
 
     def _values(self) -> list[float]:
