@@ -15,12 +15,13 @@ import signal
 import socket
 import threading
 import time
+from contextlib import contextmanager
 
 from ..interrupts import Interrupts
 from .engine import Job, Run, lost_record, one_line
 from .store import SweepError
 
-__all__ = ["check_address", "connect", "execute_on_cluster",
+__all__ = ["check_address", "connect", "dask_client", "execute_on_cluster",
            "free_worker_instances", "in_flight_limit", "local_cluster", "open_client"]
 
 
@@ -98,6 +99,30 @@ def open_client(scheduler, workers: int, timeout: float):
     if isinstance(scheduler, str):
         return connect(scheduler, timeout), None, True
     return scheduler, None, False
+
+
+@contextmanager
+def dask_client(scheduler, workers: int, timeout: float):
+    """The checked Client for ``scheduler``; on leaving, what was opened here is closed.
+
+    Parameters are those of :func:`open_client`.  The workers of a cluster not
+    started here are checked for what the runs need (:func:`.worker_check.check_workers`);
+    a local cluster's workers free their FMU instances before it stops.
+    """
+    from .worker_check import check_workers
+
+    client, cluster, owned = open_client(scheduler, workers, timeout)
+    try:
+        if cluster is None:
+            check_workers(client)
+        yield client
+    finally:
+        if cluster is not None:
+            free_worker_instances(client)
+        if owned:
+            client.close()
+        if cluster is not None:
+            cluster.close()
 
 
 def free_worker_instances(client) -> None:

@@ -23,6 +23,7 @@ import math
 import os
 import sys
 import time
+from contextlib import nullcontext
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable
@@ -438,61 +439,68 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, w
     definition = sweep.definition() if store is not None else None
     if store is not None:
         store.check(definition)
-    rows: dict[int, dict] = {}
-    if store is not None:
-        for index, record in store.finished().items():
-            if index < len(runs) and record["row"].get("status") != "lost":
-                rows[index] = record["row"]
+    rows = store.kept_rows(len(runs)) if store is not None else {}
     skipped = len(rows)
     todo = [r for r in runs if r.index not in rows]
-    client = cluster = None
-    owned = False
     wall_times: list = []
     notes: list[str] = []
-    with defer_interrupts() as interrupts:
-        try:
-            if todo and scheduler != "serial":
-                from .cluster import execute_on_cluster, free_worker_instances, open_client
-                from .worker_check import check_workers
+    with defer_interrupts() as interrupts, _executor(scheduler if todo else "serial", workers,
+                                                    timeout) as client:
+        if store is not None:
+            store.begin(definition)
+        records = _records(sweep, todo, client, interrupts, worker_timeout, notes)
+        with _progress_bar(len(todo), progress) as bar:
+            for record in records:
+                _keep(record, store, rows)
+                wall_times.append(record["wall_time_s"])
+                bar.update(1)
+                if on_record is not None:
+                    on_record(record)
+    return _outcome(sweep, rows, store, skipped, wall_times, notes, time.perf_counter() - began)
 
-                client, cluster, owned = open_client(scheduler, workers, timeout)
-                if cluster is None:
-                    check_workers(client)
-            if store is not None:
-                store.begin(definition)
-            if client is None:
-                records = _serial(sweep.job(), todo, interrupts)
-            else:
-                records = execute_on_cluster(sweep.remote_job(), todo, client, interrupts,
-                                             worker_timeout, notes)
-            bar = _progress_bar(len(todo), progress)
-            try:
-                for record in records:
-                    result = record.pop("result", None)
-                    if store is not None:
-                        if result is not None and len(getattr(result, "time", ())):
-                            store.trajectories_dir.mkdir(parents=True, exist_ok=True)
-                            result.to_csv(store.trajectories_dir / f"run_{record['row']['run']:06d}.csv")
-                        store.write_run(record)
-                    rows[record["row"]["run"]] = record["row"]
-                    wall_times.append(record["wall_time_s"])
-                    bar.update(1)
-                    if on_record is not None:
-                        on_record(record)
-            finally:
-                bar.close()
-        finally:
-            if cluster is not None:
-                free_worker_instances(client)
-            if owned:
-                client.close()
-            if cluster is not None:
-                cluster.close()
+
+def _executor(scheduler, workers: int, timeout: float):
+    """A context giving the Dask client the runs go to, or None to run them here.
+
+    ``scheduler`` ``"serial"``: None; otherwise :func:`.cluster.dask_client`
+    (workers checked; what it opened is closed on leaving).
+    """
+    if scheduler == "serial":
+        return nullcontext(None)
+    from .cluster import dask_client
+
+    return dask_client(scheduler, workers, timeout)
+
+
+def _records(sweep: Sweep, todo: list[Run], client, interrupts: Interrupts, worker_timeout: float,
+             notes: list[str]):
+    """The records of the runs ``todo`` as they finish, here (``client`` None) or on Dask."""
+    if client is None:
+        return _serial(sweep.job(), todo, interrupts)
+    from .cluster import execute_on_cluster
+
+    return execute_on_cluster(sweep.remote_job(), todo, client, interrupts, worker_timeout, notes)
+
+
+def _keep(record: dict, store: SweepStore | None, rows: dict[int, dict]) -> None:
+    """Keep a finished run's row in ``rows``; with a store, write its record and trajectory."""
+    result = record.pop("result", None)
+    index = record["row"]["run"]
+    if store is not None:
+        if result is not None and len(getattr(result, "time", ())):
+            store.write_trajectory(index, result)
+        store.write_run(record)
+    rows[index] = record["row"]
+
+
+def _outcome(sweep: Sweep, rows: dict[int, dict], store: SweepStore | None, skipped: int,
+             wall_times: list, notes: list[str], wall_time_s: float) -> SweepOutcome:
+    """The table of every row (written as CSV and Parquet with a store) and the counts."""
     table = assemble(sweep, rows)
     csv_path = parquet_path = None
     if store is not None:
         csv_path, parquet_path = store.write_tables(table)
     statuses = table["status"]
     return SweepOutcome(table, len(wall_times), skipped, int((statuses == "failed").sum()),
-                        int((statuses == "lost").sum()), time.perf_counter() - began,
-                        csv_path, parquet_path, wall_times, " ".join(notes))
+                        int((statuses == "lost").sum()), wall_time_s, csv_path, parquet_path,
+                        wall_times, " ".join(notes))

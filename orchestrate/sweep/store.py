@@ -91,6 +91,22 @@ class SweepStore:
                 continue
         return done
 
+    def kept_rows(self, run_count: int) -> dict[int, dict]:
+        """Rows of the finished runs a resumed sweep keeps, by index (lost runs are redone).
+
+        Parameters
+        ----------
+        run_count : int
+            Number of runs of the sweep; records of higher indices are ignored.
+        """
+        return {index: record["row"] for index, record in self.finished().items()
+                if index < run_count and record["row"].get("status") != "lost"}
+
+    def write_trajectory(self, index: int, result) -> Path:
+        """Write run ``index``'s trajectory (a :class:`~orchestrate.results.Result`) as CSV."""
+        self.trajectories_dir.mkdir(parents=True, exist_ok=True)
+        return result.to_csv(self.trajectories_dir / f"run_{index:06d}.csv")
+
     def write_run(self, record: dict) -> None:
         """Write one finished run durably (atomic rename)."""
         with atomic_path(self.run_file(record["row"]["run"])) as tmp:
