@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from .extras import require_extra
@@ -15,10 +17,34 @@ from matplotlib.legend import Legend  # noqa: E402
 from .files import atomic_path  # noqa: E402
 
 DPI = 130
-#: One colour per signal, used in every figure.
-COLORS = {"y_S": "black", "y_R": "tab:green", "y_A": "tab:blue", "v_R": "tab:green",
-          "v_A": "tab:blue", "a_A": "tab:purple", "x1": "tab:green", "x2": "tab:red",
-          "u": "tab:gray", "deflection": "tab:orange", "F_tyre": "tab:brown"}
+#: Number of colours in matplotlib's default cycle (``C0`` to ``C9``).
+CYCLE_LENGTH = 10
+
+
+def signal_colors(names: Sequence[str], mapping: Mapping[str, str] | None = None) -> dict[str, str]:
+    """One colour per signal: from ``mapping`` if it has one, else the next of the cycle.
+
+    Parameters
+    ----------
+    names : sequence of str
+        Signals, e.g. ``instance.variable`` columns of a result.
+    mapping : mapping, optional
+        Colours by full name or by variable name (the part after the last dot), e.g.
+        :data:`orchestrate.studies.colors.COLORS`.
+
+    Returns
+    -------
+    dict
+        Colour of each name: its mapped one, or matplotlib's ``C0``, ``C1``, ... in
+        turn for the names ``mapping`` does not cover.
+    """
+    mapping = mapping or {}
+    cycle = (f"C{i % CYCLE_LENGTH}" for i in itertools.count())
+    colors: dict[str, str] = {}
+    for name in names:
+        mapped = mapping.get(name, mapping.get(name.rpartition(".")[2]))
+        colors[name] = mapped if mapped is not None else next(cycle)
+    return colors
 
 
 def new_figure(rows: int = 1, cols: int = 1, size: tuple[float, float] = (8.0, 5.0),

@@ -104,18 +104,27 @@ class Result:
         unit = self.units.get(name)
         return f"{name} [{unit}]" if unit else name
 
-    def plot(self, variables: list[str] | None = None, ax=None):
-        """Plot columns over time (all by default); return the matplotlib Figure."""
+    def plot(self, variables: list[str] | None = None, ax=None,
+             colors: dict[str, str] | None = None):
+        """Plot columns over time (all by default); return the matplotlib Figure.
+
+        ``colors`` maps full or variable names to colours (e.g.
+        :data:`orchestrate.studies.colors.COLORS`); the other columns take the
+        colours of matplotlib's cycle in turn (:func:`orchestrate.plotting.signal_colors`).
+        """
         require_extra("plot", "Result.plot")
         import matplotlib.pyplot as plt
 
+        from .plotting import signal_colors
+
         variables = variables or self.columns
+        line_colors = signal_colors(variables, colors)
         if ax is None:
             fig, ax = plt.subplots(figsize=(8, 4.5))
         else:
             fig = ax.figure
         for name in variables:
-            ax.plot(self.time, self[name], label=self.label(name))
+            ax.plot(self.time, self[name], label=self.label(name), color=line_colors[name])
         ax.set_xlabel(f"time [{self.info.get('time_unit', 's')}]")
         ax.grid(True, alpha=0.3)
         ax.legend()

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import pickle
 import re
 from pathlib import Path
 
@@ -15,9 +16,11 @@ import pytest
 from orchestrate import System
 from orchestrate.results import Result
 from orchestrate.sweep import BaseCase, Sweep, SweepError, run_sweep
+from orchestrate.studies import suspension_design  # noqa: F401 (adds the rms_wk reducer)
+from orchestrate.studies.comfort import WK_TABLE, wk_filter, wk_gain
+from orchestrate.sweep import metrics
 from orchestrate.sweep.command import register
-from orchestrate.sweep.comfort import WK_TABLE, wk_filter, wk_gain
-from orchestrate.sweep.metrics import MetricError, parse_metric
+from orchestrate.sweep.metrics import MetricError, parse_metric, reducer_names, register_weighted_rms
 from orchestrate.sweep.params import ParameterError, parse_axis
 from orchestrate.sweep.pool import SlavePool
 
@@ -110,6 +113,29 @@ def test_reducers_on_a_known_signal():
     for bad in ("rms", "rms:x", "bogus:a.b", "first_time:a.b", "rms:a.b<=0", "rms:a.b@2:1"):
         with pytest.raises(MetricError):
             parse_metric(bad)
+
+
+def _derivative(values, sample_interval):
+    return np.gradient(values, sample_interval)
+
+
+def test_a_registered_weighting_is_a_reducer_that_workers_can_unpickle(monkeypatch):
+    """A study's weighting gets the sample interval; the metric carries it to workers."""
+    monkeypatch.setattr(metrics, "_WEIGHTINGS", dict(metrics._WEIGHTINGS))
+    register_weighted_rms("rms_derivative", _derivative)
+    assert "rms_derivative" in reducer_names()
+    t = np.linspace(0.0, 2.0, 20001)
+    r = _result(t, np.sin(2 * np.pi * t))
+    metric = pickle.loads(pickle.dumps(parse_metric("rms_derivative:m.x@0.5:1.5")))
+    assert metric.evaluate(r) == pytest.approx(2 * np.pi / math.sqrt(2), rel=1e-6)
+    uneven = _result(np.r_[0.0, 0.1, 0.3, 0.6], [0.0, 1.0, 2.0, 3.0])
+    with pytest.raises(MetricError, match="evenly spaced samples"):
+        metric.evaluate(uneven)
+    with pytest.raises(MetricError, match="unknown reducer 'rms_none'.*rms_derivative"):
+        parse_metric("rms_none:m.x")
+    for taken in ("rms", "Not-A-Name"):
+        with pytest.raises(MetricError, match="cannot register reducer"):
+            register_weighted_rms(taken, _derivative)
 
 
 def test_wk_weighting_matches_iso_2631_table_and_filters_a_sine():

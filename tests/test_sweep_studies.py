@@ -17,9 +17,11 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from fmus.runtime import predator_prey, road_profile
-from orchestrate.sweep import run_sweep, ride
-from orchestrate.sweep.studies import (REPORT_CASES, SUSPENSION_COLUMNS, fishing_map_study,
-                                       suspension_comparison, suspension_design_study)
+from orchestrate.studies import ride
+from orchestrate.studies.fishing_map import REPORT_CASES, fishing_map_study
+from orchestrate.studies.suspension_design import (SUSPENSION_COLUMNS, suspension_comparison,
+                                                   suspension_design_study)
+from orchestrate.sweep import run_sweep
 
 T1, T2 = 6.0, 26.0
 

@@ -6,7 +6,8 @@ from pathlib import Path
 
 from matplotlib.figure import Figure
 
-from ..plotting import COLORS, new_figure, save_figure
+from ..plotting import new_figure, save_figure
+from ..studies.colors import COLORS
 
 __all__ = ["COLORS", "new_figure", "save"]
 

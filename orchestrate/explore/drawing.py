@@ -23,7 +23,7 @@ import math
 import numpy as np
 from matplotlib.patches import Polygon, Rectangle
 
-from ..plotting import COLORS
+from ..studies.colors import COLORS
 from ..results import Result
 
 #: Geometry of the quarter-car drawing at rest [m].

@@ -10,13 +10,10 @@ import math
 
 import numpy as np
 
-from ..plotting import COLORS
+from ..plotting import signal_colors
+from ..studies.colors import COLORS
 from .drawing import PredatorPreyDrawing, QuarterCarDrawing
 from .model import ExplorerModel
-
-
-def _color(column: str) -> str | None:
-    return COLORS.get(column.split(".")[-1])
 
 
 class Scene:
@@ -60,9 +57,10 @@ class Scene:
             ax.set_ylabel(plot.ylabel, fontsize=fontsize)
             ax.tick_params(labelsize=fontsize - 1)
             ax.grid(True, alpha=0.3)
+            colors = signal_colors([column for column, _ in plot.columns], COLORS)
             for column, label in plot.columns:
                 style = {"drawstyle": "steps-post"} if column == "fishing_input.u" else {}
-                self.lines[column], = ax.plot([], [], color=_color(column), lw=1.4, label=label,
+                self.lines[column], = ax.plot([], [], color=colors[column], lw=1.4, label=label,
                                               **style)
             self.cursors.append(ax.axvline(model.start_time, color="0.4", lw=0.9, ls=":"))
             if index == len(setup.plots) - 1:

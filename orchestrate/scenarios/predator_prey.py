@@ -11,8 +11,9 @@ from matplotlib.ticker import LogFormatter
 from fmus import fmu_path
 from fmus.runtime import predator_prey as pp
 
-from ..plotting import COLORS, legend_outside, new_figure, save_figure
+from ..plotting import legend_outside, new_figure, save_figure
 from ..results import Result
+from ..studies.colors import COLORS
 from ..structure import System
 from . import Case, Scenario, start_value
 

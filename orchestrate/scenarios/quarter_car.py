@@ -9,8 +9,9 @@ from matplotlib.figure import Figure
 from fmus import fmu_path
 from fmus.runtime import road_profile
 
-from ..plotting import COLORS, legend_outside, new_figure, save_figure
+from ..plotting import legend_outside, new_figure, save_figure
 from ..results import Result
+from ..studies.colors import COLORS
 from ..structure import System
 from . import Case, Scenario, start_value
 

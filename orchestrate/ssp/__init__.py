@@ -1,8 +1,8 @@
 """SSP 1.0 (System Structure and Parameterization) export and import.
 
 >>> from orchestrate.ssp import export_ssp, load_ssp
->>> export_ssp(system, "quarter_car_step.ssp", 0.0, 8.0, 1e-3)      # doctest: +SKIP
->>> system, experiment = load_ssp("quarter_car_step.ssp")            # doctest: +SKIP
+>>> export_ssp(system, "system.ssp", 0.0, 8.0, 1e-3)                # doctest: +SKIP
+>>> system, experiment = load_ssp("system.ssp")                      # doctest: +SKIP
 >>> result = simulate(system, **experiment.simulate_kwargs())        # doctest: +SKIP
 
 See :mod:`orchestrate.ssp.importer` for what an imported SSP may contain and

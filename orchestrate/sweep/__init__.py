@@ -2,8 +2,8 @@
 
 >>> from orchestrate.sweep import BaseCase, Sweep, run_sweep          # doctest: +SKIP
 >>> sweep = Sweep(BaseCase(system, stop_time=10, step_size=1e-3),
-...               axes=["quarter_car.c_A=8000:40000:5", "quarter_car.d=500:4000:5"],
-...               metrics=["rms:quarter_car.a_A@5", "rms_wk:quarter_car.a_A@5"])
+...               axes=["car.k=8000:40000:5", "car.d=500:4000:5"],
+...               metrics=["rms:car.a@5", "peak:car.a@5"])
 >>> outcome = run_sweep(sweep, "out/sweep")                           # doctest: +SKIP
 >>> outcome.table                                                     # doctest: +SKIP
 
@@ -11,8 +11,9 @@ See docs/sweeps.md.  :mod:`.params` (axes), :mod:`.metrics` (reducers),
 :mod:`.engine` (runs, executors), :mod:`.store` (output folder, resume),
 :mod:`.pool` (instance reuse), :mod:`.cluster` (Dask: scheduler, bounded batches),
 :mod:`.shipping` and :mod:`.payload` (the FMU files sent to the workers),
-:mod:`.worker_check` (worker environments), :mod:`.studies` (the fishing map and the
-suspension design), :mod:`.command` (``orchestrate sweep``).
+:mod:`.worker_check` (worker environments), :mod:`.study` (named studies: default
+axes, metrics and a report), :mod:`.command` (``orchestrate sweep``; the course's studies
+are in :mod:`orchestrate.studies`).
 """
 
 from ..extras import require_extra
@@ -23,7 +24,8 @@ from .engine import BaseCase, Run, Sweep, SweepError, SweepOutcome, execute_run,
 from .metrics import Metric, MetricError, parse_metric
 from .params import Axis, ParameterError, parse_axis
 from .pool import SlavePool
+from .study import Study
 
 __all__ = ["Axis", "BaseCase", "Metric", "MetricError", "ParameterError", "Run", "SlavePool",
-           "Sweep", "SweepError", "SweepOutcome", "execute_run", "parse_axis", "parse_metric",
+           "Study", "Sweep", "SweepError", "SweepOutcome", "execute_run", "parse_axis", "parse_metric",
            "run_sweep"]

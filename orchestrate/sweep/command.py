@@ -4,9 +4,9 @@
                       [--metric [NAME=]REDUCER:instance.variable[OP VALUE][@FROM[:TO]] ...]
                       [--scheduler ADDRESS | --serial] [--workers N] -o DIR
 
-TARGET is a study (``fishing_map``, ``suspension_design``: default axes and
-metrics, figures), a scenario of :mod:`orchestrate.scenarios` (``--case NAME``
-when it has several cases) or an SSP file (``FILE.ssp``).  Bad input gives one
+TARGET is a study of :mod:`orchestrate.studies.sweeps` (default axes and metrics,
+figures), a scenario of :mod:`orchestrate.scenarios` (``--case NAME`` when it has
+several cases) or an SSP file (``FILE.ssp``).  Bad input gives one
 line ``orchestrate sweep: error: ...`` on stderr and exit status 2, before
 anything is written.
 """
@@ -21,7 +21,7 @@ from pathlib import Path
 from ..errors import OrchestrateError
 from ..files import output_path
 from .engine import BaseCase, Sweep, SweepError, run_sweep
-from .metrics import SYNTAX as METRIC_SYNTAX, MetricError, parse_metric
+from .metrics import SYNTAX as METRIC_SYNTAX, MetricError, parse_metric, reducer_names
 from .params import SYNTAX as PARAM_SYNTAX, ParameterError, parse_axis
 
 PROG = "orchestrate sweep"
@@ -31,28 +31,31 @@ class UsageError(Exception):
     """Bad input from the command line: reported in one line, exit status 2."""
 
 
+def _studies() -> dict:
+    """The studies offered as targets, by name (importing them registers their reducers)."""
+    from ..studies.sweeps import STUDIES
+
+    return STUDIES
+
+
 def register(subparsers) -> argparse.ArgumentParser:
     """Add the ``sweep`` subcommand to an argparse ``subparsers`` object."""
+    studies = _studies()
+    examples = [example for factory in studies.values() for example in factory().examples]
     parser = subparsers.add_parser(
         "sweep", help="parameter study: grid or random sample of runs, on Dask",
         description="Run a system many times over a grid or random sample of parameters, reduce "
                     "each run to metrics and write one row per run (results.csv, results.parquet).",
         formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog=f"--param: {PARAM_SYNTAX}\n--metric: {METRIC_SYNTAX}\n"
-               "reducers: final initial min max peak mean rms std integral time_of_min "
-               "time_of_max first_time rms_wk\n"
-               "examples:\n"
-               "  orchestrate sweep suspension_design -o out/suspension\n"
-               "  orchestrate sweep fishing_map --param predator_prey.v1=0:0.1:11 "
-               "--param predator_prey.v2=0:0.1:11 -o out/fish\n"
-               "  orchestrate sweep suspension_design --param quarter_car.d=500:5000 --random 20 "
-               "--seed 1 --metric rms:quarter_car.a_A@6 -o out/random")
-    parser.add_argument("target", help="study (fishing_map, suspension_design), scenario name, or FILE.ssp")
+               f"reducers: {' '.join(reducer_names())}\n"
+               "examples:\n" + "".join(f"  orchestrate sweep {e}\n" for e in examples))
+    parser.add_argument("target", help=f"study ({', '.join(studies)}), scenario name, or FILE.ssp")
     parser.add_argument("--case", help="case of a scenario that has several")
     parser.add_argument("--param", action="append", default=[], metavar="REF=SPEC",
                         help="swept parameter, instance.name=START:STOP:N (repeatable)")
     parser.add_argument("--metric", action="append", default=[], metavar="METRIC",
-                        help="reducer, e.g. rms:quarter_car.a_A or first_time:predator_prey.x2<=0")
+                        help="reducer, e.g. rms:INSTANCE.VARIABLE or first_time:INSTANCE.VARIABLE<=0")
     parser.add_argument("--random", type=str, default=None, metavar="N",
                         help="random sample of N runs over the parameter ranges instead of a grid")
     parser.add_argument("--seed", type=str, default="0", help="seed of the random sample (default 0)")
@@ -95,11 +98,10 @@ def _number(text: str | None, what: str, kind=float, minimum=None):
 
 
 def _base_and_study(args):
-    from .studies import get_study
-
     target = args.target
-    study = get_study(target)
-    if study is not None:
+    studies = _studies()
+    if target in studies:
+        study = studies[target]()
         return study.base, study
     if target.lower().endswith(".ssp"):
         if not Path(target).is_file():
@@ -108,14 +110,14 @@ def _base_and_study(args):
     try:
         from ..scenarios import get_scenario
     except ImportError:
-        raise UsageError(f"unknown target {target!r}: give a study (fishing_map, suspension_design) "
+        raise UsageError(f"unknown target {target!r}: give a study ({', '.join(studies)}) "
                          "or an SSP file (orchestrate.scenarios is not available)") from None
     try:
         scenario = get_scenario(target)
     except (KeyError, LookupError, ValueError) as error:
         message = error.args[0] if error.args else str(error)
-        raise UsageError(f"unknown target {target!r}: {message}; studies: fishing_map, "
-                         "suspension_design") from None
+        raise UsageError(f"unknown target {target!r}: {message}; studies: "
+                         f"{', '.join(studies)}") from None
     cases = list(scenario.cases())
     if args.case is not None:
         chosen = [c for c in cases if c.name == args.case]
@@ -145,7 +147,7 @@ def build(args) -> tuple[Sweep, object]:
         metrics = metrics or [parse_metric(m) for m in study.metrics]
     if not metrics:
         raise UsageError("no metric: give at least one --metric, e.g. --metric "
-                         "final:predator_prey.x1 (or use a study)")
+                         "final:INSTANCE.VARIABLE (or use a study)")
     stop, step = _number(args.stop_time, "--stop-time"), _number(args.step_size, "--step-size")
     if stop is not None:
         base.experiment = replace(base.experiment, stop_time=stop)

@@ -1,6 +1,6 @@
 """The sweep engine: a base case, runs, one task per run, rows in a durable table.
 
-    sweep = Sweep(base, axes=["quarter_car.c_A=8000:40000:5"], metrics=["rms:quarter_car.a_A"])
+    sweep = Sweep(base, axes=["car.k=8000:40000:5"], metrics=["rms:car.a"])
     outcome = run_sweep(sweep, "out/", scheduler="local")     # or "serial", "tcp://host:port"
     outcome.table                                             # pandas DataFrame, one row per run
 
@@ -131,9 +131,9 @@ class Sweep:
     base : BaseCase
         The case every run starts from.
     axes : list of Axis or str
-        Swept parameters (``"quarter_car.c_A=8000:40000:5"``, see :mod:`.params`).
+        Swept parameters (``"car.k=8000:40000:5"``, see :mod:`.params`).
     metrics : list of Metric or str
-        Reducers (``"rms:quarter_car.a_A"``, see :mod:`.metrics`).
+        Reducers (``"rms:car.a"``, see :mod:`.metrics`).
     samples : int, optional
         Random sample of this many runs instead of the grid.
     seed : int
@@ -143,7 +143,7 @@ class Sweep:
     trajectories : bool or list of str
         Keep each run's full trajectory (every output, or the listed variables).
     points : list of dict, optional
-        Explicit runs (``{"predator_prey.v1": 0.1, "predator_prey.v2": 0.0}``, all with
+        Explicit runs (``{"model.v1": 0.1, "model.v2": 0.0}``, all with
         the same keys) instead of a grid or sample of ``axes``.
     """
 

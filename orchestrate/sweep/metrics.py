@@ -19,32 +19,37 @@ reducer        value
 ``first_time`` first time the condition ``OP VALUE`` holds (OP one of ``<= < >= >``),
                linearly interpolated between the two samples around the crossing;
                NaN if it never holds
-``rms_wk``     RMS of the ISO 2631-1 Wk-weighted signal (vertical whole-body
-               vibration, :mod:`orchestrate.sweep.comfort`); the filter runs from the
-               start of the run, the window only limits the average; needs evenly
-               spaced samples (a fixed-step algorithm)
 =============  ==============================================================
 
+Studies add *weighted RMS* reducers with :func:`register_weighted_rms`: the RMS
+of the signal passed through a filter (a frequency weighting, such as the
+ISO 2631-1 Wk of :mod:`orchestrate.studies.comfort`, registered as ``rms_wk`` by
+:mod:`orchestrate.studies.sweeps`).  The filter runs from the start of the run,
+the window only limits the average; it needs evenly spaced samples (a fixed-step
+algorithm).
+
 ``@FROM`` keeps the samples at times ``t >= FROM``; ``@FROM:TO`` those with
-``FROM <= t <= TO`` (e.g. skip a start-up transient: ``rms:quarter_car.a_A@5``).
+``FROM <= t <= TO`` (e.g. skip a start-up transient: ``rms:car.a@5``).
 The column is called NAME, or the metric text itself when no NAME is given.
 
-Examples: ``rms:quarter_car.a_A``, ``first_time:predator_prey.x2<=0``,
-``t_dead=first_time:predator_prey.x2<0.001``, ``rms_wk:quarter_car.a_A@5``.
+Examples: ``rms:car.a``, ``first_time:model.x<=0``, ``t_dead=first_time:model.x<0.001``.
 """
 
 from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 
 from ..results import Result
 
 _REDUCERS = ("final", "initial", "min", "max", "peak", "mean", "rms", "std", "integral",
-             "time_of_min", "time_of_max", "first_time", "rms_wk")
+             "time_of_min", "time_of_max", "first_time")
+#: Weighted RMS reducers added by :func:`register_weighted_rms`: name -> weighting.
+_WEIGHTINGS: dict[str, Callable] = {}
 _OPERATORS = {"<=": np.less_equal, "<": np.less, ">=": np.greater_equal, ">": np.greater}
 _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 _PATTERN = re.compile(
@@ -58,6 +63,38 @@ SYNTAX = "[NAME=]REDUCER:INSTANCE.VARIABLE[OP VALUE][@FROM[:TO]]"
 
 class MetricError(ValueError):
     """A metric that cannot be parsed or evaluated; the message says why."""
+
+
+#: A frequency weighting: ``weighting(values, sample_interval)`` -> weighted values (same
+#: length), the sample interval in the time unit of the run.
+Weighting = Callable[[np.ndarray, float], np.ndarray]
+
+
+def register_weighted_rms(name: str, weighting: Weighting) -> None:
+    """Add the reducer ``name``: the RMS of the signal weighted by ``weighting``.
+
+    Parameters
+    ----------
+    name : str
+        Reducer name, as written in metrics (``name:instance.variable@FROM``).
+    weighting : callable
+        ``weighting(values, sample_interval)`` -> weighted values, a module-level
+        function (a metric holds it, and is sent to Dask workers by reference).
+
+    Raises
+    ------
+    MetricError
+        ``name`` is a built-in reducer or not a lower-case identifier.
+    """
+    if name in _REDUCERS or not re.fullmatch(r"[a-z_]+", name):
+        raise MetricError(f"cannot register reducer {name!r}: choose a lower-case name that "
+                          f"is not one of {', '.join(_REDUCERS)}")
+    _WEIGHTINGS[name] = weighting
+
+
+def reducer_names() -> tuple[str, ...]:
+    """The built-in reducers, then the registered weighted RMS reducers."""
+    return (*_REDUCERS, *_WEIGHTINGS)
 
 
 @dataclass(frozen=True)
@@ -76,6 +113,8 @@ class Metric:
         Time window (inclusive); None: from the start / to the end of the run.
     name : str, optional
         Column name; defaults to the metric's text.
+    weighting : callable, optional
+        The filter of a weighted RMS reducer, filled in from the registered ones.
     """
 
     reducer: str
@@ -85,11 +124,14 @@ class Metric:
     start: float | None = None
     stop: float | None = None
     name: str | None = None
+    weighting: Callable | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        if self.reducer not in _REDUCERS:
+        if self.reducer in _WEIGHTINGS and self.weighting is None:
+            object.__setattr__(self, "weighting", _WEIGHTINGS[self.reducer])
+        if self.reducer not in _REDUCERS and self.weighting is None:
             raise MetricError(f"unknown reducer {self.reducer!r} in metric {self.text!r}; "
-                              f"reducers: {', '.join(_REDUCERS)}")
+                              f"reducers: {', '.join(reducer_names())}")
         if (self.reducer == "first_time") != (self.operator is not None):
             raise MetricError(
                 f"metric {self.text!r}: " + ("first_time needs a condition, e.g. "
@@ -126,9 +168,7 @@ class Metric:
         """The metric's value for one run (NaN when the window holds no sample)."""
         t = np.asarray(result.time, dtype=float)
         x = np.asarray(result[self.variable], dtype=float)
-        if self.reducer == "rms_wk":
-            from .comfort import wk_filter
-
+        if self.weighting is not None:
             if len(t) < 3:
                 return math.nan
             steps = np.diff(t)
@@ -136,7 +176,7 @@ class Metric:
             if np.max(np.abs(steps - h)) > 1e-6 * h:
                 raise MetricError(f"metric {self.text!r} needs evenly spaced samples; choose a "
                                   "fixed-step algorithm (or an output interval)")
-            x = wk_filter(x, h)
+            x = self.weighting(x, h)
         keep = np.ones(len(t), dtype=bool)
         tolerance = 1e-9 * max(1.0, abs(t[-1])) if len(t) else 0.0
         if self.start is not None:
@@ -169,7 +209,7 @@ def _reduce(metric: Metric, t: np.ndarray, x: np.ndarray) -> float:
         return np.max(np.abs(x))
     if r == "mean":
         return _time_average(t, x)
-    if r in ("rms", "rms_wk"):
+    if r == "rms" or metric.weighting is not None:
         return math.sqrt(_time_average(t, x * x))
     if r == "std":
         mean = _time_average(t, x)
@@ -202,9 +242,9 @@ def parse_metric(text: str) -> Metric:
     match = _PATTERN.match(text.replace(" ", ""))
     if match is None:
         reducer = text.partition(":")[0].partition("=")[2] or text.partition(":")[0]
-        hint = (f"; reducers: {', '.join(_REDUCERS)}" if reducer not in _REDUCERS else "")
+        hint = (f"; reducers: {', '.join(reducer_names())}" if reducer not in reducer_names() else "")
         raise MetricError(f"malformed metric {text!r}: write {SYNTAX}, e.g. "
-                          f"rms:quarter_car.a_A or first_time:predator_prey.x2<=0{hint}")
+                          f"rms:INSTANCE.VARIABLE or first_time:INSTANCE.VARIABLE<=0{hint}")
     g = match.groupdict()
     return Metric(
         reducer=g["reducer"], variable=g["variable"], operator=g["op"],

@@ -7,7 +7,7 @@ SPEC                      values
 ``START:STOP:N:log``      N values evenly spaced on a log scale (START, STOP > 0)
 ``START:STOP``            the interval, for random sampling (``--random N``)
 ``A,B,C``                 these values (numbers, true/false, or text for String
-                          parameters such as ``road_profile.iso_class=A,C,E``)
+                          parameters such as ``road.iso_class=A,C,E``)
 ``VALUE``                 one value
 ========================  =====================================================
 
@@ -133,7 +133,7 @@ def parse_axis(text: str) -> Axis:
         raise ParameterError(f"malformed --param {text!r}: write {SYNTAX}")
     if not _REFERENCE.match(reference):
         raise ParameterError(f"malformed --param {text!r}: {reference!r} must be "
-                             "instance.name, e.g. quarter_car.c_A")
+                             "instance.name, e.g. car.k")
     if ":" in spec:
         parts = spec.split(":")
         log = parts[-1].lower() == "log"

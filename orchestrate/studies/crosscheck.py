@@ -2,8 +2,8 @@
 
 ::
 
-    python -m orchestrate.ssp.crosscheck            # full experiments (8 s, 12 months)
-    python -m orchestrate.ssp.crosscheck --stop 1   # shorter
+    python -m orchestrate.studies.crosscheck            # full experiments (8 s, 12 months)
+    python -m orchestrate.studies.crosscheck --stop 1   # shorter
 
 For each system the SSP is exported, imported again and run by orchestrate's
 ``jacobi`` master (Ecos is a fixed-step Jacobi master too), then by each tool
@@ -30,8 +30,8 @@ import numpy as np
 from ..execution import simulate
 from ..results import Result
 from ..structure import System
-from .exporter import export_ssp
-from .importer import load_ssp
+from ..ssp.exporter import export_ssp
+from ..ssp.importer import load_ssp
 
 #: Variables compared for each system.
 VARIABLES = {
@@ -115,11 +115,11 @@ def run_fmpy_ssp(ssp: Path, case: ReferenceCase, variables: list[str], stop_time
 def crosscheck(case: ReferenceCase, directory: Path, stop_time: float | None = None,
                tools: tuple[str, ...] = ("roundtrip", "ecospy", "ecos", "libcosim", "fmpy")) -> list[Comparison]:
     """Export ``case``, run it in every tool, return the differences against orchestrate's jacobi."""
-    from .ecos import run_ecos, run_ecos_cli
-    from .libcosim import run_libcosim
+    from ..ssp.ecos import run_ecos, run_ecos_cli
+    from ..ssp.libcosim import run_libcosim
 
     stop = case.stop_time if stop_time is None else stop_time
-    variables = VARIABLES.get(case.name) or [f"{i}.{v}" for i in case.system.instances for v in []]
+    variables = VARIABLES.get(case.name, [])
     ssp = export_ssp(case.system, directory / f"{case.name}.ssp", case.start_time, case.stop_time,
                      case.step_size, algorithm="jacobi")
     direct = simulate(case.system, stop, case.step_size, start_time=case.start_time,
@@ -160,7 +160,7 @@ def crosscheck(case: ReferenceCase, directory: Path, stop_time: float | None = N
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m orchestrate.ssp.crosscheck", description=__doc__,
+    parser = argparse.ArgumentParser(prog="python -m orchestrate.studies.crosscheck", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--stop", type=float, help="stop time (default: each experiment's)")
     parser.add_argument("--tools", default="roundtrip,ecospy,ecos,libcosim,fmpy")

@@ -1,4 +1,4 @@
-"""Figures of the two studies (matplotlib, Agg backend)."""
+"""Figures of the two parameter studies (matplotlib, Agg backend)."""
 
 from __future__ import annotations
 
