@@ -173,6 +173,15 @@ class Sweep:
         """Check everything against the FMUs and return the runs; raise SweepError."""
         if self._runs is not None:
             return self._runs
+        self._check_base()
+        self._check_experiment()
+        points = self._points()
+        self._check_outputs()
+        self._runs = [Run(i, p) for i, p in enumerate(points)]
+        return self._runs
+
+    def _check_base(self) -> None:
+        """Refuse a base system with problems, or inputs it cannot take."""
         system = self.base.system
         try:
             problems = system.validate()
@@ -185,25 +194,28 @@ class Sweep:
                 bind_inputs(self.base.inputs, system, system.load())
             except OrchestrateError as error:
                 raise SweepError(f"--input-file: {error}") from None
-        self._check_experiment()
+
+    def _points(self) -> list[dict]:
+        """The parameter values of every run: the explicit points, a random sample or the grid."""
         try:
             if self.samples is not None:
                 check_size(self.samples, "random sample")
             elif self.points is None:
                 check_size(grid_size(self.axes), "grid")
-            infos = check_axes(self.axes, system)
+            infos = check_axes(self.axes, self.base.system)
             if self.points is not None:
                 points = [{a.reference: v for a, v in zip(self.axes, values)}
                           for values in zip(*(grid([a], infos) for a in self.axes))]
-                points = [{k: v for d in p.values() for k, v in d.items()} for p in points]
-            elif self.samples is not None:
-                points = random_sample(self.axes, infos, self.samples, self.seed, self.sampling)
-            else:
-                points = grid(self.axes, infos)
+                return [{k: v for d in p.values() for k, v in d.items()} for p in points]
+            if self.samples is not None:
+                return random_sample(self.axes, infos, self.samples, self.seed, self.sampling)
+            return grid(self.axes, infos)
         except ParameterError as error:
             raise SweepError(str(error)) from None
-        columns = [a.reference for a in self.axes]
-        seen = set(columns) | {"run", *STATUS_COLUMNS}
+
+    def _check_outputs(self) -> None:
+        """Refuse a metric column used twice, or a metric or trajectory variable no run records."""
+        seen = {a.reference for a in self.axes} | {"run", *STATUS_COLUMNS}
         for metric in self.metrics:
             if metric.column in seen:
                 raise SweepError(f"metric column {metric.column!r} is used twice: name one, "
@@ -213,8 +225,6 @@ class Sweep:
         if isinstance(self.trajectories, (list, tuple)):
             for ref in self.trajectories:
                 self._check_variable(ref, "trajectory variable")
-        self._runs = [Run(i, p) for i, p in enumerate(points)]
-        return self._runs
 
     def _check_experiment(self) -> None:
         """Refuse a stop time, step size or algorithm no run could use (as Execution would)."""
