@@ -7,9 +7,9 @@ fill them in:
 - :mod:`.colors`: one colour per signal of the units, for every figure of the course;
 - :mod:`.comfort`: the ISO 2631-1 Wk weighting of whole-body vibration;
 - :mod:`.ride`: the quarter car on an ISO 8608 random road, analytic RMS values;
-- :mod:`.fishing_map` and :mod:`.suspension_design`: the two parameter studies;
-- :mod:`.sweeps`: those studies by name for ``orchestrate sweep``, and the ``rms_wk``
-  reducer they add to the sweep engine's metrics;
+- :mod:`.fishing_map` and :mod:`.suspension_design`: the two parameter studies (the
+  second adds the ``rms_wk`` reducer to the sweep engine's metrics);
+- :mod:`.sweeps`: those studies by name for ``orchestrate sweep``;
 - :mod:`.sweep_figures`: the two studies' figures;
 - :mod:`.crosscheck`: the exported SSPs run in orchestrate, Ecos, libcosim and fmpy
   (``python -m orchestrate.studies.crosscheck``).

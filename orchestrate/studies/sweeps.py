@@ -20,8 +20,3 @@ STUDIES: dict[str, Callable[[], Study]] = {
     "suspension_design": suspension_design_study,
 }
 
-
-def get_study(name: str) -> Study | None:
-    """The study called ``name``, or None."""
-    factory = STUDIES.get(name)
-    return factory() if factory is not None else None
