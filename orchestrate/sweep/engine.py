@@ -1,6 +1,6 @@
 """The sweep engine: a base case, runs, one task per run, rows in a durable table.
 
-    sweep = Sweep(base, axes=["quarter_car.c_A=8000:40000:5"], metrics=["rms:quarter_car.a_A"])
+    sweep = Sweep(base, axes=["car.k=8000:40000:5"], metrics=["rms:car.a"])
     outcome = run_sweep(sweep, "out/", scheduler="local")     # or "serial", "tcp://host:port"
     outcome.table                                             # pandas DataFrame, one row per run
 
@@ -23,6 +23,7 @@ import math
 import os
 import sys
 import time
+from contextlib import nullcontext
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable
@@ -130,9 +131,9 @@ class Sweep:
     base : BaseCase
         The case every run starts from.
     axes : list of Axis or str
-        Swept parameters (``"quarter_car.c_A=8000:40000:5"``, see :mod:`.params`).
+        Swept parameters (``"car.k=8000:40000:5"``, see :mod:`.params`).
     metrics : list of Metric or str
-        Reducers (``"rms:quarter_car.a_A"``, see :mod:`.metrics`).
+        Reducers (``"rms:car.a"``, see :mod:`.metrics`).
     samples : int, optional
         Random sample of this many runs instead of the grid.
     seed : int
@@ -142,7 +143,7 @@ class Sweep:
     trajectories : bool or list of str
         Keep each run's full trajectory (every output, or the listed variables).
     points : list of dict, optional
-        Explicit runs (``{"predator_prey.v1": 0.1, "predator_prey.v2": 0.0}``, all with
+        Explicit runs (``{"model.v1": 0.1, "model.v2": 0.0}``, all with
         the same keys) instead of a grid or sample of ``axes``.
     """
 
@@ -172,6 +173,15 @@ class Sweep:
         """Check everything against the FMUs and return the runs; raise SweepError."""
         if self._runs is not None:
             return self._runs
+        self._check_base()
+        self._check_experiment()
+        points = self._points()
+        self._check_outputs()
+        self._runs = [Run(i, p) for i, p in enumerate(points)]
+        return self._runs
+
+    def _check_base(self) -> None:
+        """Refuse a base system with problems, or inputs it cannot take."""
         system = self.base.system
         try:
             problems = system.validate()
@@ -184,25 +194,28 @@ class Sweep:
                 bind_inputs(self.base.inputs, system, system.load())
             except OrchestrateError as error:
                 raise SweepError(f"--input-file: {error}") from None
-        self._check_experiment()
+
+    def _points(self) -> list[dict]:
+        """The parameter values of every run: the explicit points, a random sample or the grid."""
         try:
             if self.samples is not None:
                 check_size(self.samples, "random sample")
             elif self.points is None:
                 check_size(grid_size(self.axes), "grid")
-            infos = check_axes(self.axes, system)
+            infos = check_axes(self.axes, self.base.system)
             if self.points is not None:
                 points = [{a.reference: v for a, v in zip(self.axes, values)}
                           for values in zip(*(grid([a], infos) for a in self.axes))]
-                points = [{k: v for d in p.values() for k, v in d.items()} for p in points]
-            elif self.samples is not None:
-                points = random_sample(self.axes, infos, self.samples, self.seed, self.sampling)
-            else:
-                points = grid(self.axes, infos)
+                return [{k: v for d in p.values() for k, v in d.items()} for p in points]
+            if self.samples is not None:
+                return random_sample(self.axes, infos, self.samples, self.seed, self.sampling)
+            return grid(self.axes, infos)
         except ParameterError as error:
             raise SweepError(str(error)) from None
-        columns = [a.reference for a in self.axes]
-        seen = set(columns) | {"run", *STATUS_COLUMNS}
+
+    def _check_outputs(self) -> None:
+        """Refuse a metric column used twice, or a metric or trajectory variable no run records."""
+        seen = {a.reference for a in self.axes} | {"run", *STATUS_COLUMNS}
         for metric in self.metrics:
             if metric.column in seen:
                 raise SweepError(f"metric column {metric.column!r} is used twice: name one, "
@@ -212,8 +225,6 @@ class Sweep:
         if isinstance(self.trajectories, (list, tuple)):
             for ref in self.trajectories:
                 self._check_variable(ref, "trajectory variable")
-        self._runs = [Run(i, p) for i, p in enumerate(points)]
-        return self._runs
 
     def _check_experiment(self) -> None:
         """Refuse a stop time, step size or algorithm no run could use (as Execution would)."""
@@ -438,61 +449,68 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, w
     definition = sweep.definition() if store is not None else None
     if store is not None:
         store.check(definition)
-    rows: dict[int, dict] = {}
-    if store is not None:
-        for index, record in store.finished().items():
-            if index < len(runs) and record["row"].get("status") != "lost":
-                rows[index] = record["row"]
+    rows = store.kept_rows(len(runs)) if store is not None else {}
     skipped = len(rows)
     todo = [r for r in runs if r.index not in rows]
-    client = cluster = None
-    owned = False
     wall_times: list = []
     notes: list[str] = []
-    with defer_interrupts() as interrupts:
-        try:
-            if todo and scheduler != "serial":
-                from .cluster import execute_on_cluster, free_worker_instances, open_client
-                from .worker_check import check_workers
+    with defer_interrupts() as interrupts, _executor(scheduler if todo else "serial", workers,
+                                                    timeout) as client:
+        if store is not None:
+            store.begin(definition)
+        records = _records(sweep, todo, client, interrupts, worker_timeout, notes)
+        with _progress_bar(len(todo), progress) as bar:
+            for record in records:
+                _keep(record, store, rows)
+                wall_times.append(record["wall_time_s"])
+                bar.update(1)
+                if on_record is not None:
+                    on_record(record)
+    return _outcome(sweep, rows, store, skipped, wall_times, notes, time.perf_counter() - began)
 
-                client, cluster, owned = open_client(scheduler, workers, timeout)
-                if cluster is None:
-                    check_workers(client)
-            if store is not None:
-                store.begin(definition)
-            if client is None:
-                records = _serial(sweep.job(), todo, interrupts)
-            else:
-                records = execute_on_cluster(sweep.remote_job(), todo, client, interrupts,
-                                             worker_timeout, notes)
-            bar = _progress_bar(len(todo), progress)
-            try:
-                for record in records:
-                    result = record.pop("result", None)
-                    if store is not None:
-                        if result is not None and len(getattr(result, "time", ())):
-                            store.trajectories_dir.mkdir(parents=True, exist_ok=True)
-                            result.to_csv(store.trajectories_dir / f"run_{record['row']['run']:06d}.csv")
-                        store.write_run(record)
-                    rows[record["row"]["run"]] = record["row"]
-                    wall_times.append(record["wall_time_s"])
-                    bar.update(1)
-                    if on_record is not None:
-                        on_record(record)
-            finally:
-                bar.close()
-        finally:
-            if cluster is not None:
-                free_worker_instances(client)
-            if owned:
-                client.close()
-            if cluster is not None:
-                cluster.close()
+
+def _executor(scheduler, workers: int, timeout: float):
+    """A context giving the Dask client the runs go to, or None to run them here.
+
+    ``scheduler`` ``"serial"``: None; otherwise :func:`.cluster.dask_client`
+    (workers checked; what it opened is closed on leaving).
+    """
+    if scheduler == "serial":
+        return nullcontext(None)
+    from .cluster import dask_client
+
+    return dask_client(scheduler, workers, timeout)
+
+
+def _records(sweep: Sweep, todo: list[Run], client, interrupts: Interrupts, worker_timeout: float,
+             notes: list[str]):
+    """The records of the runs ``todo`` as they finish, here (``client`` None) or on Dask."""
+    if client is None:
+        return _serial(sweep.job(), todo, interrupts)
+    from .cluster import execute_on_cluster
+
+    return execute_on_cluster(sweep.remote_job(), todo, client, interrupts, worker_timeout, notes)
+
+
+def _keep(record: dict, store: SweepStore | None, rows: dict[int, dict]) -> None:
+    """Keep a finished run's row in ``rows``; with a store, write its record and trajectory."""
+    result = record.pop("result", None)
+    index = record["row"]["run"]
+    if store is not None:
+        if result is not None and len(getattr(result, "time", ())):
+            store.write_trajectory(index, result)
+        store.write_run(record)
+    rows[index] = record["row"]
+
+
+def _outcome(sweep: Sweep, rows: dict[int, dict], store: SweepStore | None, skipped: int,
+             wall_times: list, notes: list[str], wall_time_s: float) -> SweepOutcome:
+    """The table of every row (written as CSV and Parquet with a store) and the counts."""
     table = assemble(sweep, rows)
     csv_path = parquet_path = None
     if store is not None:
         csv_path, parquet_path = store.write_tables(table)
     statuses = table["status"]
     return SweepOutcome(table, len(wall_times), skipped, int((statuses == "failed").sum()),
-                        int((statuses == "lost").sum()), time.perf_counter() - began,
-                        csv_path, parquet_path, wall_times, " ".join(notes))
+                        int((statuses == "lost").sum()), wall_time_s, csv_path, parquet_path,
+                        wall_times, " ".join(notes))
