@@ -28,7 +28,9 @@ from .interrupts import defer_interrupts
 from .observers import FiniteCheck, Observer, ProgressBar, Recorder
 from .parameter_sets import resolve_parameters
 from .results import Result
-from .structure import System, coerce_value
+from .references import UnknownReferenceError, lookup, split_reference
+from .structure import System
+from .values import to_fmi
 
 
 def _recorded_variables(system: System, fmus: dict[str, FMUFile],
@@ -39,14 +41,12 @@ def _recorded_variables(system: System, fmus: dict[str, FMUFile],
     recorded: dict[str, list[str]] = {}
     problems = []
     for ref in variables:
-        instance, _, name = ref.partition(".")
-        if instance not in fmus:
-            problems.append(Problem(ref, f"cannot record: no instance {instance!r}; instances are "
-                                         f"{', '.join(fmus)}"))
-        elif name not in fmus[instance].variables:
-            problems.append(Problem(ref, f"cannot record: {fmus[instance].path.name} has no "
-                                         f"variable {name!r}"))
-        elif fmus[instance].variables[name].type == "String":
+        try:
+            instance, name, info = lookup(ref, fmus, "output")
+        except UnknownReferenceError as error:
+            problems.append(Problem(ref, f"cannot record: {error}"))
+            continue
+        if info.type == "String":
             problems.append(Problem(ref, "cannot record a String variable"))
         else:
             recorded.setdefault(instance, []).append(name)
@@ -148,7 +148,7 @@ class Execution:
         for name, spec in self.system.instances.items():
             fmu = self.fmus[name]
             values = resolve_parameters(fmu, spec.parameter_set, spec.parameters)
-            values = {k: coerce_value(fmu.variables[k], v) for k, v in values.items()}
+            values = {k: to_fmi(fmu.variables[k].type, v) for k, v in values.items()}
             slave = Slave(fmu, name) if self.slave_pool is None else self.slave_pool.acquire(fmu, name)
             self.slaves[name] = slave
             slave.setup_experiment(self.start_time, self.stop_time)
@@ -230,7 +230,7 @@ class Execution:
         values = values[:, [self.recorder.columns.index(c) for c in columns]]
         units = {}
         for column in columns:
-            instance, _, name = column.partition(".")
+            instance, name = split_reference(column)
             unit = self.fmus[instance].variables[name].unit
             if unit:
                 units[column] = unit

@@ -41,7 +41,9 @@ import numpy as np
 from .coupling import Port
 from .errors import Problem, ValidationError
 from .fmu import WARNING, FMUFile, call_type
-from .structure import System, coerce_value
+from .references import split_reference, unknown_variable
+from .structure import System
+from .values import article, to_fmi
 
 #: Column suffix that holds a Real input between rows instead of interpolating it.
 HOLD_SUFFIX = ":hold"
@@ -248,7 +250,7 @@ def bind_inputs(inputs: InputSource, system: System, fmus: dict[str, FMUFile]) -
         info = fmus[instance].variables[variable]
         reference = f"{instance}.{variable}"
         if info.causality != "input":
-            problems.append(Problem(where, f"{reference} is {_article(info.causality)}, not an input: "
+            problems.append(Problem(where, f"{reference} is {article(info.causality)}, not an input: "
                                            "a file feeds inputs only (set parameters with --set)"))
             continue
         if reference in fed:
@@ -267,7 +269,7 @@ def bind_inputs(inputs: InputSource, system: System, fmus: dict[str, FMUFile]) -
         values, bad = [], []
         for row, cell in zip(table.rows, cells):
             try:
-                values.append(coerce_value(info, cell))
+                values.append(to_fmi(info.type, cell))
             except ValueError as error:
                 bad.append(Problem(f"{table.source} {row} column {column!r}", f"{reference} {error}"))
         if bad:
@@ -280,10 +282,6 @@ def bind_inputs(inputs: InputSource, system: System, fmus: dict[str, FMUFile]) -
     return signals
 
 
-def _article(word: str) -> str:
-    return f"an {word}" if word[:1] in "aeiou" else f"a {word}"
-
-
 def _resolve(name: str, system: System, fmus: dict[str, FMUFile]) -> tuple[str, str] | str:
     """(instance, variable) a column names, or the message saying why it names none."""
     for instance in sorted(system.instances, key=len, reverse=True):  # longest prefix first
@@ -291,21 +289,18 @@ def _resolve(name: str, system: System, fmus: dict[str, FMUFile]) -> tuple[str, 
             variable = name[len(instance) + 1:]
             if variable in fmus[instance].variables:
                 return instance, variable
-            inputs = ", ".join(fmus[instance].names("input")) or "none"
-            return (f"{fmus[instance].path.name} (instance {instance}) has no variable {variable!r}; "
-                    f"its inputs are {inputs}")
+            return unknown_variable(fmus[instance], variable, "input", instance=instance)
     if len(system.instances) == 1:
         (instance,) = system.instances
         if instance in fmus and name in fmus[instance].variables:
             return instance, name
         if instance in fmus:
-            inputs = ", ".join(fmus[instance].names("input")) or "none"
+            missing = unknown_variable(fmus[instance], name, "input")
             if "." in name:
-                return (f"no instance {name.partition('.')[0]!r} (the instance is {instance}) and "
-                        f"{fmus[instance].path.name} has no variable {name!r}; its inputs are {inputs}")
-            return (f"{fmus[instance].path.name} has no variable {name!r}; its inputs are {inputs} "
-                    f"(or write {instance}.VARIABLE)")
-    instance = name.partition(".")[0]
+                return (f"no instance {split_reference(name)[0]!r} (the instance is {instance}) "
+                        f"and {missing}")
+            return f"{missing} (or write {instance}.VARIABLE)"
+    instance = split_reference(name)[0]
     return (f"names no input of the system: write instance.variable, the instances being "
             f"{', '.join(system.instances) or 'none'} (no instance {instance!r})")
 

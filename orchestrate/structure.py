@@ -16,8 +16,11 @@ from pathlib import Path
 from .coupling import instance_order
 from .errors import FMULoadError, Problem, ValidationError
 from .feedthrough import algebraic_loops, describe
-from .fmu import FMUFile, VariableInfo
+from .fmu import FMUFile
+from .references import (UnknownReferenceError, find_instance, find_variable, split_reference,
+                         unknown_instance)
 from .units import UnitError, UnitWarning, conversion
+from .values import article, not_settable, settable_names, to_fmi
 
 
 @dataclass
@@ -71,18 +74,13 @@ class Connection:
 
     def split(self) -> tuple[str, str, str, str]:
         """(source instance, source variable, sink instance, sink variable)."""
-        a, b = _split(self.source), _split(self.sink)
+        a, b = split_reference(self.source), split_reference(self.sink)
         return a[0], a[1], b[0], b[1]
 
     def __str__(self) -> str:
         if self.transformed:
             return f"{self.source} -> {self.sink} (x {self.factor:g} + {self.offset:g})"
         return f"{self.source} -> {self.sink}"
-
-
-def _split(ref: str) -> tuple[str, str]:
-    instance, dot, variable = ref.partition(".")
-    return (instance, variable) if dot else (ref, "")
 
 
 class System:
@@ -144,10 +142,11 @@ class System:
 
     def set(self, reference: str, value: object) -> "System":
         """Set a start value, ``reference`` being ``"instance.variable"``."""
-        instance, variable = _split(reference)
-        if instance not in self.instances:
-            raise ValidationError([Problem(reference, f"no instance {instance!r}; instances are "
-                                                      f"{', '.join(self.instances) or 'none'}")])
+        instance, variable = split_reference(reference)
+        try:
+            find_instance(instance, self.instances)
+        except UnknownReferenceError as error:
+            raise ValidationError([Problem(reference, str(error))]) from None
         self.instances[instance].parameters[variable] = value
         return self
 
@@ -237,69 +236,17 @@ class System:
         return self.load()
 
 
-#: Range of an FMI 2.0 Integer (a C ``int``, 32 bits on every platform FMI supports).
-INTEGER_MIN, INTEGER_MAX = -2**31, 2**31 - 1
-
-
-def integer_in_range(value: int) -> int:
-    """``value`` if an FMI Integer can hold it; ValueError naming the range otherwise."""
-    if not INTEGER_MIN <= value <= INTEGER_MAX:
-        raise ValueError(f"{value} does not fit an FMI Integer: it must be between "
-                         f"{INTEGER_MIN} and {INTEGER_MAX}")
-    return value
-
-
-def coerce_value(info: VariableInfo, value: object) -> object:
-    """``value`` converted to the type of variable ``info`` (text from a command line too).
-
-    Raises
-    ------
-    ValueError
-        With a message saying what the variable needs.
-    """
-    if info.type == "Real":
-        if isinstance(value, str):
-            try:
-                value = float(value)
-            except ValueError:
-                raise ValueError(f"needs a number, got {value!r}") from None
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ValueError(f"needs a number, got {value!r}")
-        if not math.isfinite(value):
-            raise ValueError(f"needs a finite number, got {value!r}")
-        return float(value)
-    if info.type in ("Integer", "Enumeration"):
-        if isinstance(value, str):
-            try:
-                value = float(value)
-            except ValueError:
-                raise ValueError(f"needs an integer, got {value!r}") from None
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not float(value).is_integer():
-            raise ValueError(f"needs an integer, got {value!r}")
-        return integer_in_range(int(value))
-    if info.type == "Boolean":
-        if isinstance(value, str) and value.lower() in ("true", "false", "1", "0"):
-            return value.lower() in ("true", "1")
-        if isinstance(value, bool) or value in (0, 1):
-            return bool(value)
-        raise ValueError(f"needs true or false, got {value!r}")
-    if not isinstance(value, str):
-        raise ValueError(f"needs a string, got {value!r}")
-    return value
-
-
 def _check_start_value(fmu: FMUFile, instance: str, name: str, value: object) -> list[Problem]:
     where = f"{instance}.{name}"
-    if name not in fmu.variables:
-        return [Problem(where, f"{fmu.path.name} has no variable {name!r}; its parameters are "
-                               f"{', '.join(fmu.names('parameter')) or 'none'}")]
-    info = fmu.variables[name]
-    if info.causality not in ("parameter", "input"):
-        return [Problem(where, f"is an {info.causality}; only parameters and inputs can be set")]
-    if info.variability == "constant":
-        return [Problem(where, "is a constant and cannot be set")]
     try:
-        coerce_value(info, value)
+        info = find_variable(fmu, name, "parameter", settable_names(fmu.variables.values()))
+    except UnknownReferenceError as error:
+        return [Problem(where, str(error))]
+    refusal = not_settable(info)
+    if refusal:
+        return [Problem(where, refusal)]
+    try:
+        to_fmi(info.type, value)
     except ValueError as error:
         return [Problem(where, str(error))]
     return []
@@ -355,10 +302,6 @@ def _check_fed_start_values(instances: dict[str, InstanceSpec],
     return problems
 
 
-def _article(word: str) -> str:
-    return f"an {word}" if word[:1] in "aeiou" else f"a {word}"
-
-
 def _check_connection(connection: Connection, fmus: dict[str, FMUFile],
                       instances: dict[str, InstanceSpec], fed: dict[str, Connection]) -> list[Problem]:
     src_i, src_v, dst_i, dst_v = connection.split()
@@ -371,25 +314,23 @@ def _check_connection(connection: Connection, fmus: dict[str, FMUFile],
             problems.append(Problem(where, f"{role} {ref!r} must be written 'instance.variable'"))
             continue
         if inst not in instances:
-            problems.append(Problem(where, f"unknown instance {inst!r} in {role} {ref!r}; instances "
-                                           f"are {', '.join(instances) or 'none'}"))
+            problems.append(Problem(where, f"{role} {ref!r}: {unknown_instance(inst, instances)}"))
             continue
         if inst not in fmus:
             continue  # its FMU could not be opened: reported already
-        fmu = fmus[inst]
-        if var not in fmu.variables:
-            wanted = "output" if role == "source" else "input"
-            problems.append(Problem(where, f"{fmu.path.name} (instance {inst}) has no variable "
-                                           f"{var!r}; its {wanted}s are "
-                                           f"{', '.join(fmu.names(wanted)) or 'none'}"))
+        try:
+            info = find_variable(fmus[inst], var, "output" if role == "source" else "input",
+                                 instance=inst)
+        except UnknownReferenceError as error:
+            problems.append(Problem(where, str(error)))
             continue
-        ends.append((role, fmu.variables[var], ref))
+        ends.append((role, info, ref))
     for role, info, ref in ends:
         if role == "source" and info.causality != "output":
-            problems.append(Problem(where, f"source {ref} is {_article(info.causality)}, not an output: "
+            problems.append(Problem(where, f"source {ref} is {article(info.causality)}, not an output: "
                                            "connect an output to an input"))
         if role == "sink" and info.causality != "input":
-            problems.append(Problem(where, f"sink {ref} is {_article(info.causality)}, not an input: "
+            problems.append(Problem(where, f"sink {ref} is {article(info.causality)}, not an input: "
                                            "connect an output to an input"))
     if len(ends) == 2:
         (_, a, _), (_, b, _) = ends

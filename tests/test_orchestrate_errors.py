@@ -40,7 +40,7 @@ CONNECTIONS = {
     ("road_profile.y_S", "quarter_car.y_S"): None,
     ("road_profile.dy_S", "quarter_car.dy_S"): None,
     ("fishing_input.u", "predator_prey.u"): None,
-    ("road_profile.y_S", "nobody.u"): [["unknown instance", "'nobody'", "instances are"]],
+    ("road_profile.y_S", "nobody.u"): [["sink 'nobody.u'", "no instance 'nobody'", "instances are"]],
     ("road_profile.height", "quarter_car.dy_S"): [["road_profile", "'height'", "its outputs are y_S"]],
     ("road_profile.y_S", "quarter_car.y_R"): [["sink quarter_car.y_R", "output",
                                                "connect an output to an input"]],

@@ -73,7 +73,7 @@ def test_unknown_or_wrong_parameters_are_refused(fmu_paths):
     cases = {"quarter_car.nope=1:2:2": "no variable 'nope'",
              "car.c_A=1:2:2": "no instance 'car'",
              "quarter_car.a_A=1:2:2": "not a parameter",
-             "road_profile.seed=1:2:3": "not a whole number",
+             "road_profile.seed=1:2:3": "needs an integer, got 1.5",
              "road_profile.iso_class=1:2:2": "list its values",
              "road_profile.seed=1,99999999999": "does not fit an FMI Integer",
              "road_profile.seed=2147483647:2147483648:2": "2147483647",

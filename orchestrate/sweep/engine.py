@@ -35,6 +35,7 @@ from ..fmu import FMUFile
 from ..inputs import InputSource, bind_inputs, read_table
 from ..interrupts import Interrupts, defer_interrupts
 from ..parameter_sets import resolve_parameters
+from ..references import UnknownReferenceError, find_instance, find_variable, split_reference
 from ..structure import System
 from .metrics import as_metric
 from .params import (Axis, ParameterError, as_axis, check_axes, check_size, grid, grid_size,
@@ -227,17 +228,14 @@ class Sweep:
             raise SweepError(f"experiment of {base.name}: {error}") from None
 
     def _check_variable(self, ref: str, what: str) -> None:
-        instance, _, name = ref.partition(".")
+        instance, name = split_reference(ref)
         system = self.base.system
-        if instance not in system.instances:
-            raise SweepError(f"{what}: no instance {instance!r}; instances are "
-                             f"{', '.join(system.instances)}")
-        fmu = FMUFile.open(system.instances[instance].path)
-        if name not in fmu.variables:
-            outputs = fmu.names("output")
-            raise SweepError(f"{what}: {fmu.path.name} has no variable {name!r}; its outputs "
-                             f"are {', '.join(outputs)}")
-        if fmu.variables[name].type == "String":
+        try:
+            find_instance(instance, system.instances)
+            info = find_variable(FMUFile.open(system.instances[instance].path), name, "output")
+        except UnknownReferenceError as error:
+            raise SweepError(f"{what}: {error}") from None
+        if info.type == "String":
             raise SweepError(f"{what}: {ref} is a String and cannot be reduced or recorded")
 
     @property

@@ -41,6 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..references import split_reference
 from ..results import Result
 
 _REDUCERS = ("final", "initial", "min", "max", "peak", "mean", "rms", "std", "integral",
@@ -120,7 +121,7 @@ class Metric:
 
     @property
     def instance(self) -> str:
-        return self.variable.partition(".")[0]
+        return split_reference(self.variable)[0]
 
     def evaluate(self, result: Result) -> float:
         """The metric's value for one run (NaN when the window holds no sample)."""

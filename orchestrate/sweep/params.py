@@ -30,7 +30,9 @@ import numpy as np
 
 from ..errors import FMULoadError
 from ..fmu import FMUFile
-from ..structure import System, integer_in_range
+from ..references import UnknownReferenceError, find_instance, find_variable, split_reference
+from ..structure import System
+from ..values import article, not_settable, parse_scalar, settable_names, to_fmi
 
 #: Most runs one sweep may have: a bigger grid or sample is refused before anything is built.
 MAX_RUNS = 1_000_000
@@ -70,11 +72,11 @@ class Axis:
 
     @property
     def instance(self) -> str:
-        return self.reference.partition(".")[0]
+        return split_reference(self.reference)[0]
 
     @property
     def variable(self) -> str:
-        return self.reference.partition(".")[2]
+        return split_reference(self.reference)[1]
 
     def grid_values(self) -> list:
         """Grid values; ParameterError if the axis is a bare range."""
@@ -112,19 +114,6 @@ def _number(text: str, where: str) -> float:
     return value
 
 
-def _scalar(text: str):
-    lowered = text.lower()
-    if lowered in ("true", "false"):
-        return lowered == "true"
-    try:
-        value = float(text)
-    except ValueError:
-        return text
-    if math.isfinite(value) and re.fullmatch(r"[-+]?\d+", text.strip()):
-        return int(text)
-    return value
-
-
 def parse_axis(text: str) -> Axis:
     """Parse ``instance.name=SPEC`` (see the module documentation)."""
     reference, eq, spec = text.partition("=")
@@ -157,7 +146,7 @@ def parse_axis(text: str) -> Axis:
         if count != 1 and not stop > start:
             raise ParameterError(f"malformed --param {text!r}: STOP must be greater than START")
         return Axis(reference, start, stop, count, log)
-    values = tuple(_scalar(v.strip()) for v in spec.split(","))
+    values = tuple(parse_scalar(v.strip()) for v in spec.split(","))
     if any(v == "" for v in values):
         raise ParameterError(f"malformed --param {text!r}: empty value in the list")
     return Axis(reference, values=values)
@@ -169,26 +158,12 @@ def as_axis(axis: Axis | str) -> Axis:
 
 # -- checking against the FMUs ---------------------------------------------------
 def _coerce(info, value, where: str):
-    if info.type == "Real":
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ParameterError(f"parameter {where} is a Real: {value!r} is not a number")
-        return float(value)
-    if info.type in ("Integer", "Enumeration"):
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not float(value).is_integer():
-            raise ParameterError(f"parameter {where} is an Integer: {value!r} is not a whole number")
-        try:
-            return integer_in_range(int(value))
-        except ValueError as error:
-            raise ParameterError(f"parameter {where} is an Integer: {error}") from None
-    if info.type == "Boolean":
-        if isinstance(value, bool) or value in (0, 1):
-            return bool(value)
-        raise ParameterError(f"parameter {where} is a Boolean: {value!r} is not true or false")
-    if isinstance(value, (int, float)) and not isinstance(value, bool):
-        value = _text(value)
-    if not isinstance(value, str):
-        raise ParameterError(f"parameter {where} is a String: {value!r} is not text")
-    return value
+    if info.type == "String" and isinstance(value, (int, float)) and not isinstance(value, bool):
+        value = _text(value)  # a listed value that reads as a number is the text of a String
+    try:
+        return to_fmi(info.type, value)
+    except ValueError as error:
+        raise ParameterError(f"parameter {where}: {error}") from None
 
 
 def check_axes(axes: list[Axis], system: System) -> dict[str, object]:
@@ -205,22 +180,17 @@ def check_axes(axes: list[Axis], system: System) -> dict[str, object]:
     for axis in axes:
         if axis.reference in infos:
             raise ParameterError(f"parameter {axis.reference} is swept twice: give it once")
-        if axis.instance not in system.instances:
-            raise ParameterError(f"unknown parameter {axis.reference}: no instance "
-                                 f"{axis.instance!r}; instances are {', '.join(system.instances)}")
         try:
+            find_instance(axis.instance, system.instances)
             fmu = FMUFile.open(system.instances[axis.instance].path)
+            settable = settable_names(fmu.variables.values())
+            info = find_variable(fmu, axis.variable, "parameter", settable)
+        except UnknownReferenceError as error:
+            raise ParameterError(f"unknown parameter {axis.reference}: {error}") from None
         except FMULoadError as error:
             raise ParameterError(f"parameter {axis.reference}: {error}") from None
-        info = fmu.variables.get(axis.variable)
-        settable = [n for n, v in fmu.variables.items()
-                    if v.causality in ("parameter", "input") and v.variability != "constant"]
-        if info is None:
-            raise ParameterError(f"unknown parameter {axis.reference}: {fmu.path.name} has no "
-                                 f"variable {axis.variable!r}; its parameters are "
-                                 f"{', '.join(settable)}")
-        if info.causality not in ("parameter", "input") or info.variability == "constant":
-            raise ParameterError(f"{axis.reference} is an {info.causality} ({info.variability}), "
+        if not_settable(info):
+            raise ParameterError(f"{axis.reference} is {article(info.causality)} ({info.variability}), "
                                  f"not a parameter: sweep one of {', '.join(settable)}")
         feeding = next((c for c in system.connections if c.sink == axis.reference), None)
         if feeding is not None:

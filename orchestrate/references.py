@@ -1,0 +1,123 @@
+"""References ``"instance.variable"``: splitting them, and finding what they name.
+
+Every place that takes a reference from a user (``System.set``, a connection, a
+recorded variable, a swept parameter, a metric, an input file's column, a
+``--set`` option) refuses an unknown name with the same message, naming the
+known instances or the variables the place accepts::
+
+    no instance 'car'; instances are road_profile, quarter_car
+    quarter_car.fmu has no variable 'nope'; its parameters are m_A, m_R, ...
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from typing import TYPE_CHECKING
+
+from .errors import OrchestrateError
+
+if TYPE_CHECKING:
+    from .fmu import FMUFile, VariableInfo
+
+
+class UnknownReferenceError(OrchestrateError, LookupError):
+    """A reference names no instance, or no variable of its instance; the message lists the known ones."""
+
+
+def split_reference(reference: str) -> tuple[str, str]:
+    """``(instance, variable)`` of ``"instance.variable"``.
+
+    The variable is everything after the first dot (it may hold dots itself,
+    ``body.x``); it is empty when ``reference`` has no dot.
+    """
+    instance, _, variable = reference.partition(".")
+    return instance, variable
+
+
+def is_reference(text: str) -> bool:
+    """True if ``text`` is written ``instance.variable`` (both parts non-empty)."""
+    instance, variable = split_reference(text)
+    return bool(instance and variable)
+
+
+def _listing(names: Iterable[str]) -> str:
+    return ", ".join(names) or "none"
+
+
+def unknown_instance(instance: str, instances: Iterable[str]) -> str:
+    """The message for ``instance`` missing from ``instances``."""
+    return f"no instance {instance!r}; instances are {_listing(instances)}"
+
+
+def unknown_variable(fmu: "FMUFile", name: str, wanted: str, candidates: Iterable[str] | None = None,
+                     instance: str | None = None) -> str:
+    """The message for variable ``name`` missing from ``fmu``.
+
+    Parameters
+    ----------
+    fmu : FMUFile
+        The FMU searched.
+    name : str
+        The variable asked for.
+    wanted : str
+        What the place takes, singular: ``parameter``, ``input``, ``output``.
+    candidates : iterable of str, optional
+        The names listed (default: the FMU's variables of causality ``wanted``).
+    instance : str, optional
+        The instance, named after the file when given.
+    """
+    names = fmu.names(wanted) if candidates is None else candidates
+    of = f" (instance {instance})" if instance else ""
+    return f"{fmu.path.name}{of} has no variable {name!r}; its {wanted}s are {_listing(names)}"
+
+
+def find_instance(instance: str, instances: Iterable[str]) -> str:
+    """``instance`` if it is one of ``instances``.
+
+    Raises
+    ------
+    UnknownReferenceError
+        Listing the instances.
+    """
+    known = list(instances)
+    if instance not in known:
+        raise UnknownReferenceError(unknown_instance(instance, known))
+    return instance
+
+
+def find_variable(fmu: "FMUFile", name: str, wanted: str, candidates: Iterable[str] | None = None,
+                  instance: str | None = None) -> "VariableInfo":
+    """The variable ``name`` of ``fmu``.
+
+    Raises
+    ------
+    UnknownReferenceError
+        Listing the variables the place takes (see :func:`unknown_variable`).
+    """
+    try:
+        return fmu.variables[name]
+    except KeyError:
+        raise UnknownReferenceError(unknown_variable(fmu, name, wanted, candidates, instance)) from None
+
+
+def lookup(reference: str, fmus: Mapping[str, "FMUFile"], wanted: str) -> tuple[str, str, "VariableInfo"]:
+    """``(instance, variable, info)`` of ``"instance.variable"`` among the opened ``fmus``.
+
+    Parameters
+    ----------
+    reference : str
+        ``"instance.variable"``.
+    fmus : mapping
+        The opened FMUs by instance.
+    wanted : str
+        What the place takes (``output``, ``parameter``): the variables listed when
+        the name is unknown.
+
+    Raises
+    ------
+    UnknownReferenceError
+        The instance or the variable does not exist.
+    """
+    instance, name = split_reference(reference)
+    find_instance(instance, fmus)
+    return instance, name, find_variable(fmus[instance], name, wanted)

@@ -1,0 +1,201 @@
+"""FMI 2.0 values: a user's value as a variable's type, its text, and what may be set.
+
+Values reach orchestrate as Python objects (``System.set``, a sweep's grid) or as
+text (a command line, an SSV file, a CSV column).  :func:`to_fmi` turns either
+into the Python value of one FMI 2.0 type, with the rules every entry point
+shares:
+
+===============  ==============================================================
+type             accepted
+===============  ==============================================================
+``Real``         an int or float, or its text; finite (no NaN, no infinity)
+``Integer``      a whole int or float (``3``, ``3.0``, ``"3"``) that fits a C
+                 ``int`` (:data:`INTEGER_MIN` .. :data:`INTEGER_MAX`)
+``Enumeration``  as Integer (an item's value)
+``Boolean``      ``True``/``False``, ``0``/``1``, or the text ``true``,
+                 ``false``, ``1``, ``0`` (any case)
+``String``       text only
+===============  ==============================================================
+
+A bool is never taken for a number.  Refusals raise :class:`ValueError` whose
+message completes a sentence about the variable (``quarter_car.m_R: needs a
+number, got 'heavy'``).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Iterable
+from typing import Protocol
+
+#: The FMI 2.0 scalar variable types.
+REAL, INTEGER, BOOLEAN, STRING, ENUMERATION = "Real", "Integer", "Boolean", "String", "Enumeration"
+#: Range of an FMI 2.0 Integer (a C ``int``, 32 bits on every platform FMI supports).
+INTEGER_MIN, INTEGER_MAX = -2**31, 2**31 - 1
+#: Texts of a Boolean (compared in lower case).
+TRUE_TEXTS, FALSE_TEXTS = ("true", "1"), ("false", "0")
+#: Causalities whose start value a user may set.
+SETTABLE_CAUSALITIES = ("parameter", "input")
+
+_WHOLE_NUMBER = re.compile(r"[-+]?\d+")
+
+
+class Variable(Protocol):
+    """What settability needs of a variable (an FMU's VariableInfo, a unit's declaration)."""
+
+    name: str
+    causality: str
+    variability: str
+
+
+def integer_in_range(value: int) -> int:
+    """``value`` if an FMI Integer can hold it.
+
+    Raises
+    ------
+    ValueError
+        Naming the range of an FMI Integer.
+    """
+    if not INTEGER_MIN <= value <= INTEGER_MAX:
+        raise ValueError(f"{value} does not fit an FMI Integer: it must be between "
+                         f"{INTEGER_MIN} and {INTEGER_MAX}")
+    return value
+
+
+def _number(value: object, needs: str) -> int | float:
+    """``value`` (or its text) as an int or float; ValueError saying what is ``needs``."""
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            raise ValueError(f"needs {needs}, got {value!r}") from None
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f"needs {needs}, got {value!r}")
+    return value
+
+
+def to_real(value: object) -> float:
+    """``value`` as an FMI Real [the variable's unit]; ValueError unless a finite number."""
+    number = _number(value, "a number")
+    if not math.isfinite(number):
+        raise ValueError(f"needs a finite number, got {value!r}")
+    return float(number)
+
+
+def to_integer(value: object) -> int:
+    """``value`` as an FMI Integer (or Enumeration value); ValueError unless whole and in range."""
+    number = _number(value, "an integer")
+    if isinstance(number, float):
+        if not number.is_integer():  # NaN and infinities are not whole either
+            raise ValueError(f"needs an integer, got {value!r}")
+        number = int(number)
+    return integer_in_range(number)
+
+
+def to_boolean(value: object) -> bool:
+    """``value`` as an FMI Boolean; ValueError unless a bool, 0, 1 or their text."""
+    if isinstance(value, str):
+        if value.strip().lower() in TRUE_TEXTS + FALSE_TEXTS:
+            return value.strip().lower() in TRUE_TEXTS
+    elif isinstance(value, bool) or (isinstance(value, (int, float)) and value in (0, 1)):
+        return bool(value)
+    raise ValueError(f"needs true or false, got {value!r}")
+
+
+def to_string(value: object) -> str:
+    """``value`` as an FMI String; ValueError unless it is text."""
+    if not isinstance(value, str):
+        raise ValueError(f"needs a string, got {value!r}")
+    return value
+
+
+_CONVERTERS = {REAL: to_real, INTEGER: to_integer, ENUMERATION: to_integer,
+               BOOLEAN: to_boolean, STRING: to_string}
+
+
+def to_fmi(type_name: str, value: object) -> float | int | bool | str:
+    """``value`` (a Python value or its text) as the Python value of FMI type ``type_name``.
+
+    Parameters
+    ----------
+    type_name : str
+        ``Real``, ``Integer``, ``Enumeration``, ``Boolean`` or ``String``.
+    value : object
+        The user's value: bool, int, float or str (text from a command line or a file).
+
+    Returns
+    -------
+    float, int, bool or str
+        The value as the type holds it (float for Real, int for Integer and Enumeration).
+
+    Raises
+    ------
+    ValueError
+        The value does not fit the type; the message says what the variable needs.
+    """
+    try:
+        convert = _CONVERTERS[type_name]
+    except KeyError:
+        raise ValueError(f"has the type {type_name!r}, which orchestrate cannot set: "
+                         f"it sets {', '.join(_CONVERTERS)}") from None
+    return convert(value)
+
+
+def to_text(type_name: str, value: object) -> str:
+    """``value`` checked against FMI type ``type_name`` and written as text that reads back.
+
+    Reals are written with ``repr`` (they read back bit-identical), Booleans as
+    ``true``/``false`` (as SSV and XML Schema write them).
+
+    Raises
+    ------
+    ValueError
+        As :func:`to_fmi`.
+    """
+    typed = to_fmi(type_name, value)
+    if isinstance(typed, bool):
+        return "true" if typed else "false"
+    return repr(typed) if isinstance(typed, float) else str(typed)
+
+
+def parse_scalar(text: str) -> bool | int | float | str:
+    """A value typed on a command line, before its variable is known.
+
+    ``true``/``false`` (any case) give a bool, a whole number an int, other
+    numbers a float; anything else stays text (the value of a String parameter).
+    """
+    stripped = text.strip()
+    if stripped.lower() in ("true", "false"):
+        return stripped.lower() == "true"
+    if _WHOLE_NUMBER.fullmatch(stripped):
+        return int(stripped)
+    try:
+        return float(stripped)
+    except ValueError:
+        return text
+
+
+# -- what may be set ------------------------------------------------------------------
+def not_settable(variable: Variable) -> str | None:
+    """Why a start value cannot be given to ``variable``, or None if it can.
+
+    FMI 2.0 lets a master set, before initialization, the parameters and the
+    inputs of an FMU; a constant never changes and an output or local variable
+    is the FMU's own.
+    """
+    if variable.causality not in SETTABLE_CAUSALITIES:
+        return f"is {article(variable.causality)}; only parameters and inputs can be set"
+    if variable.variability == "constant":
+        return "is a constant and cannot be set"
+    return None
+
+
+def settable_names(variables: Iterable[Variable]) -> list[str]:
+    """Names of the variables a start value can be given to, in the order given."""
+    return [v.name for v in variables if not_settable(v) is None]
+
+
+def article(word: str) -> str:
+    """``word`` with its indefinite article: ``an input``, ``a parameter``."""
+    return f"an {word}" if word[:1] in "aeiou" else f"a {word}"
