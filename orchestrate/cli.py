@@ -26,14 +26,14 @@ from .algorithms import ALGORITHMS
 from .errors import AlgebraicLoopWarning, FMUError, OrchestrateError, ValidationError
 from .extras import MissingExtraError
 from .files import output_path
+from .references import UnknownReferenceError, find_instance, is_reference, split_reference
 
 PROGRAM = "orchestrate"
 
 
 def _assignment(text: str) -> tuple[str, str]:
     reference, equals, value = text.partition("=")
-    instance, dot, variable = reference.partition(".")
-    if not equals or not dot or not instance or not variable:
+    if not equals or not is_reference(reference):
         raise argparse.ArgumentTypeError(
             f"{text!r} is not instance.variable=VALUE (e.g. road_profile.frequency=2)")
     return reference, value
@@ -114,9 +114,10 @@ def _run(args: argparse.Namespace) -> int:
     instances = {name for scenario_id in ids for case in get_scenario(scenario_id).cases()
                  for name in case.system.instances}
     for reference, _ in args.set:  # so does a --set that no case would receive
-        if reference.partition(".")[0] not in instances:
-            return _fail("run", f"--set {reference}: no instance {reference.partition('.')[0]!r} "
-                                f"in {args.target}; its instances are {', '.join(sorted(instances))}")
+        try:
+            find_instance(split_reference(reference)[0], sorted(instances))
+        except UnknownReferenceError as error:
+            return _fail("run", f"--set {reference}: {args.target} has {error}")
     settings = _settings(args)
     cases = [case for scenario_id in ids for case in get_scenario(scenario_id).cases()]
     if args.input_file is not None:  # every case must take the file before the first one runs

@@ -40,9 +40,11 @@ from fmpy.fmi2 import defaultCallbacks
 
 from . import pythonfmu_exit
 from .errors import FMUError, FMULoadError, LogMessage
+from .references import find_variable
 from .strings import StringValues, copying_get
 from .units import Unit, fmu_units
 from .unpacking import oversized
+from .values import to_fmi
 
 pythonfmu_exit.install()
 
@@ -56,15 +58,11 @@ def call_type(type_name: str) -> str:
     return "Integer" if type_name == "Enumeration" else type_name
 
 
-def _to_c(fmi_type: str, value: object):
-    """``value`` as the C value of FMI 2 type ``fmi_type`` (Real, Integer, Boolean, String)."""
-    if fmi_type == "Real":
-        return fmi2Real(float(value))
-    if fmi_type == "Integer":
-        return fmi2Integer(int(value))
-    if fmi_type == "Boolean":
-        return fmi2Boolean(bool(value))
-    return fmi2String(str(value).encode("utf-8"))
+def _to_c(fmi_type: str, value: float | int | bool | str):
+    """``value``, already of FMI 2 type ``fmi_type`` (see :func:`~orchestrate.values.to_fmi`), as a C value."""
+    if fmi_type == "String":
+        return fmi2String(value.encode("utf-8"))
+    return _C_TYPES[fmi_type](value)
 
 
 def _from_c(fmi_type: str, c_value) -> object:
@@ -220,12 +218,14 @@ class FMUFile:
         return None
 
     def variable(self, name: str) -> VariableInfo:
-        """The variable called ``name``; KeyError lists the variables of the FMU."""
-        try:
-            return self.variables[name]
-        except KeyError:
-            known = ", ".join(self.variables)
-            raise KeyError(f"{self.path.name} has no variable {name!r}; it has: {known}") from None
+        """The variable called ``name``.
+
+        Raises
+        ------
+        UnknownReferenceError
+            A KeyError listing the variables of the FMU.
+        """
+        return find_variable(self, name, "variable", self.variables)
 
     def names(self, causality: str) -> list[str]:
         """Names of the variables of one causality, in model-description order."""
@@ -431,16 +431,24 @@ class Slave:
 
     # -- values by name (set-up, not the stepping loop) --------------------------
     def set(self, values: dict[str, object]) -> None:
-        """Set variables by name; strings, booleans, integers and reals are converted.
+        """Set variables by name; each value is converted to its variable's type (:func:`~orchestrate.values.to_fmi`).
 
         Raises
         ------
+        UnknownReferenceError
+            A name that is not a variable of the FMU.
+        ValueError
+            A value its variable's type cannot hold (the message names the variable and what it needs).
         FMUError
             If the FMU refuses a value (status error or fatal).
         """
         for name, value in values.items():
             fmi_type, vr = self._reference(name)
-            c_value = _to_c(fmi_type, value)
+            try:
+                typed = to_fmi(self.fmu.variables[name].type, value)
+            except ValueError as error:
+                raise ValueError(f"{self.name}.{name}: {error}") from None
+            c_value = _to_c(fmi_type, typed)
             self._call(f"fmi2Set{fmi_type}", ctypes.byref(vr), 1, ctypes.byref(c_value))
 
     def get(self, names: list[str]) -> dict[str, object]:

@@ -20,8 +20,14 @@ if TYPE_CHECKING:
     from .fmu import FMUFile, VariableInfo
 
 
-class UnknownReferenceError(OrchestrateError, LookupError):
-    """A reference names no instance, or no variable of its instance; the message lists the known ones."""
+class UnknownReferenceError(OrchestrateError, KeyError):
+    """A reference names no instance, or no variable of its instance; the message lists the known ones.
+
+    A KeyError (a failed lookup), written as its message without the quotes of a KeyError.
+    """
+
+    def __str__(self) -> str:
+        return str(self.args[0]) if self.args else ""
 
 
 def split_reference(reference: str) -> tuple[str, str]:

@@ -8,12 +8,10 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 
-from fmus.runtime.spec import BOOLEAN, INTEGER, REAL, UnitSpec
+from fmus.runtime.spec import UnitSpec
 
+from ..values import to_fmi
 from .errors import AnalysisError
-
-_TRUE = {"1", "true", "yes", "on"}
-_FALSE = {"0", "false", "no", "off"}
 
 
 def parse_assignment(text: str) -> tuple[str, str]:
@@ -41,18 +39,10 @@ def _convert(spec: UnitSpec, name: str, value: object) -> object:
         raise AnalysisError(f"{spec.name} has no parameter {name!r}; known parameters: {known}")
     if not isinstance(value, str):
         return value
-    if variable.type == BOOLEAN:
-        if value.lower() in _TRUE:
-            return True
-        if value.lower() in _FALSE:
-            return False
-        raise AnalysisError(f"parameter {name} is a Boolean: give true or false, not {value!r}")
-    if variable.type in (REAL, INTEGER):
-        try:
-            return int(value) if variable.type == INTEGER else float(value)
-        except ValueError:
-            raise AnalysisError(f"parameter {name} = {value!r} is not a number") from None
-    return value
+    try:
+        return to_fmi(variable.type, value)
+    except ValueError as error:
+        raise AnalysisError(f"parameter {name}: {error}") from None
 
 
 def resolve_parameters(spec: UnitSpec, set_name: str | None = None,

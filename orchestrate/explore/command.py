@@ -21,6 +21,7 @@ import time
 
 from ..errors import OrchestrateError
 from ..files import output_path
+from ..values import parse_scalar
 from .model import ExploreError, ExplorerModel
 from .setups import SETUPS
 
@@ -64,19 +65,6 @@ def _fail(command: str, message: str) -> int:
     return 2
 
 
-def parse_value(text: str) -> object:
-    """A ``--param`` value: true/false, an integer, a number, or else the text itself."""
-    lowered = text.strip().lower()
-    if lowered in ("true", "false"):
-        return lowered == "true"
-    for convert in (int, float):
-        try:
-            return convert(text)
-        except ValueError:
-            pass
-    return text
-
-
 def parse_params(items: list[str]) -> dict[str, object]:
     values = {}
     for item in items:
@@ -84,7 +72,7 @@ def parse_params(items: list[str]) -> dict[str, object]:
         if not equals or not name.strip():
             raise CommandError(f"--param {item!r} is not NAME=VALUE (e.g. --param d=1500 or "
                                "--param road_profile.amplitude=0.05)")
-        values[name.strip()] = parse_value(text)
+        values[name.strip()] = parse_scalar(text)
     return values
 
 

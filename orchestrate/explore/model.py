@@ -18,13 +18,14 @@ from dataclasses import dataclass
 
 from fmus import fmu_path
 from fmus.runtime import fishing_input, predator_prey, quarter_car, road_profile
-from fmus.runtime.spec import BOOLEAN, INTEGER, STRING, Variable
+from fmus.runtime.spec import BOOLEAN, INTEGER, REAL, STRING, Variable
 
 from ..errors import OrchestrateError
 from ..experiment import Experiment, HoldsExperiment
 from ..execution import simulate
 from ..results import Result
 from ..structure import System
+from ..values import to_fmi
 from .setups import Setup, get_setup
 
 #: Runtime model classes, to check a parameter combination before simulating
@@ -96,20 +97,22 @@ class Control:
                     raise ExploreError(f"{self.name} = {value!r} is not one of "
                                        f"{', '.join(self.choices)}")
                 return value
-            position = value
-        else:
-            position = value
-        if isinstance(position, bool) or not isinstance(position, (int, float)):
-            raise ExploreError(f"{self.name} needs a number, got {value!r}")
-        if not math.isfinite(position):
-            raise ExploreError(f"{self.name} = {value!r} is not a finite number")
+        position = typed(self.name, REAL, value)
         if not self.minimum <= position <= self.maximum:
             raise ExploreError(
-                f"{self.name} = {value:g}{unit} is outside its range "
+                f"{self.name} = {position:g}{unit} is outside its range "
                 f"[{self.minimum:g}, {self.maximum:g}]{unit}")
-        if (self.integer or self.choices is not None) and position != int(position):
-            raise ExploreError(f"{self.name} needs a whole number, got {value!r}")
+        if self.integer or self.choices is not None:
+            typed(self.name, INTEGER, position)
         return self.from_slider(position)
+
+
+def typed(name: str, type_name: str, value: object) -> object:
+    """``value`` as FMI type ``type_name`` (:func:`~orchestrate.values.to_fmi`); ExploreError naming ``name``."""
+    try:
+        return to_fmi(type_name, value)
+    except ValueError as error:
+        raise ExploreError(f"{name} {error}") from None
 
 
 def _declared_low(variable: Variable, low: float, high: float) -> float:
@@ -369,9 +372,7 @@ class ExplorerModel(HoldsExperiment):
         spec = self.setup.unit_spec if instance == self.unit else self.setup.generator_spec
         variable = spec.variable(name)
         if variable.type == BOOLEAN:
-            if isinstance(value, float) or value not in (0, 1, True, False):
-                raise ExploreError(f"{name} needs true or false, got {value!r}")
-            value = bool(value)
+            value = typed(name, BOOLEAN, value)
         else:
             control = None
             if strict:
@@ -382,8 +383,8 @@ class ExplorerModel(HoldsExperiment):
             if control is not None:
                 value = control.check(value)
             else:
-                if variable.type == INTEGER and isinstance(value, float) and value.is_integer():
-                    value = int(value)
+                if variable.type == INTEGER:
+                    value = typed(name, INTEGER, value)
                 problem = variable.check(value)
                 if problem:
                     raise ExploreError(problem)

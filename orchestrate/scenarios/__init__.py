@@ -17,6 +17,7 @@ from pathlib import Path
 
 from ..execution import simulate
 from ..experiment import Experiment, HoldsExperiment
+from ..references import split_reference
 from ..results import Result
 from ..structure import System
 
@@ -73,7 +74,7 @@ def start_value(result: Result, reference: str, default: object = None) -> objec
 
     ``default`` if the case left it at the unit's own (or its parameter set's) value.
     """
-    instance, _, variable = reference.partition(".")
+    instance, variable = split_reference(reference)
     return result.info.get("start_values", {}).get(instance, {}).get(variable, default)
 
 
@@ -143,7 +144,7 @@ def apply_overrides(cases: list[Case], overrides: dict[str, object]) -> None:
     """Set ``instance.variable`` start values in every case that has the instance."""
     for case in cases:
         for reference, value in overrides.items():
-            instance = reference.partition(".")[0]
+            instance = split_reference(reference)[0]
             if instance in case.system.instances:
                 case.system.set(reference, value)
 

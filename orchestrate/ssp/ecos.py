@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import OrchestrateError
+from ..references import split_reference
 from ..results import Result
 
 #: Largest rounding error of a value in the ``ecos simulate`` CSV (6 decimals).
@@ -36,7 +37,7 @@ class EcosError(OrchestrateError):
 
 
 def _identifier(reference: str) -> str:
-    instance, _, variable = reference.partition(".")
+    instance, variable = split_reference(reference)
     return f"{instance}::{variable}"
 
 
@@ -102,7 +103,7 @@ def ecos_executable() -> Path | None:
 def _csv_config(variables: list[str], path: Path) -> Path:
     by_instance: dict[str, list[str]] = {}
     for reference in variables:
-        instance, _, variable = reference.partition(".")
+        instance, variable = split_reference(reference)
         by_instance.setdefault(instance, []).append(variable)
     lines = ['<?xml version="1.0" encoding="UTF-8"?>',
              '<ecos:CsvConfig xmlns:ecos="http://github.com/Ecos-platform/libecos/resources/schema/CsvConfig">',

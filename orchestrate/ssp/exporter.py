@@ -26,6 +26,7 @@ from ..files import atomic_path
 from ..fmu import FMUFile
 from ..parameter_sets import resolve_parameters
 from ..structure import System
+from ..values import to_text
 from .archive import SSD_NAME
 from .errors import SSPError
 from .units import BASE_UNITS, fmu_units
@@ -47,17 +48,10 @@ def _number(value: float) -> str:
 
 
 def _ssv_value(parameter: Element, type_name: str, value: object, unit: str | None) -> None:
-    if type_name == "Real":
-        element = SubElement(parameter, q("ssv", "Real"), value=_number(value))
-        if unit:
-            element.set("unit", unit)
-    elif type_name in ("Integer", "Enumeration"):
-        SubElement(parameter, q("ssv", "Integer"), value=str(int(value)))
-    elif type_name == "Boolean":
-        truth = value.lower() in ("true", "1") if isinstance(value, str) else bool(value)
-        SubElement(parameter, q("ssv", "Boolean"), value="true" if truth else "false")
-    else:
-        SubElement(parameter, q("ssv", "String"), value=str(value))
+    ssv_type = "Integer" if type_name == "Enumeration" else type_name  # an item's value
+    element = SubElement(parameter, q("ssv", ssv_type), value=to_text(type_name, value))
+    if unit:
+        element.set("unit", unit)
 
 
 def _parameter_set(fmu: FMUFile, values: dict[str, object]) -> Element:

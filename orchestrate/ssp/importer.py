@@ -44,6 +44,7 @@ from ..errors import FMULoadError, OrchestrateError
 from ..experiment import Experiment
 from ..fmu import FMUFile
 from ..structure import System
+from ..values import to_fmi
 from .archive import SSD_NAME, extract_package, resolve_reference
 from .errors import SSPError, SSPWarning, UnsupportedSSPError
 from .experiment import DefaultExperimentInfo
@@ -331,13 +332,11 @@ class _Loader:
             text = typed.get("value")
             if text is None:
                 raise SSPError(f"{where}: ssv:Parameter {name!r}: {pretty(typed.tag)} has no value")
-            try:
-                value = {"Real": float, "Integer": int, "String": str, "Enumeration": str,
-                         "Boolean": lambda t: {"true": True, "1": True, "false": False,
-                                               "0": False}[t.strip()]}[type_name](text)
-            except (ValueError, KeyError):
+            try:  # an Enumeration is written as the name of its item
+                value = text if type_name == "Enumeration" else to_fmi(type_name, text)
+            except ValueError as error:
                 raise SSPError(f"{where}: ssv:Parameter {name!r}: {text!r} is not a valid "
-                               f"{type_name}") from None
+                               f"{type_name}: {error}") from None
             values.append((name, value, typed.get("unit"), type_name))
         return values
 

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import OrchestrateError
+from ..references import split_reference
 from ..results import Result
 
 #: libcosim's time unit [s].
@@ -108,7 +109,7 @@ def run_libcosim(ssp: str | Path, step_size: float, stop_time: float, variables:
     execution.add_observer(observer)
     targets = []
     for name in variables:
-        instance, _, variable = name.partition(".")
+        instance, variable = split_reference(name)
         if instance not in slaves:
             raise LibcosimError(f"{ssp}: no component {instance!r} in libcosim's execution; "
                                 f"components: {', '.join(sorted(slaves))}")
