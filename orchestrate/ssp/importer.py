@@ -43,6 +43,7 @@ from xml.etree.ElementTree import Element
 from ..errors import FMULoadError, OrchestrateError
 from ..experiment import Experiment
 from ..fmu import FMUFile
+from ..references import split_reference
 from ..structure import System
 from ..values import to_fmi
 from .archive import SSD_NAME, extract_package, resolve_reference
@@ -524,7 +525,7 @@ def _drop_start_values_of_connected_inputs(system: System) -> None:
     """
     dropped = []
     for connection in system.connections:
-        instance, _, variable = connection.sink.partition(".")
+        instance, variable = split_reference(connection.sink)
         if system.instances[instance].parameters.pop(variable, None) is not None:
             dropped.append(connection.sink)
     if dropped:
