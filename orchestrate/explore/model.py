@@ -97,17 +97,17 @@ class Control:
                     raise ExploreError(f"{self.name} = {value!r} is not one of "
                                        f"{', '.join(self.choices)}")
                 return value
-        position = typed(self.name, REAL, value)
+        position = _typed(self.name, REAL, value)
         if not self.minimum <= position <= self.maximum:
             raise ExploreError(
                 f"{self.name} = {position:g}{unit} is outside its range "
                 f"[{self.minimum:g}, {self.maximum:g}]{unit}")
         if self.integer or self.choices is not None:
-            typed(self.name, INTEGER, position)
+            _typed(self.name, INTEGER, position)
         return self.from_slider(position)
 
 
-def typed(name: str, type_name: str, value: object) -> object:
+def _typed(name: str, type_name: str, value: object) -> object:
     """``value`` as FMI type ``type_name`` (:func:`~orchestrate.values.to_fmi`); ExploreError naming ``name``."""
     try:
         return to_fmi(type_name, value)
@@ -372,7 +372,7 @@ class ExplorerModel(HoldsExperiment):
         spec = self.setup.unit_spec if instance == self.unit else self.setup.generator_spec
         variable = spec.variable(name)
         if variable.type == BOOLEAN:
-            value = typed(name, BOOLEAN, value)
+            value = _typed(name, BOOLEAN, value)
         else:
             control = None
             if strict:
@@ -384,7 +384,7 @@ class ExplorerModel(HoldsExperiment):
                 value = control.check(value)
             else:
                 if variable.type == INTEGER:
-                    value = typed(name, INTEGER, value)
+                    value = _typed(name, INTEGER, value)
                 problem = variable.check(value)
                 if problem:
                     raise ExploreError(problem)
