@@ -43,7 +43,7 @@ from .errors import Problem, ValidationError
 from .fmu import WARNING, FMUFile, call_type
 from .references import split_reference, unknown_variable
 from .structure import System
-from .values import article, to_fmi
+from .values import not_settable, to_fmi
 
 #: Column suffix that holds a Real input between rows instead of interpolating it.
 HOLD_SUFFIX = ":hold"
@@ -249,8 +249,9 @@ def bind_inputs(inputs: InputSource, system: System, fmus: dict[str, FMUFile]) -
         instance, variable = target
         info = fmus[instance].variables[variable]
         reference = f"{instance}.{variable}"
-        if info.causality != "input":
-            problems.append(Problem(where, f"{reference} is {article(info.causality)}, not an input: "
+        refusal = not_settable(info, "run")
+        if refusal:
+            problems.append(Problem(where, f"{reference} {refusal}: "
                                            "a file feeds inputs only (set parameters with --set)"))
             continue
         if reference in fed:

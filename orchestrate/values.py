@@ -35,8 +35,8 @@ REAL, INTEGER, BOOLEAN, STRING, ENUMERATION = "Real", "Integer", "Boolean", "Str
 INTEGER_MIN, INTEGER_MAX = -2**31, 2**31 - 1
 #: Texts of a Boolean (compared in lower case).
 TRUE_TEXTS, FALSE_TEXTS = ("true", "1"), ("false", "0")
-#: Causalities whose start value a user may set.
-SETTABLE_CAUSALITIES = ("parameter", "input")
+#: Causalities a master sets, by when: start values before initialization, values while the run steps.
+SETTABLE_CAUSALITIES = {"start": ("parameter", "input"), "run": ("input",)}
 
 _WHOLE_NUMBER = re.compile(r"[-+]?\d+")
 
@@ -177,14 +177,32 @@ def parse_scalar(text: str) -> bool | int | float | str:
 
 
 # -- what may be set ------------------------------------------------------------------
-def not_settable(variable: Variable) -> str | None:
-    """Why a start value cannot be given to ``variable``, or None if it can.
+def not_settable(variable: Variable, when: str = "start") -> str | None:
+    """Why ``variable`` cannot be set ``when``, or None if it can.
 
-    FMI 2.0 lets a master set, before initialization, the parameters and the
-    inputs of an FMU; a constant never changes and an output or local variable
-    is the FMU's own.
+    Parameters
+    ----------
+    variable : Variable
+        An FMU's variable (or a unit's declaration).
+    when : str
+        ``start``: a start value, set before initialization.  FMI 2.0 lets a
+        master set the parameters and the inputs of an FMU then; a constant
+        never changes and an output or local variable is the FMU's own.
+        ``run``: a value set at a communication point while the run steps
+        (from an input file): orchestrate sets inputs only then.
+
+    Raises
+    ------
+    ValueError
+        ``when`` is neither ``start`` nor ``run``.
     """
-    if variable.causality not in SETTABLE_CAUSALITIES:
+    try:
+        causalities = SETTABLE_CAUSALITIES[when]
+    except KeyError:
+        raise ValueError(f"when = {when!r}: choose {' or '.join(SETTABLE_CAUSALITIES)}") from None
+    if when == "run" and variable.causality not in causalities:
+        return f"is {article(variable.causality)}, not an input"
+    if variable.causality not in causalities:
         return f"is {article(variable.causality)}; only parameters and inputs can be set"
     if variable.variability == "constant":
         return "is a constant and cannot be set"

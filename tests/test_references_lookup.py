@@ -106,3 +106,13 @@ def test_every_place_names_an_unknown_variable_the_same_way(fmu_paths):
     system.instances["quarter_car"].parameters["mass"] = 40.0
     assert ("quarter_car.fmu has no variable 'mass'; its parameters are m_A, m_R"
             in " ".join(p.message for p in system.validate()))
+
+
+def test_the_explorer_names_the_instance_or_the_parameter_that_is_unknown():
+    from orchestrate.explore.model import ExploreError, ExplorerModel
+
+    model = ExplorerModel("quarter_car", simulate_now=False)
+    with pytest.raises(ExploreError, match="no instance 'car'; instances are quarter_car, road_profile"):
+        model.value("car.d")
+    with pytest.raises(ExploreError, match="quarter_car has no parameter 'dd'; its parameters are m_A, m_R"):
+        model.value("quarter_car.dd")

@@ -182,3 +182,13 @@ def test_slave_set_converts_text_to_the_variable_type(fmu_paths):
         assert slave.get(["m_R"]) == {"m_R": 45.5}
     finally:
         slave.free()
+
+
+def test_while_the_run_steps_only_inputs_can_be_set(tmp_path):
+    fmu = FMUFile.open(_every_kind_fmu(tmp_path / "every_kind.fmu"))
+    refusals = {name: not_settable(info, "run") for name, info in fmu.variables.items()}
+    assert [n for n, why in refusals.items() if why is None] == ["u"]
+    assert refusals["p_tunable"] == "is a parameter, not an input"
+    assert refusals["y"] == "is an output, not an input"
+    with pytest.raises(ValueError, match="when = 'later': choose start or run"):
+        not_settable(fmu.variables["u"], "later")

@@ -24,6 +24,7 @@ from ..errors import OrchestrateError
 from ..experiment import Experiment, HoldsExperiment
 from ..execution import simulate
 from ..results import Result
+from ..references import is_reference, split_reference, unknown_instance
 from ..structure import System
 from ..values import to_fmi
 from .setups import Setup, get_setup
@@ -341,11 +342,14 @@ class ExplorerModel(HoldsExperiment):
     def _locate(self, reference: str) -> tuple[str, str]:
         if not isinstance(reference, str):
             raise ExploreError(f"a parameter name is a text, got {reference!r}")
-        instance, dot, name = reference.partition(".")
-        if dot:
-            if instance not in self.values or name not in self.values[instance]:
-                raise ExploreError(f"unknown parameter {reference!r}: instances are "
-                                   f"{self.unit} and {self.generator}")
+        if is_reference(reference):
+            instance, name = split_reference(reference)
+            if instance not in self.values:
+                raise ExploreError(f"unknown parameter {reference!r}: "
+                                   f"{unknown_instance(instance, self.values)}")
+            if name not in self.values[instance]:
+                raise ExploreError(f"unknown parameter {reference!r}: {instance} has no parameter "
+                                   f"{name!r}; its parameters are {', '.join(self.values[instance])}")
             return instance, name
         for instance in (self.unit, self.generator):
             if reference in self.values[instance]:
