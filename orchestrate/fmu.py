@@ -44,7 +44,7 @@ from .references import find_variable
 from .strings import StringValues, copying_get
 from .units import Unit, fmu_units
 from .unpacking import oversized
-from .values import to_fmi
+from .values import BadValueError, to_fmi
 
 pythonfmu_exit.install()
 
@@ -437,7 +437,7 @@ class Slave:
         ------
         UnknownReferenceError
             A name that is not a variable of the FMU.
-        ValueError
+        BadValueError
             A value its variable's type cannot hold (the message names the variable and what it needs).
         FMUError
             If the FMU refuses a value (status error or fatal).
@@ -446,8 +446,8 @@ class Slave:
             fmi_type, vr = self._reference(name)
             try:
                 typed = to_fmi(self.fmu.variables[name].type, value)
-            except ValueError as error:
-                raise ValueError(f"{self.name}.{name}: {error}") from None
+            except BadValueError as error:
+                raise BadValueError(f"{self.name}.{name}: {error}") from None
             c_value = _to_c(fmi_type, typed)
             self._call(f"fmi2Set{fmi_type}", ctypes.byref(vr), 1, ctypes.byref(c_value))
 

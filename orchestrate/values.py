@@ -17,8 +17,8 @@ type             accepted
 ``String``       text only
 ===============  ==============================================================
 
-A bool is never taken for a number.  Refusals raise :class:`ValueError` whose
-message completes a sentence about the variable (``quarter_car.m_R: needs a
+A bool is never taken for a number.  Refusals raise :class:`BadValueError` (a
+ValueError) whose message completes a sentence about the variable (``quarter_car.m_R: needs a
 number, got 'heavy'``).
 """
 
@@ -28,6 +28,8 @@ import math
 import re
 from collections.abc import Iterable
 from typing import Protocol
+
+from .errors import OrchestrateError
 
 #: The FMI 2.0 scalar variable types.
 REAL, INTEGER, BOOLEAN, STRING, ENUMERATION = "Real", "Integer", "Boolean", "String", "Enumeration"
@@ -39,6 +41,10 @@ TRUE_TEXTS, FALSE_TEXTS = ("true", "1"), ("false", "0")
 SETTABLE_CAUSALITIES = {"start": ("parameter", "input"), "run": ("input",)}
 
 _WHOLE_NUMBER = re.compile(r"[-+]?\d+")
+
+
+class BadValueError(OrchestrateError, ValueError):
+    """A value that its variable's FMI type cannot hold; the message says what the variable needs."""
 
 
 class Variable(Protocol):
@@ -54,11 +60,11 @@ def integer_in_range(value: int) -> int:
 
     Raises
     ------
-    ValueError
+    BadValueError
         Naming the range of an FMI Integer.
     """
     if not INTEGER_MIN <= value <= INTEGER_MAX:
-        raise ValueError(f"{value} does not fit an FMI Integer: it must be between "
+        raise BadValueError(f"{value} does not fit an FMI Integer: it must be between "
                          f"{INTEGER_MIN} and {INTEGER_MAX}")
     return value
 
@@ -69,9 +75,9 @@ def _number(value: object, needs: str) -> int | float:
         try:
             return float(value)
         except ValueError:
-            raise ValueError(f"needs {needs}, got {value!r}") from None
+            raise BadValueError(f"needs {needs}, got {value!r}") from None
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"needs {needs}, got {value!r}")
+        raise BadValueError(f"needs {needs}, got {value!r}")
     return value
 
 
@@ -79,7 +85,7 @@ def to_real(value: object) -> float:
     """``value`` as an FMI Real [the variable's unit]; ValueError unless a finite number."""
     number = _number(value, "a number")
     if not math.isfinite(number):
-        raise ValueError(f"needs a finite number, got {value!r}")
+        raise BadValueError(f"needs a finite number, got {value!r}")
     return float(number)
 
 
@@ -88,7 +94,7 @@ def to_integer(value: object) -> int:
     number = _number(value, "an integer")
     if isinstance(number, float):
         if not number.is_integer():  # NaN and infinities are not whole either
-            raise ValueError(f"needs an integer, got {value!r}")
+            raise BadValueError(f"needs an integer, got {value!r}")
         number = int(number)
     return integer_in_range(number)
 
@@ -100,13 +106,13 @@ def to_boolean(value: object) -> bool:
             return value.strip().lower() in TRUE_TEXTS
     elif isinstance(value, bool) or (isinstance(value, (int, float)) and value in (0, 1)):
         return bool(value)
-    raise ValueError(f"needs true or false, got {value!r}")
+    raise BadValueError(f"needs true or false, got {value!r}")
 
 
 def to_string(value: object) -> str:
     """``value`` as an FMI String; ValueError unless it is text."""
     if not isinstance(value, str):
-        raise ValueError(f"needs a string, got {value!r}")
+        raise BadValueError(f"needs a string, got {value!r}")
     return value
 
 
@@ -131,13 +137,13 @@ def to_fmi(type_name: str, value: object) -> float | int | bool | str:
 
     Raises
     ------
-    ValueError
+    BadValueError
         The value does not fit the type; the message says what the variable needs.
     """
     try:
         convert = _CONVERTERS[type_name]
     except KeyError:
-        raise ValueError(f"has the type {type_name!r}, which orchestrate cannot set: "
+        raise BadValueError(f"has the type {type_name!r}, which orchestrate cannot set: "
                          f"it sets {', '.join(_CONVERTERS)}") from None
     return convert(value)
 
@@ -150,7 +156,7 @@ def to_text(type_name: str, value: object) -> str:
 
     Raises
     ------
-    ValueError
+    BadValueError
         As :func:`to_fmi`.
     """
     typed = to_fmi(type_name, value)

@@ -17,9 +17,10 @@ from pathlib import Path
 import pytest
 
 from orchestrate import System
+from orchestrate.errors import OrchestrateError
 from orchestrate.fmu import FMUFile, Slave
-from orchestrate.values import (BOOLEAN, ENUMERATION, INTEGER, REAL, STRING, not_settable,
-                                parse_scalar, settable_names, to_fmi, to_text)
+from orchestrate.values import (BOOLEAN, ENUMERATION, INTEGER, REAL, STRING, BadValueError,
+                                not_settable, parse_scalar, settable_names, to_fmi, to_text)
 
 #: The range of a C int, which an FMI 2.0 fmi2Integer is (independent of orchestrate).
 C_INT_BITS = 8 * ctypes.sizeof(ctypes.c_int)
@@ -66,9 +67,10 @@ def test_every_type_takes_its_values_and_their_text(type_name, value, expected):
 
 @pytest.mark.parametrize("type_name, value, message", REFUSED)
 def test_every_refusal_says_what_the_variable_needs(type_name, value, message):
-    with pytest.raises(ValueError) as caught:
+    with pytest.raises(BadValueError) as caught:
         to_fmi(type_name, value)
     assert message in str(caught.value)
+    assert isinstance(caught.value, ValueError) and isinstance(caught.value, OrchestrateError)
 
 
 def test_an_accepted_integer_survives_the_c_int_and_a_refused_one_would_not():
@@ -175,7 +177,7 @@ def test_slave_set_converts_text_to_the_variable_type(fmu_paths):
         assert slave.get(["fixed_body", "m_R"]) == {"fixed_body": True, "m_R": 45.5}
         slave.set({"fixed_body": "false"})  # the text "false" is False, not a non-empty string
         assert slave.get(["fixed_body"]) == {"fixed_body": False}
-        with pytest.raises(ValueError, match=r"car\.m_R: needs a number, got 'heavy'"):
+        with pytest.raises(BadValueError, match=r"car\.m_R: needs a number, got 'heavy'"):
             slave.set({"m_R": "heavy"})
         with pytest.raises(KeyError, match="has no variable 'mass'; its variables are m_A, m_R"):
             slave.set({"mass": 1.0})
