@@ -12,6 +12,7 @@ import ctypes
 import math
 import random
 import zipfile
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
@@ -194,3 +195,58 @@ def test_while_the_run_steps_only_inputs_can_be_set(tmp_path):
     assert refusals["y"] == "is an output, not an input"
     with pytest.raises(ValueError, match="when = 'later': choose start or run"):
         not_settable(fmu.variables["u"], "later")
+
+
+# -- the same rules at the other doors: SSV files and the analysis -------------------------
+def _rewrite(archive_path: Path, target: Path, member: str, old: str, new: str) -> Path:
+    with zipfile.ZipFile(archive_path) as source, zipfile.ZipFile(target, "w") as copy:
+        for item in source.infolist():
+            data = source.read(item)
+            if item.filename == member:
+                assert old.encode() in data
+                data = data.replace(old.encode(), new.encode())
+            copy.writestr(item, data)
+    return target
+
+
+def test_ssv_files_are_written_and_read_with_the_same_rules(fmu_paths, tmp_path):
+    from orchestrate.ssp import export_ssp, load_ssp
+    from orchestrate.ssp.errors import SSPError
+
+    system = System()
+    system.add("road_profile", fmu_paths["road_profile"], {"kind": "iso8608", "iso_class": "C", "seed": 7.0})
+    system.add("quarter_car", fmu_paths["quarter_car"], {"m_R": "45.5", "fixed_body": "TRUE"})
+    system.connect("road_profile.y_S", "quarter_car.y_S")
+    package = export_ssp(system, tmp_path / "car.ssp", stop_time=1.0, step_size=0.01)
+    with zipfile.ZipFile(package) as archive:
+        road = ET.fromstring(archive.read("resources/road_profile.ssv"))
+        car = ET.fromstring(archive.read("resources/quarter_car.ssv"))
+    written = {p.get("name"): (p[0].tag.rpartition("}")[2], p[0].get("value"))
+               for root in (road, car) for p in root.iter("{http://ssp-standard.org/SSP1/SystemStructureParameterValues}Parameter")}
+    assert written["seed"] == ("Integer", "7")
+    assert written["m_R"] == ("Real", "45.5") and written["fixed_body"] == ("Boolean", "true")
+    assert written["iso_class"] == ("String", "C")
+    loaded, _ = load_ssp(package, workdir=tmp_path / "read")
+    assert loaded.instances["road_profile"].parameters["seed"] == 7
+    assert loaded.instances["quarter_car"].parameters["fixed_body"] is True
+    member = "resources/road_profile.ssv"
+    for bad, message in (("7.5", "'7.5' is not a valid Integer: needs an integer, got '7.5'"),
+                         ("99999999999", "does not fit an FMI Integer")):
+        broken = _rewrite(package, tmp_path / f"broken_{bad}.ssp", member, 'value="7"', f'value="{bad}"')
+        with pytest.raises(SSPError, match=message):
+            load_ssp(broken, workdir=tmp_path / f"read_{bad}")
+
+
+def test_the_analysis_reads_text_values_with_the_same_rules():
+    from fmus.runtime import quarter_car
+    from orchestrate.analysis.errors import AnalysisError
+    from orchestrate.analysis.parameters import resolve_parameters
+
+    values = resolve_parameters(quarter_car.SPEC, "report", {"fixed_body": "false", "d": "1500"})
+    assert values["fixed_body"] is False and values["d"] == 1500.0
+    with pytest.raises(AnalysisError, match="parameter d: needs a number, got 'soft'"):
+        resolve_parameters(quarter_car.SPEC, "report", {"d": "soft"})
+    with pytest.raises(AnalysisError, match="parameter fixed_body: needs true or false, got 'yes'"):
+        resolve_parameters(quarter_car.SPEC, "report", {"fixed_body": "yes"})
+    with pytest.raises(AnalysisError, match="parameter d: needs a finite number, got 'nan'"):
+        resolve_parameters(quarter_car.SPEC, "report", {"d": "nan"})
