@@ -24,12 +24,14 @@ from typing import TYPE_CHECKING
 
 from fmus import fmu_path
 from fmus.runtime.slaves import SLAVES
-from fmus.runtime.spec import BOOLEAN, INTEGER, STRING, Variable
+from fmus.runtime.spec import BOOLEAN, INTEGER, REAL, STRING, Variable
 
 from ..errors import OrchestrateError
 from ..experiment import Experiment, HoldsExperiment
 from ..results import Result
+from ..references import is_reference, split_reference, unknown_instance
 from ..structure import System
+from ..values import to_fmi
 from .errors import ExploreError
 from .setups import Setup, get_setup
 from .simulation import Simulator, explorer_experiment
@@ -97,20 +99,22 @@ class Control:
                     raise ExploreError(f"{self.name} = {value!r} is not one of "
                                        f"{', '.join(self.choices)}")
                 return value
-            position = value
-        else:
-            position = value
-        if isinstance(position, bool) or not isinstance(position, (int, float)):
-            raise ExploreError(f"{self.name} needs a number, got {value!r}")
-        if not math.isfinite(position):
-            raise ExploreError(f"{self.name} = {value!r} is not a finite number")
+        position = _typed(self.name, REAL, value)
         if not self.minimum <= position <= self.maximum:
             raise ExploreError(
-                f"{self.name} = {value:g}{unit} is outside its range "
+                f"{self.name} = {position:g}{unit} is outside its range "
                 f"[{self.minimum:g}, {self.maximum:g}]{unit}")
-        if (self.integer or self.choices is not None) and position != int(position):
-            raise ExploreError(f"{self.name} needs a whole number, got {value!r}")
+        if self.integer or self.choices is not None:
+            _typed(self.name, INTEGER, position)
         return self.from_slider(position)
+
+
+def _typed(name: str, type_name: str, value: object) -> object:
+    """``value`` as FMI type ``type_name`` (:func:`~orchestrate.values.to_fmi`); ExploreError naming ``name``."""
+    try:
+        return to_fmi(type_name, value)
+    except ValueError as error:
+        raise ExploreError(f"{name} {error}") from None
 
 
 def _declared_low(variable: Variable, low: float, high: float) -> float:
@@ -261,11 +265,14 @@ class ExplorerParameters:
         """(instance, name) of a parameter given as ``name`` or ``instance.name``."""
         if not isinstance(reference, str):
             raise ExploreError(f"a parameter name is a text, got {reference!r}")
-        instance, dot, name = reference.partition(".")
-        if dot:
-            if instance not in self.values or name not in self.values[instance]:
-                raise ExploreError(f"unknown parameter {reference!r}: instances are "
-                                   f"{self.unit} and {self.generator}")
+        if is_reference(reference):
+            instance, name = split_reference(reference)
+            if instance not in self.values:
+                raise ExploreError(f"unknown parameter {reference!r}: "
+                                   f"{unknown_instance(instance, self.values)}")
+            if name not in self.values[instance]:
+                raise ExploreError(f"unknown parameter {reference!r}: {instance} has no parameter "
+                                   f"{name!r}; its parameters are {', '.join(self.values[instance])}")
             return instance, name
         for instance in (self.unit, self.generator):
             if reference in self.values[instance]:
@@ -292,9 +299,7 @@ class ExplorerParameters:
         spec = self.setup.unit_spec if instance == self.unit else self.setup.generator_spec
         variable = spec.variable(name)
         if variable.type == BOOLEAN:
-            if isinstance(value, float) or value not in (0, 1, True, False):
-                raise ExploreError(f"{name} needs true or false, got {value!r}")
-            value = bool(value)
+            value = _typed(name, BOOLEAN, value)
         else:
             control = None
             if strict:
@@ -305,8 +310,8 @@ class ExplorerParameters:
             if control is not None:
                 value = control.check(value)
             else:
-                if variable.type == INTEGER and isinstance(value, float) and value.is_integer():
-                    value = int(value)
+                if variable.type == INTEGER:
+                    value = _typed(name, INTEGER, value)
                 problem = variable.check(value)
                 if problem:
                     raise ExploreError(problem)
