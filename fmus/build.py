@@ -147,8 +147,12 @@ def parameter_set_files(spec, folder: Path) -> list[Path]:
                              "(resources/<set>.ssv): rename it with letters, digits, '_', '.' and '-'")
         file = folder / f"{set_name}.ssv"
         typed = ((k, spec.variable(k).type, value, None) for k, value in values.items())
-        file.write_bytes(parameter_values_file(set_name, typed))
-        problems = validate_ssv(file)
+        try:
+            file.write_bytes(parameter_values_file(set_name, typed))
+        except ValueError as error:  # a value its variable's type cannot take
+            problems = [str(error)]
+        else:
+            problems = validate_ssv(file)
         if problems:
             raise BuildError(f"{spec.name}: parameter set {set_name!r} is not valid SSP 1.0 "
                              f"({problems[0]}); fix its values in the unit's source")

@@ -59,7 +59,7 @@ def read_set(fmu: "FMUFile", set_name: str) -> dict[str, object]:
     """
     from fmpy.ssp.ssd import read_ssv
 
-    from .structure import coerce_value
+    from .values import to_fmi
 
     member = member_name(set_name)
     where = f"{fmu.path.name}: {member}"
@@ -79,7 +79,7 @@ def read_set(fmu: "FMUFile", set_name: str) -> dict[str, object]:
             raise FMULoadError(f"{where}: {parameter.name!r} has a binary value, which an FMI 2.0 "
                                f"variable cannot take: give it as ssv:{info.type}")
         try:
-            values[parameter.name] = coerce_value(info, parameter.value)
+            values[parameter.name] = to_fmi(info.type, parameter.value)
         except ValueError as error:
             raise FMULoadError(f"{where}: {parameter.name} ({info.type}) {error}") from None
     return values
