@@ -18,6 +18,7 @@ from fmpy import read_model_description
 
 from orchestrate import simulate
 from orchestrate.errors import ValidationError
+from orchestrate.experiment import Experiment
 from orchestrate.ssp import export_ssp, load_ssp
 from orchestrate.sweep import BaseCase, Sweep, SweepError
 from ssp_helpers import predator_prey_system
@@ -72,7 +73,7 @@ def test_time_cannot_be_set(fmu_paths):
 def test_the_explorer_offers_no_control_of_time(fmu_paths):
     from orchestrate.explore import ExploreError, ExplorerModel
 
-    model = ExplorerModel("predator_prey", stop_time=1.0, simulate_now=False)
+    model = ExplorerModel("predator_prey", experiment=Experiment(stop_time=1.0), simulate_now=False)
     assert "time" not in {c.name for c in model.controls()}
     with pytest.raises(ExploreError, match="unknown parameter 'time'"):
         model.control("time")
