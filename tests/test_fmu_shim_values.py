@@ -43,35 +43,55 @@ def direct_steps(dll, component) -> int:
     return function(component)
 
 
+def c_steps(dll, component) -> int:
+    """fmi2DoStep calls of this instance made in C, without Python."""
+    function = dll.fmu_course_c_steps
+    function.restype = ctypes.c_ulong
+    function.argtypes = [ctypes.c_void_p]
+    return function(component)
+
+
 def stepped_quarter_car_step(steps: int):
     """orchestrate's quarter_car_step system (Jacobi, every output recorded) after ``steps``
-    steps: the Execution and the Python entries per step of both instances together."""
+    steps: the Execution, the time reached and each instance's Python entries in those steps."""
     case = get_scenario("quarter_car_step").cases()[0]
     execution = Execution(case.system, stop_time=case.stop_time, step_size=1e-3,
                           algorithm="jacobi", progress=False)
     execution.initialize()
-    slaves = list(execution.slaves.values())
-    before = sum(python_entries(s.dll, s.component) for s in slaves)
+    slaves = execution.slaves
+    before = {name: python_entries(s.dll, s.component) for name, s in slaves.items()}
     t = execution.start_time
     for _ in range(steps):
         t = execution.algorithm.advance(t, execution.stop_time)
         for observer in execution.observers:
             observer.step_complete(t)
-    per_step = (sum(python_entries(s.dll, s.component) for s in slaves) - before) / steps
-    return execution, t, per_step
+    entries = {name: python_entries(s.dll, s.component) - before[name] for name, s in slaves.items()}
+    return execution, t, entries
 
 
-@pytest.mark.parametrize("pure, entries", [(False, 2), (True, 5)])
-def test_quarter_car_step_enters_python_only_for_the_two_steps(monkeypatch, pure, entries):
+@pytest.mark.parametrize("pure", [False, True])
+def test_in_quarter_car_step_only_the_road_profile_step_enters_python(monkeypatch, pure):
+    """Pure pythonfmu: 2 doSteps, 2 gets of the outputs and 1 set of the road height a step.
+    C path: the road profile's fmi2DoStep alone; the quarter car's step is made in C and
+    enters Python only for the matrices of a step size it has not seen (a grid's steps
+    t_{n+1} - t_n round to a few)."""
     if pure:
         monkeypatch.setenv(PURE, "1")
     else:
         monkeypatch.delenv(PURE, raising=False)
-    execution, _, per_step = stepped_quarter_car_step(1500)
-    direct = [direct_steps(s.dll, s.component) for s in execution.slaves.values()]
+    steps = 1500
+    execution, _, entries = stepped_quarter_car_step(steps)
+    slaves = execution.slaves
+    direct = {name: direct_steps(s.dll, s.component) for name, s in slaves.items()}
+    in_c = {name: c_steps(s.dll, s.component) for name, s in slaves.items()}
     execution.close()
-    assert per_step == entries
-    assert direct == ([0, 0] if pure else [1500, 1500])  # every fmi2DoStep past pythonfmu's dispatch
+    if pure:
+        assert sum(entries.values()) == 5 * steps
+        assert direct == in_c == {"road_profile": 0, "quarter_car": 0}
+    else:
+        assert entries["road_profile"] == steps and entries["quarter_car"] <= 10
+        assert direct == {"road_profile": steps, "quarter_car": 0}  # past pythonfmu's dispatch
+        assert in_c == {"road_profile": 0, "quarter_car": steps}
 
 
 def test_served_values_are_the_pure_pythonfmu_values_bit_for_bit(monkeypatch):

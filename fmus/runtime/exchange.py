@@ -23,6 +23,7 @@ import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
+from .linear_exchange import Clock, FrontEndStep, _Linear, fits
 from .model import UnitModel
 from .spec import BOOLEAN, INTEGER, REAL, Variable
 
@@ -46,6 +47,7 @@ class _Shared(ctypes.Structure):
         ("reference", ctypes.POINTER(ctypes.c_double)),
         ("owner", ctypes.c_void_p),
         ("step", ctypes.c_void_p),
+        ("linear", _Linear),
     ]
 
 
@@ -142,9 +144,13 @@ class SharedValues:
     """
 
     def __init__(self, shared: _Shared, variables: Sequence[Variable], model: UnitModel,
-                 log: Callable[[int, int, bytes, bytes], None] | None = None) -> None:
+                 log: Callable[[int, int, bytes, bytes], None] | None = None,
+                 steps_linear: bool = False) -> None:
         self._shared = shared
         self._log = log
+        self._steps_linear = steps_linear  # the front end can make a linear step in C
+        self._linear: FrontEndStep | None = None
+        self._index = {v.name: vr for vr, v in enumerate(variables)}
         size = len(variables)
 
         def view(field: str, ctype: type, code: str) -> memoryview:
@@ -181,6 +187,8 @@ class SharedValues:
         buffer, and the inputs' and parameters' values unless ``everything`` is false
         (after a step)."""
         self._publishers[everything](self._model)
+        if self._linear is not None:
+            self._linear.publish(everything)
 
     def take_inputs(self, setters: dict[str, dict[int, Callable[[object], None]]]) -> None:
         """Hand the inputs set in C since the last call to ``setters[type][vr](value)``."""
@@ -199,17 +207,26 @@ class SharedValues:
                 else:
                     setters[INTEGER][vr](int(self._integer[vr]))
 
-    def offer_step(self, step: Callable[[float, float], int]) -> bool:
+    def offer_step(self, step: Callable[[float, float], int], clock: Clock | None = None,
+                   may_step: Callable[[], bool] | None = None) -> bool:
         """Let the front end call ``step(t, h) -> FMI status`` directly for fmi2DoStep.
 
         ``step`` must hand what it logs to :meth:`forward_logs`.  The front end keeps
         a reference to it until the instance is freed or reset.  False where the
         front end cannot forward log messages (it then steps through pythonfmu).
+
+        With ``clock`` (the unit's time) and ``may_step()`` (True while the unit would
+        accept a step from ``clock.time``), a model with a
+        :meth:`~.model.UnitModel.linear_step` is stepped in C while ``may_step()``
+        (see :mod:`.linear_exchange`).
         """
         if self._log is None:
             return False
         ctypes.pythonapi.Py_IncRef(ctypes.py_object(step))  # released by the front end
         self._shared.step = id(step)
+        plan = self._model.linear_step() if self._steps_linear and clock and may_step else None
+        if plan is not None and fits(plan):
+            self._linear = FrontEndStep(self._shared.linear, self._model, self._index, clock, may_step)
         return True
 
     def forward_logs(self, queue: list) -> None:
@@ -247,14 +264,20 @@ def attach(resources: str | None, model_identifier: str, variables: Sequence[Var
     handle = _front_end(resources, model_identifier)
     if handle is None:
         return None
+
+    def symbol(name: str) -> int | None:
+        """Address of ``name`` in the front end, or None (an older front end)."""
+        try:
+            return _ctypes.dlsym(handle, name)
+        except OSError:
+            return None
+
     try:
-        pointer = _ATTACH(_ctypes.dlsym(handle, "fmu_course_attach"))(len(variables))
-    except OSError:  # a front end without shared values
-        pointer = None
-    try:
-        log = _LOG(_ctypes.dlsym(handle, "fmu_course_log")) if pointer else None
-    except OSError:  # a front end that cannot step the unit directly
-        log = None
+        attach_address = symbol("fmu_course_attach")  # None: a front end without shared values
+        pointer = _ATTACH(attach_address)(len(variables)) if attach_address else None
+        log_address = symbol("fmu_course_log")  # None: it cannot step the unit directly
+        log = _LOG(log_address) if pointer and log_address else None
+        steps_linear = symbol("fmu_course_c_steps") is not None  # it makes linear steps in C
     finally:
         _ctypes.dlclose(handle)  # balance the RTLD_NOLOAD open; the host keeps it loaded
-    return SharedValues(pointer.contents, variables, model, log) if pointer else None
+    return SharedValues(pointer.contents, variables, model, log, steps_linear) if pointer else None

@@ -26,7 +26,7 @@ from pythonfmu.enums import Fmi2Causality, Fmi2Status, Fmi2Variability
 from pythonfmu.variables import Boolean, Integer, Real, String
 
 from . import exchange, pythonfmu_refs
-from .lifecycle import Lifecycle
+from .lifecycle import STEP_COMPLETE, Lifecycle
 from .model import UnitModel
 from .spec import BOOLEAN, INTEGER, REAL, STRING, UNIT_DEFINITIONS, UnitSpec, Variable
 
@@ -167,11 +167,11 @@ class UnitSlave(Fmi2Slave):
             self._getters[v.type][vr] = getter
             if setter is not None:
                 self._setters[v.type][vr] = setter
+        self.lifecycle = Lifecycle()
         #: Values shared with the Linux front end (None: every get and set comes here).
         self._shared = exchange.attach(self.resources, spec.name, spec.variables, self.model)
         if self._shared is not None:
-            self._shared.offer_step(self._direct_step)
-        self.lifecycle = Lifecycle()
+            self._shared.offer_step(self._direct_step, self.lifecycle, self._accepts_step)
         self._names = {vr: v.name for vr, v in enumerate(spec.variables)}
         # What can be set, by state (see lifecycle.py): swapping the tables costs
         # the stepping loop nothing; a refused set falls to _unknown_set.
@@ -252,6 +252,10 @@ class UnitSlave(Fmi2Slave):
             if self.log_queue:
                 self._shared.forward_logs(self.log_queue)
         return 0 if ok else 2  # fmi2OK, fmi2Discard
+
+    def _accepts_step(self) -> bool:
+        """True if do_step from the unit's time would be accepted and stepped."""
+        return self.lifecycle.state == STEP_COMPLETE and not self.refusal
 
     def _step(self, current_time: float, step_size: float) -> bool:
         if self.refusal:

@@ -13,6 +13,7 @@ from __future__ import annotations
 import copy
 from typing import NamedTuple
 
+from .linear_step import LinearStep
 from .spec import UnitSpec
 
 
@@ -54,6 +55,11 @@ class UnitModel:
         """The outputs with direct feedthrough, by name, as affine functions of their
         input at the current state (override; an output left out is read through Python)."""
         return {}
+
+    def linear_step(self) -> LinearStep | None:
+        """The step as a linear map the front end can make in C (override; None: stepped
+        in Python).  Only for models whose step fails on non-finite values alone."""
+        return None
 
     def affine_output(self, name: str) -> float:
         """The value of the affine output ``name`` at the current input."""

@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 
 from .linalg import expm, matvec
+from .linear_step import Form, LinearStep, Term
 from .model import Affine, UnitModel
 from .spec import BOOLEAN, UnitSpec, Variable
 
@@ -228,8 +229,9 @@ class QuarterCarModel(UnitModel):
             self._p = parameters
             self._hold_cache: dict[float, tuple] = {}
 
-    def step(self, t: float, h: float) -> bool:
-        """Advance the state from t to t + h [s]; return False (with ``message``) on failure."""
+    def discretization(self, h: float) -> tuple[list[list[float]], list[float], list[float]]:
+        """``(Phi, gamma0, gamma1)`` of :func:`hold_matrices` for a step of h [s], cached:
+        step sizes that differ in the last bits only share one (the same object)."""
         # A master on the grid t0 + n h passes t_{n+1} - t_n, which differs from h
         # in the last bits from step to step: such steps share one discretization
         # (the difference changes the result far below rounding of the state).
@@ -241,7 +243,11 @@ class QuarterCarModel(UnitModel):
             if len(self._hold_cache) >= self._CACHE_LIMIT:
                 self._hold_cache.clear()
             matrices = self._hold_cache[key] = hold_matrices(self._p, key)
-        phi, gamma0, gamma1 = matrices
+        return matrices
+
+    def step(self, t: float, h: float) -> bool:
+        """Advance the state from t to t + h [s]; return False (with ``message``) on failure."""
+        phi, gamma0, gamma1 = self.discretization(h)
         u, du = self.y_S, self.dy_S
         x = [xi + g0 * u + g1 * du for xi, g0, g1 in zip(matvec(phi, self.x), gamma0, gamma1)]
         if not math.isfinite(sum(x) + self.c_R * (u - x[-2])):
@@ -291,3 +297,22 @@ class QuarterCarModel(UnitModel):
     def affine_outputs(self) -> dict[str, Affine]:
         """F_tyre = c_R (y_S - y_R) [N]: linear in the road height y_S [m]."""
         return {"F_tyre": Affine("y_S", 0.0, self.c_R, self.x[-2])}
+
+    def linear_step(self) -> LinearStep:
+        """The step as the front end makes it in C: each output's form is its property's
+        expression above, operation for operation (a_A: -(c_A (y_A - y_R) + d (v_A - v_R)) / m_A)."""
+        n = len(self.x)
+        zero = Form((Term(n),))  # the constant 0.0
+        if self.fixed_body:
+            outputs = {"y_A": zero, "v_A": zero, "a_A": zero, "y_R": Form((Term(0),)),
+                       "v_R": Form((Term(1),)), "deflection": Form((Term(n, 0),))}
+        else:
+            a_A = Form((Term(0, 2, self._p["c_A"]), Term(1, 3, self._p["d"])), negate=True,
+                       divisor=self._p["m_A"])
+            outputs = {"y_A": Form((Term(0),)), "v_A": Form((Term(1),)), "y_R": Form((Term(2),)),
+                       "v_R": Form((Term(3),)), "a_A": a_A, "deflection": Form((Term(0, 2),))}
+        return LinearStep(self.x, "y_S", "dy_S", self.discretization, self._set_state, outputs,
+                          {"F_tyre": Form((Term(n - 2),))})
+
+    def _set_state(self, x: list[float]) -> None:
+        self.x = x

@@ -104,6 +104,56 @@ enum { ROLE_PYTHON = 0, ROLE_OUTPUT = 1, ROLE_INPUT = 2, ROLE_FEEDTHROUGH = 3, R
 enum { TYPE_REAL = 0, TYPE_INTEGER = 1, TYPE_BOOLEAN = 2 };
 #define KIND(role, type) ((unsigned char)((role) | ((type) << 3)))
 
+/* -- the linear step in C --------------------------------------------------------------
+ * A linear unit (fmus/runtime/linear_step.py) publishes its state x, the
+ * discretization x' = Phi x + gamma0 u + gamma1 du for the step sizes in use and
+ * its outputs as forms of the state; fmi2DoStep then advances it here, with the
+ * operations of the Python step in its order (compiled with -ffp-contract=off:
+ * the same bits).  Python's copy of the state is brought up to date (``pull``)
+ * before any call that enters Python. */
+#define LINEAR_STATES 8
+#define LINEAR_FORMS 16
+#define LINEAR_SLOTS 4   /* discretizations kept (a grid's step sizes round to two or three) */
+/* Values beyond this bound, or not finite, are left to the Python step, which
+ * makes the same step and applies its own checks (and names what went wrong). */
+#define LINEAR_BOUND 1e290
+enum { INTO_REAL = 0, INTO_REFERENCE = 1 };
+
+/* One output: [-](term0 [+ term1]) [/ divisor], term k = [gain[k] *](x[minuend[k]] [- x[subtrahend[k]]]),
+ * the operand index n standing for 0.0 (see linear_step.py Form.at). */
+typedef struct {
+    int32_t target;         /* value reference written */
+    int32_t into;           /* INTO_REAL: real[target]; INTO_REFERENCE: reference[target] */
+    int32_t terms;          /* 1 or 2 */
+    int32_t negate;
+    int32_t scaled[2];      /* term k is multiplied by gain[k] */
+    int32_t minuend[2];
+    int32_t subtrahend[2];  /* -1: none */
+    int32_t divided;        /* divided by divisor */
+    double gain[2];
+    double divisor;
+} Form;
+
+typedef struct {
+    int32_t n;              /* number of states; 0: the unit steps in Python */
+    int32_t stepping;       /* set by Python: the unit would accept a step from ``time`` */
+    int32_t ahead;          /* C stepped since Python last saw the state */
+    int32_t input, rate;    /* value references of u and du */
+    int32_t forms;          /* number of ``form`` */
+    int32_t sized[LINEAR_SLOTS]; /* slot k holds the matrices of the step sizes from
+                             * shortest[k] to longest[k] (step sizes between two that
+                             * share matrices share them too); written by Python */
+    double shortest[LINEAR_SLOTS], longest[LINEAR_SLOTS];
+    double time;            /* the unit's time */
+    double x[LINEAR_STATES];
+    double phi[LINEAR_SLOTS][LINEAR_STATES * LINEAR_STATES]; /* row-major */
+    double gamma0[LINEAR_SLOTS][LINEAR_STATES];
+    double gamma1[LINEAR_SLOTS][LINEAR_STATES];
+    Form form[LINEAR_FORMS];
+    void *discretize;       /* Python callable discretize(h) -> the slot it put h in, -1: cannot */
+    void *pull;             /* Python callable pull(): the state and time from here */
+} Linear;
+
 typedef struct {
     int32_t size;           /* number of value references, 0 .. size - 1 */
     int32_t serving;        /* outputs may be read from the buffer */
@@ -120,6 +170,7 @@ typedef struct {
     void *owner;            /* the Wrapper (set by C): fmu_course_log's first argument */
     void *step;             /* a Python callable step(t, h) -> int status, or NULL: set by Python
                              * with one reference for C, released by drop_step (see "the step in C") */
+    Linear linear;          /* its callables are released by drop_step too */
 } Shared;
 
 /* One instance: the core's component, the host's callbacks and ours. */
@@ -129,6 +180,7 @@ typedef struct Wrapper {
     int offer_shared;       /* fmi2Instantiate found FMU_COURSE_PURE_PYTHONFMU unset */
     unsigned long python_entries; /* calls forwarded to the core (each enters Python) */
     unsigned long direct_steps; /* fmi2DoStep calls that went past the core to the unit's step */
+    unsigned long c_steps;  /* fmi2DoStep calls computed here, without Python */
     double last_successful; /* fmi2LastSuccessfulTime, as the core keeps it */
     int wants_to_terminate; /* fmi2Terminated, as the core keeps it */
     fmi2CallbackFunctions host;
@@ -296,13 +348,15 @@ static const CPython *cpython(void)
 /* Release C's reference to the unit's step callable (takes the interpreter lock). */
 static void drop_step(Shared *s)
 {
-    const CPython *api = s && s->step ? cpython() : NULL;
+    const CPython *api = s && (s->step || s->linear.discretize || s->linear.pull) ? cpython() : NULL;
     if (api) {
         PyLockState lock = api->ensure();
-        api->decref(s->step);
+        if (s->step) api->decref(s->step);
+        if (s->linear.discretize) api->decref(s->linear.discretize);
+        if (s->linear.pull) api->decref(s->linear.pull);
         api->release(lock);
     }
-    if (s) s->step = NULL;
+    if (s) s->step = s->linear.discretize = s->linear.pull = NULL;
 }
 
 /* -- values in C: attaching, serving, accepting, handing inputs over ------------------- */
@@ -349,6 +403,7 @@ EXPORT Shared *fmu_course_attach(int32_t size)
     s->owner = w;
     drop_step(s); /* the object that offered it is being replaced */
     s->serving = s->accepting = s->pending = 0;
+    memset(&s->linear, 0, sizeof s->linear);
     memset(s->kind, 0, (size_t)size);
     memset(s->dirty, 0, (size_t)size);
     return s;
@@ -366,10 +421,16 @@ EXPORT unsigned long fmu_course_direct_steps(fmi2Component c)
     return c ? ((Wrapper *)c)->direct_steps : 0;
 }
 
+/* How many fmi2DoStep calls of this instance were computed in C, without Python, so far. */
+EXPORT unsigned long fmu_course_c_steps(fmi2Component c)
+{
+    return c ? ((Wrapper *)c)->c_steps : 0;
+}
+
 /* The mode changes: every value goes to Python until the unit raises the flags again. */
 static void stop_serving(Wrapper *w)
 {
-    if (w->shared) w->shared->serving = w->shared->accepting = 0;
+    if (w->shared) w->shared->serving = w->shared->accepting = w->shared->linear.stepping = 0;
 }
 
 /* All of vr[0..n) are variables of ``type`` in ``role`` (a feedthrough output
@@ -406,6 +467,115 @@ static void mark_set(Shared *s, const fmi2ValueReference vr[], size_t n)
     if (n) s->pending = 1;
 }
 
+static void log_exception(Wrapper *w, const CPython *api);
+
+/* Python's state and time after steps made in C (before anything enters Python). */
+static void bring_python_up_to_date(Wrapper *w)
+{
+    Linear *l = w->shared ? &w->shared->linear : NULL;
+    const CPython *api = l && l->ahead && l->pull ? cpython() : NULL;
+    if (!api) return;
+    l->ahead = 0;
+    PyLockState lock = api->ensure();
+    void *result = api->call(l->pull, NULL);
+    if (result) api->decref(result);
+    if (api->occurred()) log_exception(w, api);
+    api->release(lock);
+}
+
+/* The slot of the matrices of step size h, or -1. */
+static int slot_of(const Linear *l, double h)
+{
+    for (int k = 0; k < LINEAR_SLOTS; k++)
+        if (l->sized[k] && h >= l->shortest[k] && h <= l->longest[k]) return k;
+    return -1;
+}
+
+/* Python publishes the matrices of step size h (one entry into Python per new h):
+ * the slot they are in, or -1 if the Python step is to make this step. */
+static int ask_discretization(Wrapper *w, const CPython *api, double h)
+{
+    Linear *l = &w->shared->linear;
+    long answer = -1;
+    w->python_entries++;
+    PyLockState lock = api->ensure();
+    void *size = api->from_double(h);
+    void *result = size ? api->call(l->discretize, size, NULL) : NULL;
+    if (result) {
+        answer = api->as_long(result);
+        api->decref(result);
+    }
+    if (size) api->decref(size);
+    if (api->occurred()) api->clear(); /* the Python step meets the same problem and reports it */
+    api->release(lock);
+    return answer >= 0 && answer < LINEAR_SLOTS ? (int)answer : -1;
+}
+
+static double term_at(const Form *f, int k, const double operands[])
+{
+    double value = operands[f->minuend[k]];
+    if (f->subtrahend[k] >= 0) value = value - operands[f->subtrahend[k]];
+    if (f->scaled[k]) value = f->gain[k] * value;
+    return value;
+}
+
+static double form_at(const Form *f, const double operands[])
+{
+    double total = term_at(f, 0, operands);
+    if (f->terms > 1) total = total + term_at(f, 1, operands);
+    if (f->negate) total = -total;
+    if (f->divided) total = total / f->divisor;
+    return total;
+}
+
+static int bounded(double value) { return value >= -LINEAR_BOUND && value <= LINEAR_BOUND; }
+
+/* fmi2DoStep made here: 1 if done (state, outputs and time updated), 0 if Python is to make it.
+ * Only from the unit's time, with the flags Python raised when it would accept the step. */
+static int linear_step(Wrapper *w, fmi2Real t, fmi2Real h)
+{
+    Shared *s = w->shared;
+    Linear *l = s ? &s->linear : NULL;
+    if (!l || !l->n || !l->stepping || !s->serving || !s->accepting || t != l->time
+        || !(h >= 0.0 && bounded(h)))
+        return 0;
+    const CPython *api = cpython();
+    if (!api || !l->pull || !l->discretize) return 0;
+    int slot = slot_of(l, h);
+    if (slot < 0 && (slot = ask_discretization(w, api, h)) < 0) return 0;
+    int32_t n = l->n;
+    const double *phi = l->phi[slot], *gamma0 = l->gamma0[slot], *gamma1 = l->gamma1[slot];
+    double u = s->real[l->input], du = s->real[l->rate];
+    double operands[LINEAR_STATES + 1], values[LINEAR_FORMS];
+    if (!bounded(u) || !bounded(du)) return 0;
+    for (int32_t i = 0; i < n; i++) {
+        double sum = 0.0; /* Python's sum(map(operator.mul, row, x)): from 0, in order */
+        for (int32_t j = 0; j < n; j++) sum += phi[i * n + j] * l->x[j];
+        operands[i] = sum + gamma0[i] * u + gamma1[i] * du;
+        if (!bounded(operands[i])) return 0;
+    }
+    operands[n] = 0.0;
+    for (int32_t k = 0; k < l->forms; k++) {
+        values[k] = form_at(&l->form[k], operands);
+        if (!bounded(values[k])) return 0;
+    }
+    for (int32_t k = 0; k < l->forms; k++) {
+        const Form *f = &l->form[k];
+        if (f->into == INTO_REFERENCE) {
+            double output = s->base[f->target] + s->gain[f->target] * (s->real[s->source[f->target]] - values[k]);
+            if (!bounded(output)) return 0;
+        }
+    }
+    memcpy(l->x, operands, (size_t)n * sizeof(double));
+    for (int32_t k = 0; k < l->forms; k++) {
+        const Form *f = &l->form[k];
+        (f->into == INTO_REFERENCE ? s->reference : s->real)[f->target] = values[k];
+    }
+    l->time = t + h;
+    l->ahead = 1;
+    return 1;
+}
+
 /* Before any call that Python answers (other than fmi2DoStep, which takes them
  * itself): hand the inputs set here over through the core's own set functions. */
 static fmi2Status flush_inputs(Wrapper *w)
@@ -414,25 +584,42 @@ static fmi2Status flush_inputs(Wrapper *w)
     typedef fmi2Status (*SetInteger)(fmi2Component, const fmi2ValueReference[], size_t, const fmi2Integer[]);
     Shared *s = w->shared;
     fmi2Status worst = fmi2OK;
+    bring_python_up_to_date(w);
     if (!s || !s->pending) return fmi2OK;
     CORE(fmi2SetReal, SetReal);
     CORE(fmi2SetInteger, SetInteger);
     CORE(fmi2SetBoolean, SetInteger);
+    /* The values set here, copied first: each set that reaches Python republishes
+     * the buffer, inputs included, from Python's values (the others' old values). */
+    int32_t *refs = (int32_t *)malloc((size_t)s->size * sizeof(int32_t));
+    double *reals = (double *)malloc((size_t)s->size * sizeof(double));
+    int32_t *integers = (int32_t *)malloc((size_t)s->size * sizeof(int32_t));
+    size_t count = 0;
+    if (!refs || !reals || !integers) {
+        free(refs); free(reals); free(integers);
+        host_log(w, fmi2Error, "out of memory handing the inputs set over to the unit");
+        return fmi2Error;
+    }
     s->pending = 0;
     for (int32_t vr = 0; vr < s->size; vr++) {
         if (!s->dirty[vr]) continue;
-        fmi2ValueReference ref = (fmi2ValueReference)vr;
-        fmi2Status status = fmi2Error;
         s->dirty[vr] = 0;
+        refs[count] = vr; reals[count] = s->real[vr]; integers[count] = s->integer[vr];
+        count++;
+    }
+    for (size_t i = 0; i < count; i++) {
+        fmi2ValueReference ref = (fmi2ValueReference)refs[i];
+        fmi2Status status = fmi2Error;
         w->python_entries++;
-        if (s->kind[vr] == KIND(ROLE_INPUT, TYPE_REAL) && core_fmi2SetReal)
-            status = core_fmi2SetReal(w->inner, &ref, 1, &s->real[vr]);
-        else if (s->kind[vr] == KIND(ROLE_INPUT, TYPE_INTEGER) && core_fmi2SetInteger)
-            status = core_fmi2SetInteger(w->inner, &ref, 1, &s->integer[vr]);
-        else if (s->kind[vr] == KIND(ROLE_INPUT, TYPE_BOOLEAN) && core_fmi2SetBoolean)
-            status = core_fmi2SetBoolean(w->inner, &ref, 1, &s->integer[vr]);
+        if (s->kind[ref] == KIND(ROLE_INPUT, TYPE_REAL) && core_fmi2SetReal)
+            status = core_fmi2SetReal(w->inner, &ref, 1, &reals[i]);
+        else if (s->kind[ref] == KIND(ROLE_INPUT, TYPE_INTEGER) && core_fmi2SetInteger)
+            status = core_fmi2SetInteger(w->inner, &ref, 1, &integers[i]);
+        else if (s->kind[ref] == KIND(ROLE_INPUT, TYPE_BOOLEAN) && core_fmi2SetBoolean)
+            status = core_fmi2SetBoolean(w->inner, &ref, 1, &integers[i]);
         if (status > worst) worst = status;
     }
+    free(refs); free(reals); free(integers);
     return checked(w, worst);
 }
 
@@ -563,7 +750,7 @@ EXPORT fmi2Status fmi2Terminate(fmi2Component c)
     BEGIN(c); CORE(fmi2Terminate, F);
     if (!core_fmi2Terminate) MISSING(fmi2Terminate);
     fmi2Status handed = flush_inputs(w);
-    if (w->shared) w->shared->accepting = 0;
+    if (w->shared) w->shared->accepting = w->shared->linear.stepping = 0;
     if (handed >= fmi2Error) return handed;
     w->python_entries++;
     return checked(w, core_fmi2Terminate(INNER));
@@ -639,6 +826,12 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
     typedef fmi2Status (*F)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
     BEGIN(c); CORE(fmi2DoStep, F);
     if (!core_fmi2DoStep) MISSING(fmi2DoStep);
+    if (linear_step(w, t, h)) {
+        w->c_steps++;
+        w->last_successful = t + h;
+        return fmi2OK;
+    }
+    bring_python_up_to_date(w);
     w->python_entries++;
     const CPython *api = w->shared && w->shared->step ? cpython() : NULL;
     fmi2Status raw = api ? direct_step(w, api, t, h) : core_fmi2DoStep(INNER, t, h, noSetPrior);
@@ -656,7 +849,7 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
     EXPORT fmi2Status name(fmi2Component c, const fmi2StatusKind s, ctype *v) { \
         typedef fmi2Status (*F)(fmi2Component, const fmi2StatusKind, ctype *); \
         BEGIN(c); \
-        if (w->direct_steps && s == (asked) && v) { *v = (ctype)(value); return fmi2OK; } \
+        if ((w->direct_steps || w->c_steps) && s == (asked) && v) { *v = (ctype)(value); return fmi2OK; } \
         CORE(name, F); \
         if (!core_##name) MISSING(name); \
         w->python_entries++; \

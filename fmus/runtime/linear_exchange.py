@@ -1,0 +1,174 @@
+"""The linear step the FMU's Linux front end makes in C, as Python publishes it.
+
+A model that describes its step as a :class:`~.linear_step.LinearStep` (the
+quarter car) is stepped by the front end (``fmus/shim/fmi2_status_shim.c``,
+"the linear step in C") while the unit would accept the step: Python publishes
+the state, the unit's time, the output forms and, once per step size, the
+matrices; the front end calls :meth:`FrontEndStep.discretize` for a step size
+it has not seen and :meth:`FrontEndStep.pull` before any call that enters
+Python, so that Python's state is the front end's.  The layout below is the C
+struct ``Linear``.
+
+Standard library only: this runs inside the FMUs.
+"""
+
+from __future__ import annotations
+
+import ctypes
+from collections.abc import Callable
+from typing import Protocol
+
+from .linear_step import Form, LinearStep
+
+#: Capacity of the front end's linear step (``LINEAR_STATES``, ``LINEAR_FORMS``, ``LINEAR_SLOTS``).
+LINEAR_STATES, LINEAR_FORMS, LINEAR_SLOTS = 8, 16, 4
+INTO_REAL, INTO_REFERENCE = 0, 1
+
+
+class _Form(ctypes.Structure):
+    _fields_ = [
+        ("target", ctypes.c_int32),
+        ("into", ctypes.c_int32),
+        ("terms", ctypes.c_int32),
+        ("negate", ctypes.c_int32),
+        ("scaled", ctypes.c_int32 * 2),
+        ("minuend", ctypes.c_int32 * 2),
+        ("subtrahend", ctypes.c_int32 * 2),
+        ("divided", ctypes.c_int32),
+        ("gain", ctypes.c_double * 2),
+        ("divisor", ctypes.c_double),
+    ]
+
+
+class _Linear(ctypes.Structure):
+    _fields_ = [
+        ("n", ctypes.c_int32),
+        ("stepping", ctypes.c_int32),
+        ("ahead", ctypes.c_int32),
+        ("input", ctypes.c_int32),
+        ("rate", ctypes.c_int32),
+        ("forms", ctypes.c_int32),
+        ("sized", ctypes.c_int32 * LINEAR_SLOTS),
+        ("shortest", ctypes.c_double * LINEAR_SLOTS),
+        ("longest", ctypes.c_double * LINEAR_SLOTS),
+        ("time", ctypes.c_double),
+        ("x", ctypes.c_double * LINEAR_STATES),
+        ("phi", ctypes.c_double * (LINEAR_STATES * LINEAR_STATES) * LINEAR_SLOTS),
+        ("gamma0", ctypes.c_double * LINEAR_STATES * LINEAR_SLOTS),
+        ("gamma1", ctypes.c_double * LINEAR_STATES * LINEAR_SLOTS),
+        ("form", _Form * LINEAR_FORMS),
+        ("discretize", ctypes.c_void_p),
+        ("pull", ctypes.c_void_p),
+    ]
+
+
+
+class Clock(Protocol):
+    """The unit's time as the FMI state machine keeps it (:class:`~.lifecycle.Lifecycle`)."""
+
+    time: float
+
+    def stepped(self, t_end: float) -> None: ...
+
+
+def _write_form(target: _Form, vr: int, into: int, form: Form) -> None:
+    """Write ``form`` of the output with value reference ``vr`` into the front end's ``target``."""
+    target.target, target.into, target.terms = vr, into, len(form.terms)
+    target.negate = int(form.negate)
+    target.divided = int(form.divisor is not None)
+    target.divisor = 0.0 if form.divisor is None else form.divisor
+    for k, term in enumerate(form.terms):
+        target.minuend[k] = term.minuend
+        target.subtrahend[k] = -1 if term.subtrahend is None else term.subtrahend
+        target.scaled[k] = int(term.gain is not None)
+        target.gain[k] = 0.0 if term.gain is None else term.gain
+
+
+def fits(plan: LinearStep) -> bool:
+    """True if the front end has room for ``plan`` (states, forms, terms)."""
+    forms = [*plan.outputs.values(), *plan.references.values()]
+    return (len(plan.state) <= LINEAR_STATES and len(forms) <= LINEAR_FORMS
+            and all(1 <= len(form.terms) <= 2 for form in forms))
+
+
+class FrontEndStep:
+    """The linear step of one instance, published for the front end.
+
+    Parameters
+    ----------
+    linear : _Linear
+        The front end's struct (owned by the front end).
+    model : UnitModel
+        A model whose :meth:`~.model.UnitModel.linear_step` is not None.
+    index : dict of str to int
+        Value reference of each variable name.
+    clock : Clock
+        The unit's time (the front end advances it by the steps it makes).
+    may_step : callable
+        ``may_step()``: True while the unit would accept fmi2DoStep from ``clock.time``.
+    """
+
+    def __init__(self, linear: _Linear, model, index: dict[str, int], clock: Clock,
+                 may_step: Callable[[], bool]) -> None:
+        self._linear, self._model, self._index = linear, model, index
+        self._clock, self._may_step = clock, may_step
+        self._slots: list[object] = [None] * LINEAR_SLOTS  # the matrices in the front end's slots
+        self._next_slot = 0
+        self._plan: LinearStep | None = None  # as last published
+        discretize, pull = self.discretize, self.pull
+        for callback in (discretize, pull):  # one reference each, released by the front end
+            ctypes.pythonapi.Py_IncRef(ctypes.py_object(callback))
+        linear.discretize, linear.pull = id(discretize), id(pull)
+
+    def publish(self, everything: bool) -> None:
+        """Hand the state, the unit's time and whether it may step to the front end; with
+        ``everything`` (parameters may have changed) also the forms, and forget the matrices."""
+        linear, plan = self._linear, self._model.linear_step()
+        linear.ahead = 0
+        linear.stepping = 0
+        self._plan = plan
+        n = len(plan.state)
+        linear.x[:n] = plan.state
+        linear.time = self._clock.time
+        if everything:
+            linear.n = n
+            self._forget_matrices()
+            linear.input, linear.rate = self._index[plan.input], self._index[plan.rate]
+            forms = [(INTO_REAL, name, form) for name, form in plan.outputs.items()]
+            forms += [(INTO_REFERENCE, name, form) for name, form in plan.references.items()]
+            for k, (into, name, form) in enumerate(forms):
+                _write_form(linear.form[k], self._index[name], into, form)
+            linear.forms = len(forms)
+        linear.stepping = int(self._may_step())
+
+    def _forget_matrices(self) -> None:
+        """Empty the front end's slots (parameters may have changed)."""
+        self._slots = [None] * LINEAR_SLOTS
+        self._next_slot = 0
+        self._linear.sized[:] = [0] * LINEAR_SLOTS
+
+    def discretize(self, h: float) -> int:
+        """Publish the matrices of a step of h [s]: the front end's slot they are in."""
+        matrices = self._plan.discretization(h)
+        linear = self._linear
+        slot = next((k for k, held in enumerate(self._slots) if held is matrices), None)
+        if slot is not None:  # shared with step sizes published before: widen the range
+            linear.shortest[slot] = min(linear.shortest[slot], h)
+            linear.longest[slot] = max(linear.longest[slot], h)
+            return slot
+        slot, self._next_slot = self._next_slot, (self._next_slot + 1) % LINEAR_SLOTS
+        phi, gamma0, gamma1 = matrices
+        n = len(gamma0)
+        linear.phi[slot][:n * n] = [value for row in phi for value in row]
+        linear.gamma0[slot][:n] = gamma0
+        linear.gamma1[slot][:n] = gamma1
+        linear.shortest[slot] = linear.longest[slot] = h
+        linear.sized[slot] = 1
+        self._slots[slot] = matrices
+        return slot
+
+    def pull(self) -> None:
+        """Make the state and the time the front end reached Python's (after its steps)."""
+        linear = self._linear
+        self._plan.set_state(list(linear.x[:linear.n]))
+        self._clock.stepped(linear.time)
