@@ -19,6 +19,7 @@ Run:  python benchmarks/quarter_car_step.py [--repeat 5]
 from __future__ import annotations
 
 import argparse
+import ctypes
 import math
 import os
 import resource
@@ -119,8 +120,20 @@ class RawPair:
             slave.free()
 
 
-def run_raw_ctypes():
-    """The FMI calls of one Jacobi step issued directly, with prepared ctypes arrays."""
+def front_end_counter(slave: Slave, name: str) -> int:
+    """The front end's counter ``fmu_course_<name>`` of ``slave`` (0 without the front end)."""
+    function = getattr(slave.dll, f"fmu_course_{name}", None)
+    if function is None:
+        return 0
+    function.restype, function.argtypes = ctypes.c_ulong, [ctypes.c_void_p]
+    return function(slave.component)
+
+
+def run_raw_ctypes(counts: dict[str, float] | None = None):
+    """The FMI calls of one Jacobi step issued directly, with prepared ctypes arrays.
+
+    ``counts``, if given, receives per step of the loop the calls that entered Python
+    and the steps made in C of each FMU (the front end's counters)."""
     pair = RawPair()
     road_get = pair.road.channel(ROAD_OUTPUTS, "Real", "get")
     car_get = pair.car.channel(CAR_OUTPUTS, "Real", "get")
@@ -136,6 +149,8 @@ def run_raw_ctypes():
     svals[0], svals[1] = rvals[0], rvals[1]
     setr(cc, sv, sn, svals)
     getr(cc, cv, cn, cvals)
+    slaves = {"road_profile": pair.road, "quarter_car": pair.car}
+    entries = {name: front_end_counter(slave, "python_entries") for name, slave in slaves.items()}
     for n in range(STEPS):
         t = n * STEP
         do_step(rc, t, STEP, 1)
@@ -148,6 +163,11 @@ def run_raw_ctypes():
         row[0] = t + STEP
         row[1:4] = road_arr
         row[4:] = car_arr
+    if counts is not None:
+        for name, slave in slaves.items():
+            counts[f"{name} Python entries"] = (front_end_counter(slave, "python_entries")
+                                                - entries[name]) / STEPS
+            counts[f"{name} steps in C"] = front_end_counter(slave, "c_steps") / STEPS
     pair.close()
     return out
 
@@ -397,8 +417,13 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  {name:44s} {fast / pure:5.2f}{goal}")
     t_raw = best_time["raw ctypes FMI calls, no master [C]"]
     t_floor = best_time["floor: slave classes, no FMI"]
-    print("\nwhere a step's time goes, C path (2 of the 5 FMI calls a step enter Python: the doSteps,"
-          " which call the units' steps directly):")
+    print("\nPython entries per step in the raw loop, from the front end's counters (same run):")
+    for mode in MODES:
+        counts: dict[str, float] = {}
+        in_mode(lambda: run_raw_ctypes(counts), mode)()
+        print(f"  [{mode}] " + ", ".join(f"{name} {value:.3f}" for name, value in counts.items()))
+    print("\nwhere a step's time goes, C path (1 of the 5 FMI calls a step enters Python: the road"
+          " profile's doStep, which calls its step directly; the quarter car steps in C):")
     print(f"  models and slave classes in Python (floor)        {t_floor * per:6.2f} us")
     print(f"  crossing FMI: ctypes, front end, C API call, GIL  {(t_raw - t_floor) * per:6.2f} us")
     print(f"  orchestrate: propagation, grid, recorder          {(t_orch - t_raw) * per:6.2f} us")

@@ -30,8 +30,10 @@
  * publishes into a buffer shared with this library, and fmi2SetReal/Integer/
  * Boolean of inputs are kept there until the unit's next fmi2DoStep.  Only
  * fmi2DoStep and set-up calls enter Python, and fmi2DoStep calls the unit's own
- * step function directly through the CPython C API (see "the step in C").  FMU_COURSE_PURE_PYTHONFMU=1 in the
- * environment at fmi2Instantiate turns this off for that instance.
+ * step function directly through the CPython C API (see "the step in C"); a
+ * linear unit's fmi2DoStep is computed here without Python (see "the linear step
+ * in C").  FMU_COURSE_PURE_PYTHONFMU=1 in the environment at fmi2Instantiate
+ * turns this off for that instance.
  *
  * And a host that has no libpython loaded (a C or C++ tool) gets one: when the
  * core cannot be loaded for undefined symbols, the library named by the
