@@ -157,3 +157,33 @@ def test_the_output_forms_are_the_output_properties_bit_for_bit(parameter_set):
             assert form.at(model.x).hex() == getattr(model, name).hex(), name
         reference = plan.references["F_tyre"].at(model.x)
         assert model.affine_outputs()["F_tyre"].reference.hex() == reference.hex()
+
+
+def steps_on_a_grid(fmu_paths) -> dict:
+    """Steps from t = n h (not the sum of the steps, which differs in the last bits):
+    the unit accepts them within its time tolerance."""
+    unit = Unit(fmu_paths, "quarter_car")
+    unit.initialize()
+    h, seen, off_the_sum = 1e-3, [], 0
+    reached = 0.0
+    for n in range(300):
+        off_the_sum += n * h != reached
+        assert unit.dll.fmi2DoStep(unit.component, n * h, h, 1) == 0
+        reached = n * h + h
+        seen.append(unit.real("v_R").hex())
+    last = ctypes.c_double()
+    unit.dll.fmi2GetRealStatus(unit.component, 2, ctypes.byref(last))  # fmi2LastSuccessfulTime
+    seen.append(last.value.hex())
+    made_in_c = c_steps(unit.dll, unit.component)
+    unit.free()
+    return {"seen": seen, "c_steps": made_in_c, "off_the_sum": off_the_sum}
+
+
+def test_steps_from_grid_points_within_the_time_tolerance_are_made_in_c(fmu_paths, monkeypatch):
+    runs = {}
+    for pure in (False, True):
+        set_mode(monkeypatch, pure)
+        runs[pure] = steps_on_a_grid(fmu_paths)
+    assert runs[False]["off_the_sum"] > 10  # the case is there
+    assert runs[False]["c_steps"] == 300 and runs[True]["c_steps"] == 0
+    assert runs[False]["seen"] == runs[True]["seen"]

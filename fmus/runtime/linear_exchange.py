@@ -18,6 +18,7 @@ import ctypes
 from collections.abc import Callable
 from typing import Protocol
 
+from .lifecycle import TIME_TOLERANCE
 from .linear_step import Form, LinearStep
 
 #: Capacity of the front end's linear step (``LINEAR_STATES``, ``LINEAR_FORMS``, ``LINEAR_SLOTS``).
@@ -52,6 +53,7 @@ class _Linear(ctypes.Structure):
         ("shortest", ctypes.c_double * LINEAR_SLOTS),
         ("longest", ctypes.c_double * LINEAR_SLOTS),
         ("time", ctypes.c_double),
+        ("tolerance", ctypes.c_double),
         ("x", ctypes.c_double * LINEAR_STATES),
         ("phi", ctypes.c_double * (LINEAR_STATES * LINEAR_STATES) * LINEAR_SLOTS),
         ("gamma0", ctypes.c_double * LINEAR_STATES * LINEAR_SLOTS),
@@ -130,6 +132,7 @@ class FrontEndStep:
         n = len(plan.state)
         linear.x[:n] = plan.state
         linear.time = self._clock.time
+        linear.tolerance = TIME_TOLERANCE
         if everything:
             linear.n = n
             self._forget_matrices()

@@ -54,7 +54,7 @@ def compile_shim(model_identifier: str, output: Path) -> Path:
     command = [cc, "-shared", "-fPIC", "-O2", "-ffp-contract=off", "-fvisibility=hidden",
                f'-DCORE_LIBRARY="{model_identifier}_pythonfmu.so"',
                f'-DLIBPYTHON_PATH="{path}"', f'-DLIBPYTHON_NAME="{name}"',
-               str(SOURCE), "-o", str(output), "-ldl"]
+               str(SOURCE), "-o", str(output), "-ldl", "-lm"]
     completed = subprocess.run(command, capture_output=True, text=True)
     if completed.returncode != 0:
         raise ShimError(f"`{' '.join(command)}` failed:\n{completed.stderr[-2000:]}")

@@ -49,6 +49,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <math.h>
 
 #ifndef CORE_LIBRARY
 #error "compile with -DCORE_LIBRARY=\"<modelIdentifier>_pythonfmu.so\""
@@ -147,6 +148,7 @@ typedef struct {
                              * share matrices share them too); written by Python */
     double shortest[LINEAR_SLOTS], longest[LINEAR_SLOTS];
     double time;            /* the unit's time */
+    double tolerance;       /* a step from t is accepted if |t - time| <= tolerance * max(|t|, |time|, |h|, 1) */
     double x[LINEAR_STATES];
     double phi[LINEAR_SLOTS][LINEAR_STATES * LINEAR_STATES]; /* row-major */
     double gamma0[LINEAR_SLOTS][LINEAR_STATES];
@@ -532,14 +534,25 @@ static double form_at(const Form *f, const double operands[])
 
 static int bounded(double value) { return value >= -LINEAR_BOUND && value <= LINEAR_BOUND; }
 
+/* The step from t over h starts at the unit's time, as the unit's Python decides it
+ * (lifecycle.py Lifecycle.do_step: the same operations). */
+static int from_the_units_time(const Linear *l, double t, double h)
+{
+    if (t == l->time) return 1;
+    double largest = fabs(t) > fabs(l->time) ? fabs(t) : fabs(l->time);
+    if (fabs(h) > largest) largest = fabs(h);
+    if (1.0 > largest) largest = 1.0;
+    return fabs(t - l->time) <= l->tolerance * largest;
+}
+
 /* fmi2DoStep made here: 1 if done (state, outputs and time updated), 0 if Python is to make it.
  * Only from the unit's time, with the flags Python raised when it would accept the step. */
 static int linear_step(Wrapper *w, fmi2Real t, fmi2Real h)
 {
     Shared *s = w->shared;
     Linear *l = s ? &s->linear : NULL;
-    if (!l || !l->n || !l->stepping || !s->serving || !s->accepting || t != l->time
-        || !(h >= 0.0 && bounded(h)))
+    if (!l || !l->n || !l->stepping || !s->serving || !s->accepting || !(h >= 0.0 && bounded(h))
+        || !bounded(t) || !from_the_units_time(l, t, h))
         return 0;
     const CPython *api = cpython();
     if (!api || !l->pull || !l->discretize) return 0;
