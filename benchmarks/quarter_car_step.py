@@ -210,6 +210,23 @@ def run_fmpy_loop():
     return np.array(rows)
 
 
+def run_road_floor():
+    """The road profile's slave class alone, stepped in Python without FMI: what of a
+    step stays in Python in the C path (the quarter car steps in the front end)."""
+    road = RoadProfile(instance_name="road_profile")
+    index = {v.name: i for i, v in enumerate(road.MODEL.SPEC.variables)}
+    road.setup_experiment(0.0)
+    set_start_values((road.set_real, road.set_boolean, road.set_string), index, ROAD)
+    road.enter_initialization_mode()
+    road.exit_initialization_mode()
+    road_out = [index[k] for k in ROAD_OUTPUTS]
+    out = np.empty((STEPS + 1, len(road_out)))
+    for n in range(STEPS):
+        road.do_step(n * STEP, STEP)
+        out[n + 1] = road.get_real(road_out)
+    return out
+
+
 def run_floor():
     """The same slave classes stepped directly in Python, without FMI."""
     road = RoadProfile(instance_name="road_profile")
@@ -365,6 +382,7 @@ def main(argv: list[str] | None = None) -> int:
         peers = {f"{name} [{mode}]": in_mode(function, mode)
                  for name, function in through_fmi.items() for mode in MODES}
         peers["floor: slave classes, no FMI"] = run_floor
+        peers["floor of [C]: road profile slave class alone"] = run_road_floor
         peers["scipy solve_ivp, monolithic"] = run_solve_ivp
         times = {name: [] for name in peers}
         walls = {name: [] for name in peers}
@@ -416,7 +434,7 @@ def main(argv: list[str] | None = None) -> int:
         goal = f"  (goal <= {goals[name]})" if name in goals else ""
         print(f"  {name:44s} {fast / pure:5.2f}{goal}")
     t_raw = best_time["raw ctypes FMI calls, no master [C]"]
-    t_floor = best_time["floor: slave classes, no FMI"]
+    t_floor = best_time["floor of [C]: road profile slave class alone"]
     print("\nPython entries per step in the raw loop, from the front end's counters (same run):")
     for mode in MODES:
         counts: dict[str, float] = {}
@@ -424,8 +442,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  [{mode}] " + ", ".join(f"{name} {value:.3f}" for name, value in counts.items()))
     print("\nwhere a step's time goes, C path (1 of the 5 FMI calls a step enters Python: the road"
           " profile's doStep, which calls its step directly; the quarter car steps in C):")
-    print(f"  models and slave classes in Python (floor)        {t_floor * per:6.2f} us")
-    print(f"  crossing FMI: ctypes, front end, C API call, GIL  {(t_raw - t_floor) * per:6.2f} us")
+    print(f"  the road profile's slave class in Python (floor)  {t_floor * per:6.2f} us")
+    print(f"  crossing FMI, the car's step in C, the C API call {(t_raw - t_floor) * per:6.2f} us")
     print(f"  orchestrate: propagation, grid, recorder          {(t_orch - t_raw) * per:6.2f} us")
     return 0
 
