@@ -187,3 +187,37 @@ def test_steps_from_grid_points_within_the_time_tolerance_are_made_in_c(fmu_path
     assert runs[False]["off_the_sum"] > 10  # the case is there
     assert runs[False]["c_steps"] == 300 and runs[True]["c_steps"] == 0
     assert runs[False]["seen"] == runs[True]["seen"]
+
+
+def reset_to_other_parameters(fmu_paths) -> dict:
+    """C steps with the fixed body, fmi2Reset, then two masses: the forms and matrices are
+    those of the new parameters."""
+    unit = Unit(fmu_paths, "quarter_car")
+    seen = []
+    for parameters in (qc.PARAMETER_SETS["report"], qc.PARAMETER_SETS["passenger_car"]):
+        unit.fmu.setupExperiment(startTime=0.0)
+        for name, value in parameters.items():
+            if isinstance(value, bool):
+                unit.fmu.setBoolean([unit.vr[name]], [value])
+            else:
+                unit.fmu.setReal([unit.vr[name]], [value])
+        unit.fmu.enterInitializationMode()
+        unit.fmu.exitInitializationMode()
+        unit.set_real("y_S", 0.05)
+        for n in range(50):
+            assert unit.dll.fmi2DoStep(unit.component, n * 1e-3, 1e-3, 1) == 0
+            seen.append([v.hex() for v in unit.fmu.getReal([unit.vr[name] for name in OUTPUTS])])
+        assert unit.dll.fmi2Reset(unit.component) == 0
+    made_in_c = c_steps(unit.dll, unit.component)
+    unit.free()
+    return {"seen": seen, "c_steps": made_in_c}
+
+
+def test_after_reset_the_new_parameters_are_stepped_in_c(fmu_paths, monkeypatch):
+    runs = {}
+    for pure in (False, True):
+        set_mode(monkeypatch, pure)
+        runs[pure] = reset_to_other_parameters(fmu_paths)
+    assert runs[False]["c_steps"] == 100 and runs[True]["c_steps"] == 0
+    assert runs[False]["seen"] == runs[True]["seen"]
+    assert runs[False]["seen"][-1][0] != "0x0.0p+0"  # the body moves with two masses

@@ -141,6 +141,10 @@ class SharedValues:
     model : UnitModel
         The model; its :meth:`~.model.UnitModel.affine_outputs` are published as
         their affine forms, the other outputs and the inputs as values.
+    log : callable, optional
+        The front end's ``fmu_course_log`` (None: it cannot step the unit directly).
+    steps_linear : bool
+        The front end can make a :class:`~.linear_step.LinearStep` in C.
     """
 
     def __init__(self, shared: _Shared, variables: Sequence[Variable], model: UnitModel,
@@ -162,7 +166,7 @@ class SharedValues:
         self._integer = view("integer", ctypes.c_int32, "i")
         self._dirty = view("dirty", ctypes.c_ubyte, "B")
         source, kinds = view("source", ctypes.c_int32, "i"), view("kind", ctypes.c_ubyte, "B")
-        index = {v.name: vr for vr, v in enumerate(variables)}
+        index = self._index
         affine = model.affine_outputs()
         for vr, v in enumerate(variables):
             kinds[vr] = kind(v, v.name in affine)
@@ -224,7 +228,8 @@ class SharedValues:
             return False
         ctypes.pythonapi.Py_IncRef(ctypes.py_object(step))  # released by the front end
         self._shared.step = id(step)
-        plan = self._model.linear_step() if self._steps_linear and clock and may_step else None
+        offered = self._steps_linear and clock is not None and may_step is not None
+        plan = self._model.linear_step() if offered else None
         if plan is not None and fits(plan):
             self._linear = FrontEndStep(self._shared.linear, self._model, self._index, clock, may_step)
         return True
