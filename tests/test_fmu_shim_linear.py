@@ -221,3 +221,21 @@ def test_after_reset_the_new_parameters_are_stepped_in_c(fmu_paths, monkeypatch)
     assert runs[False]["c_steps"] == 100 and runs[True]["c_steps"] == 0
     assert runs[False]["seen"] == runs[True]["seen"]
     assert runs[False]["seen"][-1][0] != "0x0.0p+0"  # the body moves with two masses
+
+
+def test_python_catches_up_once_after_steps_made_in_c(fmu_paths):
+    """A get Python answers after C steps: one entry to bring Python's state up to date, one
+    for the get; the value is the state the C steps reached."""
+    unit = Unit(fmu_paths, "quarter_car")
+    unit.initialize()
+    for n in range(20):
+        assert unit.dll.fmi2DoStep(unit.component, n * 1e-3, 1e-3, 1) == 0
+    y_R = unit.real("y_R")  # served from the buffer
+    before = unit.entries()
+    state = unit.fmu.getFMUstate()
+    assert unit.entries() == before + 2
+    assert unit.set_real("y_R0", 0.5) == 3  # refused after initialization (fmi2Error)
+    assert unit.entries() == before + 3  # Python is up to date: no second catch-up
+    unit.fmu.setFMUstate(state)
+    assert unit.real("y_R") == y_R
+    unit.free()

@@ -182,7 +182,7 @@ typedef struct Wrapper {
     fmi2Component inner;
     Shared *shared;         /* NULL: every call goes to Python (no unit attached, or switched off) */
     int offer_shared;       /* fmi2Instantiate found FMU_COURSE_PURE_PYTHONFMU unset */
-    unsigned long python_entries; /* calls forwarded to the core (each enters Python) */
+    unsigned long python_entries; /* calls into Python: forwarded to the core, or to the unit's callables */
     unsigned long direct_steps; /* fmi2DoStep calls that went past the core to the unit's step */
     unsigned long c_steps;  /* fmi2DoStep calls computed here, without Python */
     double last_successful; /* fmi2LastSuccessfulTime, as the core keeps it */
@@ -480,6 +480,7 @@ static void bring_python_up_to_date(Wrapper *w)
     const CPython *api = l && l->ahead && l->pull ? cpython() : NULL;
     if (!api) return;
     l->ahead = 0;
+    w->python_entries++;
     PyLockState lock = api->ensure();
     void *result = api->call(l->pull, NULL);
     if (result) api->decref(result);
