@@ -178,7 +178,9 @@ def _car_on_road(car: Path, name: str = "wheel") -> System:
     return system
 
 
-def test_an_fmu_failing_mid_run_raises_fmuerror_with_the_partial_result(failing_car):
+def test_an_fmu_failing_mid_run_raises_fmuerror_with_the_partial_result(failing_car, monkeypatch):
+    # the failure is in the unit's Python step, which the front end's C step of the car bypasses
+    monkeypatch.setenv("FMU_COURSE_PURE_PYTHONFMU", "1")
     with pytest.raises(FMUError) as caught:
         simulate(_car_on_road(failing_car), 8.0, 1e-3)
     error = caught.value
