@@ -157,6 +157,8 @@ class SharedValues:
         self._steps_linear = steps_linear  # the front end can make a linear step in C
         self._linear: FrontEndStep | None = None
         self._index = {v.name: vr for vr, v in enumerate(variables)}
+        #: Value reference of the unit's time (its independent variable), -1 if none.
+        self._time_reference = next((vr for vr, v in enumerate(variables) if v.causality == "independent"), -1)
         size = len(variables)
 
         def view(field: str, ctype: type, code: str) -> memoryview:
@@ -233,7 +235,8 @@ class SharedValues:
         offered = self._steps_linear and clock is not None and may_step is not None
         plan = self._model.linear_step() if offered else None
         if plan is not None and fits(plan):
-            self._linear = FrontEndStep(self._shared.linear, self._model, self._index, clock, may_step)
+            self._linear = FrontEndStep(self._shared.linear, self._model, self._index, clock, may_step,
+                                        self._time_reference)
         return True
 
     def forward_logs(self, queue: list) -> None:

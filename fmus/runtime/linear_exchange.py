@@ -49,6 +49,7 @@ class _Linear(ctypes.Structure):
         ("input", ctypes.c_int32),
         ("rate", ctypes.c_int32),
         ("forms", ctypes.c_int32),
+        ("clock", ctypes.c_int32),
         ("sized", ctypes.c_int32 * LINEAR_SLOTS),
         ("shortest", ctypes.c_double * LINEAR_SLOTS),
         ("longest", ctypes.c_double * LINEAR_SLOTS),
@@ -108,11 +109,15 @@ class FrontEndStep:
         The unit's time (the front end advances it by the steps it makes).
     may_step : callable
         ``may_step()``: True while the unit would accept fmi2DoStep from ``clock.time``.
+    time_reference : int
+        Value reference of the unit's independent variable (its time), which the front
+        end serves and updates with each step it makes; -1 if the unit has none.
     """
 
     def __init__(self, linear: _Linear, model, index: dict[str, int], clock: Clock,
-                 may_step: Callable[[], bool]) -> None:
+                 may_step: Callable[[], bool], time_reference: int = -1) -> None:
         self._linear, self._model, self._index = linear, model, index
+        linear.clock = time_reference
         self._clock, self._may_step = clock, may_step
         self._slots: list[object] = [None] * LINEAR_SLOTS  # the matrices in the front end's slots
         self._next_slot = 0
@@ -175,3 +180,4 @@ class FrontEndStep:
         linear = self._linear
         self._plan.set_state(list(linear.x[:linear.n]))
         self._clock.stepped(linear.time)
+        self._model.time = linear.time

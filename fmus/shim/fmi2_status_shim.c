@@ -143,6 +143,7 @@ typedef struct {
     int32_t ahead;          /* C stepped since Python last saw the state */
     int32_t input, rate;    /* value references of u and du */
     int32_t forms;          /* number of ``form`` */
+    int32_t clock;          /* value reference of the unit's time variable, served from real[]; -1: none */
     int32_t sized[LINEAR_SLOTS]; /* slot k holds the matrices of the step sizes from
                              * shortest[k] to longest[k] (step sizes between two that
                              * share matrices share them too); written by Python */
@@ -588,6 +589,7 @@ static int linear_step(Wrapper *w, fmi2Real t, fmi2Real h)
         (f->into == INTO_REFERENCE ? s->reference : s->real)[f->target] = values[k];
     }
     l->time = t + h;
+    if (l->clock >= 0) s->real[l->clock] = l->time;
     l->ahead = 1;
     return 1;
 }
