@@ -14,7 +14,7 @@ from orchestrate import System, cli, simulate
 from orchestrate.errors import ValidationError
 from orchestrate.ssp.exporter import export_ssp
 
-from .test_termination_and_loops import gain_loop
+from .gain_loop import gain_loop
 from .two_mass_oscillator import oscillator_system
 
 LOOP = "g2.y -> g1.u -> g1.y -> g2.u -> g2.y"

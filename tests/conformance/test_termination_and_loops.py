@@ -16,6 +16,8 @@ from fmpy import simulate_fmu
 from orchestrate import System, simulate
 from orchestrate.errors import NonFiniteValueError, OrchestrateError, OrchestrateWarning
 
+from .gain_loop import gain_loop
+
 
 @pytest.mark.parametrize("output_interval", [None, 0.5])
 def test_the_point_where_an_fmu_ends_the_run_is_kept_as_fmpy_keeps_it(c_fmu, output_interval):
@@ -44,15 +46,6 @@ def test_a_non_finite_value_at_the_termination_point_stops_the_run_keeping_the_p
     assert partial.status == "failed" and partial.info["end_time"] == pytest.approx(0.9)
     assert np.allclose(partial.time, [0.0, 0.3, 0.6, 0.9])
     assert np.allclose(partial["counter.y"], 1.7e308 * partial.time, rtol=1e-15)
-
-
-def gain_loop(path, k1: float, b1: float, k2: float, b2: float) -> System:
-    s = System()
-    s.add("g1", path, parameters={"k": k1, "b": b1})
-    s.add("g2", path, parameters={"k": k2, "b": b2})
-    s.connect("g1.y", "g2.u")
-    s.connect("g2.y", "g1.u")
-    return s
 
 
 def test_an_algebraic_loop_is_named_and_initializes_to_its_fixed_point(c_fmu):

@@ -1,0 +1,65 @@
+"""Helpers shared by the SSP and Ecos tests: reference systems and fixture packing."""
+
+from __future__ import annotations
+
+import shutil
+import zipfile
+from pathlib import Path
+
+from fmus import UNITS, fmu_path
+from orchestrate import System
+
+DATA = Path(__file__).resolve().parents[1] / "data" / "ssp"
+SHARED_SCHEMAS = Path("/work/shared/ssp-schema/1.0")
+
+
+def quarter_car_system(**road: object) -> System:
+    """road_profile -> quarter_car (y_S, dy_S), parameter set ``report``."""
+    system = System()
+    system.add("road_profile", fmu_path("road_profile"), dict(road))
+    system.add("quarter_car", fmu_path("quarter_car"), parameter_set="report")
+    system.connect("road_profile.y_S", "quarter_car.y_S")
+    system.connect("road_profile.dy_S", "quarter_car.dy_S")
+    return system
+
+
+def predator_prey_system(value: float = 1.0, **model: object) -> System:
+    """fishing_input (constant u) -> predator_prey, parameter set ``report_text``."""
+    system = System()
+    system.add("fishing_input", fmu_path("fishing_input"), {"kind": "constant", "value": value})
+    system.add("predator_prey", fmu_path("predator_prey"), dict(model), parameter_set="report_text")
+    system.connect("fishing_input.u", "predator_prey.u")
+    return system
+
+
+def pack_fixture(name: str, target: Path, fmus: dict[str, str] | None = None,
+                 edit=None) -> Path:
+    """Zip ``tests/data/ssp/<name>`` with the built FMUs under resources/ into ``target``.
+
+    ``fmus`` maps archive names (``resources/x.fmu``) to unit names; by default every
+    ``resources/<unit>.fmu`` the SSD mentions.  ``edit(text) -> text`` may change the SSD.
+    """
+    folder = DATA / name
+    ssd = (folder / "SystemStructure.ssd").read_text(encoding="utf-8")
+    if edit is not None:
+        ssd = edit(ssd)
+    if fmus is None:
+        fmus = {f"resources/{unit}.fmu": unit for unit in UNITS if f"resources/{unit}.fmu" in ssd}
+    with zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as archive:
+        archive.writestr("SystemStructure.ssd", ssd)
+        for file in sorted(folder.rglob("*")):
+            if file.is_file() and file.name != "SystemStructure.ssd":
+                archive.write(file, file.relative_to(folder).as_posix())
+        for entry, unit in fmus.items():
+            archive.write(fmu_path(unit), entry)
+    return target
+
+
+def schema_dir() -> Path | None:
+    """The official schemas of the shared folder if present (else the validator's default)."""
+    return SHARED_SCHEMAS if SHARED_SCHEMAS.is_dir() else None
+
+
+def unpack_copy(source: Path, target: Path) -> Path:
+    shutil.copy(source, target)
+    return target

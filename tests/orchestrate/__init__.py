@@ -1,0 +1,1 @@
+"""Tests of orchestrate's core (orchestrate/*.py): systems, algorithms, results, command line."""

@@ -1,0 +1,127 @@
+"""build_fmus.py and fmus.build: all units, idempotence, broken sources, command line."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from fmus import UNITS, unit_module
+from fmus.build import BuildError, build_unit
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def build_cli(*args: str, cwd: Path = ROOT, script: Path = ROOT / "build_fmus.py"):
+    return subprocess.run([sys.executable, str(script), *args], cwd=cwd, capture_output=True,
+                          text=True, timeout=300)
+
+
+def test_builds_every_unit_then_is_up_to_date(tmp_path):
+    out = tmp_path / "fmus"
+    first = build_cli("--out", str(out))
+    assert first.returncode == 0, first.stderr
+    files = {name: out / f"{name}.fmu" for name in UNITS}
+    for name, path in files.items():
+        assert f"{path}: built" in first.stdout
+        with zipfile.ZipFile(path) as archive:
+            names = archive.namelist()
+        assert "modelDescription.xml" in names
+        assert f"binaries/linux64/{name}.so" in names
+    before = {name: (p.read_bytes(), p.stat().st_mtime_ns) for name, p in files.items()}
+
+    second = build_cli("--out", str(out))
+    assert second.returncode == 0, second.stderr
+    for name, path in files.items():
+        assert f"{path}: up to date" in second.stdout
+        assert (path.read_bytes(), path.stat().st_mtime_ns) == before[name]
+    assert sorted(p.name for p in out.iterdir()) == sorted(f"{n}.fmu" for n in UNITS)
+
+
+def test_one_unit_by_name(tmp_path):
+    run = build_cli("fishing_input", "--out", str(tmp_path))
+    assert run.returncode == 0, run.stderr
+    assert [p.name for p in tmp_path.iterdir()] == ["fishing_input.fmu"]
+
+
+def test_force_rebuilds(tmp_path):
+    build_cli("road_profile", "--out", str(tmp_path))
+    run = build_cli("road_profile", "--force", "--out", str(tmp_path))
+    assert run.returncode == 0 and ": built" in run.stdout
+
+
+def test_unknown_unit_name_exits_2(tmp_path):
+    run = build_cli("quarter_bus", "--out", str(tmp_path))
+    assert run.returncode == 2
+    assert "unknown unit" in run.stderr and "quarter_bus" in run.stderr
+    assert all(name in run.stderr for name in UNITS)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_help():
+    run = build_cli("--help")
+    assert run.returncode == 0
+    assert "usage:" in run.stdout and "--force" in run.stdout and "--out" in run.stdout
+    assert "quarter_car" in run.stdout
+
+
+def _runtime_copy(tmp_path: Path) -> Path:
+    runtime = tmp_path / "runtime"
+    shutil.copytree(ROOT / "fmus" / "runtime", runtime, ignore=shutil.ignore_patterns("__pycache__"))
+    return runtime
+
+
+def test_syntax_error_is_reported_with_file_and_line(tmp_path):
+    runtime = _runtime_copy(tmp_path)
+    source = runtime / "ode.py"
+    lines = source.read_text().splitlines() + ["", "def broken(:", "    pass"]
+    source.write_text("\n".join(lines) + "\n")
+    bad_line = len(lines) - 1
+    out = tmp_path / "out"
+    with pytest.raises(BuildError) as error:
+        build_unit("predator_prey", out, runtime_dir=runtime)
+    message = str(error.value)
+    assert "ode.py" in message and f"line {bad_line}:" in message
+    assert not out.exists() or list(out.iterdir()) == []  # no broken FMU left behind
+
+
+def test_import_error_is_reported(tmp_path):
+    runtime = _runtime_copy(tmp_path)
+    source = runtime / "quarter_car.py"
+    source.write_text(source.read_text().replace("from .linalg import expm, matvec",
+                                                 "from .linalg import expm, matvec, nothing"))
+    with pytest.raises(BuildError, match="quarter_car: ImportError.*nothing"):
+        build_unit("quarter_car", tmp_path / "out", runtime_dir=runtime)
+
+
+def test_broken_source_gives_exit_status_1(tmp_path):
+    """The command line on a checkout whose runtime has a syntax error: message, exit 1."""
+    project = tmp_path / "project"
+    project.mkdir()
+    shutil.copy2(ROOT / "build_fmus.py", project)
+    shutil.copytree(ROOT / "fmus", project / "fmus",
+                    ignore=shutil.ignore_patterns("__pycache__", "*.fmu"))
+    broken = project / "fmus" / "runtime" / "signals.py"
+    broken.write_text(broken.read_text() + "\nthis is not python\n")
+    run = build_cli("--out", str(tmp_path / "out"), cwd=project, script=project / "build_fmus.py")
+    assert run.returncode == 1
+    assert "FAILED" in run.stderr and "signals.py" in run.stderr and "line" in run.stderr
+    assert not (tmp_path / "out").exists() or list((tmp_path / "out").iterdir()) == []
+
+
+def test_unknown_unit_in_build_unit():
+    with pytest.raises(BuildError, match="unknown unit 'tractor'"):
+        build_unit("tractor")
+
+
+def test_the_unit_list_names_each_unit_once_with_its_slave_and_spec():
+    from fmus.runtime.slaves import SLAVES
+
+    assert len(set(UNITS)) == len(UNITS) and tuple(SLAVES) == UNITS
+    assert [unit_module(name).SPEC.name for name in UNITS] == list(UNITS)
+    with pytest.raises(KeyError, match="unknown unit 'quarter_bus': choose from quarter_car, "):
+        unit_module("quarter_bus")
