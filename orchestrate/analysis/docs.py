@@ -52,7 +52,7 @@ AGREEMENT = """\
 ## Agreement with the FMUs
 
 `orchestrate.analysis.agreement` simulates the FMUs through the orchestrate master and
-compares (tests: `tests/test_analysis_fmu.py`):
+compares (tests: `tests/orchestrate/analysis/test_analysis_fmu.py`):
 
 * road step (0.1 m on [1, 4) s) through road_profile -> quarter_car, Jacobi, h = 1 ms,
   against the superposed `control.step_response`: the FMU integrates each step exactly,

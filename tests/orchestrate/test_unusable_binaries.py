@@ -7,7 +7,6 @@ library linked against a library that is then deleted (a missing dependency).
 
 from __future__ import annotations
 
-import shutil
 import subprocess
 import sys
 import zipfile

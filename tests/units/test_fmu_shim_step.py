@@ -14,7 +14,7 @@ import sys
 
 import pytest
 
-from test_fmu_shim_values import PURE, Unit, direct_steps
+from tests.helpers.front_end import PURE, Unit, direct_steps
 
 pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"),
                                 reason="the front end is the Linux binary")

@@ -8,7 +8,6 @@ which is the reference the served values are compared with, bit for bit.
 
 from __future__ import annotations
 
-import ctypes
 import math
 import shutil
 import sys
@@ -20,35 +19,10 @@ from fmus.build import RUNTIME_DIR, build_unit
 from fmus.runtime import predator_prey as pp
 from orchestrate.execution import Execution
 from orchestrate.scenarios import get_scenario
+from tests.helpers.front_end import PURE, Unit, c_steps, direct_steps, python_entries
 
 pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"),
                                 reason="the front end is the Linux binary")
-
-PURE = "FMU_COURSE_PURE_PYTHONFMU"
-
-
-def python_entries(dll, component) -> int:
-    """Calls of this instance that entered Python so far (the front end's counter)."""
-    function = dll.fmu_course_python_entries
-    function.restype = ctypes.c_ulong
-    function.argtypes = [ctypes.c_void_p]
-    return function(component)
-
-
-def direct_steps(dll, component) -> int:
-    """fmi2DoStep calls of this instance that called the unit's step directly."""
-    function = dll.fmu_course_direct_steps
-    function.restype = ctypes.c_ulong
-    function.argtypes = [ctypes.c_void_p]
-    return function(component)
-
-
-def c_steps(dll, component) -> int:
-    """fmi2DoStep calls of this instance made in C, without Python."""
-    function = dll.fmu_course_c_steps
-    function.restype = ctypes.c_ulong
-    function.argtypes = [ctypes.c_void_p]
-    return function(component)
 
 
 def stepped_quarter_car_step(steps: int):
@@ -108,41 +82,6 @@ def test_served_values_are_the_pure_pythonfmu_values_bit_for_bit(monkeypatch):
     assert np.array_equal(times_c, times_py)
     assert values_c.tobytes() == values_py.tobytes()
     assert np.ptp(values_c[:, 0]) > 0.0  # something moved: the road step was seen
-
-
-class Unit:
-    """One predator_prey instance through raw FMI calls, with the front end's counter."""
-
-    def __init__(self, fmu_paths, name: str = "predator_prey") -> None:
-        from fmpy import extract, read_model_description
-        from fmpy.fmi2 import FMU2Slave
-
-        path = str(fmu_paths[name])
-        self.description = read_model_description(path)
-        self.vr = {v.name: v.valueReference for v in self.description.modelVariables}
-        self.fmu = FMU2Slave(guid=self.description.guid, unzipDirectory=extract(path),
-                             modelIdentifier=name, instanceName=name)
-        self.fmu.instantiate(loggingOn=False)
-        self.dll, self.component = self.fmu.dll, self.fmu.component
-
-    def entries(self) -> int:
-        return python_entries(self.dll, self.component)
-
-    def initialize(self) -> None:
-        self.fmu.setupExperiment(startTime=0.0)
-        self.fmu.enterInitializationMode()
-        self.fmu.exitInitializationMode()
-
-    def real(self, name: str) -> float:
-        return self.fmu.getReal([self.vr[name]])[0]
-
-    def set_real(self, name: str, value: float) -> int:
-        array = (ctypes.c_double * 1)(value)
-        refs = (ctypes.c_uint * 1)(self.vr[name])
-        return self.dll.fmi2SetReal(self.component, refs, 1, array)
-
-    def free(self) -> None:
-        self.dll.fmi2FreeInstance(self.component)
 
 
 def check_feedthrough_after_an_input_set(unit: Unit) -> int:

@@ -22,7 +22,6 @@ from fmpy.util import read_csv
 
 from fmus import UNITS, fmu_path
 from orchestrate import System, simulate
-from orchestrate.scenarios import run_scenario, scenarios
 from tests.helpers.analytic import (
     REPORT_CAR, REPORT_SYSTEM, REPORT_TEXT, lv_first_integral, lv_period, lv_reference,
     quarter_car_matrices,

@@ -17,11 +17,9 @@ import pytest
 
 from orchestrate import simulate
 from orchestrate.ssp import export_ssp, load_ssp
+from orchestrate.host_env import host_environment
+from orchestrate.ssp.ecos import CSV_RESOLUTION, ecos_executable, run_ecos, run_ecos_cli
 from tests.helpers.ssp import pack_fixture, predator_prey_system, quarter_car_system
-
-import ecospy  # noqa: E402,F401  (a test dependency: the Ecos engine must be here)
-from orchestrate.host_env import host_environment  # noqa: E402
-from orchestrate.ssp.ecos import CSV_RESOLUTION, ecos_executable, run_ecos, run_ecos_cli  # noqa: E402
 
 pytestmark = pytest.mark.ecos
 

@@ -15,7 +15,7 @@ import sys
 import pytest
 
 from fmus.runtime import quarter_car as qc
-from test_fmu_shim_values import PURE, Unit, c_steps
+from tests.helpers.front_end import PURE, Unit, c_steps
 
 pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"),
                                 reason="the front end is the Linux binary")

@@ -1,0 +1,66 @@
+"""The Linux front end's counters, and one unit instance driven by raw FMI calls."""
+
+from __future__ import annotations
+
+import ctypes
+
+#: Environment variable that keeps every FMI call in pythonfmu's Python (the reference path).
+PURE = "FMU_COURSE_PURE_PYTHONFMU"
+
+
+def _count(dll, component, counter: str) -> int:
+    """The front end's counter ``counter`` of instance ``component``."""
+    function = getattr(dll, counter)
+    function.restype = ctypes.c_ulong
+    function.argtypes = [ctypes.c_void_p]
+    return function(component)
+
+
+def python_entries(dll, component) -> int:
+    """Calls of this instance that entered Python so far (the front end's counter)."""
+    return _count(dll, component, "fmu_course_python_entries")
+
+
+def direct_steps(dll, component) -> int:
+    """fmi2DoStep calls of this instance that called the unit's step directly."""
+    return _count(dll, component, "fmu_course_direct_steps")
+
+
+def c_steps(dll, component) -> int:
+    """fmi2DoStep calls of this instance made in C, without Python."""
+    return _count(dll, component, "fmu_course_c_steps")
+
+
+class Unit:
+    """One predator_prey instance through raw FMI calls, with the front end's counter."""
+
+    def __init__(self, fmu_paths, name: str = "predator_prey") -> None:
+        from fmpy import extract, read_model_description
+        from fmpy.fmi2 import FMU2Slave
+
+        path = str(fmu_paths[name])
+        self.description = read_model_description(path)
+        self.vr = {v.name: v.valueReference for v in self.description.modelVariables}
+        self.fmu = FMU2Slave(guid=self.description.guid, unzipDirectory=extract(path),
+                             modelIdentifier=name, instanceName=name)
+        self.fmu.instantiate(loggingOn=False)
+        self.dll, self.component = self.fmu.dll, self.fmu.component
+
+    def entries(self) -> int:
+        return python_entries(self.dll, self.component)
+
+    def initialize(self) -> None:
+        self.fmu.setupExperiment(startTime=0.0)
+        self.fmu.enterInitializationMode()
+        self.fmu.exitInitializationMode()
+
+    def real(self, name: str) -> float:
+        return self.fmu.getReal([self.vr[name]])[0]
+
+    def set_real(self, name: str, value: float) -> int:
+        array = (ctypes.c_double * 1)(value)
+        refs = (ctypes.c_uint * 1)(self.vr[name])
+        return self.dll.fmi2SetReal(self.component, refs, 1, array)
+
+    def free(self) -> None:
+        self.dll.fmi2FreeInstance(self.component)
