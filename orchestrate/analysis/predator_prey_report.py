@@ -173,8 +173,8 @@ def _period_lines(a: PredatorPreyAnalysis, per: dict) -> list[str]:
             f"fishing: {unforced}.", ""]
 
 
-def markdown(a: PredatorPreyAnalysis, data: dict, figures: list[str] = ()) -> str:
-    """The analysis as a readable Markdown report (also what the terminal shows)."""
+def _parameters_section(a: PredatorPreyAnalysis, data: dict) -> list[str]:
+    """Title, parameter table and equations."""
     p = a.parameters
     u = a.fishing
     title = f"fishing effort u = {fmt.number(u)}" if u > 0 else "no fishing"
@@ -185,10 +185,15 @@ def markdown(a: PredatorPreyAnalysis, data: dict, figures: list[str] = ()) -> st
               "Equations (time in months, populations in thousands): `"
               + "`, `".join(data["equations"]) + "`" + (f", K = {fmt.number(p['K'])}" if p["K"] > 0 else "")
               + ".", ""]
-    lines += ["## Equilibria", "",
-              "Roots of the FMU's `derivatives()` (scipy fsolve from the unforced points); "
-              "Jacobians by central finite differences, checked against the analytic "
-              "Jacobian [[a1 - c1 - b1 x2, -b1 x1], [b2 x2, b2 x1 - c2]].", ""]
+    return lines
+
+
+def _equilibria_section(a: PredatorPreyAnalysis, data: dict) -> list[str]:
+    """The equilibria, their Jacobians and the first integral."""
+    lines = ["## Equilibria", "",
+             "Roots of the FMU's `derivatives()` (scipy fsolve from the unforced points); "
+             "Jacobians by central finite differences, checked against the analytic "
+             "Jacobian [[a1 - c1 - b1 x2, -b1 x1], [b2 x2, b2 x1 - c2]].", ""]
     rows = []
     for e in data["equilibria"]:
         rows.append((e["name"], _point(e["point"]) + ("" if e["physical"] else " (negative: not physical)"),
@@ -206,52 +211,73 @@ def markdown(a: PredatorPreyAnalysis, data: dict, figures: list[str] = ()) -> st
     if "V_x0" in fi:
         lines += [f"V(x0) = {fmt.number(fi['V_x0'], 6)}, V at the coexistence point (its minimum) = "
                   f"{fmt.number(fi['V_coexistence'], 6)} [1/month].", ""]
+    return lines
+
+
+def _periods_section(a: PredatorPreyAnalysis, data: dict) -> list[str]:
+    """Small-oscillation and true periods, and the orbit's ranges (empty without a center)."""
     per = data["periods"]
-    if per.get("small_oscillation") is not None:
-        lines += ["## Periods", ""] + _period_lines(a, per)
-        if "orbit_from_x0" in per:
-            lines += [f"The orbit through x0 = {_point(a.initial_state)} is far from small: its true "
-                      f"period (solve_ivp, Poincaré section x2 = x2* located by an event) is "
-                      f"{fmt.number(per['orbit_from_x0'], 6)} months, "
-                      f"{fmt.number(100 * (per['orbit_from_x0'] / per['small_oscillation'] - 1), 3)} % "
-                      f"longer.  Smaller orbits approach the linear period:", ""]
-            rows = [(f"x1*(1 + {o['offset']:g}), x2*", fmt.number(o["period"], 7),
-                     fmt.number(o["period"] / per["small_oscillation"] - 1, 3))
-                    for o in per["small_orbits"]]
-            lines += [fmt.markdown_table(("Start", "Period [month]", "Relative excess"), rows), ""]
-        if "orbit_ranges" in data:
-            (x1_lo, x1_hi), (x2_lo, x2_hi) = data["orbit_ranges"]["x1"], data["orbit_ranges"]["x2"]
-            lines += [f"On the orbit through x0 the prey x1 ranges from {fmt.number(x1_lo, 6)} to "
-                      f"{fmt.number(x1_hi, 6)} thousand and the predators x2 from "
-                      f"{fmt.number(x2_lo, 6)} to {fmt.number(x2_hi, 6)} thousand (roots of "
-                      "V = V(x0) on the lines x2 = x2* and x1 = x1*, where x1 and x2 turn).", ""]
+    if per.get("small_oscillation") is None:
+        return []
+    lines = ["## Periods", ""] + _period_lines(a, per)
+    if "orbit_from_x0" in per:
+        lines += [f"The orbit through x0 = {_point(a.initial_state)} is far from small: its true "
+                  f"period (solve_ivp, Poincaré section x2 = x2* located by an event) is "
+                  f"{fmt.number(per['orbit_from_x0'], 6)} months, "
+                  f"{fmt.number(100 * (per['orbit_from_x0'] / per['small_oscillation'] - 1), 3)} % "
+                  f"longer.  Smaller orbits approach the linear period:", ""]
+        rows = [(f"x1*(1 + {o['offset']:g}), x2*", fmt.number(o["period"], 7),
+                 fmt.number(o["period"] / per["small_oscillation"] - 1, 3))
+                for o in per["small_orbits"]]
+        lines += [fmt.markdown_table(("Start", "Period [month]", "Relative excess"), rows), ""]
+    if "orbit_ranges" in data:
+        (x1_lo, x1_hi), (x2_lo, x2_hi) = data["orbit_ranges"]["x1"], data["orbit_ranges"]["x2"]
+        lines += [f"On the orbit through x0 the prey x1 ranges from {fmt.number(x1_lo, 6)} to "
+                  f"{fmt.number(x1_hi, 6)} thousand and the predators x2 from "
+                  f"{fmt.number(x2_lo, 6)} to {fmt.number(x2_hi, 6)} thousand (roots of "
+                  "V = V(x0) on the lines x2 = x2* and x1 = x1*, where x1 and x2 turn).", ""]
+    return lines
+
+
+def _fishing_section(a: PredatorPreyAnalysis, f: dict) -> list[str]:
+    """Why fishing loses the balance, and the report's experiments."""
+    lines = ["## Fishing: why the balance is lost", ""] + _shift_lines(a, f)
+    if f["e_folding_time"] is not None:
+        lines += [f"Small deviations grow like exp({fmt.number(f['growth_rate'])} t): they "
+                  f"e-fold every {fmt.number(f['e_folding_time'])} months.  Equivalently V, "
+                  "conserved without fishing, drifts upward on average (dV/dt = "
+                  "u [v1 (c2/x1 - b2) + v2 ((a1 - c1)/x2 - b1)], whose orbit average is "
+                  "positive because the average of 1/x exceeds 1/average of x), so the "
+                  "orbits spiral out until one population touches zero, which is "
+                  "absorbing.  A window of fishing moves the system to a larger closed "
+                  "orbit and stops; it does not drive it to extinction.", ""]
+    lines += ["The report's experiments (start at the unforced point, u = 1, 600 months, "
+              "solve_ivp):", ""]
+    rows = [(r["v1"], r["v2"], r["schedule"],
+             f"{r['extinct']} at {fmt.number(r['t_extinct'])} months" if r["extinct"] else "none",
+             "-" if r["extinct"] else "{} to {}".format(*(fmt.number(v) for v in r["prey_range_last_50_months"])))
+            for r in f["report_experiments"]]
+    lines += [fmt.markdown_table(("v1", "v2", "Fishing", "First extinction",
+                                  "Prey range, last 50 months"), rows), ""]
+    return lines
+
+
+def _linearization_section(lin: dict) -> list[str]:
+    """A, B and the transfer functions about the operating point."""
+    lines = [f"## Linearization about {_point(lin['operating_point'])}", "",
+             "Deviation variables; input u [1], outputs x1, x2 [thousand]:", "",
+             fmt.matrix(np.array(lin["A"]), "A"), "", fmt.matrix(np.array(lin["B"]), "B"), ""]
+    rows = [(f"{out}/u", f"`{fmt.rational(tf['num'], tf['den'])}`") for out, tf in lin["transfer_functions"].items()]
+    return lines + [fmt.markdown_table(("Transfer function", "G(s)"), rows), ""]
+
+
+def markdown(a: PredatorPreyAnalysis, data: dict, figures: list[str] = ()) -> str:
+    """The analysis as a readable Markdown report (also what the terminal shows)."""
+    lines = _parameters_section(a, data) + _equilibria_section(a, data) + _periods_section(a, data)
     if "fishing" in data:
-        f = data["fishing"]
-        lines += ["## Fishing: why the balance is lost", ""] + _shift_lines(a, f)
-        if f["e_folding_time"] is not None:
-            lines += [f"Small deviations grow like exp({fmt.number(f['growth_rate'])} t): they "
-                      f"e-fold every {fmt.number(f['e_folding_time'])} months.  Equivalently V, "
-                      "conserved without fishing, drifts upward on average (dV/dt = "
-                      "u [v1 (c2/x1 - b2) + v2 ((a1 - c1)/x2 - b1)], whose orbit average is "
-                      "positive because the average of 1/x exceeds 1/average of x), so the "
-                      "orbits spiral out until one population touches zero, which is "
-                      "absorbing.  A window of fishing moves the system to a larger closed "
-                      "orbit and stops; it does not drive it to extinction.", ""]
-        lines += ["The report's experiments (start at the unforced point, u = 1, 600 months, "
-                  "solve_ivp):", ""]
-        rows = [(r["v1"], r["v2"], r["schedule"],
-                 f"{r['extinct']} at {fmt.number(r['t_extinct'])} months" if r["extinct"] else "none",
-                 "-" if r["extinct"] else "{} to {}".format(*(fmt.number(v) for v in r["prey_range_last_50_months"])))
-                for r in f["report_experiments"]]
-        lines += [fmt.markdown_table(("v1", "v2", "Fishing", "First extinction",
-                                      "Prey range, last 50 months"), rows), ""]
+        lines += _fishing_section(a, data["fishing"])
     if "linearization" in data:
-        lin = data["linearization"]
-        lines += [f"## Linearization about {_point(lin['operating_point'])}", "",
-                  "Deviation variables; input u [1], outputs x1, x2 [thousand]:", "",
-                  fmt.matrix(np.array(lin["A"]), "A"), "", fmt.matrix(np.array(lin["B"]), "B"), ""]
-        rows = [(f"{out}/u", f"`{fmt.rational(tf['num'], tf['den'])}`") for out, tf in lin["transfer_functions"].items()]
-        lines += [fmt.markdown_table(("Transfer function", "G(s)"), rows), ""]
+        lines += _linearization_section(data["linearization"])
     lines += ["## Errata of the report (section 2)", "", errata_module.markdown(data["errata"]), ""]
     if figures:
         lines += ["## Figures", ""] + [f"![{f}]({f})" for f in figures] + [""]

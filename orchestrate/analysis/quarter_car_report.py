@@ -92,28 +92,37 @@ def dc_gain_sentence(gain: float) -> str:
             "spring pulls the wheel towards the (fixed) body.")
 
 
-def markdown(a: QuarterCarAnalysis, data: dict, figures: list[str] = ()) -> str:
-    """The analysis as a readable Markdown report (also what the terminal shows)."""
+def _parameters_section(a: QuarterCarAnalysis, data: dict) -> list[str]:
+    """Title and parameter table."""
     p = a.parameters
     units = data["parameter_units"]
-    n = a.system.nstates
     lines = [f"# Quarter car: linear analysis (set `{a.set_name}`, {data['case']})", ""]
     shown = ["m_R", "c_A", "c_R", "d"] if a.fixed_body else ["m_A", "m_R", "c_A", "c_R", "d"]
     lines += [fmt.markdown_table(("Parameter", "Value", "Unit"),
                                  [(k, fmt.number(p[k], 6), units[k]) for k in shown]), ""]
+    return lines
+
+
+def _state_space_section(a: QuarterCarAnalysis) -> list[str]:
+    """Equations and the matrices A, B, C, D."""
     eq = ("m_R y_R'' + d y_R' + (c_A + c_R) y_R = c_R y_S (body held still, y_A = 0)"
           if a.fixed_body else
           "m_A y_A'' = -c_A (y_A - y_R) - d (y_A' - y_R');  "
           "m_R y_R'' = c_A (y_A - y_R) + d (y_A' - y_R') - c_R (y_R - y_S)")
-    lines += ["## State-space model", "", f"Equations: `{eq}`.", "",
-              f"State x = ({', '.join(a.state_names)}) [m, m/s], input u = y_S [m], outputs "
-              f"({', '.join(qc.OUTPUT_NAMES)}).  A, B, C, D come from the FMU's own "
-              f"`state_space()`; a central finite-difference linearization of `derivatives()` "
-              f"and `outputs()` agrees to {fmt.number(a.linearization_error, 2)} (relative).", "",
-              fmt.matrix(a.system.A, "A"), "", fmt.matrix(a.system.B, "B"), "",
-              fmt.matrix(a.system.C, "C", row_labels=qc.OUTPUT_NAMES), "",
-              fmt.matrix(a.system.D, "D", row_labels=qc.OUTPUT_NAMES), ""]
-    lines += ["## Transfer functions from the road height y_S", ""]
+    lines = ["## State-space model", "", f"Equations: `{eq}`.", "",
+             f"State x = ({', '.join(a.state_names)}) [m, m/s], input u = y_S [m], outputs "
+             f"({', '.join(qc.OUTPUT_NAMES)}).  A, B, C, D come from the FMU's own "
+             f"`state_space()`; a central finite-difference linearization of `derivatives()` "
+             f"and `outputs()` agrees to {fmt.number(a.linearization_error, 2)} (relative).", "",
+             fmt.matrix(a.system.A, "A"), "", fmt.matrix(a.system.B, "B"), "",
+             fmt.matrix(a.system.C, "C", row_labels=qc.OUTPUT_NAMES), "",
+             fmt.matrix(a.system.D, "D", row_labels=qc.OUTPUT_NAMES), ""]
+    return lines
+
+
+def _transfer_section(a: QuarterCarAnalysis) -> list[str]:
+    """Transfer functions from the road height and their DC gains."""
+    lines = ["## Transfer functions from the road height y_S", ""]
     rows = []
     for out, tr in a.transfers.items():
         if tr.identically_zero:
@@ -125,17 +134,28 @@ def markdown(a: QuarterCarAnalysis, data: dict, figures: list[str] = ()) -> str:
     lines += [fmt.markdown_table(("Transfer function", "G(s)", "DC gain", "Unit"), rows), ""]
     if a.fixed_body:
         lines += [dc_gain_sentence(a.transfers["y_R"].dc_gain), ""]
-    lines += ["## Poles, natural frequencies, damping", ""]
+    return lines
+
+
+def _poles_section(a: QuarterCarAnalysis) -> list[str]:
+    """Poles, natural frequencies, damping ratios and stability."""
+    lines = ["## Poles, natural frequencies, damping", ""]
     rows = [(fmt.complex_number(m.pole), fmt.number(m.natural_frequency),
              fmt.number(m.natural_frequency_hz), fmt.number(m.damping_ratio)) for m in a.modes]
     lines += [fmt.markdown_table(("Pole [1/s]", "ω_n [rad/s]", "f_n [Hz]", "ζ"), rows), ""]
     lines += [("Asymptotically stable: every pole has a negative real part." if a.asymptotically_stable
                else "NOT asymptotically stable."), ""]
-    lines += ["## Kalman controllability and observability", "",
-              f"Controllability matrix {'[B, AB]' if n == 2 else f'[B, AB, ..., A^{n - 1}B]'} from y_S: rank "
-              f"{a.controllability_rank} of {n} "
-              f"({'controllable' if a.controllability_rank == n else 'not controllable'}).", "",
-              fmt.matrix(a.controllability, "Q_c"), ""]
+    return lines
+
+
+def _kalman_section(a: QuarterCarAnalysis) -> list[str]:
+    """Kalman controllability and observability ranks."""
+    n = a.system.nstates
+    lines = ["## Kalman controllability and observability", "",
+             f"Controllability matrix {'[B, AB]' if n == 2 else f'[B, AB, ..., A^{n - 1}B]'} from y_S: rank "
+             f"{a.controllability_rank} of {n} "
+             f"({'controllable' if a.controllability_rank == n else 'not controllable'}).", "",
+             fmt.matrix(a.controllability, "Q_c"), ""]
     rows = [(out, a.observability_rank(out),
              "observable" if a.observability_rank(out) == n else
              ("not observable: the output is identically zero" if a.transfers[out].identically_zero
@@ -144,20 +164,38 @@ def markdown(a: QuarterCarAnalysis, data: dict, figures: list[str] = ()) -> str:
     lines += ["Observability matrix [C; CA; ...; CA^(n-1)] for each single output:", "",
               fmt.markdown_table(("Measured output", f"Rank (of {n})", "Verdict"), rows), "",
               fmt.matrix(a.observability["y_R"], "Q_o(y_R)"), ""]
+    return lines
+
+
+def _road_section(a: QuarterCarAnalysis, data: dict) -> list[str]:
+    """Peaks of the response to the report's road."""
     road = data["road_step_response"]
-    lines += ["## Response to the report's road", "",
-              f"Road y_S = {road['road']['amplitude']} m from t = {road['road']['t_on']} s to "
-              f"{road['road']['t_off']} s (control.step_response, superposed):", ""]
+    lines = ["## Response to the report's road", "",
+             f"Road y_S = {road['road']['amplitude']} m from t = {road['road']['t_on']} s to "
+             f"{road['road']['t_off']} s (control.step_response, superposed):", ""]
     rows = [(out, fmt.number(v["peak"]), fmt.number(v["t_peak"]), fmt.number(v["before_drop"]),
              v["unit"]) for out, v in road["outputs"].items()
             if not (a.fixed_body and out in ("y_A", "a_A"))]
     lines += [fmt.markdown_table(("Output", "Largest |value|", "at t [s]", "at t = 4 s", "Unit"), rows), ""]
-    if data["resonances"]:
-        lines += ["## Frequency response", ""]
-        rows = [(f"{out}/y_S", fmt.number(v["peak_gain"]), v["unit"], fmt.number(v["omega"]),
-                 fmt.number(v["frequency_hz"])) for out, v in data["resonances"].items()]
-        lines += [fmt.markdown_table(("Transfer function", "Peak |G|", "Unit", "at ω [rad/s]", "f [Hz]"),
-                                     rows), ""]
+    return lines
+
+
+def _frequency_section(data: dict) -> list[str]:
+    """Resonance peaks of the frequency response (empty without resonances)."""
+    if not data["resonances"]:
+        return []
+    lines = ["## Frequency response", ""]
+    rows = [(f"{out}/y_S", fmt.number(v["peak_gain"]), v["unit"], fmt.number(v["omega"]),
+             fmt.number(v["frequency_hz"])) for out, v in data["resonances"].items()]
+    lines += [fmt.markdown_table(("Transfer function", "Peak |G|", "Unit", "at ω [rad/s]", "f [Hz]"),
+                                 rows), ""]
+    return lines
+
+
+def markdown(a: QuarterCarAnalysis, data: dict, figures: list[str] = ()) -> str:
+    """The analysis as a readable Markdown report (also what the terminal shows)."""
+    lines = (_parameters_section(a, data) + _state_space_section(a) + _transfer_section(a)
+             + _poles_section(a) + _kalman_section(a) + _road_section(a, data) + _frequency_section(data))
     lines += ["## Errata of the report (section 1.6)", "",
               errata_module.markdown(data["errata"]), ""]
     if figures:

@@ -145,16 +145,69 @@ def _workers(client) -> int:
     return len(client.scheduler_info().get("workers", {}))
 
 
-def execute_on_cluster(job: Job, runs: list[Run], client, interrupts: Interrupts, worker_timeout: float,
-          notes: list[str], in_flight: int | None = None):
-    """Run on a Dask cluster, ``in_flight`` runs submitted at a time; yield records as runs end.
+class _WorkerWatch:
+    """How long a cluster has had no worker: ``gone()`` is true after ``timeout`` seconds without one."""
 
-    Gives up when the cluster has had no worker for ``worker_timeout`` seconds: every
-    run not done is then a ``lost`` record (redone on resume) and ``notes`` says why.
-    """
-    from distributed import as_completed
+    def __init__(self, client, timeout: float) -> None:
+        self._client, self._timeout = client, timeout
+        self._since: float | None = None
 
-    from .payload import SweepPayload, execute_shipped
+    def gone(self) -> bool:
+        if _workers(self._client):
+            self._since = None
+        elif self._since is None:
+            self._since = time.monotonic()
+        return self._since is not None and time.monotonic() - self._since > self._timeout
+
+
+class _Submissions:
+    """The runs of a sweep submitted to a cluster, at most ``limit`` at a time."""
+
+    def __init__(self, client, payload_name: str, runs: list[Run], limit: int) -> None:
+        from distributed import as_completed
+
+        self._client, self._payload_name = client, payload_name
+        self._queue = iter(runs)
+        self.pending: dict = {}  # future -> run
+        # results are gathered in the background: a gather that waits on a dead worker must not
+        # block the loop that notices the cluster has no worker left
+        self._completed = as_completed(loop=client.loop, with_results=True, raise_errors=False)
+        for _ in range(limit):
+            self.submit_next()
+
+    def submit_next(self) -> None:
+        """Submit the next run of the queue, if any is left."""
+        from .payload import execute_shipped
+
+        run = next(self._queue, None)
+        if run is not None:
+            future = self._client.submit(execute_shipped, self._payload_name, run, pure=False,
+                                         key=f"sweep-run-{run.index}-{os.urandom(4).hex()}")
+            self.pending[future] = run
+            self._completed.add(future)
+
+    def finished(self) -> list[tuple[Run, object]]:
+        """(run, record or exception) of the runs ended since the last call; others submitted in
+        their place."""
+        ended = []
+        for future, outcome in self._completed.next_batch(block=False):
+            ended.append((self.pending.pop(future), outcome))
+            future.release()
+            self.submit_next()
+        return ended
+
+    def unfinished(self) -> list[Run]:
+        """The runs submitted and not ended, then those never submitted."""
+        return [*self.pending.values(), *self._queue]
+
+    def cancel(self) -> None:
+        for future in self.pending:
+            future.cancel()
+
+
+def _ship(job: Job, client):
+    """Register the sweep's worker plugin (the job and its FMU files) on the cluster."""
+    from .payload import SweepPayload
 
     payload = SweepPayload(job, f"orchestrate-sweep-{os.urandom(8).hex()}")
     try:
@@ -162,55 +215,45 @@ def execute_on_cluster(job: Job, runs: list[Run], client, interrupts: Interrupts
     except Exception as error:  # a worker that cannot write the files (disk full, permissions)
         raise SweepError(f"the Dask workers could not take the sweep's FMU files: "
                          f"{one_line(f'{type(error).__name__}: {error}')}") from None
-    limit = in_flight or in_flight_limit(client)
-    queue = iter(runs)
-    futures: dict = {}
-    # results are gathered in the background: a gather that waits on a dead worker must not
-    # block the loop that notices the cluster has no worker left
-    completed = as_completed(loop=client.loop, with_results=True, raise_errors=False)
+    return payload
 
-    def submit_next() -> None:
-        run = next(queue, None)
-        if run is not None:
-            future = client.submit(execute_shipped, payload.name, run, pure=False,
-                                   key=f"sweep-run-{run.index}-{os.urandom(4).hex()}")
-            futures[future] = run
-            completed.add(future)
 
-    for _ in range(limit):
-        submit_next()
-    no_worker_since = None
+def _unship(payload, client) -> None:
     try:
-        while futures:
+        client.unregister_worker_plugin(payload.name)
+    except Exception:  # workers gone or the scheduler unreachable: nothing left to free
+        pass
+
+
+def execute_on_cluster(job: Job, runs: list[Run], client, interrupts: Interrupts, worker_timeout: float,
+                       notes: list[str], in_flight: int | None = None):
+    """Run on a Dask cluster, ``in_flight`` runs submitted at a time; yield records as runs end.
+
+    Gives up when the cluster has had no worker for ``worker_timeout`` seconds: every
+    run not done is then a ``lost`` record (redone on resume) and ``notes`` says why.
+    """
+    payload = _ship(job, client)
+    submissions = _Submissions(client, payload.name, runs, in_flight or in_flight_limit(client))
+    watch = _WorkerWatch(client, worker_timeout)
+    try:
+        while submissions.pending:
             interrupts.check()
-            batch = completed.next_batch(block=False)
-            if not batch:
-                if _workers(client):
-                    no_worker_since = None
-                elif no_worker_since is None:
-                    no_worker_since = time.monotonic()
-                elif time.monotonic() - no_worker_since > worker_timeout:
+            ended = submissions.finished()
+            if not ended:
+                if watch.gone():
                     break
                 time.sleep(0.02)
-                continue
-            for future, outcome in batch:
-                run = futures.pop(future)
+            for run, outcome in ended:
                 if isinstance(outcome, dict):
                     yield outcome
                 else:  # the task's exception (its worker died, or it was cancelled)
                     yield lost_record(run, job, f"{type(outcome).__name__}: {outcome}")
-                future.release()
-                submit_next()
-        if futures:
+        if submissions.pending:
             reason = (f"the Dask cluster had no worker for {worker_timeout:g} s (all workers "
                       "gone); run again with workers to redo these runs")
             notes.append(f"gave up: {reason}")
-            for run in [*futures.values(), *queue]:
+            for run in submissions.unfinished():
                 yield lost_record(run, job, reason)
     finally:
-        for future in futures:
-            future.cancel()
-        try:
-            client.unregister_worker_plugin(payload.name)
-        except Exception:  # workers gone or the scheduler unreachable: nothing left to free
-            pass
+        submissions.cancel()
+        _unship(payload, client)
