@@ -80,8 +80,12 @@ class Setup:
     stop_time: float = 8.0
     step_size: float = 0.005
     algorithm: str = "breakpoints"
-    time_unit: str = "s"
     plots: tuple[Plot, ...] = ()
+
+    @property
+    def time_unit(self) -> str:
+        """The unit the unit's independent variable ``time`` counts in (its FMU declares it)."""
+        return self.unit_spec.time_unit
 
     @property
     def experiment(self) -> Experiment:
@@ -117,7 +121,6 @@ QUARTER_CAR = Setup(
     stop_time=8.0,
     step_size=0.005,
     algorithm="breakpoints",
-    time_unit="s",
     plots=(
         Plot("Road and tyre path (report Fig. 1-4)", "displacement [m]",
              (("road_profile.y_S", "road y_S"), ("quarter_car.y_R", "tyre path y_R"),
@@ -154,7 +157,6 @@ PREDATOR_PREY = Setup(
     stop_time=60.0,
     step_size=0.1,
     algorithm="breakpoints",
-    time_unit="month",
     plots=(
         Plot("Populations (report Fig. 2-4)", "population [thousand]",
              (("predator_prey.x1", "prey x1"), ("predator_prey.x2", "predators x2"))),
