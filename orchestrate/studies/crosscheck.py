@@ -53,28 +53,10 @@ class ReferenceCase:
     step_size: float
 
 
-def _own_cases() -> dict[str, ReferenceCase]:
-    from fmus import fmu_path
-
-    car = System()
-    car.add("road_profile", fmu_path("road_profile"))
-    car.add("quarter_car", fmu_path("quarter_car"), parameter_set="report")
-    car.connect("road_profile.y_S", "quarter_car.y_S")
-    car.connect("road_profile.dy_S", "quarter_car.dy_S")
-    fish = System()
-    fish.add("fishing_input", fmu_path("fishing_input"), {"kind": "constant", "value": 1.0})
-    fish.add("predator_prey", fmu_path("predator_prey"), parameter_set="report_text")
-    fish.connect("fishing_input.u", "predator_prey.u")
-    return {"quarter_car_step": ReferenceCase("quarter_car_step", car, 0.0, 8.0, 1e-3),
-            "predator_prey": ReferenceCase("predator_prey", fish, 0.0, 12.0, 0.01)}
-
-
 def reference_cases() -> dict[str, ReferenceCase]:
-    """quarter_car_step and predator_prey: from orchestrate.scenarios (first case) if present."""
-    try:
-        from ..scenarios import get_scenario
-    except ImportError:
-        return _own_cases()
+    """quarter_car_step and predator_prey: the first case of each scenario."""
+    from ..scenarios import get_scenario
+
     cases = {}
     for name in VARIABLES:
         case = get_scenario(name).cases()[0]

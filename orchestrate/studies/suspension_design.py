@@ -17,10 +17,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from fmus import fmu_path
-
 from ..files import atomic_path
-from ..structure import System
+from ..scenarios.quarter_car import road_and_car
 from ..sweep.engine import BaseCase
 from ..sweep.metrics import register_weighted_rms
 from ..sweep.study import Study
@@ -41,12 +39,7 @@ def suspension_design_case(stop_time: float = SUSPENSION_T2, seed: int = 1) -> B
     The road's height and slope are both connected, so the car sees the road as a
     first-order hold over each 1 ms step.
     """
-    system = System()
-    system.add("road_profile", fmu_path("road_profile"), {**SUSPENSION_ROAD, "seed": seed})
-    system.add("quarter_car", fmu_path("quarter_car"), {"fixed_body": False},
-               parameter_set="passenger_car")
-    system.connect("road_profile.y_S", "quarter_car.y_S")
-    system.connect("road_profile.dy_S", "quarter_car.dy_S")
+    system = road_and_car({**SUSPENSION_ROAD, "seed": seed}, "passenger_car", {"fixed_body": False})
     return BaseCase(system, start_time=0.0, stop_time=stop_time, step_size=0.001,
                     algorithm="jacobi", name="suspension_design")
 
