@@ -23,8 +23,9 @@ import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from .linear_exchange import Clock, FrontEndStep, _Linear, fits
+from .linear_exchange import Clock, FrontEndStep, _Linear, fits, hand_over
 from .model import UnitModel
+from .signal_exchange import FrontEndSignal, _Signal
 from .spec import BOOLEAN, INTEGER, REAL, Variable
 
 ROLE_OUTPUT, ROLE_INPUT, ROLE_FEEDTHROUGH, ROLE_AFFINE, ROLE_PARAMETER = 1, 2, 3, 4, 5
@@ -50,6 +51,7 @@ class _Shared(ctypes.Structure):
         ("owner", ctypes.c_void_p),
         ("step", ctypes.c_void_p),
         ("linear", _Linear),
+        ("signal", _Signal),
     ]
 
 
@@ -155,8 +157,10 @@ class SharedValues:
         self._shared = shared
         self._log = log
         self._steps_linear = steps_linear  # the front end can make a linear step in C
-        self._linear: FrontEndStep | None = None
+        #: The step the front end makes in C (a linear step or a generator's), or None.
+        self._c_step: FrontEndStep | FrontEndSignal | None = None
         self._index = {v.name: vr for vr, v in enumerate(variables)}
+        self._outputs = [v.name for v in variables if v.causality == "output"]
         #: Value reference of the unit's time (its independent variable), -1 if none.
         self._time_reference = next((vr for vr, v in enumerate(variables) if v.causality == "independent"), -1)
         size = len(variables)
@@ -195,8 +199,8 @@ class SharedValues:
         buffer, and the inputs' and parameters' values unless ``everything`` is false
         (after a step)."""
         self._publishers[everything](self._model)
-        if self._linear is not None:
-            self._linear.publish(everything)
+        if self._c_step is not None:
+            self._c_step.publish(everything)
 
     def take_inputs(self, setters: dict[str, dict[int, Callable[[object], None]]]) -> None:
         """Hand the inputs set in C since the last call to ``setters[type][vr](value)``."""
@@ -225,18 +229,21 @@ class SharedValues:
 
         With ``clock`` (the unit's time) and ``may_step()`` (True while the unit would
         accept a step from ``clock.time``), a model with a
-        :meth:`~.model.UnitModel.linear_step` is stepped in C while ``may_step()``
-        (see :mod:`.linear_exchange`).
+        :meth:`~.model.UnitModel.linear_step` (see :mod:`.linear_exchange`) or a
+        :meth:`~.model.UnitModel.signal_step` (see :mod:`.signal_exchange`) is stepped
+        in C while ``may_step()``.
         """
         if self._log is None:
             return False
-        ctypes.pythonapi.Py_IncRef(ctypes.py_object(step))  # released by the front end
-        self._shared.step = id(step)
+        self._shared.step = hand_over(step)
         offered = self._steps_linear and clock is not None and may_step is not None
         plan = self._model.linear_step() if offered else None
         if plan is not None and fits(plan):
-            self._linear = FrontEndStep(self._shared.linear, self._model, self._index, clock, may_step,
+            self._c_step = FrontEndStep(self._shared.linear, self._model, self._index, clock, may_step,
                                         self._time_reference)
+        elif offered and self._model.signal_step() is not None:
+            self._c_step = FrontEndSignal(self._shared.signal, self._model, self._index, self._outputs,
+                                          clock, may_step, self._time_reference)
         return True
 
     def forward_logs(self, queue: list) -> None:

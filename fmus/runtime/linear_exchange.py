@@ -74,6 +74,12 @@ class Clock(Protocol):
     def stepped(self, t_end: float) -> None: ...
 
 
+def hand_over(callback: Callable) -> int:
+    """The address of ``callback`` for the front end, with one reference it releases."""
+    ctypes.pythonapi.Py_IncRef(ctypes.py_object(callback))
+    return id(callback)
+
+
 def _write_form(target: _Form, vr: int, into: int, form: Form) -> None:
     """Write ``form`` of the output with value reference ``vr`` into the front end's ``target``."""
     target.target, target.into, target.terms = vr, into, len(form.terms)
@@ -122,10 +128,7 @@ class FrontEndStep:
         self._slots: list[object] = [None] * LINEAR_SLOTS  # the matrices in the front end's slots
         self._next_slot = 0
         self._plan: LinearStep | None = None  # as last published
-        discretize, pull = self.discretize, self.pull
-        for callback in (discretize, pull):  # one reference each, released by the front end
-            ctypes.pythonapi.Py_IncRef(ctypes.py_object(callback))
-        linear.discretize, linear.pull = id(discretize), id(pull)
+        linear.discretize, linear.pull = hand_over(self.discretize), hand_over(self.pull)
 
     def publish(self, everything: bool) -> None:
         """Hand the state, the unit's time and whether it may step to the front end; with

@@ -14,6 +14,7 @@ import copy
 from typing import NamedTuple
 
 from .linear_step import LinearStep
+from .signal_step import SignalStep
 from .spec import UnitSpec
 
 
@@ -61,6 +62,11 @@ class UnitModel:
     def linear_step(self) -> LinearStep | None:
         """The step as a linear map the front end can make in C (override; None: stepped
         in Python).  Only for models whose step fails on non-finite values alone."""
+        return None
+
+    def signal_step(self) -> SignalStep | None:
+        """The step of a generator as a profile the front end can make in C (override;
+        None: stepped in Python)."""
         return None
 
     def affine_output(self, name: str) -> float:

@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 import random
 
+from .signal_step import SignalStep
 from .signals import NO_BREAKPOINT, Generator, interpolate, next_breakpoint, reached
 from .spec import INTEGER, STRING, UnitSpec, Variable, independent_time
 
@@ -141,6 +142,25 @@ class RoadProfileModel(Generator):
     def evaluate(self, t: float) -> tuple[float, float]:
         value, slope = self._profile(t)
         return self.offset + value, slope
+
+    def signal_step(self) -> SignalStep | None:
+        """The step, sine and bump profiles as the front end makes them in C: the
+        parameters of :meth:`_profile` and the breakpoints of :meth:`next_after`
+        (ISO 8608 roads and tables are stepped in Python)."""
+        kind = self.kind
+        if kind == "step":
+            shape, end, omega = "step", self.t_end, 0.0
+        elif kind == "sine":
+            shape, end, omega = "sine", NO_BREAKPOINT, 2.0 * math.pi * self.frequency
+        elif kind == "bump":
+            duration = self._bump_duration()
+            shape, end = self.bump_shape, self.t_start + duration
+            omega = (math.pi if shape == "half_sine" else 2.0 * math.pi) / duration
+        else:
+            return None
+        breakpoints = [self.t_start] if kind == "sine" else [self.t_start, end]
+        return SignalStep(shape, self.offset, self.amplitude, self.t_start, end, omega, breakpoints,
+                          "y_S", "dy_S", "t_next", self.reach)
 
     def _profile(self, t: float) -> tuple[float, float]:
         kind = self.kind

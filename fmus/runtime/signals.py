@@ -178,9 +178,13 @@ class Generator(UnitModel):
         """The first breakpoint after t, or NO_BREAKPOINT (override)."""
         raise NotImplementedError
 
-    def step(self, t: float, h: float) -> bool:
-        self.time = t + h
+    def reach(self, t: float) -> None:
+        """Make t the generator's time and its outputs those at t."""
+        self.time = t
         self.after_restore()
+
+    def step(self, t: float, h: float) -> bool:
+        self.reach(t + h)
         return True
 
     @property

@@ -32,7 +32,8 @@
  * fmi2DoStep and set-up calls enter Python, and fmi2DoStep calls the unit's own
  * step function directly through the CPython C API (see "the step in C"); a
  * linear unit's fmi2DoStep is computed here without Python (see "the linear step
- * in C").  FMU_COURSE_PURE_PYTHONFMU=1 in the environment at fmi2Instantiate
+ * in C"), and so is a generator's whose profile the front end knows (see "the
+ * generator step in C").  FMU_COURSE_PURE_PYTHONFMU=1 in the environment at fmi2Instantiate
  * turns this off for that instance.
  *
  * And a host that has no libpython loaded (a C or C++ tool) gets one: when the
@@ -159,6 +160,32 @@ typedef struct {
     void *pull;             /* Python callable pull(): the state and time from here */
 } Linear;
 
+/* -- the generator step in C -----------------------------------------------------------
+ * A generator (fmus/runtime/signal_step.py) whose profile is a step, a sine or a bump
+ * publishes the shape, its parameters and its breakpoints; fmi2DoStep then computes
+ * the new time, the value, the slope and the next breakpoint here, with the
+ * operations of the Python step in its order (sin and cos are the C library's, as
+ * Python's math.sin and math.cos).  Python's time is brought up to date (``pull``)
+ * before any call that enters Python. */
+#define SIGNAL_BREAKPOINTS 8
+enum { SHAPE_NONE = 0, SHAPE_STEP = 1, SHAPE_SINE = 2, SHAPE_HALF_SINE = 3, SHAPE_HAVERSINE = 4 };
+
+typedef struct {
+    int32_t shape;          /* SHAPE_*; SHAPE_NONE: the unit steps in Python */
+    int32_t stepping;       /* set by Python: the unit would accept a step from ``time`` */
+    int32_t ahead;          /* C stepped since Python last saw the time */
+    int32_t value, slope, next; /* value references of the outputs: value, its rate, next breakpoint */
+    int32_t clock;          /* value reference of the unit's time variable; -1: none */
+    int32_t breakpoints;    /* number of ``breakpoint`` */
+    double time;            /* the unit's time */
+    double tolerance;       /* of the step's start, as Linear.tolerance */
+    double snap;            /* t is at breakpoint b if t >= b - snap * max(1, |b|) (signals.py reached) */
+    double none;            /* the next breakpoint when none follows */
+    double offset, amplitude, start, end, omega; /* see signal_step.py SHAPES */
+    double breakpoint[SIGNAL_BREAKPOINTS]; /* increasing */
+    void *pull;             /* Python callable pull(): the time from here */
+} Signal;
+
 typedef struct {
     int32_t size;           /* number of value references, 0 .. size - 1 */
     int32_t serving;        /* outputs may be read from the buffer */
@@ -176,6 +203,7 @@ typedef struct {
     void *step;             /* a Python callable step(t, h) -> int status, or NULL: set by Python
                              * with one reference for C, released by drop_step (see "the step in C") */
     Linear linear;          /* its callables are released by drop_step too */
+    Signal signal;          /* its callable too */
 } Shared;
 
 /* One instance: the core's component, the host's callbacks and ours. */
@@ -353,15 +381,17 @@ static const CPython *cpython(void)
 /* Release C's reference to the unit's step callable (takes the interpreter lock). */
 static void drop_step(Shared *s)
 {
-    const CPython *api = s && (s->step || s->linear.discretize || s->linear.pull) ? cpython() : NULL;
+    const CPython *api = s && (s->step || s->linear.discretize || s->linear.pull || s->signal.pull)
+                         ? cpython() : NULL;
     if (api) {
         PyLockState lock = api->ensure();
         if (s->step) api->decref(s->step);
         if (s->linear.discretize) api->decref(s->linear.discretize);
         if (s->linear.pull) api->decref(s->linear.pull);
+        if (s->signal.pull) api->decref(s->signal.pull);
         api->release(lock);
     }
-    if (s) s->step = s->linear.discretize = s->linear.pull = NULL;
+    if (s) s->step = s->linear.discretize = s->linear.pull = s->signal.pull = NULL;
 }
 
 /* -- values in C: attaching, serving, accepting, handing inputs over ------------------- */
@@ -409,6 +439,7 @@ EXPORT Shared *fmu_course_attach(int32_t size)
     drop_step(s); /* the object that offered it is being replaced */
     s->serving = s->accepting = s->pending = 0;
     memset(&s->linear, 0, sizeof s->linear);
+    memset(&s->signal, 0, sizeof s->signal);
     memset(s->kind, 0, (size_t)size);
     memset(s->dirty, 0, (size_t)size);
     return s;
@@ -435,7 +466,8 @@ EXPORT unsigned long fmu_course_c_steps(fmi2Component c)
 /* The mode changes: every value goes to Python until the unit raises the flags again. */
 static void stop_serving(Wrapper *w)
 {
-    if (w->shared) w->shared->serving = w->shared->accepting = w->shared->linear.stepping = 0;
+    if (w->shared)
+        w->shared->serving = w->shared->accepting = w->shared->linear.stepping = w->shared->signal.stepping = 0;
 }
 
 /* All of vr[0..n) are variables of ``type`` in ``role`` (a feedthrough output
@@ -474,19 +506,26 @@ static void mark_set(Shared *s, const fmi2ValueReference vr[], size_t n)
 
 static void log_exception(Wrapper *w, const CPython *api);
 
-/* Python's state and time after steps made in C (before anything enters Python). */
-static void bring_python_up_to_date(Wrapper *w)
+/* Call ``pull`` if C stepped ahead of Python (``*ahead``). */
+static void pull_if_ahead(Wrapper *w, int32_t *ahead, void *pull)
 {
-    Linear *l = w->shared ? &w->shared->linear : NULL;
-    const CPython *api = l && l->ahead && l->pull ? cpython() : NULL;
+    const CPython *api = *ahead && pull ? cpython() : NULL;
     if (!api) return;
-    l->ahead = 0;
+    *ahead = 0;
     w->python_entries++;
     PyLockState lock = api->ensure();
-    void *result = api->call(l->pull, NULL);
+    void *result = api->call(pull, NULL);
     if (result) api->decref(result);
     if (api->occurred()) log_exception(w, api);
     api->release(lock);
+}
+
+/* Python's state and time after steps made in C (before anything enters Python). */
+static void bring_python_up_to_date(Wrapper *w)
+{
+    if (!w->shared) return;
+    pull_if_ahead(w, &w->shared->linear.ahead, w->shared->linear.pull);
+    pull_if_ahead(w, &w->shared->signal.ahead, w->shared->signal.pull);
 }
 
 /* The slot of the matrices of step size h, or -1. */
@@ -538,13 +577,22 @@ static int bounded(double value) { return value >= -LINEAR_BOUND && value <= LIN
 
 /* The step from t over h starts at the unit's time, as the unit's Python decides it
  * (lifecycle.py Lifecycle.do_step: the same operations). */
-static int from_the_units_time(const Linear *l, double t, double h)
+static int from_the_units_time(double time, double tolerance, double t, double h)
 {
-    if (t == l->time) return 1;
-    double largest = fabs(t) > fabs(l->time) ? fabs(t) : fabs(l->time);
+    if (t == time) return 1;
+    double largest = fabs(t) > fabs(time) ? fabs(t) : fabs(time);
     if (fabs(h) > largest) largest = fabs(h);
     if (1.0 > largest) largest = 1.0;
-    return fabs(t - l->time) <= l->tolerance * largest;
+    return fabs(t - time) <= tolerance * largest;
+}
+
+/* The unit would accept a step from t over h made here: its flags, finite bounded
+ * times, from its time (else Python makes the step, and refuses it or names the problem). */
+static int may_step_here(const Shared *s, int32_t stepping, double time, double tolerance,
+                         double t, double h)
+{
+    return stepping && s->serving && s->accepting && h >= 0.0 && bounded(h) && bounded(t)
+           && from_the_units_time(time, tolerance, t, h);
 }
 
 /* fmi2DoStep made here: 1 if done (state, outputs and time updated), 0 if Python is to make it.
@@ -553,8 +601,7 @@ static int linear_step(Wrapper *w, fmi2Real t, fmi2Real h)
 {
     Shared *s = w->shared;
     Linear *l = s ? &s->linear : NULL;
-    if (!l || !l->n || !l->stepping || !s->serving || !s->accepting || !(h >= 0.0 && bounded(h))
-        || !bounded(t) || !from_the_units_time(l, t, h))
+    if (!l || !l->n || !may_step_here(s, l->stepping, l->time, l->tolerance, t, h))
         return 0;
     const CPython *api = cpython();
     if (!api || !l->pull || !l->discretize) return 0;
@@ -591,6 +638,82 @@ static int linear_step(Wrapper *w, fmi2Real t, fmi2Real h)
     l->time = t + h;
     if (l->clock >= 0) s->real[l->clock] = l->time;
     l->ahead = 1;
+    return 1;
+}
+
+/* signals.py reached: t is at or after breakpoint b, within the tolerance. */
+static int reached(const Signal *g, double t, double b)
+{
+    return t >= b - g->snap * (fabs(b) > 1.0 ? fabs(b) : 1.0);
+}
+
+/* signals.py next_breakpoint: the first breakpoint after t + snap(t) (bisect_right), or none. */
+static double next_breakpoint(const Signal *g, double t)
+{
+    double x = t + g->snap * (fabs(t) > 1.0 ? fabs(t) : 1.0);
+    int32_t lo = 0, hi = g->breakpoints;
+    while (lo < hi) {
+        int32_t mid = (lo + hi) / 2;
+        if (x < g->breakpoint[mid]) hi = mid; else lo = mid + 1;
+    }
+    return lo < g->breakpoints ? g->breakpoint[lo] : g->none;
+}
+
+/* The C library's sin and cos, called as Python's math module calls them (through a
+ * pointer): the compiler may not merge a sin and a cos of one angle into sincos. */
+static double (*volatile c_sin)(double) = sin;
+static double (*volatile c_cos)(double) = cos;
+
+/* road_profile.py RoadProfileModel._profile at t, for the shapes of signal_step.py:
+ * 1 if done, 0 if an argument of sin or cos is not finite (Python's math raises: its step
+ * reports it). */
+static int profile(const Signal *g, double t, double *value, double *slope)
+{
+    double tau = t - g->start;
+    *value = *slope = 0.0;
+    if (!reached(g, t, g->start)) return 1;
+    if (g->shape != SHAPE_STEP && !isfinite(g->omega * tau)) return 0;
+    switch (g->shape) {
+    case SHAPE_STEP:
+        if (!reached(g, t, g->end)) *value = g->amplitude;
+        break;
+    case SHAPE_SINE: {
+        double phase = g->omega * tau;
+        *value = g->amplitude * c_sin(phase);
+        *slope = g->amplitude * g->omega * c_cos(phase);
+        break;
+    }
+    case SHAPE_HALF_SINE:
+        if (reached(g, t, g->end)) break;
+        *value = g->amplitude * c_sin(g->omega * tau);
+        *slope = g->amplitude * g->omega * c_cos(g->omega * tau);
+        break;
+    case SHAPE_HAVERSINE:
+        if (reached(g, t, g->end)) break;
+        *value = 0.5 * g->amplitude * (1.0 - c_cos(g->omega * tau));
+        *slope = 0.5 * g->amplitude * g->omega * c_sin(g->omega * tau);
+        break;
+    }
+    return 1;
+}
+
+/* fmi2DoStep of a generator made here: 1 if done (outputs and time updated), 0 if Python is
+ * to make it.  Only from the unit's time, with the flags Python raised when it would accept it. */
+static int signal_step(Wrapper *w, fmi2Real t, fmi2Real h)
+{
+    Shared *s = w->shared;
+    Signal *g = s ? &s->signal : NULL;
+    if (!g || g->shape == SHAPE_NONE || !may_step_here(s, g->stepping, g->time, g->tolerance, t, h)
+        || !g->pull || !cpython())
+        return 0;
+    double time = t + h, value, slope;
+    if (!profile(g, time, &value, &slope)) return 0;
+    s->real[g->value] = g->offset + value;
+    s->real[g->slope] = slope;
+    s->real[g->next] = next_breakpoint(g, time);
+    g->time = time;
+    if (g->clock >= 0) s->real[g->clock] = time;
+    g->ahead = 1;
     return 1;
 }
 
@@ -768,7 +891,7 @@ EXPORT fmi2Status fmi2Terminate(fmi2Component c)
     BEGIN(c); CORE(fmi2Terminate, F);
     if (!core_fmi2Terminate) MISSING(fmi2Terminate);
     fmi2Status handed = flush_inputs(w);
-    if (w->shared) w->shared->accepting = w->shared->linear.stepping = 0;
+    if (w->shared) w->shared->accepting = w->shared->linear.stepping = w->shared->signal.stepping = 0;
     if (handed >= fmi2Error) return handed;
     w->python_entries++;
     return checked(w, core_fmi2Terminate(INNER));
@@ -844,7 +967,7 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
     typedef fmi2Status (*F)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
     BEGIN(c); CORE(fmi2DoStep, F);
     if (!core_fmi2DoStep) MISSING(fmi2DoStep);
-    if (linear_step(w, t, h)) {
+    if (linear_step(w, t, h) || signal_step(w, t, h)) {
         w->c_steps++;
         w->last_successful = t + h;
         return fmi2OK;

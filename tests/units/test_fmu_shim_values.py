@@ -44,11 +44,11 @@ def stepped_quarter_car_step(steps: int):
 
 
 @pytest.mark.parametrize("pure", [False, True])
-def test_in_quarter_car_step_only_the_road_profile_step_enters_python(monkeypatch, pure):
+def test_in_quarter_car_step_no_step_enters_python(monkeypatch, pure):
     """Pure pythonfmu: 2 doSteps, 2 gets of the outputs and 1 set of the road height a step.
-    C path: the road profile's fmi2DoStep alone; the quarter car's step is made in C and
-    enters Python only for the matrices of a step size it has not seen (a grid's steps
-    t_{n+1} - t_n round to a few)."""
+    C path: both steps are made in C; the quarter car's enters Python only for the matrices
+    of a step size it has not seen (a grid's steps t_{n+1} - t_n round to a few), the road
+    profile's never."""
     if pure:
         monkeypatch.setenv(PURE, "1")
     else:
@@ -63,9 +63,9 @@ def test_in_quarter_car_step_only_the_road_profile_step_enters_python(monkeypatc
         assert sum(entries.values()) == 5 * steps
         assert direct == in_c == {"road_profile": 0, "quarter_car": 0}
     else:
-        assert entries["road_profile"] == steps and entries["quarter_car"] <= 10
-        assert direct == {"road_profile": steps, "quarter_car": 0}  # past pythonfmu's dispatch
-        assert in_c == {"road_profile": 0, "quarter_car": steps}
+        assert entries["road_profile"] == 0 and entries["quarter_car"] <= 10
+        assert direct == {"road_profile": 0, "quarter_car": 0}
+        assert in_c == {"road_profile": steps, "quarter_car": steps}
 
 
 def test_served_values_are_the_pure_pythonfmu_values_bit_for_bit(monkeypatch):

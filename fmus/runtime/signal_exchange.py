@@ -1,0 +1,118 @@
+"""The generator step the FMU's Linux front end makes in C, as Python publishes it.
+
+A generator that describes its profile as a :class:`~.signal_step.SignalStep`
+(the road profile's step, sine and bump) is stepped by the front end
+(``fmus/shim/fmi2_status_shim.c``, "the generator step in C") while the unit
+would accept the step: Python publishes the shape, its parameters, the
+breakpoints and the unit's time; the front end calls :meth:`FrontEndSignal.pull`
+before any call that enters Python, so that Python's time is the front end's.
+The layout below is the C struct ``Signal``.
+
+Standard library only: this runs inside the FMUs.
+"""
+
+from __future__ import annotations
+
+import ctypes
+from collections.abc import Callable, Sequence
+
+from .lifecycle import TIME_TOLERANCE
+from .linear_exchange import Clock, hand_over
+from .signal_step import SHAPES, SignalStep
+from .signals import NO_BREAKPOINT
+from .signals import TIME_TOLERANCE as BREAKPOINT_TOLERANCE
+
+#: Capacity of the front end's breakpoints (``SIGNAL_BREAKPOINTS``).
+SIGNAL_BREAKPOINTS = 8
+
+
+class _Signal(ctypes.Structure):
+    _fields_ = [
+        ("shape", ctypes.c_int32),
+        ("stepping", ctypes.c_int32),
+        ("ahead", ctypes.c_int32),
+        ("value", ctypes.c_int32),
+        ("slope", ctypes.c_int32),
+        ("next", ctypes.c_int32),
+        ("clock", ctypes.c_int32),
+        ("breakpoints", ctypes.c_int32),
+        ("time", ctypes.c_double),
+        ("tolerance", ctypes.c_double),
+        ("snap", ctypes.c_double),
+        ("none", ctypes.c_double),
+        ("offset", ctypes.c_double),
+        ("amplitude", ctypes.c_double),
+        ("start", ctypes.c_double),
+        ("end", ctypes.c_double),
+        ("omega", ctypes.c_double),
+        ("breakpoint", ctypes.c_double * SIGNAL_BREAKPOINTS),
+        ("pull", ctypes.c_void_p),
+    ]
+
+
+def covers(plan: SignalStep, outputs: Sequence[str]) -> bool:
+    """True if the front end has room for ``plan`` and it computes every one of ``outputs``."""
+    return (plan.shape in SHAPES and len(plan.breakpoints) <= SIGNAL_BREAKPOINTS
+            and set(outputs) <= {plan.value, plan.slope, plan.next})
+
+
+class FrontEndSignal:
+    """The generator step of one instance, published for the front end.
+
+    Parameters
+    ----------
+    signal : _Signal
+        The front end's struct (owned by the front end).
+    model : Generator
+        A generator whose :meth:`~.signals.Generator.signal_step` may be None (then
+        it steps in Python until its parameters give a plan).
+    index : dict of str to int
+        Value reference of each variable name.
+    outputs : sequence of str
+        Names of the unit's outputs (all of them must be in the plan).
+    clock : Clock
+        The unit's time (the front end advances it by the steps it makes).
+    may_step : callable
+        ``may_step()``: True while the unit would accept fmi2DoStep from ``clock.time``.
+    time_reference : int
+        Value reference of the unit's independent variable (its time), which the front
+        end serves and updates with each step it makes; -1 if the unit has none.
+    """
+
+    def __init__(self, signal: _Signal, model, index: dict[str, int], outputs: Sequence[str],
+                 clock: Clock, may_step: Callable[[], bool], time_reference: int = -1) -> None:
+        self._signal, self._model, self._index, self._outputs = signal, model, index, tuple(outputs)
+        self._clock, self._may_step = clock, may_step
+        self._plan: SignalStep | None = None  # as last published
+        signal.clock = time_reference
+        signal.tolerance, signal.snap, signal.none = TIME_TOLERANCE, BREAKPOINT_TOLERANCE, NO_BREAKPOINT
+        signal.pull = hand_over(self.pull)
+
+    def publish(self, everything: bool) -> None:
+        """Hand the unit's time and whether it may step to the front end; with
+        ``everything`` (parameters may have changed) also the shape and its parameters."""
+        signal = self._signal
+        signal.ahead = signal.stepping = 0
+        if everything:
+            plan = self._model.signal_step()
+            self._plan = plan if plan is not None and covers(plan, self._outputs) else None
+            signal.shape = 0 if self._plan is None else SHAPES.index(plan.shape) + 1
+            if self._plan is not None:
+                self._write(plan)
+        signal.time = self._clock.time
+        signal.stepping = int(self._plan is not None and self._may_step())
+
+    def _write(self, plan: SignalStep) -> None:
+        """Write the parameters and outputs of ``plan`` into the front end's struct."""
+        signal, index = self._signal, self._index
+        signal.value, signal.slope, signal.next = index[plan.value], index[plan.slope], index[plan.next]
+        signal.offset, signal.amplitude, signal.omega = plan.offset, plan.amplitude, plan.omega
+        signal.start, signal.end = plan.start, plan.end
+        signal.breakpoints = len(plan.breakpoints)
+        signal.breakpoint[:len(plan.breakpoints)] = plan.breakpoints
+
+    def pull(self) -> None:
+        """Make the time the front end reached Python's (after its steps)."""
+        time = self._signal.time
+        self._plan.reach(time)
+        self._clock.stepped(time)
