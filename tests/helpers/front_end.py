@@ -32,7 +32,8 @@ def c_steps(dll, component) -> int:
 
 
 class Unit:
-    """One predator_prey instance through raw FMI calls, with the front end's counter."""
+    """One unit instance (predator_prey unless named) through raw FMI calls, with the front
+    end's counter."""
 
     def __init__(self, fmu_paths, name: str = "predator_prey") -> None:
         from fmpy import extract, read_model_description
@@ -49,8 +50,14 @@ class Unit:
     def entries(self) -> int:
         return python_entries(self.dll, self.component)
 
-    def initialize(self) -> None:
+    def initialize(self, parameters: dict[str, object] | None = None) -> None:
+        """Set up at time 0, set ``parameters`` (by name, each with its variable's type), initialize."""
         self.fmu.setupExperiment(startTime=0.0)
+        setters = {"Real": self.fmu.setReal, "Integer": self.fmu.setInteger,
+                   "Boolean": self.fmu.setBoolean, "String": self.fmu.setString}
+        types = {v.name: v.type for v in self.description.modelVariables}
+        for name, value in (parameters or {}).items():
+            setters[types[name]]([self.vr[name]], [value])
         self.fmu.enterInitializationMode()
         self.fmu.exitInitializationMode()
 
