@@ -59,24 +59,11 @@ def covers(plan: SignalStep, outputs: Sequence[str]) -> bool:
 class FrontEndSignal:
     """The generator step of one instance, published for the front end.
 
-    Parameters
-    ----------
-    signal : _Signal
-        The front end's struct (owned by the front end).
-    model : Generator
-        A generator whose :meth:`~.signals.Generator.signal_step` may be None (then
-        it steps in Python until its parameters give a plan).
-    index : dict of str to int
-        Value reference of each variable name.
-    outputs : sequence of str
-        Names of the unit's outputs (all of them must be in the plan).
-    clock : Clock
-        The unit's time (the front end advances it by the steps it makes).
-    may_step : callable
-        ``may_step()``: True while the unit would accept fmi2DoStep from ``clock.time``.
-    time_reference : int
-        Value reference of the unit's independent variable (its time), which the front
-        end serves and updates with each step it makes; -1 if the unit has none.
+    The parameters are those of :class:`~.linear_exchange.FrontEndStep`, with
+    ``signal`` (the front end's struct ``Signal``) for ``linear``, a generator whose
+    :meth:`~.model.UnitModel.signal_step` may be None (it then steps in Python
+    until its parameters give a plan) for ``model``, and ``outputs``: the names
+    of the unit's outputs, all of which the plan must compute.
     """
 
     def __init__(self, signal: _Signal, model, index: dict[str, int], outputs: Sequence[str],
