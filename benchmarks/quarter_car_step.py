@@ -210,23 +210,6 @@ def run_fmpy_loop():
     return np.array(rows)
 
 
-def run_road_floor():
-    """The road profile's slave class alone, stepped in Python without FMI: what of a
-    step stays in Python in the C path (the quarter car steps in the front end)."""
-    road = RoadProfile(instance_name="road_profile")
-    index = {v.name: i for i, v in enumerate(road.MODEL.SPEC.variables)}
-    road.setup_experiment(0.0)
-    set_start_values((road.set_real, road.set_boolean, road.set_string), index, ROAD)
-    road.enter_initialization_mode()
-    road.exit_initialization_mode()
-    road_out = [index[k] for k in ROAD_OUTPUTS]
-    out = np.empty((STEPS + 1, len(road_out)))
-    for n in range(STEPS):
-        road.do_step(n * STEP, STEP)
-        out[n + 1] = road.get_real(road_out)
-    return out
-
-
 def run_floor():
     """The same slave classes stepped directly in Python, without FMI."""
     road = RoadProfile(instance_name="road_profile")
@@ -382,7 +365,6 @@ def main(argv: list[str] | None = None) -> int:
         peers = {f"{name} [{mode}]": in_mode(function, mode)
                  for name, function in through_fmi.items() for mode in MODES}
         peers["floor: slave classes, no FMI"] = run_floor
-        peers["floor of [C]: road profile slave class alone"] = run_road_floor
         peers["scipy solve_ivp, monolithic"] = run_solve_ivp
         times = {name: [] for name in peers}
         walls = {name: [] for name in peers}
@@ -434,16 +416,14 @@ def main(argv: list[str] | None = None) -> int:
         goal = f"  (goal <= {goals[name]})" if name in goals else ""
         print(f"  {name:44s} {fast / pure:5.2f}{goal}")
     t_raw = best_time["raw ctypes FMI calls, no master [C]"]
-    t_floor = best_time["floor of [C]: road profile slave class alone"]
     print("\nPython entries per step in the raw loop, from the front end's counters (same run):")
     for mode in MODES:
         counts: dict[str, float] = {}
         in_mode(lambda: run_raw_ctypes(counts), mode)()
         print(f"  [{mode}] " + ", ".join(f"{name} {value:.3f}" for name, value in counts.items()))
-    print("\nwhere a step's time goes, C path (1 of the 5 FMI calls a step enters Python: the road"
-          " profile's doStep, which calls its step directly; the quarter car steps in C):")
-    print(f"  the road profile's slave class in Python (floor)  {t_floor * per:6.2f} us")
-    print(f"  crossing FMI, the car's step in C, the C API call {(t_raw - t_floor) * per:6.2f} us")
+    print("\nwhere a step's time goes, C path (none of the 5 FMI calls a step enters Python: the"
+          " road profile and the quarter car step in C):")
+    print(f"  crossing FMI, both steps in C (raw calls)         {t_raw * per:6.2f} us")
     print(f"  orchestrate: propagation, grid, recorder          {(t_orch - t_raw) * per:6.2f} us")
     return 0
 
