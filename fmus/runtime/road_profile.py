@@ -22,7 +22,7 @@ import math
 import random
 
 from .signal_step import SignalStep
-from .signals import NO_BREAKPOINT, Generator, interpolate, next_breakpoint, reached
+from .signals import NO_BREAKPOINT, TIME_TOLERANCE, Generator, interpolate, next_breakpoint, reached
 from .spec import INTEGER, STRING, UnitSpec, Variable, independent_time
 
 KINDS = ("step", "sine", "bump", "iso8608", "table")
@@ -160,7 +160,7 @@ class RoadProfileModel(Generator):
             return None
         breakpoints = [self.t_start] if kind == "sine" else [self.t_start, end]
         return SignalStep(shape, self.offset, self.amplitude, self.t_start, end, omega, breakpoints,
-                          "y_S", "dy_S", "t_next", self.reach)
+                          TIME_TOLERANCE, NO_BREAKPOINT, "y_S", "dy_S", "t_next", self.reach)
 
     def _profile(self, t: float) -> tuple[float, float]:
         kind = self.kind

@@ -19,8 +19,6 @@ from collections.abc import Callable, Sequence
 from .lifecycle import TIME_TOLERANCE
 from .linear_exchange import Clock, hand_over
 from .signal_step import SHAPES, SignalStep
-from .signals import NO_BREAKPOINT
-from .signals import TIME_TOLERANCE as BREAKPOINT_TOLERANCE
 
 #: Capacity of the front end's breakpoints (``SIGNAL_BREAKPOINTS``).
 SIGNAL_BREAKPOINTS = 8
@@ -72,7 +70,7 @@ class FrontEndSignal:
         self._clock, self._may_step = clock, may_step
         self._plan: SignalStep | None = None  # as last published
         signal.clock = time_reference
-        signal.tolerance, signal.snap, signal.none = TIME_TOLERANCE, BREAKPOINT_TOLERANCE, NO_BREAKPOINT
+        signal.tolerance = TIME_TOLERANCE
         signal.pull = hand_over(self.pull)
 
     def publish(self, everything: bool) -> None:
@@ -95,6 +93,7 @@ class FrontEndSignal:
         signal.value, signal.slope, signal.next = index[plan.value], index[plan.slope], index[plan.next]
         signal.offset, signal.amplitude, signal.omega = plan.offset, plan.amplitude, plan.omega
         signal.start, signal.end = plan.start, plan.end
+        signal.snap, signal.none = plan.tolerance, plan.no_breakpoint
         signal.breakpoints = len(plan.breakpoints)
         signal.breakpoint[:len(plan.breakpoints)] = plan.breakpoints
 

@@ -48,6 +48,10 @@ class SignalStep(NamedTuple):
         Angular frequency [rad/s] of the sine shapes (0.0 for ``step``).
     breakpoints : list of float
         The increasing breakpoints [s] whose next one is published.
+    tolerance, no_breakpoint : float
+        The relative tolerance of "t has reached a breakpoint" and the value
+        published when no breakpoint follows (``TIME_TOLERANCE``, ``NO_BREAKPOINT``
+        of ``runtime/signals.py``).
     value, slope, next : str
         Names of the outputs: the value, its rate [per s] and the next breakpoint.
     reach : callable
@@ -62,6 +66,8 @@ class SignalStep(NamedTuple):
     end: float
     omega: float
     breakpoints: list[float]
+    tolerance: float
+    no_breakpoint: float
     value: str
     slope: str
     next: str
