@@ -33,8 +33,8 @@ def run_steps(steps: int) -> None:
     """quarter_car_step in orchestrate for ``steps`` steps (what valgrind measures)."""
     import gc
 
-    sys.path.insert(0, str(ROOT / "tests"))
-    from test_fmu_shim_values import stepped_quarter_car_step
+    sys.path.insert(0, str(ROOT))
+    from tests.units.test_fmu_shim_values import stepped_quarter_car_step
 
     gc.collect()
     gc.freeze()  # what the imports made: a full collection would scan it, at random steps
@@ -79,7 +79,7 @@ def main(argv: list[str] | None = None) -> int:
             per_step[pure] = (counts[1] - counts[0]) / (args.long - args.short)
     print(f"quarter_car_step in orchestrate, instructions per step (callgrind, "
           f"{args.long} - {args.short} steps):")
-    print(f"  C path (get/set and the car's step in C)     {per_step[False]:10.0f}")
+    print(f"  C path (get/set and both steps in C)         {per_step[False]:10.0f}")
     print(f"  pure pythonfmu path                           {per_step[True]:10.0f}")
     print(f"  C / pure                                      {per_step[False] / per_step[True]:10.3f}"
           "  (goal for the time per step: <= 0.65)")
