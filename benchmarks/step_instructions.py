@@ -34,7 +34,7 @@ def run_steps(steps: int) -> None:
     import gc
 
     sys.path.insert(0, str(ROOT))
-    from tests.units.test_fmu_shim_values import stepped_quarter_car_step
+    from tests.helpers.front_end import stepped_quarter_car_step
 
     gc.collect()
     gc.freeze()  # what the imports made: a full collection would scan it, at random steps

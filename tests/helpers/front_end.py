@@ -1,8 +1,12 @@
-"""The Linux front end's counters, and one unit instance driven by raw FMI calls."""
+"""The Linux front end's counters, one unit instance driven by raw FMI calls, and a stepped
+quarter_car_step system (what the counter tests and benchmarks/step_instructions.py measure)."""
 
 from __future__ import annotations
 
 import ctypes
+
+from orchestrate.execution import Execution
+from orchestrate.scenarios import get_scenario
 
 #: Environment variable that keeps every FMI call in pythonfmu's Python (the reference path).
 PURE = "FMU_COURSE_PURE_PYTHONFMU"
@@ -71,3 +75,21 @@ class Unit:
 
     def free(self) -> None:
         self.dll.fmi2FreeInstance(self.component)
+
+
+def stepped_quarter_car_step(steps: int):
+    """orchestrate's quarter_car_step system (Jacobi, every output recorded) after ``steps``
+    steps: the Execution, the time reached and each instance's Python entries in those steps."""
+    case = get_scenario("quarter_car_step").cases()[0]
+    execution = Execution(case.system, stop_time=case.stop_time, step_size=1e-3,
+                          algorithm="jacobi", progress=False)
+    execution.initialize()
+    slaves = execution.slaves
+    before = {name: python_entries(s.dll, s.component) for name, s in slaves.items()}
+    t = execution.start_time
+    for _ in range(steps):
+        t = execution.algorithm.advance(t, execution.stop_time)
+        for observer in execution.observers:
+            observer.step_complete(t)
+    entries = {name: python_entries(s.dll, s.component) - before[name] for name, s in slaves.items()}
+    return execution, t, entries

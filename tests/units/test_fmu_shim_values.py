@@ -17,30 +17,10 @@ import pytest
 
 from fmus.build import RUNTIME_DIR, build_unit
 from fmus.runtime import predator_prey as pp
-from orchestrate.execution import Execution
-from orchestrate.scenarios import get_scenario
-from tests.helpers.front_end import PURE, Unit, c_steps, direct_steps, python_entries
+from tests.helpers.front_end import PURE, Unit, c_steps, direct_steps, stepped_quarter_car_step
 
 pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"),
                                 reason="the front end is the Linux binary")
-
-
-def stepped_quarter_car_step(steps: int):
-    """orchestrate's quarter_car_step system (Jacobi, every output recorded) after ``steps``
-    steps: the Execution, the time reached and each instance's Python entries in those steps."""
-    case = get_scenario("quarter_car_step").cases()[0]
-    execution = Execution(case.system, stop_time=case.stop_time, step_size=1e-3,
-                          algorithm="jacobi", progress=False)
-    execution.initialize()
-    slaves = execution.slaves
-    before = {name: python_entries(s.dll, s.component) for name, s in slaves.items()}
-    t = execution.start_time
-    for _ in range(steps):
-        t = execution.algorithm.advance(t, execution.stop_time)
-        for observer in execution.observers:
-            observer.step_complete(t)
-    entries = {name: python_entries(s.dll, s.component) - before[name] for name, s in slaves.items()}
-    return execution, t, entries
 
 
 @pytest.mark.parametrize("pure", [False, True])
