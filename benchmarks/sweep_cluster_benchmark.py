@@ -19,8 +19,8 @@ import sys
 import tempfile
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from dask_processes import DaskProcesses  # noqa: E402  (the tests' hand-started cluster)
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from tests.helpers.dask_processes import DaskProcesses  # noqa: E402  (the tests' hand-started cluster)
 
 
 def message_bytes(sweep, workers: int) -> dict:
