@@ -209,9 +209,7 @@ def test_orchestrate_core_does_not_import_fmus():
     import ast
 
     root = Path(__file__).resolve().parents[2] / "orchestrate"
-    studies = {"sweep/ride.py", "sweep/studies.py", "ssp/crosscheck.py"}  # study content
-    core = [p for p in [*root.glob("*.py"), *(root / "sweep").glob("*.py"), *(root / "ssp").glob("*.py")]
-            if p.relative_to(root).as_posix() not in studies]
+    core = [*root.glob("*.py"), *(root / "sweep").glob("*.py"), *(root / "ssp").glob("*.py")]
     importing = []
     for path in core:
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
