@@ -15,11 +15,16 @@ import signal
 import socket
 import threading
 import time
+from collections.abc import Iterator
 from contextlib import contextmanager
+from typing import TYPE_CHECKING
 
 from ..interrupts import Interrupts
 from .engine import Job, Run, lost_record, one_line
 from .store import SweepError
+
+if TYPE_CHECKING:
+    from distributed import Client, LocalCluster
 
 __all__ = ["check_address", "connect", "dask_client", "execute_on_cluster",
            "free_worker_instances", "in_flight_limit", "local_cluster", "open_client"]
@@ -51,7 +56,7 @@ def check_address(scheduler: str, timeout: float = 5.0) -> None:
                          "running there? " + example) from None
 
 
-def connect(scheduler: str, timeout: float = 5.0):
+def connect(scheduler: str, timeout: float = 5.0) -> Client:
     """A distributed Client for ``scheduler`` (an address); SweepError if unreachable."""
     from distributed import Client
 
@@ -71,7 +76,7 @@ def connect(scheduler: str, timeout: float = 5.0):
     return client
 
 
-def local_cluster(workers: int = 2):
+def local_cluster(workers: int = 2) -> LocalCluster:
     """LocalCluster of ``workers`` worker processes, one thread each, on this machine.
 
     The worker processes ignore SIGINT: a Ctrl-C in the terminal stops the sweep
@@ -89,7 +94,8 @@ def local_cluster(workers: int = 2):
             signal.signal(signal.SIGINT, previous)
 
 
-def open_client(scheduler, workers: int, timeout: float):
+def open_client(scheduler: str | Client | None, workers: int,
+                timeout: float) -> tuple[Client, LocalCluster | None, bool]:
     """(client, local cluster or None, whether the client is ours to close) for ``scheduler``."""
     if scheduler is None or scheduler == "local":
         from distributed import Client
@@ -102,7 +108,7 @@ def open_client(scheduler, workers: int, timeout: float):
 
 
 @contextmanager
-def dask_client(scheduler, workers: int, timeout: float):
+def dask_client(scheduler: str | Client | None, workers: int, timeout: float) -> Iterator[Client]:
     """The checked Client for ``scheduler``; on leaving, what was opened here is closed.
 
     Parameters are those of :func:`open_client`.  The workers of a cluster not
@@ -125,7 +131,7 @@ def dask_client(scheduler, workers: int, timeout: float):
             cluster.close()
 
 
-def free_worker_instances(client) -> None:
+def free_worker_instances(client: Client) -> None:
     """Free the FMU instances on every worker of a cluster about to stop."""
     from .pool import close_process_pool
 
@@ -135,13 +141,13 @@ def free_worker_instances(client) -> None:
         pass
 
 
-def in_flight_limit(client) -> int:
+def in_flight_limit(client: Client) -> int:
     """How many runs to keep submitted at once: four per worker thread, at least 16."""
     threads = sum(w.get("nthreads", 1) for w in client.scheduler_info().get("workers", {}).values())
     return max(16, 4 * threads)
 
 
-def _workers(client) -> int:
+def _workers(client: Client) -> int:
     return len(client.scheduler_info().get("workers", {}))
 
 
@@ -225,8 +231,8 @@ def _unship(payload, client) -> None:
         pass
 
 
-def execute_on_cluster(job: Job, runs: list[Run], client, interrupts: Interrupts, worker_timeout: float,
-                       notes: list[str], in_flight: int | None = None):
+def execute_on_cluster(job: Job, runs: list[Run], client: Client, interrupts: Interrupts, worker_timeout: float,
+                       notes: list[str], in_flight: int | None = None) -> Iterator[dict]:
     """Run on a Dask cluster, ``in_flight`` runs submitted at a time; yield records as runs end.
 
     Gives up when the cluster has had no worker for ``worker_timeout`` seconds: every

@@ -26,7 +26,7 @@ import time
 from contextlib import nullcontext
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 from ..errors import OrchestrateError
 from ..algorithms import make_algorithm
@@ -43,6 +43,9 @@ from .params import (Axis, ParameterError, as_axis, check_axes, check_size, grid
                      random_sample)
 from .pool import process_pool
 from .store import SweepError, SweepStore, clean_value
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 #: Run-level columns after the parameters and metrics.
 STATUS_COLUMNS = ("status", "end_time", "message")
@@ -392,7 +395,7 @@ def _progress_bar(total: int, enabled: bool | None):
     return tqdm(total=total, desc="sweep", unit="run", disable=not enabled, leave=False)
 
 
-def assemble(sweep: Sweep, rows: dict[int, dict]):
+def assemble(sweep: Sweep, rows: dict[int, dict]) -> pd.DataFrame:
     """The results table (pandas DataFrame) from rows by run index."""
     import pandas as pd
 

@@ -19,9 +19,16 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..errors import OrchestrateError
 from ..files import atomic_path
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from ..results import Result
+
 
 DEFINITION = "sweep.json"
 TABLE_CSV = "results.csv"
@@ -102,7 +109,7 @@ class SweepStore:
         return {index: record["row"] for index, record in self.finished().items()
                 if index < run_count and record["row"].get("status") != "lost"}
 
-    def write_trajectory(self, index: int, result) -> Path:
+    def write_trajectory(self, index: int, result: Result) -> Path:
         """Write run ``index``'s trajectory (a :class:`~orchestrate.results.Result`) as CSV."""
         self.trajectories_dir.mkdir(parents=True, exist_ok=True)
         return result.to_csv(self.trajectories_dir / f"run_{index:06d}.csv")
@@ -112,7 +119,7 @@ class SweepStore:
         with atomic_path(self.run_file(record["row"]["run"])) as tmp:
             tmp.write_text(json.dumps(record, allow_nan=True))
 
-    def write_tables(self, frame) -> tuple[Path, Path]:
+    def write_tables(self, frame: pd.DataFrame) -> tuple[Path, Path]:
         """Write the results table as CSV and Parquet, each atomically."""
         csv_path, parquet_path = self.root / TABLE_CSV, self.root / TABLE_PARQUET
         with atomic_path(parquet_path) as tmp:
@@ -122,7 +129,7 @@ class SweepStore:
         return csv_path, parquet_path
 
 
-def clean_value(value):
+def clean_value(value: object) -> object:
     """A JSON-able scalar (numpy scalars to Python; NaN kept)."""
     if hasattr(value, "item"):
         value = value.item()
