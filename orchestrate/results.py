@@ -11,11 +11,17 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .extras import require_extra
 from .files import atomic_path
+
+if TYPE_CHECKING:
+    import pandas as pd
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 
 @dataclass
@@ -60,7 +66,7 @@ class Result:
     def __contains__(self, name: str) -> bool:
         return name == "time" or name in self.columns
 
-    def to_pandas(self):
+    def to_pandas(self) -> pd.DataFrame:
         """The result as a pandas DataFrame indexed by time; units in ``df.attrs['units']``."""
         require_extra("plot", "Result.to_pandas")
         import pandas as pd
@@ -104,8 +110,8 @@ class Result:
         unit = self.units.get(name)
         return f"{name} [{unit}]" if unit else name
 
-    def plot(self, variables: list[str] | None = None, ax=None,
-             colors: dict[str, str] | None = None):
+    def plot(self, variables: list[str] | None = None, ax: Axes | None = None,
+             colors: dict[str, str] | None = None) -> Figure:
         """Plot columns over time (all by default); return the matplotlib Figure.
 
         ``colors`` maps full or variable names to colours (e.g.
