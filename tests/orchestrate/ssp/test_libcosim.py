@@ -16,10 +16,10 @@ import pytest
 
 from orchestrate import simulate
 from orchestrate.ssp import export_ssp, load_ssp
+from orchestrate.ssp.libcosim import LibcosimError, nanoseconds, run_libcosim
 from tests.helpers.ssp import predator_prey_system, quarter_car_system
 
-import libcosimpy  # noqa: E402,F401  (a test dependency: the libcosim engine must be here)
-from orchestrate.ssp.libcosim import LibcosimError, nanoseconds, run_libcosim  # noqa: E402
+pytestmark = pytest.mark.libcosim
 
 #: Bound on the difference of states and non-feedthrough outputs (measured 7.5e-14).
 TOLERANCE = 1e-12
