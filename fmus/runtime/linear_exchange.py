@@ -65,7 +65,6 @@ class _Linear(ctypes.Structure):
     ]
 
 
-
 class Clock(Protocol):
     """The unit's time as the FMI state machine keeps it (:class:`~.lifecycle.Lifecycle`)."""
 
@@ -124,6 +123,7 @@ class FrontEndStep:
                  may_step: Callable[[], bool], time_reference: int = -1) -> None:
         self._linear, self._model, self._index = linear, model, index
         linear.clock = time_reference
+        linear.tolerance = TIME_TOLERANCE
         self._clock, self._may_step = clock, may_step
         self._slots: list[object] = [None] * LINEAR_SLOTS  # the matrices in the front end's slots
         self._next_slot = 0
@@ -140,7 +140,6 @@ class FrontEndStep:
         n = len(plan.state)
         linear.x[:n] = plan.state
         linear.time = self._clock.time
-        linear.tolerance = TIME_TOLERANCE
         if everything:
             linear.n = n
             self._forget_matrices()
