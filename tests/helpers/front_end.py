@@ -12,6 +12,24 @@ from orchestrate.scenarios import get_scenario
 PURE = "FMU_COURSE_PURE_PYTHONFMU"
 
 
+def set_mode(monkeypatch, pure: bool) -> None:
+    """Keep every FMI call in Python (``pure``) or let the front end serve it, for the
+    instances made from now on in this test."""
+    if pure:
+        monkeypatch.setenv(PURE, "1")
+    else:
+        monkeypatch.delenv(PURE, raising=False)
+
+
+def both_ways(monkeypatch, run, *args) -> dict[bool, object]:
+    """``run(*args)`` with the front end (key False) and on the pure pythonfmu path (True)."""
+    runs = {}
+    for pure in (False, True):
+        set_mode(monkeypatch, pure)
+        runs[pure] = run(*args)
+    return runs
+
+
 def _count(dll, component, counter: str) -> int:
     """The front end's counter ``counter`` of instance ``component``."""
     function = getattr(dll, counter)

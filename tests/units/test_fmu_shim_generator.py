@@ -15,7 +15,7 @@ import sys
 
 import pytest
 
-from tests.helpers.front_end import PURE, Unit, c_steps
+from tests.helpers.front_end import Unit, both_ways, c_steps
 
 pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"),
                                 reason="the front end is the Linux binary")
@@ -35,22 +35,6 @@ PROFILES = {
 
 #: Step sizes [s]: a grid, new sizes, h = 0, long steps.
 SIZES = [1e-3] * 40 + [2.5e-4] * 20 + [1e-3 / 3] * 30 + [0.0] + [0.01] * 10 + [1e-3] * 80
-
-
-def set_mode(monkeypatch, pure: bool) -> None:
-    if pure:
-        monkeypatch.setenv(PURE, "1")
-    else:
-        monkeypatch.delenv(PURE, raising=False)
-
-
-def both_ways(monkeypatch, run, *args) -> dict[bool, dict]:
-    """``run(*args)`` with the front end (False) and on the pure pythonfmu path (True)."""
-    runs = {}
-    for pure in (False, True):
-        set_mode(monkeypatch, pure)
-        runs[pure] = run(*args)
-    return runs
 
 
 def served(unit: Unit) -> list[str]:

@@ -15,19 +15,12 @@ import sys
 import pytest
 
 from fmus.runtime import quarter_car as qc
-from tests.helpers.front_end import PURE, Unit, c_steps
+from tests.helpers.front_end import Unit, both_ways, c_steps
 
 pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"),
                                 reason="the front end is the Linux binary")
 
 OUTPUTS = ("y_A", "y_R", "v_A", "v_R", "a_A", "deflection", "F_tyre")
-
-
-def set_mode(monkeypatch, pure: bool) -> None:
-    if pure:
-        monkeypatch.setenv(PURE, "1")
-    else:
-        monkeypatch.delenv(PURE, raising=False)
 
 
 def drive(fmu_paths, parameters: dict[str, object], capfd) -> dict:
@@ -75,10 +68,7 @@ def test_steps_made_in_c_are_the_python_steps_bit_for_bit(fmu_paths, monkeypatch
     parameters = {**qc.PARAMETER_SETS[parameter_set], "y_R0": 0.01, "v_A0": -0.2}
     if parameters["fixed_body"]:
         parameters.pop("v_A0")
-    runs = {}
-    for pure in (False, True):
-        set_mode(monkeypatch, pure)
-        runs[pure] = drive(fmu_paths, parameters, capfd)
+    runs = both_ways(monkeypatch, drive, fmu_paths, parameters, capfd)
     c_run, python_run = runs[False], runs[True]
     assert python_run["c_steps"] == 0 and c_run["c_steps"] >= 150  # all but those after Python calls
     assert c_run["seen"] == python_run["seen"]
@@ -103,10 +93,7 @@ def run_to_non_finite(fmu_paths, capfd) -> dict:
 
 
 def test_a_non_finite_state_is_an_error_naming_it_in_both_paths(fmu_paths, monkeypatch, capfd):
-    runs = {}
-    for pure in (False, True):
-        set_mode(monkeypatch, pure)
-        runs[pure] = run_to_non_finite(fmu_paths, capfd)
+    runs = both_ways(monkeypatch, run_to_non_finite, fmu_paths, capfd)
     assert runs[False]["statuses"] == runs[True]["statuses"] == [0, 0, 0, 3]  # fmi2Error
     assert runs[False]["c_steps"] == 3  # the last step was left to Python
     assert "F_tyre = inf not finite at t = 0.004 s" in runs[False]["messages"]
@@ -130,10 +117,7 @@ def refused_steps(fmu_paths, capfd) -> dict:
 
 
 def test_refused_steps_stay_refused_with_the_same_messages(fmu_paths, monkeypatch, capfd):
-    runs = {}
-    for pure in (False, True):
-        set_mode(monkeypatch, pure)
-        runs[pure] = refused_steps(fmu_paths, capfd)
+    runs = both_ways(monkeypatch, refused_steps, fmu_paths, capfd)
     assert runs[False] == runs[True]
     assert runs[False]["statuses"] == [3, 0, 3, 3, 0, 3]  # a refused step leaves the unit usable
     messages = runs[False]["messages"]
@@ -180,10 +164,7 @@ def steps_on_a_grid(fmu_paths) -> dict:
 
 
 def test_steps_from_grid_points_within_the_time_tolerance_are_made_in_c(fmu_paths, monkeypatch):
-    runs = {}
-    for pure in (False, True):
-        set_mode(monkeypatch, pure)
-        runs[pure] = steps_on_a_grid(fmu_paths)
+    runs = both_ways(monkeypatch, steps_on_a_grid, fmu_paths)
     assert runs[False]["off_the_sum"] > 10  # the case is there
     assert runs[False]["c_steps"] == 300 and runs[True]["c_steps"] == 0
     assert runs[False]["seen"] == runs[True]["seen"]
@@ -214,10 +195,7 @@ def reset_to_other_parameters(fmu_paths) -> dict:
 
 
 def test_after_reset_the_new_parameters_are_stepped_in_c(fmu_paths, monkeypatch):
-    runs = {}
-    for pure in (False, True):
-        set_mode(monkeypatch, pure)
-        runs[pure] = reset_to_other_parameters(fmu_paths)
+    runs = both_ways(monkeypatch, reset_to_other_parameters, fmu_paths)
     assert runs[False]["c_steps"] == 100 and runs[True]["c_steps"] == 0
     assert runs[False]["seen"] == runs[True]["seen"]
     assert runs[False]["seen"][-1][0] != "0x0.0p+0"  # the body moves with two masses

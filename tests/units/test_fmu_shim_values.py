@@ -17,7 +17,8 @@ import pytest
 
 from fmus.build import RUNTIME_DIR, build_unit
 from fmus.runtime import predator_prey as pp
-from tests.helpers.front_end import PURE, Unit, c_steps, direct_steps, stepped_quarter_car_step
+from tests.helpers.front_end import (PURE, Unit, c_steps, direct_steps, set_mode,
+                                     stepped_quarter_car_step)
 
 pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"),
                                 reason="the front end is the Linux binary")
@@ -29,10 +30,7 @@ def test_in_quarter_car_step_no_step_enters_python(monkeypatch, pure):
     C path: both steps are made in C; the quarter car's enters Python only for the matrices
     of a step size it has not seen (a grid's steps t_{n+1} - t_n round to a few), the road
     profile's never."""
-    if pure:
-        monkeypatch.setenv(PURE, "1")
-    else:
-        monkeypatch.delenv(PURE, raising=False)
+    set_mode(monkeypatch, pure)
     steps = 1500
     execution, _, entries = stepped_quarter_car_step(steps)
     slaves = execution.slaves

@@ -12,15 +12,14 @@ the Linux front end serving it from C and with every call in Python
 
 from __future__ import annotations
 
-import ctypes
 import sys
 
 import pytest
 from fmpy import read_model_description
 
 from fmus import UNITS
+from tests.helpers.front_end import PURE, python_entries, set_mode
 
-PURE = "FMU_COURSE_PURE_PYTHONFMU"
 #: The unit of each unit's clock, as the report states it.
 TIME_UNITS = {"quarter_car": "s", "road_profile": "s", "predator_prey": "month",
               "fishing_input": "month"}
@@ -49,21 +48,10 @@ def test_time_is_the_independent_variable_in_the_units_time_unit(fmu_paths, name
     assert "time" not in indices
 
 
-def python_entries(unit) -> int:
-    """Calls of this instance that entered Python so far (the Linux front end's counter)."""
-    function = unit.fmu.dll.fmu_course_python_entries
-    function.restype = ctypes.c_ulong
-    function.argtypes = [ctypes.c_void_p]
-    return function(unit.fmu.component)
-
-
 @pytest.mark.parametrize("pure", [False, True], ids=["front end", "pure pythonfmu"])
 @pytest.mark.parametrize("name", UNITS)
 def test_a_get_of_time_returns_the_time_reached(open_unit, monkeypatch, name, pure):
-    if pure:
-        monkeypatch.setenv(PURE, "1")
-    else:
-        monkeypatch.delenv(PURE, raising=False)
+    set_mode(monkeypatch, pure)
     unit = open_unit(name)
     start, h = 2.5, 0.125  # binary fractions: t + h is exact
     assert unit.initialize(start_time=start) == 0
@@ -94,6 +82,6 @@ def test_the_front_end_serves_time_without_entering_python(open_unit, monkeypatc
     unit = open_unit(name)
     assert unit.initialize() == 0
     assert unit.step(0.0, 0.5) == 0
-    before = python_entries(unit)
+    before = python_entries(unit.fmu.dll, unit.fmu.component)
     assert [unit.real("time") for _ in range(3)] == [0.5] * 3
-    assert python_entries(unit) == before
+    assert python_entries(unit.fmu.dll, unit.fmu.component) == before
