@@ -40,6 +40,7 @@ from fmus.runtime.slaves import QuarterCar, RoadProfile  # noqa: E402
 from orchestrate import simulate  # noqa: E402
 from orchestrate.fmu import FMUFile, Slave  # noqa: E402
 from orchestrate.scenarios import get_scenario  # noqa: E402
+from tests.helpers.front_end import PURE  # noqa: E402
 
 STEP = 1e-3
 STOP = 8.0
@@ -314,7 +315,6 @@ def run_fmpy_ssp(ssp: Path):
     return simulate_ssp(str(ssp), start_time=0.0, stop_time=STOP, step_size=STEP)
 
 
-PURE = "FMU_COURSE_PURE_PYTHONFMU"
 MODES = {"C": "get/set served in C by the front end", "pure": "every call through pythonfmu's Python"}
 
 
