@@ -91,6 +91,19 @@ class Unit:
         refs = (ctypes.c_uint * 1)(self.vr[name])
         return self.dll.fmi2SetReal(self.component, refs, 1, array)
 
+    def refused_steps(self, parameters: dict[str, object] | None = None) -> list[int]:
+        """fmi2DoStep (h = 1 ms) before initialization, then, initialized with ``parameters``,
+        from time 0, from a time the unit has not reached, with a negative step, a good one,
+        and after fmi2Terminate: the FMI statuses."""
+        statuses = [self.dll.fmi2DoStep(self.component, 0.0, 1e-3, 1)]
+        self.initialize(parameters)
+        statuses.append(self.dll.fmi2DoStep(self.component, 0.0, 1e-3, 1))
+        for t, h in ((0.5, 1e-3), (1e-3, -1e-3), (1e-3, 1e-3)):
+            statuses.append(self.dll.fmi2DoStep(self.component, t, h, 1))
+        self.fmu.terminate()
+        statuses.append(self.dll.fmi2DoStep(self.component, 2e-3, 1e-3, 1))
+        return statuses
+
     def free(self) -> None:
         self.dll.fmi2FreeInstance(self.component)
 

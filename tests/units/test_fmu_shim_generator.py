@@ -139,16 +139,9 @@ def test_after_reset_the_new_kind_decides_where_the_step_is_made(fmu_paths, monk
 
 
 def refused_steps(fmu_paths, capfd) -> dict:
-    """fmi2DoStep before initialization, from a time the unit has not reached, with a
-    negative step, then a good one, and after fmi2Terminate: statuses and messages."""
+    """:meth:`Unit.refused_steps` of the road profile: statuses and messages."""
     unit = Unit(fmu_paths, "road_profile")
-    statuses = [unit.dll.fmi2DoStep(unit.component, 0.0, 1e-3, 1)]
-    unit.initialize(PROFILES["step"])
-    statuses.append(unit.dll.fmi2DoStep(unit.component, 0.0, 1e-3, 1))
-    for t, h in ((0.5, 1e-3), (1e-3, -1e-3), (1e-3, 1e-3)):
-        statuses.append(unit.dll.fmi2DoStep(unit.component, t, h, 1))
-    unit.fmu.terminate()
-    statuses.append(unit.dll.fmi2DoStep(unit.component, 2e-3, 1e-3, 1))
+    statuses = unit.refused_steps(PROFILES["step"])
     seen = {"statuses": statuses, "served": served(unit), "messages": capfd.readouterr().out}
     unit.free()
     return seen

@@ -101,16 +101,9 @@ def test_a_non_finite_state_is_an_error_naming_it_in_both_paths(fmu_paths, monke
 
 
 def refused_steps(fmu_paths, capfd) -> dict:
-    """fmi2DoStep before initialization, from a time the unit has not reached, with a
-    negative step, then a good one, and after fmi2Terminate: statuses and messages."""
+    """:meth:`Unit.refused_steps` of the quarter car: statuses and messages."""
     unit = Unit(fmu_paths, "quarter_car")
-    statuses = [unit.dll.fmi2DoStep(unit.component, 0.0, 1e-3, 1)]
-    unit.initialize()
-    statuses.append(unit.dll.fmi2DoStep(unit.component, 0.0, 1e-3, 1))
-    for t, h in ((0.5, 1e-3), (1e-3, -1e-3), (1e-3, 1e-3)):
-        statuses.append(unit.dll.fmi2DoStep(unit.component, t, h, 1))
-    unit.fmu.terminate()
-    statuses.append(unit.dll.fmi2DoStep(unit.component, 2e-3, 1e-3, 1))
+    statuses = unit.refused_steps()
     seen = {"statuses": statuses, "y_R": unit.real("y_R").hex(), "messages": capfd.readouterr().out}
     unit.free()
     return seen
