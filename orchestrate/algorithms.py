@@ -106,7 +106,6 @@ class MasterAlgorithm:
         self._breakpoint_ports = [p for p in ports if p.breakpoint_index is not None]
         #: Warn (once) when a fixed step passes over a published breakpoint.
         self._watch_breakpoints = bool(self._breakpoint_ports)
-        self._published = [(p.outputs["Real"].values, p.breakpoint_index, p) for p in self._breakpoint_ports]
         # The raw fmi2DoStep of each port, prepared once for the stepping loop.
         self._steppers = [(p.slave.do_step_function, p.slave.component, p) for p in ports]
 
@@ -137,8 +136,8 @@ class MasterAlgorithm:
     def warn_of_skipped_breakpoint(self, t: float, t_new: float) -> None:
         """Warn once if a breakpoint published at t lies strictly inside the step (t, t_new)."""
         inside = t_new - 1e-9 * self.step_size
-        for values, i, port in self._published:
-            b = values[i]
+        for port in self._breakpoint_ports:
+            b = port.next_breakpoint()
             if t < b < inside:
                 self._watch_breakpoints = False
                 warnings.warn(
