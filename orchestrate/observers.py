@@ -17,7 +17,7 @@ import warnings
 import numpy as np
 
 from .coupling import Ports
-from .errors import NonFiniteValueError
+from .errors import NonFiniteValueError, OrchestrateError
 from .memory import check_recording_fits
 
 
@@ -68,8 +68,6 @@ class Recorder(Observer):
 
     def __init__(self, variables: dict[str, list[str]], interval: float | None = None) -> None:
         if interval is not None and not (math.isfinite(interval) and interval > 0):
-            from .errors import OrchestrateError
-
             raise OrchestrateError(f"output interval {interval!r} must be a positive number")
         self.variables = variables
         self.interval = interval
