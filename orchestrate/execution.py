@@ -35,7 +35,6 @@ from .parameter_sets import resolve_parameters
 from .results import Result
 from .references import UnknownReferenceError, lookup, split_reference
 from .structure import System
-from .values import to_fmi
 
 
 def _recorded_variables(system: System, fmus: dict[str, FMUFile],
@@ -168,7 +167,6 @@ class Execution:
         for name, spec in self.system.instances.items():
             fmu = self.fmus[name]
             values = resolve_parameters(fmu, spec.parameter_set, spec.parameters)
-            values = {k: to_fmi(fmu.variables[k].type, v) for k, v in values.items()}
             slave = Slave(fmu, name) if self.slave_pool is None else self.slave_pool.acquire(fmu, name)
             self.slaves[name] = slave
             slave.setup_experiment(self.start_time, self.stop_time)
