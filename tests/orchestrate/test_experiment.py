@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import re
-import zipfile
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -20,23 +19,21 @@ from orchestrate.results import Result
 from orchestrate.scenarios import Case
 from orchestrate.ssp import export_ssp, load_ssp
 from orchestrate.sweep import BaseCase
+from tests.helpers.archives import edited_copy
 from tests.helpers.ssp import predator_prey_system
 
 
 def _counting_time_in(fmu: Path, unit: str, target: Path) -> Path:
     """A copy of one of our FMUs whose independent variable ``time`` is declared in ``unit``."""
-    with zipfile.ZipFile(fmu) as source, zipfile.ZipFile(target, "w") as copy:
-        for item in source.infolist():
-            data = source.read(item)
-            if item.filename == "modelDescription.xml":
-                text, count = re.subn(r'(<ScalarVariable name="time"[^>]*causality="independent"'
-                                      r'[^>]*>\s*<Real unit=")[^"]*"', rf'\g<1>{unit}"', data.decode())
-                assert count == 1
-                if f'<Unit name="{unit}">' not in text:
-                    text = text.replace("<UnitDefinitions>", f'<UnitDefinitions>\n\t\t<Unit name="{unit}"/>', 1)
-                data = text.encode()
-            copy.writestr(item, data)
-    return target
+    def declare(data: bytes) -> bytes:
+        text, count = re.subn(r'(<ScalarVariable name="time"[^>]*causality="independent"'
+                              r'[^>]*>\s*<Real unit=")[^"]*"', rf'\g<1>{unit}"', data.decode())
+        assert count == 1
+        if f'<Unit name="{unit}">' not in text:
+            text = text.replace("<UnitDefinitions>", f'<UnitDefinitions>\n\t\t<Unit name="{unit}"/>', 1)
+        return text.encode()
+
+    return edited_copy(fmu, target, "modelDescription.xml", declare)
 
 
 def _alone(path: Path, name: str = "unit") -> System:
@@ -75,13 +72,8 @@ def test_a_stop_time_not_after_the_start_is_refused(fmu_paths, start, stop):
 
 
 def test_a_missing_stop_time_names_the_keyword(fmu_paths, tmp_path):
-    bare = tmp_path / "bare.fmu"
-    with zipfile.ZipFile(fmu_paths["predator_prey"]) as source, zipfile.ZipFile(bare, "w") as copy:
-        for item in source.infolist():
-            data = source.read(item)
-            if item.filename == "modelDescription.xml":
-                data = re.sub(rb"<DefaultExperiment[^>]*/>", b"", data)
-            copy.writestr(item, data)
+    bare = edited_copy(fmu_paths["predator_prey"], tmp_path / "bare.fmu", "modelDescription.xml",
+                       lambda data: re.sub(rb"<DefaultExperiment[^>]*/>", b"", data))
     with pytest.raises(OrchestrateError, match="no stop time given .* pass stop_time"):
         Experiment(step_size=0.1).with_defaults({"pp": FMUFile(bare)})
 
@@ -179,13 +171,8 @@ def test_export_and_import_refuse_a_bad_experiment_with_the_same_check(fmu_paths
         export_ssp(predator_prey_system(), tmp_path / "bad.ssp", 0.0, 1.0, 0)
     assert not (tmp_path / "bad.ssp").exists()
     good = export_ssp(predator_prey_system(), tmp_path / "good.ssp", 0.0, 4.0, 0.1)
-    edited = tmp_path / "edited.ssp"
-    with zipfile.ZipFile(good) as source, zipfile.ZipFile(edited, "w") as copy:
-        for item in source.infolist():
-            data = source.read(item)
-            if item.filename == "SystemStructure.ssd":
-                data = data.replace(b'stopTime="4.0"', b'stopTime="-4.0"')
-            copy.writestr(item, data)
+    edited = edited_copy(good, tmp_path / "edited.ssp", "SystemStructure.ssd",
+                         lambda data: data.replace(b'stopTime="4.0"', b'stopTime="-4.0"'))
     with pytest.raises(SSPError, match=r"ssd:DefaultExperiment: stop time -4.0 must be a number "
                                        r"greater than the start time 0.0"):
         load_ssp(edited)

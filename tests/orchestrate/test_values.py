@@ -22,6 +22,7 @@ from orchestrate.errors import OrchestrateError
 from orchestrate.fmu import FMUFile, Slave
 from orchestrate.values import (BOOLEAN, ENUMERATION, INTEGER, REAL, STRING, BadValueError,
                                 not_settable, parse_scalar, settable_names, to_fmi, to_text)
+from tests.helpers.archives import edited_copy
 
 #: The range of a C int, which an FMI 2.0 fmi2Integer is (independent of orchestrate).
 C_INT_BITS = 8 * ctypes.sizeof(ctypes.c_int)
@@ -199,14 +200,11 @@ def test_while_the_run_steps_only_inputs_can_be_set(tmp_path):
 
 # -- the same rules at the other doors: SSV files and the analysis -------------------------
 def _rewrite(archive_path: Path, target: Path, member: str, old: str, new: str) -> Path:
-    with zipfile.ZipFile(archive_path) as source, zipfile.ZipFile(target, "w") as copy:
-        for item in source.infolist():
-            data = source.read(item)
-            if item.filename == member:
-                assert old.encode() in data
-                data = data.replace(old.encode(), new.encode())
-            copy.writestr(item, data)
-    return target
+    def replace(data: bytes) -> bytes:
+        assert old.encode() in data
+        return data.replace(old.encode(), new.encode())
+
+    return edited_copy(archive_path, target, member, replace)
 
 
 def test_ssv_files_are_written_and_read_with_the_same_rules(fmu_paths, tmp_path):
