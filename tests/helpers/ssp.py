@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import shutil
 import zipfile
 from pathlib import Path
 
@@ -58,8 +57,3 @@ def pack_fixture(name: str, target: Path, fmus: dict[str, str] | None = None,
 def schema_dir() -> Path | None:
     """The official schemas of the shared folder if present (else the validator's default)."""
     return SHARED_SCHEMAS if SHARED_SCHEMAS.is_dir() else None
-
-
-def unpack_copy(source: Path, target: Path) -> Path:
-    shutil.copy(source, target)
-    return target
