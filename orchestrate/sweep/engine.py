@@ -321,9 +321,7 @@ def execute_run(job: Job, run: Run, fmu_paths: dict[str, Path] | None = None) ->
     Returns ``{"row": {...}, "wall_time_s": float, "result": Result or None}``.
     """
     began = time.perf_counter()
-    row: dict = {"run": run.index, **run.parameters}
-    for metric in job.metrics:
-        row[metric.column] = math.nan
+    row = _empty_row(job, run)
     result = None
     try:
         system = copy.deepcopy(job.base.system)
@@ -351,17 +349,25 @@ def execute_run(job: Job, run: Run, fmu_paths: dict[str, Path] | None = None) ->
         end_time = float(partial.time[-1]) if partial is not None and len(partial.time) else math.nan
         result = partial
     row.update(status=status, end_time=end_time, message=message)
-    row = {k: clean_value(v) for k, v in row.items()}
-    return {"row": row, "wall_time_s": time.perf_counter() - began,
+    return {"row": _clean_row(row), "wall_time_s": time.perf_counter() - began,
             "pid": os.getpid(), "result": result if job.keep_trajectory else None}
+
+
+def _empty_row(job: Job, run: Run) -> dict:
+    """Run ``run``'s row before it is executed: its index, parameters and NaN metrics."""
+    return {"run": run.index, **run.parameters, **{m.column: math.nan for m in job.metrics}}
+
+
+def _clean_row(row: dict) -> dict:
+    """``row`` with JSON-able values (see :func:`.store.clean_value`)."""
+    return {k: clean_value(v) for k, v in row.items()}
 
 
 def lost_record(run: Run, job: Job, reason: str) -> dict:
     """The record of a run whose worker died (or was cancelled): status ``lost``, retried on resume."""
-    row = {"run": run.index, **run.parameters, **{m.column: math.nan for m in job.metrics},
-           "status": "lost", "end_time": math.nan, "message": one_line(reason)}
-    return {"row": {k: clean_value(v) for k, v in row.items()}, "wall_time_s": math.nan,
-            "pid": None, "result": None}
+    row = {**_empty_row(job, run), "status": "lost", "end_time": math.nan,
+           "message": one_line(reason)}
+    return {"row": _clean_row(row), "wall_time_s": math.nan, "pid": None, "result": None}
 
 
 # -- executors ------------------------------------------------------------------------
