@@ -7,6 +7,7 @@ from pathlib import Path
 
 from fmus import UNITS, fmu_path
 from orchestrate import System
+from tests.helpers.systems import car_system
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "ssp"
 SHARED_SCHEMAS = Path("/work/shared/ssp-schema/1.0")
@@ -14,12 +15,7 @@ SHARED_SCHEMAS = Path("/work/shared/ssp-schema/1.0")
 
 def quarter_car_system(**road: object) -> System:
     """road_profile -> quarter_car (y_S, dy_S), parameter set ``report``."""
-    system = System()
-    system.add("road_profile", fmu_path("road_profile"), dict(road))
-    system.add("quarter_car", fmu_path("quarter_car"), parameter_set="report")
-    system.connect("road_profile.y_S", "quarter_car.y_S")
-    system.connect("road_profile.dy_S", "quarter_car.dy_S")
-    return system
+    return car_system(dict(road))
 
 
 def predator_prey_system(value: float = 1.0, **model: object) -> System:
