@@ -13,10 +13,8 @@ import json
 import math
 from pathlib import Path
 
-from fmus import fmu_path
-
 from ..files import atomic_path
-from ..structure import System
+from ..scenarios.predator_prey import fishing_system
 from ..sweep.engine import BaseCase
 from ..sweep.study import Study
 
@@ -33,11 +31,7 @@ def fishing_map_case(step_size: float = 0.5) -> BaseCase:
     extinctions inside the step, so the communication step (0.5 month) only sets the
     resolution of the recorded trajectory, not the extinction times.
     """
-    system = System()
-    system.add("fishing_input", fmu_path("fishing_input"), {"kind": "constant", "value": 1.0})
-    system.add("predator_prey", fmu_path("predator_prey"), {"x1_0": 3.0, "x2_0": 1.4},
-               parameter_set="report_text")
-    system.connect("fishing_input.u", "predator_prey.u")
+    system = fishing_system({"kind": "constant", "value": 1.0}, {"x1_0": 3.0, "x2_0": 1.4})
     return BaseCase(system, start_time=0.0, stop_time=600.0, step_size=step_size,
                     algorithm="jacobi", name="fishing_map")
 
