@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import shutil
 import zipfile
 from pathlib import Path
 
 from fmus import UNITS, fmu_path
 from orchestrate import System
+from tests.helpers.systems import car_system
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "ssp"
 SHARED_SCHEMAS = Path("/work/shared/ssp-schema/1.0")
@@ -15,12 +15,7 @@ SHARED_SCHEMAS = Path("/work/shared/ssp-schema/1.0")
 
 def quarter_car_system(**road: object) -> System:
     """road_profile -> quarter_car (y_S, dy_S), parameter set ``report``."""
-    system = System()
-    system.add("road_profile", fmu_path("road_profile"), dict(road))
-    system.add("quarter_car", fmu_path("quarter_car"), parameter_set="report")
-    system.connect("road_profile.y_S", "quarter_car.y_S")
-    system.connect("road_profile.dy_S", "quarter_car.dy_S")
-    return system
+    return car_system(dict(road))
 
 
 def predator_prey_system(value: float = 1.0, **model: object) -> System:
@@ -58,8 +53,3 @@ def pack_fixture(name: str, target: Path, fmus: dict[str, str] | None = None,
 def schema_dir() -> Path | None:
     """The official schemas of the shared folder if present (else the validator's default)."""
     return SHARED_SCHEMAS if SHARED_SCHEMAS.is_dir() else None
-
-
-def unpack_copy(source: Path, target: Path) -> Path:
-    shutil.copy(source, target)
-    return target
