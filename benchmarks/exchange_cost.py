@@ -29,7 +29,7 @@ from orchestrate import System  # noqa: E402
 from orchestrate.execution import Execution  # noqa: E402
 from orchestrate.fmu import FMUFile, Slave  # noqa: E402
 from orchestrate.observers import FiniteCheck  # noqa: E402
-from orchestrate.scenarios import get_scenario  # noqa: E402
+from orchestrate.course.scenarios import get_scenario  # noqa: E402
 from tests.conformance.cfmu.build import build_c_fmu  # noqa: E402
 from tests.conformance.two_mass_oscillator import MASS_1, MASS_2, oscillator_system  # noqa: E402
 

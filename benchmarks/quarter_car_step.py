@@ -39,7 +39,7 @@ from fmus.runtime import quarter_car as qc  # noqa: E402
 from fmus.runtime.slaves import QuarterCar, RoadProfile  # noqa: E402
 from orchestrate import simulate  # noqa: E402
 from orchestrate.fmu import FMUFile, Slave  # noqa: E402
-from orchestrate.scenarios import get_scenario  # noqa: E402
+from orchestrate.course.scenarios import get_scenario  # noqa: E402
 from tests.helpers.front_end import PURE  # noqa: E402
 
 STEP = 1e-3

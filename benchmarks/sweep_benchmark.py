@@ -91,7 +91,7 @@ def main() -> None:
 
     from orchestrate.sweep import Sweep, run_sweep
     from orchestrate.sweep.cluster import local_cluster
-    from orchestrate.studies.suspension_design import suspension_design_case
+    from orchestrate.course.studies.suspension_design import suspension_design_case
 
     base = suspension_design_case(stop_time=args.stop_time)
     sweep = Sweep(base, [f"quarter_car.c_A=8000:40000:{args.runs}"],

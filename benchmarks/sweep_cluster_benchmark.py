@@ -65,7 +65,7 @@ def main() -> None:
 
     from orchestrate.sweep import Sweep
     from orchestrate.sweep.cluster import local_cluster
-    from orchestrate.studies.suspension_design import suspension_design_case
+    from orchestrate.course.studies.suspension_design import suspension_design_case
 
     base = suspension_design_case(stop_time=args.stop_time)
     metrics = ["rms:quarter_car.a_A", "rms:quarter_car.F_tyre"]

@@ -104,7 +104,7 @@ def _print_case(stem: str, result) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from .scenarios import get_scenario, run_scenario, scenarios
+    from .course.scenarios import get_scenario, run_scenario, scenarios
 
     if args.target.endswith((".ssp", ".ssd")) or (Path(args.target) / "SystemStructure.ssd").is_file():
         return _run_ssp(args)  # an archive, its SSD, or an unpacked package folder
@@ -135,7 +135,7 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _list(args: argparse.Namespace) -> int:
-    from .scenarios import scenarios
+    from .course.scenarios import scenarios
 
     print("scenarios (orchestrate run <id> -o DIR):")
     for scenario in scenarios().values():
@@ -148,10 +148,10 @@ def _list(args: argparse.Namespace) -> int:
 #: Modules that add their own subcommands with ``register(subparsers)``: the extra each
 #: needs and the subcommands it adds (offered, with the fix, when the extra is missing).
 REGISTERED_COMMANDS = {
-    "orchestrate.analysis.command": ("analysis", ("analyze",)),
+    "orchestrate.course.analysis.command": ("analysis", ("analyze",)),
     "orchestrate.ssp.command": ("ssp", ("export-ssp", "host-env")),
     "orchestrate.sweep.command": ("sweep", ("sweep",)),
-    "orchestrate.explore.command": ("explore", ("explore", "animate")),
+    "orchestrate.course.explore.command": ("explore", ("explore", "animate")),
 }
 
 

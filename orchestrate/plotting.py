@@ -30,7 +30,7 @@ def signal_colors(names: Sequence[str], mapping: Mapping[str, str] | None = None
         Signals, e.g. ``instance.variable`` columns of a result.
     mapping : mapping, optional
         Colours by full name or by variable name (the part after the last dot), e.g.
-        :data:`orchestrate.studies.colors.COLORS`.
+        :data:`orchestrate.course.studies.colors.COLORS`.
 
     Returns
     -------

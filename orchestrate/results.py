@@ -115,7 +115,7 @@ class Result:
         """Plot columns over time (all by default); return the matplotlib Figure.
 
         ``colors`` maps full or variable names to colours (e.g.
-        :data:`orchestrate.studies.colors.COLORS`); the other columns take the
+        :data:`orchestrate.course.studies.colors.COLORS`); the other columns take the
         colours of matplotlib's cycle in turn (:func:`orchestrate.plotting.signal_colors`).
         """
         require_extra("plot", "Result.plot")

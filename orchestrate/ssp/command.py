@@ -31,7 +31,7 @@ def export_ssp_command(args: argparse.Namespace) -> int:
     from .exporter import export_ssp
 
     try:
-        from ..scenarios import get_scenario
+        from ..course.scenarios import get_scenario
     except ImportError as error:
         return _fail("export-ssp", f"scenarios are not available: {error}")
     try:

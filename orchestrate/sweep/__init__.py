@@ -13,7 +13,7 @@ See docs/sweeps.md.  :mod:`.params` (axes), :mod:`.metrics` (reducers),
 :mod:`.shipping` and :mod:`.payload` (the FMU files sent to the workers),
 :mod:`.worker_check` (worker environments), :mod:`.study` (named studies: default
 axes, metrics and a report), :mod:`.command` (``orchestrate sweep``; the course's studies
-are in :mod:`orchestrate.studies`).
+are in :mod:`orchestrate.course.studies`).
 """
 
 from ..extras import require_extra

@@ -4,8 +4,8 @@
                       [--metric [NAME=]REDUCER:instance.variable[OP VALUE][@FROM[:TO]] ...]
                       [--scheduler ADDRESS | --serial] [--workers N] -o DIR
 
-TARGET is a study of :mod:`orchestrate.studies.sweeps` (default axes and metrics,
-figures), a scenario of :mod:`orchestrate.scenarios` (``--case NAME`` when it has
+TARGET is a study of :mod:`orchestrate.course.studies.sweeps` (default axes and metrics,
+figures), a scenario of :mod:`orchestrate.course.scenarios` (``--case NAME`` when it has
 several cases) or an SSP file (``FILE.ssp``).  Bad input gives one
 line ``orchestrate sweep: error: ...`` on stderr and exit status 2, before
 anything is written.
@@ -33,7 +33,7 @@ class UsageError(Exception):
 
 def _studies() -> dict:
     """The studies offered as targets, by name (importing them registers their reducers)."""
-    from ..studies.sweeps import STUDIES
+    from ..course.studies.sweeps import STUDIES
 
     return STUDIES
 
@@ -108,10 +108,10 @@ def _base_and_study(args):
             raise UsageError(f"SSP file {target} does not exist")
         return BaseCase.from_ssp(target), None
     try:
-        from ..scenarios import get_scenario
+        from ..course.scenarios import get_scenario
     except ImportError:
         raise UsageError(f"unknown target {target!r}: give a study ({', '.join(studies)}) "
-                         "or an SSP file (orchestrate.scenarios is not available)") from None
+                         "or an SSP file (orchestrate.course.scenarios is not available)") from None
     try:
         scenario = get_scenario(target)
     except (KeyError, LookupError, ValueError) as error:

@@ -23,8 +23,8 @@ reducer        value
 
 Studies add *weighted RMS* reducers with :func:`register_weighted_rms`: the RMS
 of the signal passed through a filter (a frequency weighting, such as the
-ISO 2631-1 Wk of :mod:`orchestrate.studies.comfort`, registered as ``rms_wk`` by
-:mod:`orchestrate.studies.sweeps`).  The filter runs from the start of the run,
+ISO 2631-1 Wk of :mod:`orchestrate.course.studies.comfort`, registered as ``rms_wk`` by
+:mod:`orchestrate.course.studies.sweeps`).  The filter runs from the start of the run,
 the window only limits the average; it needs evenly spaced samples (a fixed-step
 algorithm).
 

@@ -3,7 +3,7 @@
 A study packages a sweep someone runs again and again: ``orchestrate sweep NAME``
 takes its axes and metrics unless the command line gives others, and writes the
 study's figures and summary after the table.  The studies themselves (systems,
-variables, reports) live outside the engine, e.g. :mod:`orchestrate.studies.sweeps`.
+variables, reports) live outside the engine, e.g. :mod:`orchestrate.course.studies.sweeps`.
 """
 
 from __future__ import annotations

@@ -7,7 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from orchestrate.analysis import command as analysis_command
+from orchestrate.course.analysis import command as analysis_command
 
 
 def orchestrate(*args: str, timeout: float = 300) -> subprocess.CompletedProcess:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import ctypes
 
 from orchestrate.execution import Execution
-from orchestrate.scenarios import get_scenario
+from orchestrate.course.scenarios import get_scenario
 
 #: Environment variable that keeps every FMI call in pythonfmu's Python (the reference path).
 PURE = "FMU_COURSE_PURE_PYTHONFMU"

@@ -31,7 +31,7 @@ def test_list_names_every_scenario_and_algorithm():
 
 
 def test_run_one_scenario_writes_what_run_scenario_writes(fmu_paths, tmp_path):
-    from orchestrate.scenarios import run_scenario
+    from orchestrate.course.scenarios import run_scenario
 
     out = tmp_path / "cli"
     run = orchestrate("run", "quarter_car_step", "-o", str(out))

@@ -16,7 +16,7 @@ from orchestrate.execution import Execution
 from orchestrate.experiment import Experiment, time_unit_of
 from orchestrate.fmu import FMUFile
 from orchestrate.results import Result
-from orchestrate.scenarios import Case
+from orchestrate.course.scenarios import Case
 from orchestrate.ssp import export_ssp, load_ssp
 from orchestrate.sweep import BaseCase
 from tests.helpers.archives import edited_copy
@@ -141,7 +141,7 @@ def test_a_sweep_base_case_holds_the_scenario_case_experiment(fmu_paths):
 
 
 def test_the_explorer_model_holds_its_experiment_and_checks_it_the_same_way(fmu_paths):
-    from orchestrate.explore import ExploreError, ExplorerModel
+    from orchestrate.course.explore import ExploreError, ExplorerModel
 
     model = ExplorerModel("predator_prey", experiment=Experiment(stop_time=5.0, step_size=0.1),
                           simulate_now=False)

@@ -18,8 +18,8 @@ from orchestrate.extras import EXTRA_MODULES
 
 ROOT = Path(__file__).resolve().parents[2]
 OPTIONAL = sorted({module for modules in EXTRA_MODULES.values() for module in modules})
-PARTS = {"sweep": "orchestrate.sweep", "explore": "orchestrate.explore",
-         "analysis": "orchestrate.analysis", "ssp": "orchestrate.ssp", "plot": "orchestrate.plotting"}
+PARTS = {"sweep": "orchestrate.sweep", "explore": "orchestrate.course.explore",
+         "analysis": "orchestrate.course.analysis", "ssp": "orchestrate.ssp", "plot": "orchestrate.plotting"}
 
 
 def _python(blocked: list[str], code: str) -> subprocess.CompletedProcess:

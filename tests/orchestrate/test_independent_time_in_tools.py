@@ -71,7 +71,7 @@ def test_time_cannot_be_set(fmu_paths):
 
 
 def test_the_explorer_offers_no_control_of_time(fmu_paths):
-    from orchestrate.explore import ExploreError, ExplorerModel
+    from orchestrate.course.explore import ExploreError, ExplorerModel
 
     model = ExplorerModel("predator_prey", experiment=Experiment(stop_time=1.0), simulate_now=False)
     assert "time" not in {c.name for c in model.controls()}

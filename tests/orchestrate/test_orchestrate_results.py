@@ -171,7 +171,7 @@ def test_a_failed_write_keeps_the_previous_complete_file(every_step, tmp_path, m
 
 
 def test_a_scenario_whose_write_fails_leaves_no_csv(fmu_paths, tmp_path, monkeypatch):
-    from orchestrate.scenarios import run_scenario
+    from orchestrate.course.scenarios import run_scenario
 
     _failing_savetxt(monkeypatch)
     with pytest.raises(OSError):

@@ -14,7 +14,7 @@ from orchestrate.errors import OrchestrateError
 from orchestrate.execution import Execution
 from orchestrate.memory import available_memory, check_recording_fits
 from orchestrate.observers import Recorder
-from orchestrate.scenarios import get_scenario
+from orchestrate.course.scenarios import get_scenario
 from fmus import fmu_path
 from tests.helpers.cli import orchestrate
 

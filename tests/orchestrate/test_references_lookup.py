@@ -109,7 +109,7 @@ def test_every_place_names_an_unknown_variable_the_same_way(fmu_paths):
 
 
 def test_the_explorer_names_the_instance_or_the_parameter_that_is_unknown():
-    from orchestrate.explore.model import ExploreError, ExplorerModel
+    from orchestrate.course.explore.model import ExploreError, ExplorerModel
 
     model = ExplorerModel("quarter_car", simulate_now=False)
     with pytest.raises(ExploreError, match="no instance 'car'; instances are quarter_car, road_profile"):

@@ -237,8 +237,8 @@ def test_ssv_files_are_written_and_read_with_the_same_rules(fmu_paths, tmp_path)
 
 def test_the_analysis_reads_text_values_with_the_same_rules():
     from fmus.runtime import quarter_car
-    from orchestrate.analysis.errors import AnalysisError
-    from orchestrate.analysis.parameters import resolve_parameters
+    from orchestrate.course.analysis.errors import AnalysisError
+    from orchestrate.course.analysis.parameters import resolve_parameters
 
     values = resolve_parameters(quarter_car.SPEC, "report", {"fixed_body": "false", "d": "1500"})
     assert values["fixed_body"] is False and values["d"] == 1500.0

@@ -190,7 +190,7 @@ def test_errors_are_orchestrate_errors():
 
 
 def test_export_ssp_command_all_cases(fmu_paths, tmp_path, capsys):
-    from orchestrate.scenarios import get_scenario
+    from orchestrate.course.scenarios import get_scenario
 
     names = [c.name for c in get_scenario("fishing_continuous").cases()]
     assert _run(["export-ssp", "fishing_continuous", "--case", "all", "-o", str(tmp_path / "f.ssp")]) == 0

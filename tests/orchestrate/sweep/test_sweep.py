@@ -16,8 +16,8 @@ import pytest
 from orchestrate import System
 from orchestrate.results import Result
 from orchestrate.sweep import BaseCase, Sweep, SweepError, run_sweep
-from orchestrate.studies import suspension_design  # noqa: F401 (adds the rms_wk reducer)
-from orchestrate.studies.comfort import WK_TABLE, wk_filter, wk_gain
+from orchestrate.course.studies import suspension_design  # noqa: F401 (adds the rms_wk reducer)
+from orchestrate.course.studies.comfort import WK_TABLE, wk_filter, wk_gain
 from orchestrate.sweep import metrics
 from orchestrate.sweep.command import register
 from orchestrate.sweep.metrics import MetricError, parse_metric, reducer_names, register_weighted_rms

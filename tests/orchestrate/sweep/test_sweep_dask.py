@@ -17,7 +17,7 @@ import pandas as pd
 import pytest
 
 from orchestrate import System
-from orchestrate.studies import suspension_design  # noqa: F401 (adds the rms_wk reducer)
+from orchestrate.course.studies import suspension_design  # noqa: F401 (adds the rms_wk reducer)
 from orchestrate.sweep import BaseCase, Sweep, SweepError, run_sweep
 
 pytestmark = pytest.mark.dask

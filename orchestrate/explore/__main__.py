@@ -1,7 +1,0 @@
-"""``python -m orchestrate.explore explore quarter_car`` (same as ``orchestrate explore``)."""
-
-import sys
-
-from .command import main
-
-sys.exit(main())
