@@ -1,0 +1,238 @@
+"""FMI 3.0 Co-Simulation test FMUs written in C, built at test time, and a small loop to run them.
+
+The FMUs are compiled by ``tests/conformance/cfmu3/build.py`` (``models/<name>.c``
+over the generic front end ``framework.c``; the FMI 3.0 headers are the ones
+fmpy installs) into a temporary folder, once per test session:
+
+.. code-block:: python
+
+    from tests.helpers.fmi3_fmus import fmi3_fmu   # the fixture, imported into a test module
+
+    def test_something(fmi3_fmu):
+        path = fmi3_fmu("time_events")              # Path of time_events.fmu
+
+Every FMU is FMI 3.0 Co-Simulation, passes ``fmpy validate``, has the
+independent variable ``time`` (value reference 0), refuses calls outside the
+standard's state machine with fmi3Error and a log message, and implements no
+Model Exchange, Scheduled Execution, clocks, derivatives or state serialization
+(fmi3Error with a log message).  Each is checked against its analytic values by
+``tests/conformance/test_fmi3_material.py``.
+
+``time_events``
+    Time events.  Outputs ``y`` (Float64, vr 1) and ``n`` (Int32, vr 2):
+    ``n(t)`` = number of event times ``T = (0.3, 0.7, 1.5, 2.0)`` s with
+    ``T[j] <= t``, ``y(t) = LEVEL[n(t)]`` with ``LEVEL = (0, 1.5, -2, 4.25, 0.5)``.
+    hasEventMode, mightReturnEarlyFromDoStep, canHandleVariableCommunicationStepSize,
+    canGetAndSetFMUState.  With ``eventModeUsed``: after
+    fmi3ExitInitializationMode (Event Mode) fmi3UpdateDiscreteStates gives
+    ``nextEventTimeDefined``, ``nextEventTime = 0.3``; a doStep that reaches an
+    event time (within 1e-9 s) returns ``eventHandlingNeeded`` with y, n still
+    the values before the event; if the event lies inside the step and
+    ``earlyReturnAllowed``, doStep stops there (``earlyReturn``,
+    ``lastSuccessfulTime = T[j]``); fmi3UpdateDiscreteStates in Event Mode
+    applies the events due and publishes the next event time (none after 2.0 s).
+    Without Event Mode doStep applies the events itself (and still returns early
+    at one inside the step when allowed), so y, n at every communication point
+    are the values just after its events.
+"""
+
+from __future__ import annotations
+
+import shutil
+import tempfile
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pytest
+
+from tests.conformance.cfmu3.build import RECIPES, build_fmu
+
+#: The FMU names :func:`fmi3_fmu` builds.
+NAMES = tuple(sorted(RECIPES))
+
+
+@pytest.fixture(scope="session")
+def fmi3_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
+    """Factory ``fmi3_fmu(name) -> Path`` of the FMU ``name`` (one of :data:`NAMES`), built once per session."""
+    folder = tmp_path_factory.mktemp("fmi3_fmus")
+    built: dict[str, Path] = {}
+
+    def get(name: str) -> Path:
+        if name not in built:
+            built[name] = build_fmu(name, folder)
+        return built[name]
+
+    return get
+
+
+def slave(path: str | Path, *, event_mode: bool = False, early_return: bool = False,
+          logger: Callable[[int, str], None] | None = None, name: str = "instance"):
+    """An instantiated ``fmpy.fmi3.FMU3Slave`` of the FMU at ``path`` (extracted into a temporary folder).
+
+    Parameters
+    ----------
+    path : str or Path
+        The FMU.
+    event_mode, early_return : bool
+        ``eventModeUsed`` and ``earlyReturnAllowed`` of fmi3InstantiateCoSimulation.
+    logger : callable, optional
+        ``logger(status, message)`` for the FMU's log messages (default: fmpy prints them).
+    name : str
+        Instance name.
+
+    Returns
+    -------
+    fmpy.fmi3.FMU3Slave
+        Instantiated; ``slave.unzipDirectory`` is removed by :func:`free`.
+    """
+    from fmpy import extract, read_model_description
+    from fmpy.fmi3 import FMU3Slave
+
+    description = read_model_description(str(path))
+    unzipped = extract(str(path), tempfile.mkdtemp(prefix="fmi3_slave_"))
+    fmu = FMU3Slave(guid=description.guid, unzipDirectory=unzipped,
+                    modelIdentifier=description.coSimulation.modelIdentifier, instanceName=name)
+    log = None
+    if logger is not None:
+        def log(environment, status, category, message):  # noqa: ARG001 - fmpy's callback signature
+            logger(status, message.decode())
+    fmu.instantiate(eventModeUsed=event_mode, earlyReturnAllowed=early_return, logMessage=log)
+    return fmu
+
+
+def free(fmu) -> None:
+    """Terminate and free ``fmu`` (from :func:`slave`), remove its extracted folder."""
+    try:
+        fmu.terminate()
+    finally:
+        fmu.freeInstance()
+        shutil.rmtree(fmu.unzipDirectory, ignore_errors=True)
+
+
+@dataclass
+class Run:
+    """What :func:`run` recorded: one row per communication point, two at an event (before, after).
+
+    Attributes
+    ----------
+    time : list of float
+        The row's time [s].
+    values : dict of str to list
+        Per recorded variable name, its value at each row.
+    status : str
+        ``"completed"``, or ``"terminated"`` when the FMU asked to end the run.
+    early_returns : list of float
+        The times doStep returned early at.
+    """
+
+    time: list[float] = field(default_factory=list)
+    values: dict[str, list] = field(default_factory=dict)
+    status: str = "completed"
+    early_returns: list[float] = field(default_factory=list)
+
+
+def _getter(fmu, variable) -> Callable[[], object]:
+    kind = "Int64" if variable.type == "Enumeration" else variable.type
+    get = getattr(fmu, f"get{kind}")
+    if variable.dimensions:
+        return lambda: list(get([variable.valueReference], nValues=_size(fmu, variable)))
+    return lambda: get([variable.valueReference])[0]
+
+
+def _size(fmu, variable) -> int:
+    size = 1
+    for dimension in variable.dimensions:
+        if dimension.valueReference is not None:
+            size *= int(fmu.getUInt64([dimension.valueReference])[0])
+        else:
+            size *= int(dimension.start)
+    return size
+
+
+def run(path: str | Path, stop: float, step: float, names: list[str], *, event_mode: bool = False,
+        early_return: bool = False, start: float = 0.0) -> Run:
+    """Run the FMU at ``path`` alone from ``start`` to ``stop`` with communication step ``step`` [s].
+
+    The loop of an event-aware master: with ``event_mode`` it runs the event
+    iteration after initialization and wherever doStep asks for it, records a
+    row before and after each event, and shortens a step to the published
+    next event time; an early return continues from ``lastSuccessfulTime``;
+    ``terminateSimulation`` ends the run at ``lastSuccessfulTime``.
+
+    Parameters
+    ----------
+    path : str or Path
+        The FMU.
+    stop, step, start : float
+        Stop time, communication step and start time [s].
+    names : list of str
+        Variables to record.
+    event_mode, early_return : bool
+        ``eventModeUsed`` and ``earlyReturnAllowed``.
+
+    Returns
+    -------
+    Run
+        The recorded rows.
+    """
+    from fmpy import read_model_description
+
+    description = read_model_description(str(path))
+    by_name = {v.name: v for v in description.modelVariables}
+    fmu = slave(path, event_mode=event_mode, early_return=early_return)
+    result = Run(values={n: [] for n in names})
+    try:
+        fmu.enterInitializationMode(startTime=start, stopTime=stop)
+        fmu.exitInitializationMode()
+        getters = {n: _getter(fmu, by_name[n]) for n in names}
+
+        def record(t: float) -> None:
+            result.time.append(t)
+            for n in names:
+                result.values[n].append(getters[n]())
+
+        next_event = None
+
+        def event_iteration() -> bool:
+            nonlocal next_event
+            need, terminate, next_event = True, False, None
+            while need and not terminate:
+                need, terminate, _, _, defined, at = fmu.updateDiscreteStates()
+                next_event = at if defined else None
+            fmu.enterStepMode()
+            return terminate
+
+        if event_mode and event_iteration():
+            result.status = "terminated"
+        time = start
+        record(time)
+        k = 0
+        while result.status == "completed" and time < stop - 1e-9 * step:
+            target = min(start + (k + 1) * step, stop)
+            if next_event is not None and time < next_event < target - 1e-12:
+                target = next_event
+            event, terminate, early, last = fmu.doStep(currentCommunicationPoint=time,
+                                                       communicationStepSize=target - time)
+            if early:
+                result.early_returns.append(last)
+            time = last if (early or terminate) else target
+            if abs(time - (start + (k + 1) * step)) <= 1e-9 * step:
+                k += 1
+            record(time)
+            if terminate:
+                result.status = "terminated"
+            elif event_mode and event:
+                fmu.enterEventMode()
+                if event_iteration():
+                    result.status = "terminated"
+                record(time)
+    finally:
+        free(fmu)
+    return result
+
+
+def all_fmus(folder: str | Path) -> Iterator[Path]:
+    """Build every FMU of :data:`NAMES` into ``folder``; yield their paths (for use outside pytest)."""
+    for name in NAMES:
+        yield build_fmu(name, folder)
