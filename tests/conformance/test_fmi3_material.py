@@ -120,3 +120,92 @@ def test_time_events_refuse_event_mode_when_not_asked_for(fmi3_fmu):
         assert messages == [(3, "fmi3EnterEventMode: instantiated with eventModeUsed=false")]
     finally:
         free(fmu)
+
+
+# -- bouncing_ball ---------------------------------------------------------------------------
+#: (start of flight [s], its initial upward speed [m/s], starting height [m]) for g = 10, e = 0.5, h0 = 5.
+FLIGHTS = ((0.0, 0.0, 5.0), (1.0, 5.0, 0.0), (2.0, 2.5, 0.0), (2.5, 1.25, 0.0))
+IMPACTS = (1.0, 2.0, 2.5, 2.75)
+
+
+def _ball(t: float) -> tuple[float, float]:
+    """Exact height and velocity of the ball (after the bounce at an impact time)."""
+    if t >= IMPACTS[-1] - 1e-12:
+        return 0.0, 0.0
+    start, speed, height = [f for f in FLIGHTS if f[0] <= t + 1e-12][-1]
+    s = t - start
+    return height + speed * s - 5.0 * s * s, speed - 10.0 * s
+
+
+@pytest.mark.parametrize("step", [0.1, 0.3])
+@pytest.mark.parametrize("early_return", [False, True])
+@pytest.mark.parametrize("event_mode", [False, True])
+def test_bouncing_ball_follows_the_exact_trajectory(fmi3_fmu, event_mode, early_return, step):
+    result = run(fmi3_fmu("bouncing_ball"), 3.0, step, ["h", "v"], event_mode=event_mode,
+                 early_return=early_return)
+    rows = list(zip(result.time, result.values["h"], result.values["v"]))
+    expected = [_ball(t) for t, _, _ in rows]
+    # rows before an Event Mode bounce carry the impact velocity; compare the rows after it
+    after = [k for k in range(len(rows)) if k + 1 == len(rows) or rows[k + 1][0] != rows[k][0]]
+    assert max(abs(rows[k][1] - expected[k][0]) for k in after) < 1e-12
+    assert max(abs(rows[k][2] - expected[k][1]) for k in after) < 1e-12
+    if early_return:
+        inside = [t for t in IMPACTS if abs(t / step - round(t / step)) > 1e-9]
+        assert np.allclose(result.early_returns, inside, rtol=0, atol=1e-12)
+    else:
+        assert result.early_returns == []
+    if event_mode:
+        before = [(t, v) for k, (t, h, v) in enumerate(rows) if k + 1 < len(rows) and rows[k + 1][0] == t]
+        reached = [t for t in IMPACTS if early_return or abs(t / step - round(t / step)) < 1e-9]
+        assert np.allclose([t for t, _ in before], reached, rtol=0, atol=1e-12)
+        speeds = {1.0: -10.0, 2.0: -5.0, 2.5: -2.5, 2.75: -1.25}
+        assert all(abs(v - speeds[round(t, 6)]) < 1e-12 for t, v in before)
+
+
+def test_bouncing_ball_restores_a_saved_state(fmi3_fmu):
+    fmu = slave(fmi3_fmu("bouncing_ball"), early_return=True)
+    try:
+        fmu.enterInitializationMode(startTime=0.0)
+        fmu.exitInitializationMode()
+        fmu.doStep(0.0, 0.5)
+        state = fmu.getFMUState()
+        first = [fmu.doStep(0.5, 1.0), fmu.getFloat64([1, 2])]
+        fmu.setFMUState(state)
+        again = [fmu.doStep(0.5, 1.0), fmu.getFloat64([1, 2])]
+        assert first == again and first[0][2:] == (True, 1.0) and first[1] == [0.0, 5.0]
+        fmu.freeFMUState(state)
+    finally:
+        free(fmu)
+
+
+# -- stop_at -----------------------------------------------------------------------------------
+@pytest.mark.parametrize("step, early_return, last_rows", [
+    (0.25, False, [(0.5, 1.0), (0.75, 1.5)]),       # a step ends at t_stop
+    (0.1, False, [(0.7, 1.4), (0.75, 1.5)]),        # the step 0.7 -> 0.8 stops at 0.75
+    (0.2, True, [(0.6, 1.2), (0.75, 1.5)]),         # ... and says earlyReturn when allowed
+])
+def test_stop_at_terminates_at_t_stop(fmi3_fmu, step, early_return, last_rows):
+    result = run(fmi3_fmu("stop_at"), 2.0, step, ["x"], early_return=early_return)
+    assert result.status == "terminated"
+    rows = list(zip(result.time, result.values["x"]))
+    assert all(abs(x - 2.0 * t) < 1e-15 for t, x in rows)
+    assert rows[-1] == (0.75, 1.5)
+    assert abs(rows[-2][0] - last_rows[0][0]) < 1e-12 and abs(rows[-2][1] - last_rows[0][1]) < 1e-12
+    assert result.early_returns == ([0.75] if early_return and abs(0.75 / step - round(0.75 / step)) > 1e-9 else [])
+
+
+def test_stop_at_refuses_a_step_after_the_end(fmi3_fmu):
+    messages = []
+    fmu = slave(fmi3_fmu("stop_at"), logger=lambda status, text: messages.append(text))
+    try:
+        fmu.setFloat64([3], [0.3])
+        fmu.enterInitializationMode(startTime=0.0)
+        fmu.exitInitializationMode()
+        assert fmu.doStep(0.0, 0.2) == (False, False, False, 0.2)
+        assert fmu.doStep(0.2, 0.2) == (False, True, False, 0.3)
+        assert fmu.getFloat64([1]) == [2.0 * 0.3]
+        with pytest.raises(FMICallException):
+            fmu.doStep(0.3, 0.1)
+        assert messages == ["fmi3DoStep: the model has ended the simulation"]
+    finally:
+        free(fmu)

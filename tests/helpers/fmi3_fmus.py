@@ -34,6 +34,32 @@ Model Exchange, Scheduled Execution, clocks, derivatives or state serialization
     Without Event Mode doStep applies the events itself (and still returns early
     at one inside the step when allowed), so y, n at every communication point
     are the values just after its events.
+
+``bouncing_ball``
+    State events at analytic times.  Outputs ``h`` [m] (vr 1), ``v`` [m/s]
+    (vr 2); parameters ``g = 10`` (3), ``e = 0.5`` (4), ``h0 = 5`` (5),
+    ``v_min = 1`` (6).  ``h' = v``, ``v' = -g``, flight integrated exactly; at
+    ``h = 0`` falling, ``v := e |v|``, or rest for good (``h = v = 0``) when
+    ``e |v| < v_min``.  Impacts at t = 1, 2, 2.5, 2.75 s with speeds 10, 5,
+    2.5, 1.25 m/s; ``h(t) = h_k + u_k (t - t_k) - 5 (t - t_k)^2`` on the flight
+    from ``t_k`` with upward speed ``u_k`` = 0, 5, 2.5, 1.25 (``h_0 = 5``, else 0);
+    at rest from 2.75 s.  hasEventMode, mightReturnEarlyFromDoStep,
+    canHandleVariableCommunicationStepSize, canGetAndSetFMUState.  An impact
+    inside a step with ``earlyReturnAllowed`` ends the step there (``earlyReturn``,
+    ``lastSuccessfulTime`` = impact time, ``h = 0``); with ``eventModeUsed``
+    the step that reaches an impact (early or at its end) returns
+    ``eventHandlingNeeded`` with ``v`` the impact velocity (-10, -5, -2.5,
+    -1.25) and fmi3UpdateDiscreteStates bounces; otherwise doStep bounces
+    itself, also inside a step when early return is not allowed.
+
+``stop_at``
+    Termination from doStep.  Output ``x`` (vr 1) = ``r (t - t_start)``;
+    parameters ``r = 2`` (2), ``t_stop = 0.75`` s (3).  The doStep that reaches
+    ``t_stop`` (within 1e-9 s) returns ``terminateSimulation`` with fmi3OK; one
+    that would pass it stops at ``t_stop`` (``lastSuccessfulTime = t_stop``,
+    ``x = r t_stop``, ``earlyReturn`` if allowed).  A later doStep is fmi3Error
+    ("the model has ended the simulation").  mightReturnEarlyFromDoStep,
+    canHandleVariableCommunicationStepSize, canGetAndSetFMUState; no Event Mode.
 """
 
 from __future__ import annotations

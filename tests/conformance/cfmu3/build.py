@@ -51,6 +51,8 @@ class Recipe:
 #: Every FMU this folder builds, by name (its modelIdentifier and file stem).
 RECIPES: dict[str, Recipe] = {
     "time_events": Recipe("time_events", "time_events"),
+    "bouncing_ball": Recipe("bouncing_ball", "bouncing_ball"),
+    "stop_at": Recipe("stop_at", "stop_at"),
 }
 
 
