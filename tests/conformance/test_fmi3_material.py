@@ -209,3 +209,94 @@ def test_stop_at_refuses_a_step_after_the_end(fmi3_fmu):
         assert messages == ["fmi3DoStep: the model has ended the simulation"]
     finally:
         free(fmu)
+
+
+# -- all_types -----------------------------------------------------------------------------------
+#: (type, input value reference, a value at the type's edge) for every numeric FMI 3 type.
+EDGES = [
+    ("Float32", 1, float(np.float32(-3.4028234663852886e38))),
+    ("Float64", 3, -1.7976931348623157e308),
+    ("Int8", 5, -128), ("UInt8", 7, 255), ("Int16", 9, -32768), ("UInt16", 11, 65535),
+    ("Int32", 13, -2**31), ("UInt32", 15, 2**32 - 1), ("Int64", 17, -2**63), ("UInt64", 19, 2**64 - 1),
+    ("Boolean", 21, True),
+    ("Int64", 27, 3),      # the Enumeration, set and got as an Int64
+]
+
+
+def _started(path, configure=None):
+    fmu = slave(path)
+    if configure is not None:
+        fmu.enterConfigurationMode()
+        configure(fmu)
+        fmu.exitConfigurationMode()
+    fmu.enterInitializationMode(startTime=0.0)
+    fmu.exitInitializationMode()
+    return fmu
+
+
+def test_all_types_feed_every_type_through_bit_for_bit(fmi3_fmu):
+    fmu = _started(fmi3_fmu("all_types"))
+    try:
+        for kind, vr, value in EDGES:     # start values first
+            assert getattr(fmu, f"get{kind}")([vr + 1]) == getattr(fmu, f"get{kind}")([vr])
+        assert fmu.getString([24]) == ["Set me!"] and fmu.getBinary([26]) == [b"foo"]
+        assert fmu.getInt64([28]) == [1]
+        for kind, vr, value in EDGES:
+            getattr(fmu, f"set{kind}")([vr], [value])
+        fmu.setString([23], ["Grüße, 3 \u2264 \u03c0"])
+        fmu.setBinary([25], [bytes([0, 255, 10, 0, 7])])
+        for kind, vr, value in EDGES:      # direct feedthrough: no doStep needed
+            assert getattr(fmu, f"get{kind}")([vr + 1]) == [value], kind
+        assert fmu.getString([24]) == ["Grüße, 3 \u2264 \u03c0"]
+        assert fmu.getBinary([26]) == [bytes([0, 255, 10, 0, 7])]
+        fmu.doStep(0.0, 0.5)
+        assert fmu.getUInt64([20]) == [2**64 - 1] and fmu.getInt64([18]) == [-2**63]
+        fmu.setFloat64([3], [5e-324])
+        fmu.setFloat32([1], [float(np.float32(1.0) + np.float32(2.0**-23))])
+        assert fmu.getFloat64([4]) == [5e-324] and fmu.getFloat32([2]) == [1.0 + 2.0**-23]
+    finally:
+        free(fmu)
+
+
+def test_all_types_arrays_fixed_and_sized_by_the_structural_parameter(fmi3_fmu):
+    fmu = _started(fmi3_fmu("all_types"))
+    try:
+        assert fmu.getFloat64([31], nValues=3) == [1.0, 2.0, 3.0]
+        assert fmu.getUInt64([29]) == [4]
+        fmu.setFloat64([30, 32], [0.5, -1.0, 2.0, 1.0, 2.0, 4.0, 8.0])
+        assert fmu.getFloat64([31, 33, 34], nValues=8) == [0.5, -1.0, 2.0, 1.0, 2.0, 4.0, 8.0, 15.0]
+    finally:
+        free(fmu)
+    fmu = _started(fmi3_fmu("all_types"), configure=lambda f: f.setUInt64([29], [6]))
+    try:
+        fmu.setFloat64([32], [1.0, 2.0, 3.0, 4.0, 5.0, 6.5])
+        assert fmu.getFloat64([33], nValues=6) == [1.0, 2.0, 3.0, 4.0, 5.0, 6.5]
+        assert fmu.getFloat64([34]) == [21.5]
+    finally:
+        free(fmu)
+
+
+def test_all_types_refuse_a_wrong_size_or_a_structural_change_out_of_configuration(fmi3_fmu):
+    messages = []
+    fmu = slave(fmi3_fmu("all_types"), logger=lambda status, text: messages.append(text))
+    try:
+        with pytest.raises(FMICallException):
+            fmu.setUInt64([29], [2])
+        fmu.enterConfigurationMode()
+        fmu.setUInt64([29], [9])
+        with pytest.raises(FMICallException):
+            fmu.exitConfigurationMode()
+        fmu.setUInt64([29], [2])
+        fmu.exitConfigurationMode()
+        with pytest.raises(FMICallException):
+            fmu.setFloat64([32], [1.0, 2.0, 3.0])
+        with pytest.raises(FMICallException):
+            fmu.getInt32([1])
+        assert messages == [
+            "fmi3SetUInt64: value reference 29 is a structural parameter: set it in Configuration Mode",
+            "fmi3ExitConfigurationMode: the array with value reference 32 holds at most 8 elements, not 9",
+            "fmi3SetFloat64: nValues is 3, the variables have 2 elements",
+            "fmi3GetInt32: value reference 1 is a Float32, not a Int32",
+        ]
+    finally:
+        free(fmu)

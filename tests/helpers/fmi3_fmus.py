@@ -60,6 +60,22 @@ Model Exchange, Scheduled Execution, clocks, derivatives or state serialization
     ``x = r t_stop``, ``earlyReturn`` if allowed).  A later doStep is fmi3Error
     ("the model has ended the simulation").  mightReturnEarlyFromDoStep,
     canHandleVariableCommunicationStepSize, canGetAndSetFMUState; no Event Mode.
+
+``all_types``
+    Every FMI 3 type, direct feedthrough (declared as Output dependencies,
+    ``dependenciesKind="constant"``).  For the k-th type of Float32, Float64,
+    Int8, UInt8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Boolean, String,
+    Binary, Enumeration (type ``Option``: 1 one, 2 two, 3 three; an Int64 in
+    the API) the input ``<T>_input`` has vr 2k-1 and the output
+    ``<T>_output = <T>_input`` vr 2k (1, 2 Float32 ... 27, 28 Enumeration),
+    equal bit for bit and without a doStep (outputs are recomputed before every
+    get).  Start values 0, false, "Set me!", b"foo", 1.  Arrays:
+    ``fixed_input`` (vr 30, Float64[3], start 1 2 3) -> ``fixed_output`` (31);
+    ``sized_input`` (32, Float64[n], start 0) -> ``sized_output`` (33) and
+    ``sized_sum`` (34, the sum of ``sized_input``), where ``n`` (vr 29, UInt64,
+    start 4, max 8) is a structural parameter, settable only in Configuration
+    Mode (more than 8 is refused at fmi3ExitConfigurationMode).
+    canHandleVariableCommunicationStepSize, canGetAndSetFMUState.
 """
 
 from __future__ import annotations

@@ -53,6 +53,7 @@ RECIPES: dict[str, Recipe] = {
     "time_events": Recipe("time_events", "time_events"),
     "bouncing_ball": Recipe("bouncing_ball", "bouncing_ball"),
     "stop_at": Recipe("stop_at", "stop_at"),
+    "all_types": Recipe("all_types", "all_types"),
 }
 
 

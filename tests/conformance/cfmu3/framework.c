@@ -83,8 +83,8 @@ size_t cfmu3_size(const Instance *m, int vr) {
 }
 
 static void free_values(void *data[N_TYPES]) {
-    for (int k = 0; k < MODEL.count[T_STRING]; k++) free(((char **)data[T_STRING])[k]);
-    for (int k = 0; k < MODEL.count[T_BINARY]; k++) free(((Bytes *)data[T_BINARY])[k].data);
+    for (int k = 0; data[T_STRING] && k < MODEL.count[T_STRING]; k++) free(((char **)data[T_STRING])[k]);
+    for (int k = 0; data[T_BINARY] && k < MODEL.count[T_BINARY]; k++) free(((Bytes *)data[T_BINARY])[k].data);
     for (int t = 0; t < N_TYPES; t++) {
         free(data[t]);
         data[t] = NULL;
