@@ -300,3 +300,40 @@ def test_all_types_refuse_a_wrong_size_or_a_structural_change_out_of_configurati
         ]
     finally:
         free(fmu)
+
+
+# -- partial_api -----------------------------------------------------------------------------------
+def test_partial_api_answers_part_of_the_api_with_errors(fmi3_fmu):
+    messages = []
+    fmu = slave(fmi3_fmu("partial_api"), logger=lambda status, text: messages.append((status, text)))
+    try:
+        fmu.enterInitializationMode(startTime=0.0)
+        fmu.setFloat64([1], [0.1])
+        fmu.exitInitializationMode()
+        assert fmu.getFloat64([2]) == [0.2] and fmu.getFloat32([3]) == [float(np.float32(0.1))]
+        assert fmu.doStep(0.0, 0.5) == (False, False, False, 0.5)
+        for call in (lambda: fmu.getInt32([4]), lambda: fmu.setInt32([4], [1]), fmu.getFMUState):
+            with pytest.raises(FMICallException):
+                call()
+        assert messages == [(3, "fmi3GetInt32: not implemented by this FMU"),
+                            (3, "fmi3SetInt32: not implemented by this FMU"),
+                            (3, "fmi3GetFMUState: not supported (canGetAndSetFMUState=false)")]
+    finally:
+        free(fmu)
+
+
+def test_partial_api_without_get_float32_lacks_the_symbol(fmi3_fmu, tmp_path):
+    import ctypes
+    import zipfile
+
+    from fmpy.fmi3 import FMU3Slave
+
+    path = fmi3_fmu("partial_api_no_get_float32")
+    with zipfile.ZipFile(path) as archive:
+        archive.extractall(tmp_path)
+    library = ctypes.CDLL(str(tmp_path / "binaries" / "x86_64-linux" / "partial_api_no_get_float32.so"))
+    assert hasattr(library, "fmi3GetFloat64") and hasattr(library, "fmi3SetFloat32")
+    assert not hasattr(library, "fmi3GetFloat32")
+    with pytest.raises(AttributeError, match="fmi3GetFloat32"):      # fmpy loads every function
+        FMU3Slave(guid="{9a6c2e14-7f3b-4d85-b1e0-4c8d2a6f9b07}", unzipDirectory=str(tmp_path),
+                  modelIdentifier="partial_api_no_get_float32", instanceName="partial")

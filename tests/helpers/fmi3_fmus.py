@@ -76,6 +76,19 @@ Model Exchange, Scheduled Execution, clocks, derivatives or state serialization
     start 4, max 8) is a structural parameter, settable only in Configuration
     Mode (more than 8 is refused at fmi3ExitConfigurationMode).
     canHandleVariableCommunicationStepSize, canGetAndSetFMUState.
+
+``partial_api``
+    Part of the API only.  Input ``u`` (vr 1, Float64, start 1); outputs
+    ``y = 2 u`` (2, Float64), ``z = float32(u)`` (3, Float32), ``k`` (4, Int32,
+    number of doSteps).  fmi3GetInt32 and fmi3SetInt32 log "fmi3GetInt32: not
+    implemented by this FMU" (resp. Set) and return fmi3Error; the FMU-state
+    functions log "... not supported (canGetAndSetFMUState=false)" and return
+    fmi3Error.  canHandleVariableCommunicationStepSize only.
+
+``partial_api_no_get_float32``
+    The same source and modelDescription built without the ``fmi3GetFloat32``
+    symbol (the library lacks it; ``fmpy.fmi3.FMU3Slave`` raises
+    AttributeError when it loads the library).
 """
 
 from __future__ import annotations

@@ -54,6 +54,8 @@ RECIPES: dict[str, Recipe] = {
     "bouncing_ball": Recipe("bouncing_ball", "bouncing_ball"),
     "stop_at": Recipe("stop_at", "stop_at"),
     "all_types": Recipe("all_types", "all_types"),
+    "partial_api": Recipe("partial_api", "partial_api"),
+    "partial_api_no_get_float32": Recipe("partial_api", "partial_api", omit=("fmi3GetFloat32",)),
 }
 
 
