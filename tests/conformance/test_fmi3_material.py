@@ -337,3 +337,82 @@ def test_partial_api_without_get_float32_lacks_the_symbol(fmi3_fmu, tmp_path):
     with pytest.raises(AttributeError, match="fmi3GetFloat32"):      # fmpy loads every function
         FMU3Slave(guid="{9a6c2e14-7f3b-4d85-b1e0-4c8d2a6f9b07}", unzipDirectory=str(tmp_path),
                   modelIdentifier="partial_api_no_get_float32", instanceName="partial")
+
+
+# -- oscillator_mass3 / oscillator_mass2 -------------------------------------------------------------
+NAMES_OF_MASS = ["F_in", "x_in", "v_in", "x", "v", "F_out", "m", "c", "d", "c_k", "d_k", "x0", "v0"]
+
+
+class _Mass:
+    """One oscillator mass through fmpy's FMU2Slave or FMU3Slave, by variable name."""
+
+    def __init__(self, path, parameters, tmp_path, label):
+        from fmpy import extract, read_model_description
+        from fmpy.fmi2 import FMU2Slave
+        from fmpy.fmi3 import FMU3Slave
+
+        description = read_model_description(str(path))
+        self.vr = {v.name: v.valueReference for v in description.modelVariables}
+        self.fmi3 = description.fmiVersion.startswith("3")
+        kind = FMU3Slave if self.fmi3 else FMU2Slave
+        self.fmu = kind(guid=description.guid, unzipDirectory=extract(str(path), str(tmp_path / label)),
+                        modelIdentifier=description.coSimulation.modelIdentifier, instanceName=label)
+        self.fmu.instantiate()
+        if not self.fmi3:
+            self.fmu.setupExperiment(startTime=0.0)
+        self.fmu.enterInitializationMode(**({"startTime": 0.0} if self.fmi3 else {}))
+        self.set(parameters)
+        self.fmu.exitInitializationMode()
+
+    def get(self, names):
+        refs = [self.vr[n] for n in names]
+        return self.fmu.getFloat64(refs) if self.fmi3 else self.fmu.getReal(refs)
+
+    def set(self, values):
+        refs, numbers = [self.vr[n] for n in values], list(values.values())
+        (self.fmu.setFloat64 if self.fmi3 else self.fmu.setReal)(refs, numbers)
+
+    def step(self, t, h):
+        self.fmu.doStep(t, h)
+
+    def close(self):
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+
+
+def _jacobi(path, tmp_path, h, steps, label):
+    """Fixed-step Jacobi coupling of two masses: [x1, v1, x2, v2] at t = 0, h, ..., steps h."""
+    from tests.conformance.two_mass_oscillator import MASS_1, MASS_2
+
+    one, two = (_Mass(path, p, tmp_path, f"{label}_{k}") for k, p in ((1, MASS_1), (2, MASS_2)))
+    rows = []
+    try:
+        for k in range(steps + 1):
+            x1, v1 = one.get(["x", "v"])
+            two.set({"x_in": x1, "v_in": v1})
+            (force,) = two.get(["F_out"])
+            one.set({"F_in": force})
+            rows.append([x1, v1, *two.get(["x", "v"])])
+            if k < steps:
+                one.step(k * h, h)
+                two.step(k * h, h)
+    finally:
+        one.close()
+        two.close()
+    return np.array(rows)
+
+
+def test_oscillator_is_the_same_in_fmi3_and_fmi2_bit_for_bit(fmi3_fmu, c_fmu, tmp_path):
+    from tests.conformance.two_mass_oscillator import analytic
+
+    h, steps = 0.01, 500
+    fmi3 = _jacobi(fmi3_fmu("oscillator_mass3"), tmp_path, h, steps, "fmi3")
+    fmi2 = _jacobi(fmi3_fmu("oscillator_mass2"), tmp_path, h, steps, "fmi2")
+    suite = _jacobi(c_fmu("oscillator_mass"), tmp_path, h, steps, "suite")   # the FMI 2 suite's own model
+    assert np.array_equal(fmi3, fmi2) and np.array_equal(fmi2, suite)
+    exact = analytic(np.arange(steps + 1) * h)
+    error = np.max(np.abs(fmi3 - exact))
+    # Jacobi's coupling error is first order in h: measured 0.0453 at h = 0.01, 0.0223 at h = 0.005
+    half = _jacobi(fmi3_fmu("oscillator_mass3"), tmp_path, h / 2, 2 * steps, "half")
+    error_half = np.max(np.abs(half - analytic(np.arange(2 * steps + 1) * h / 2)))
+    assert 0.04 < error < 0.05 and 1.9 < error / error_half < 2.1

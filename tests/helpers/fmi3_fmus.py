@@ -89,6 +89,24 @@ Model Exchange, Scheduled Execution, clocks, derivatives or state serialization
     The same source and modelDescription built without the ``fmi3GetFloat32``
     symbol (the library lacks it; ``fmpy.fmi3.FMU3Slave`` raises
     AttributeError when it loads the library).
+
+``oscillator_mass3`` and ``oscillator_mass2``
+    One mass of the two-mass oscillator (``tests/conformance/two_mass_oscillator.py``),
+    ``m x'' = -c x - d v + F_in - F_out``, ``F_out = c_k (x - x_in) + d_k (v - v_in)``,
+    as FMI 3.0 and as FMI 2.0 from one C source (``cfmu3/models/oscillator_mass.c``,
+    the arithmetic of the FMI 2 suite's ``oscillator_mass``): classical
+    Runge-Kutta on 200 sub-steps per communication step with the inputs held.
+    Same variable names as the FMI 2 model: inputs ``F_in``, ``x_in``,
+    ``v_in``; outputs ``x``, ``v``, ``F_out`` (direct feedthrough from
+    ``x_in``, ``v_in``); parameters ``m = 1``, ``c = 1``, ``d = 0``, ``c_k = 0``,
+    ``d_k = 0``, ``x0 = 0``, ``v0 = 0``.  FMI 3 value references are the FMI 2
+    ones plus one (0 is time).  For the same communication steps the two
+    builds give the same numbers bit for bit, so
+    ``oscillator_system(fmi3_fmu("oscillator_mass3"))`` and the same system on
+    ``oscillator_mass2`` can be compared with ``==``; with the benchmark's
+    parameters a fixed-step Jacobi coupling is 0.0453 from the monolithic
+    solution over 5 s at h = 0.01 (first order: 0.0223 at h = 0.005).
+    canHandleVariableCommunicationStepSize, canGetAndSetFMUState.
 """
 
 from __future__ import annotations

@@ -56,6 +56,8 @@ RECIPES: dict[str, Recipe] = {
     "all_types": Recipe("all_types", "all_types"),
     "partial_api": Recipe("partial_api", "partial_api"),
     "partial_api_no_get_float32": Recipe("partial_api", "partial_api", omit=("fmi3GetFloat32",)),
+    "oscillator_mass3": Recipe("oscillator_mass", "oscillator_mass3"),
+    "oscillator_mass2": Recipe("oscillator_mass", "oscillator_mass2", fmi=2),
 }
 
 
