@@ -167,8 +167,8 @@ class MasterAlgorithm:
                 else:
                     end = t
                 raise Terminated(port.name, end, port.slave.messages[-5:])
-            raise FMUError(port.name, "fmi2DoStep", t, "discard", port.slave.messages[-20:])
-        port.slave.fail("fmi2DoStep", status)
+            raise FMUError(port.name, port.slave.DO_STEP, t, "discard", port.slave.messages[-20:])
+        port.slave.fail(port.slave.DO_STEP, status)
 
     # -- the two coupling schemes --------------------------------------------
     def jacobi_step(self, t: float, h: float) -> None:

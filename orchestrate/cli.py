@@ -222,7 +222,8 @@ def _dispatch(args: argparse.Namespace) -> int:
     except ValidationError as error:
         return _fail(args.command, str(error))
     except FMUError as error:  # refused parameters are bad input; failures later are not
-        bad_input = error.call in ("fmi2ExitInitializationMode", "fmi2Instantiate")
+        bad_input = error.call in ("fmi2ExitInitializationMode", "fmi2Instantiate",
+                                   "fmi3ExitInitializationMode", "fmi3InstantiateCoSimulation")
         return _fail(args.command, str(error), status=2 if bad_input else 1)
     except (OrchestrateError, KeyError, ValueError) as error:
         message = error.args[0] if isinstance(error, KeyError) and error.args else str(error)

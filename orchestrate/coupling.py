@@ -1,7 +1,11 @@
 """The prepared data flow of a system: one :class:`Port` per instance, in a derived order.
 
 A port holds an instance's prepared input and output channels and the list of
-values it takes from other ports.  The instance order puts sources before
+values it takes from other ports.  Channels are keyed by the type of their
+variables, except that an FMI 3 ``Float64`` channel is keyed ``Real`` like an FMI 2
+``Real``: both are C doubles, checked for NaN, exchanged and recorded alike.  A
+connection between two types converts by the rule table of
+:mod:`orchestrate.fmi_types`; a conversion that can fail is checked at every exchange.  The instance order puts sources before
 sinks (a topological sort of the connection graph, cycles broken by
 declaration order); Gauss-Seidel steps in this order.  The parallel masters
 exchange values through :class:`orchestrate.exchange.Exchange`.
@@ -14,6 +18,7 @@ import ctypes
 import numpy as np
 from fmpy.fmi2 import fmi2Real
 
+from .fmi_types import ValueRangeError, rule
 from .fmu import WARNING, Channel, Slave
 
 #: Name of the output by which an FMU publishes its next breakpoint.
@@ -47,6 +52,8 @@ class Port:
         self.feeds: list[tuple] = []
         #: Transformed feeds (sink, i, source, j, factor, offset): sink = factor * source + offset.
         self.scaled_feeds: list[tuple] = []
+        #: Checked feeds (sink, i, source, j, fits, connection, target): copied if ``fits(value)``.
+        self.checked_feeds: list[tuple] = []
         self.breakpoint_index: int | None = None
         real = self.outputs.get("Real")
         if real is not None and BREAKPOINT_VARIABLE in real.names:
@@ -69,6 +76,13 @@ class Port:
             sink[i] = source[j]
         for sink, i, source, j, factor, offset in self.scaled_feeds:
             sink[i] = factor * source[j] + offset
+        for sink, i, source, j, fits, connection, target in self.checked_feeds:
+            value = source[j]
+            if not fits(value):
+                raise ValueRangeError(f"{connection}: the value {value!r} does not fit the sink's "
+                                      f"type {target} at t = {self.slave.time:g}: it is never "
+                                      "wrapped around; connect a sink of a wider type")
+            sink[i] = value
         for function, component, vrs, n, values, channel in self._writes:
             status = function(component, vrs, n, values)
             if status > WARNING:
@@ -126,6 +140,11 @@ class Ports(list):
     real_output_names: list[tuple[Port, str]]
 
 
+def port_key(info) -> str:
+    """The key of the channel of a variable (``VariableInfo``) in a port: its type, ``Real`` for a Float64."""
+    return "Real" if info.type == "Float64" else info.type
+
+
 def build_ports(slaves: dict[str, Slave], connections: list[tuple[str, str, str, str]],
                 recorded: dict[str, list[str]]) -> Ports:
     """Ports of all slaves, in instance order, with their feeds wired.
@@ -152,11 +171,10 @@ def build_ports(slaves: dict[str, Slave], connections: list[tuple[str, str, str,
     for instance, names in recorded.items():
         fmu = slaves[instance].fmu
         for name in names:
-            add(outputs[instance], fmu.variables[name].type, name)
+            add(outputs[instance], port_key(fmu.variables[name]), name)
     for src, src_var, dst, dst_var, _, _ in connections:
-        info = slaves[src].fmu.variables[src_var]
-        add(outputs[src], info.type, src_var)
-        add(inputs[dst], info.type, dst_var)
+        add(outputs[src], port_key(slaves[src].fmu.variables[src_var]), src_var)
+        add(inputs[dst], port_key(slaves[dst].fmu.variables[dst_var]), dst_var)
     for instance, slave in slaves.items():
         if BREAKPOINT_VARIABLE in slave.fmu.variables and \
                 slave.fmu.variables[BREAKPOINT_VARIABLE].causality == "output":
@@ -172,7 +190,12 @@ def build_ports(slaves: dict[str, Slave], connections: list[tuple[str, str, str,
         source, j = ports[src].locate(src_var, "get")
         sink, i = ports[dst].locate(dst_var, "set")
         ports[dst].sources.append((src, src_var, dst_var))
-        if factor == 1.0 and offset == 0.0:
+        a, b = slaves[src].fmu.variables[src_var], slaves[dst].fmu.variables[dst_var]
+        conversion = rule((a.type, a.fmi_version), (b.type, b.fmi_version))
+        if conversion is not None and not conversion.copies:
+            ports[dst].checked_feeds.append((sink.values, i, source.values, j, conversion.check,
+                                             f"{src}.{src_var} -> {dst}.{dst_var}", conversion.target))
+        elif factor == 1.0 and offset == 0.0:
             ports[dst].feeds.append((sink.values, i, source.values, j))
         else:  # only transformed connections pay for the arithmetic
             ports[dst].scaled_feeds.append((sink.values, i, source.values, j, factor, offset))

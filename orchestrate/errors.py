@@ -83,6 +83,27 @@ class FMUError(OrchestrateError):
         super().__init__(text)
 
 
+class MissingFunctionError(FMUError):
+    """An FMU's binary does not export an FMI function orchestrate needs (an FMU implementing part of the API).
+
+    Parameters
+    ----------
+    instance : str
+        Instance name.
+    call : str
+        The missing FMI function (``fmi3GetFMUState``).
+    time : float
+        Simulation time at which it was needed [the model's time unit].
+    """
+
+    def __init__(self, instance: str, call: str, time: float) -> None:
+        self.instance, self.call, self.time, self.status, self.messages = \
+            instance, call, time, "missing", []
+        OrchestrateError.__init__(
+            self, f"{instance}: the FMU's binary does not implement {call} (needed at t = {time:g}): "
+                  "choose an algorithm or an option that does without it, or export the FMU with it")
+
+
 class NonFiniteValueError(FMUError):
     """A Real value exchanged or recorded is NaN or infinite.
 

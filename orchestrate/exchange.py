@@ -137,7 +137,7 @@ class Exchange:
             port.read()
         self._pass()
         # the numbers decide convergence: a String takes its source's text in every pass
-        inputs = [c.array for p in self.ports for c in p.inputs.values() if c.type != "String"]
+        inputs = [c.array for p in self.ports for c in p.inputs.values() if c.type not in ("String", "Binary")]
         if not self.loops or not inputs:
             return
         change = np.inf

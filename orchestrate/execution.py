@@ -27,6 +27,7 @@ from .errors import (AlgebraicLoopWarning, FMUError, NonFiniteValueError, Orches
                      OrchestrateWarning, ValidationError, Problem)
 from .exchange import loop_note
 from .feedthrough import describe
+from .fmi_types import NOT_NUMBERS
 from .fmu import FMUFile, Slave
 from .inputs import FileInputs, InputSource, bind_inputs
 from .interrupts import defer_interrupts
@@ -37,10 +38,19 @@ from .references import UnknownReferenceError, lookup, split_reference
 from .structure import System
 
 
+def _recordable(info) -> str | None:
+    """Why the variable ``info`` (a VariableInfo) cannot be recorded, or None if it can."""
+    if info.type in NOT_NUMBERS:
+        return f"a {info.type} variable"
+    if info.shape:
+        return f"an array variable (shape {info.shape})"
+    return None
+
+
 def _recorded_variables(system: System, fmus: dict[str, FMUFile],
                         variables: list[str] | None) -> dict[str, list[str]]:
-    if variables is None:  # every output that has a number type
-        return {n: [v for v in fmus[n].names("output") if fmus[n].variables[v].type != "String"]
+    if variables is None:  # every scalar output that has a number type
+        return {n: [v for v in fmus[n].names("output") if _recordable(fmus[n].variables[v]) is None]
                 for n in system.instances}
     recorded: dict[str, list[str]] = {}
     problems = []
@@ -50,8 +60,9 @@ def _recorded_variables(system: System, fmus: dict[str, FMUFile],
         except UnknownReferenceError as error:
             problems.append(Problem(ref, f"cannot record: {error}"))
             continue
-        if info.type == "String":
-            problems.append(Problem(ref, "cannot record a String variable"))
+        refusal = _recordable(info)
+        if refusal:
+            problems.append(Problem(ref, f"cannot record {refusal}"))
         else:
             recorded.setdefault(instance, []).append(name)
     if problems:

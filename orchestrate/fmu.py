@@ -1,7 +1,8 @@
-"""Access to FMI 2.0 Co-Simulation FMUs: files, instances and fast variable transfer.
+"""Access to FMI 2.0 and 3.0 Co-Simulation FMUs: files, instances and fast variable transfer.
 
 Two layers, as in fmpy itself: :class:`FMUFile` reads and checks an FMU once
-(model description, extraction); :class:`Slave` is one instance of it, with
+(model description, extraction); :class:`Slave` is one instance of it (of an
+FMI 3 FMU: :class:`orchestrate.fmi3.Slave3`, chosen by ``Slave(fmu, name)``), with
 Pythonic set/get by name for set-up and prepared :class:`Channel` objects
 (value-reference and value arrays built once) for the stepping loop, which call
 the FMI functions of the shared library directly.
@@ -21,7 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from fmpy import extract, platform, read_model_description, sharedLibraryExtension
+from fmpy import extract, platform, platform_tuple, read_model_description, sharedLibraryExtension
 from fmpy.fmi2 import (
     FMU2Slave,
     fmi2Boolean,
@@ -39,7 +40,7 @@ from fmpy.fmi1 import printLogMessage
 from fmpy.fmi2 import defaultCallbacks
 
 from . import parameter_sets, pythonfmu_exit
-from .errors import FMUError, FMULoadError, LogMessage
+from .errors import FMUError, FMULoadError, LogMessage, MissingFunctionError
 from .references import find_variable
 from .strings import StringValues, copying_get
 from .units import Unit, fmu_units
@@ -91,6 +92,24 @@ class VariableInfo:
     start: object
     description: str
     dependencies: tuple[str, ...] | None = None
+    #: FMI version of its FMU: 2 or 3.
+    fmi_version: int = 2
+    #: Its array shape (FMI 3 ``<Dimension>``, from a fixed size or a structural parameter's
+    #: start value); ``()`` for a scalar.
+    shape: tuple[int, ...] = ()
+
+
+def _shape(variable, starts: dict[int, object]) -> tuple[int, ...]:
+    """The array shape of an fmpy model variable: each Dimension's ``start``, or the start value
+    of the structural parameter it names (``()`` for a scalar)."""
+    shape = []
+    for dimension in getattr(variable, "dimensions", None) or []:
+        size = dimension.start if dimension.start is not None else starts.get(dimension.valueReference)
+        try:
+            shape.append(int(size))
+        except (TypeError, ValueError):
+            shape.append(0)  # unknown: refused where the variable is used
+    return tuple(shape)
 
 
 class FMUFile:
@@ -104,7 +123,7 @@ class FMUFile:
     Raises
     ------
     FMULoadError
-        If the file is missing, is not an FMU, is not FMI 2.0 or has no
+        If the file is missing, is not an FMU, is neither FMI 2.0 nor 3.0, or has no
         Co-Simulation interface.
     """
 
@@ -128,18 +147,30 @@ class FMUFile:
         if problem:
             raise FMULoadError(f"{path}: refused: {problem}: a genuine FMU is not this large unpacked; "
                                "rebuild it without that file")
-        if description.fmiVersion != "2.0":
+        if description.fmiVersion not in ("2.0", "3.0"):
             raise FMULoadError(f"{path} is an FMI {description.fmiVersion} FMU: orchestrate "
-                               f"runs FMI 2.0 Co-Simulation FMUs only")
+                               f"runs FMI 2.0 and FMI 3.0 Co-Simulation FMUs only")
         if description.coSimulation is None:
-            raise FMULoadError(f"{path} has no Co-Simulation interface (Model Exchange only): "
-                               f"export it as an FMI 2.0 Co-Simulation FMU")
+            kinds = [kind for kind, interface in (
+                ("Model Exchange", description.modelExchange),
+                ("Scheduled Execution", getattr(description, "scheduledExecution", None))) if interface]
+            raise FMULoadError(f"{path} has no Co-Simulation interface ({' and '.join(kinds) or 'none'} "
+                               f"only): orchestrate runs Co-Simulation FMUs; export it as an FMI "
+                               f"{description.fmiVersion} Co-Simulation FMU")
         self.description = description
+        #: The FMI version: 2 or 3.
+        self.fmi_version = int(description.fmiVersion[0])
         self.model_name = description.modelName
-        self.model_identifier = description.coSimulation.modelIdentifier
-        self.can_get_set_state = bool(description.coSimulation.canGetAndSetFMUstate)
-        outputs = {u.variable.name: u for u in description.outputs}
+        cs = description.coSimulation
+        self.model_identifier = cs.modelIdentifier
+        self.can_get_set_state = bool(cs.canGetAndSetFMUstate)
+        #: FMI 3 capability flags (all False for FMI 2).
+        self.has_event_mode = bool(getattr(cs, "hasEventMode", False)) and self.fmi_version >= 3
+        self.might_return_early = bool(getattr(cs, "mightReturnEarlyFromDoStep", False)) and \
+            self.fmi_version >= 3
         self.variables: dict[str, VariableInfo] = {}
+        outputs = {u.variable.name: u for u in description.outputs}
+        starts = {v.valueReference: v.start for v in description.modelVariables}
         for v in description.modelVariables:
             dependencies = None
             if v.name in outputs and outputs[v.name].dependencies is not None:
@@ -147,7 +178,8 @@ class FMUFile:
             self.variables[v.name] = VariableInfo(
                 v.name, v.valueReference, v.type, v.causality, v.variability,
                 v.unit or (v.declaredType.unit if v.declaredType is not None else None),
-                v.start, v.description or "", dependencies,
+                v.start, v.description or "", dependencies, self.fmi_version,
+                _shape(v, starts),
             )
         experiment = description.defaultExperiment
         self.default_start = float(experiment.startTime) if experiment and experiment.startTime else 0.0
@@ -155,6 +187,7 @@ class FMUFile:
         self.default_step = float(experiment.stepSize) if experiment and experiment.stepSize else None
         self._unzip_dir: str | None = None
         self._binary_problem: str | None | bool = False  # False: not checked yet
+        self._description_problems: list[str] | None = None
         self._units: dict[str, Unit] | None = None
         self._set_values: dict[str, dict[str, object]] = {}
 
@@ -217,8 +250,27 @@ class FMUFile:
             self._binary_problem = self._check_binary()
         return self._binary_problem
 
+    def description_problems(self) -> list[str]:
+        """What ``fmpy validate`` finds wrong in an FMI 3 modelDescription (schema, variable names,
+        ModelStructure, start values, causality/variability/initial, units); checked once.
+
+        An FMI 2 FMU is read as it always was: the list is empty.
+        """
+        if self._description_problems is None:
+            self._description_problems = []
+            if self.fmi_version >= 3:
+                from fmpy.validation import validate_fmu
+
+                self._description_problems = list(validate_fmu(str(self.path)))
+        return self._description_problems
+
+    @property
+    def library_platform(self) -> str:
+        """The folder of ``binaries/`` that holds this platform's library (``linux64``, ``x86_64-linux``)."""
+        return platform if self.fmi_version < 3 else platform_tuple
+
     def _check_binary(self) -> str | None:
-        library = f"binaries/{platform}/{self.model_identifier}{sharedLibraryExtension}"
+        library = f"binaries/{self.library_platform}/{self.model_identifier}{sharedLibraryExtension}"
         with zipfile.ZipFile(self.path) as archive:
             names = archive.namelist()
         if library not in names:
@@ -227,8 +279,9 @@ class FMUFile:
             has = (f"it has binaries for {', '.join(platforms)} only" if platforms else
                    "it holds source code only" if any(n.startswith("sources/") for n in names) else
                    "it holds no binaries at all")
+            here = self.library_platform
             return (f"{self.path.name} has no binary for this platform ({library} is missing; {has}): "
-                    f"export the FMU for {platform}, or compile its sources for {platform}")
+                    f"export the FMU for {here}, or compile its sources for {here}")
         try:
             ctypes.CDLL(str(Path(self.unzip_dir) / library))
         except OSError as error:
@@ -289,6 +342,20 @@ def _drop_repeated_path_entries() -> None:
         sys.path[:] = list(dict.fromkeys(sys.path))
 
 
+def fmi2_transfer(dll, type_name: str, direction: str, n: int) -> tuple[str, object, object]:
+    """The FMI 2 get or set call of ``n`` variables of ``type_name`` in library ``dll``
+    (see :meth:`Slave.transfer`); AttributeError naming the call if ``dll`` lacks it."""
+    fmi_type = call_type(type_name)
+    call = f"{'fmi2Get' if direction == 'get' else 'fmi2Set'}{fmi_type}"
+    try:
+        function = getattr(dll, call)
+    except AttributeError:
+        raise AttributeError(call) from None
+    if fmi_type == "String" and direction == "get":
+        function = copying_get(function, n)
+    return call, function, (_C_TYPES[fmi_type] * n)
+
+
 class Channel:
     """Prepared transfer of a fixed list of variables of one type to or from a slave.
 
@@ -302,20 +369,17 @@ class Channel:
         self.names = list(names)
         self.type = type_name
         n = len(self.names)
-        fmi_type = call_type(type_name)
-        c_type = _C_TYPES[fmi_type]
         self.vrs = (fmi2ValueReference * n)(*[slave.fmu.variables[k].value_reference for k in self.names])
-        self.values = (c_type * n)() if values is None else values
-        if fmi_type == "String":
+        self.size = n
+        # a slave's own transfer (FMI 3), or the FMI 2 calls of its library (also of a test double)
+        transfer = getattr(slave, "transfer", None)
+        self._call, self._function, new_values = (
+            transfer(type_name, direction, n) if transfer else fmi2_transfer(slave.dll, type_name, direction, n))
+        self.values = new_values() if values is None else values
+        if type_name in ("String", "Binary"):
             self.array = StringValues(self.values)
         else:
             self.array = np.ctypeslib.as_array(self.values) if n else np.zeros(0)
-        self.size = n
-        prefix = "fmi2Get" if direction == "get" else "fmi2Set"
-        self._function = getattr(slave.dll, prefix + fmi_type)
-        if fmi_type == "String" and direction == "get":
-            self._function = copying_get(self._function, n)
-        self._call = f"{prefix}{fmi_type}"
         #: The prepared raw call: (function, component, vrs, n, values, channel).
         self.call = (self._function, slave.component, self.vrs, n, self.values, self)
 
@@ -338,7 +402,7 @@ class Clock:
 
 
 class Slave:
-    """One instance of an FMU.
+    """One instance of an FMU (``Slave(fmu, name)`` of an FMI 3 FMU is an :class:`orchestrate.fmi3.Slave3`).
 
     Parameters
     ----------
@@ -347,6 +411,18 @@ class Slave:
     name : str
         Instance name (used in messages and results).
     """
+
+    #: Prefix of its FMI functions.
+    PREFIX = "fmi2"
+    #: Name of its step function, in messages.
+    DO_STEP = "fmi2DoStep"
+
+    def __new__(cls, fmu: FMUFile, name: str, **options: bool):
+        if cls is Slave and fmu.fmi_version >= 3:
+            from .fmi3 import Slave3
+
+            cls = Slave3
+        return super().__new__(cls)
 
     def __init__(self, fmu: FMUFile, name: str) -> None:
         self.fmu = fmu
@@ -410,14 +486,29 @@ class Slave:
             self.fail(call, status)
         return status
 
+    def _function(self, call: str):
+        """The FMI function ``call`` of this instance's library.
+
+        Raises
+        ------
+        MissingFunctionError
+            The binary does not export it (an FMU implementing part of the API).
+        """
+        try:
+            return getattr(self.dll, call)
+        except AttributeError:
+            raise MissingFunctionError(self.name, call, self.time) from None
+
     def _call(self, call: str, *arguments: object, check: bool = True) -> int:
         """Call the FMI function ``call`` of this instance with ``arguments``; return its status.
 
-        The one way a Slave reaches its library: a status worse than warning
-        raises :class:`FMUError` naming the instance, the call, the time and the
-        FMU's messages (unless ``check`` is False, for calls whose failure is an answer).
+        The one way a Slave reaches its library, for FMI 2 and FMI 3 alike: a status
+        worse than warning raises :class:`FMUError` naming the instance, the call,
+        the time and the FMU's messages (unless ``check`` is False, for calls whose
+        failure is an answer); a function the binary lacks raises
+        :class:`~orchestrate.errors.MissingFunctionError`, an FMUError naming it.
         """
-        status = getattr(self.dll, call)(self.component, *arguments)
+        status = self._function(call)(self.component, *arguments)
         return self._check(call, status) if check else status
 
     # -- life cycle -----------------------------------------------------------
@@ -440,19 +531,20 @@ class Slave:
         returned: some exporters cannot return fmi2Error from this call.
         """
         before = len(self.errors_logged())
-        status = self._call("fmi2ExitInitializationMode", check=False)
+        call = f"{self.PREFIX}ExitInitializationMode"
+        status = self._call(call, check=False)
         if status <= WARNING and len(self.errors_logged()) > before:
             status = ERROR
-        self._check("fmi2ExitInitializationMode", status)
+        self._check(call, status)
 
     def terminate(self) -> None:
         """fmi2Terminate (errors ignored: used while cleaning up)."""
         if not self.fatal:
-            self._call("fmi2Terminate", check=False)
+            self._call(f"{self.PREFIX}Terminate", check=False)
 
     def reset(self) -> None:
         """fmi2Reset: back to the state right after instantiation."""
-        self._call("fmi2Reset")
+        self._call(f"{self.PREFIX}Reset")
         self.messages.clear()
 
     def free(self) -> None:
@@ -462,7 +554,7 @@ class Slave:
         their objects on a fatal error, and freeing again would crash the host.
         """
         if self.component is not None and not self.fatal:
-            self._call("fmi2FreeInstance", check=False)
+            self._call(f"{self.PREFIX}FreeInstance", check=False)
         self.component = None
         _INSTANCES.pop(self._key, None)
 
@@ -509,6 +601,20 @@ class Slave:
         info = self.fmu.variable(name)
         fmi_type = call_type(info.type)
         return fmi_type, fmi2ValueReference(info.value_reference)
+
+    def transfer(self, type_name: str, direction: str, n: int) -> tuple[str, object, object]:
+        """How a :class:`Channel` of ``n`` variables of ``type_name`` gets or sets them.
+
+        Returns
+        -------
+        (str, callable, callable)
+            The FMI call's name, the function called as ``f(component, vrs, n, values)``,
+            and a factory of the channel's values (a ctypes array of ``n`` elements).
+        """
+        try:
+            return fmi2_transfer(self.dll, type_name, direction, n)
+        except AttributeError as error:
+            raise MissingFunctionError(self.name, str(error.args[0]), self.time) from None
 
     def channel(self, names: list[str], type_name: str, direction: str,
                 values: ctypes.Array | None = None) -> Channel:

@@ -16,6 +16,7 @@ from pathlib import Path
 from .coupling import instance_order
 from .errors import FMULoadError, Problem, ValidationError
 from .feedthrough import algebraic_loops, describe
+from .fmi_types import FLOATS, describe_refusal, rule, storage
 from .fmu import FMUFile
 from .references import (UnknownReferenceError, find_instance, find_variable, split_reference,
                          unknown_instance)
@@ -185,6 +186,7 @@ class System:
                 problems.append(Problem(spec.name, str(error)))
                 continue
             fmu = fmus[spec.name]
+            problems.extend(Problem(spec.name, f"{fmu.path.name}: {text}") for text in cannot_run(fmu))
             unusable = fmu.binary_problem() if binaries else None
             if unusable:
                 problems.append(Problem(spec.name, unusable))
@@ -234,6 +236,23 @@ class System:
         if problems:
             raise ValidationError(problems)
         return self.load()
+
+
+def cannot_run(fmu: FMUFile) -> list[str]:
+    """What keeps orchestrate from running ``fmu``, one line each (empty if nothing does).
+
+    For an FMI 3 FMU: what ``fmpy validate`` finds in its modelDescription, and
+    the features orchestrate does not run yet (clocks; Model Exchange and
+    Scheduled Execution FMUs are refused when the file is opened).
+    """
+    lines = [f"modelDescription.xml: {problem}" for problem in fmu.description_problems()]
+    clocked = [v.name for v in fmu.description.modelVariables
+               if v.type == "Clock" or getattr(v, "clocks", None)]
+    if clocked:
+        lines.append(f"has clocks or clocked variables ({', '.join(clocked[:5])}"
+                     f"{', ...' if len(clocked) > 5 else ''}), which orchestrate does not run yet: "
+                     "export the FMU without clocks")
+    return lines
 
 
 def _check_start_value(fmu: FMUFile, instance: str, name: str, value: object) -> list[Problem]:
@@ -332,16 +351,21 @@ def _check_connection(connection: Connection, fmus: dict[str, FMUFile],
         if role == "sink" and info.causality != "input":
             problems.append(Problem(where, f"sink {ref} is {article(info.causality)}, not an input: "
                                            "connect an output to an input"))
+    for role, info, ref in ends:
+        if info.shape:
+            problems.append(Problem(where, f"{role} {ref} is an array of shape {info.shape}: "
+                                           "orchestrate connects scalar variables only"))
     if len(ends) == 2:
         (_, a, _), (_, b, _) = ends
-        if a.type != b.type:
+        if rule((a.type, a.fmi_version), (b.type, b.fmi_version)) is None:
             problems.append(Problem(where, f"type mismatch: {connection.source} is {a.type}, "
                                            f"{connection.sink} is {b.type}: connect variables "
-                                           "of the same type"))
+                                           f"of the same type, or of types that convert: "
+                                           f"{describe_refusal((a.type, a.fmi_version), (b.type, b.fmi_version))}"))
         elif connection.transformed:
-            if a.type != "Real":
-                problems.append(Problem(where, f"factor and offset apply to Real connections only; "
-                                               f"{connection.source} is {a.type}"))
+            if storage(a.type) not in FLOATS or storage(b.type) not in FLOATS:
+                problems.append(Problem(where, f"factor and offset apply to Real (Float32, Float64) "
+                                               f"connections only; {connection.source} is {a.type}"))
             elif not (math.isfinite(connection.factor) and math.isfinite(connection.offset)):
                 problems.append(Problem(where, "factor and offset must be finite numbers"))
         elif connection.convert_units:

@@ -1,4 +1,4 @@
-"""FMI 2.0 values: a user's value as a variable's type, its text, and what may be set.
+"""FMI values: a user's value as a variable's type, its text, and what may be set.
 
 Values reach orchestrate as Python objects (``System.set``, a sweep's grid) or as
 text (a command line, an SSV file, a CSV column).  :func:`to_fmi` turns either
@@ -17,6 +17,10 @@ type             accepted
 ``String``       text only
 ===============  ==============================================================
 
+FMI 3.0 types: ``Float64`` as Real, ``Float32`` as Real within +-3.4e38;
+``Int8`` .. ``UInt64`` as Integer within their own range; ``Binary`` bytes,
+or their hexadecimal text (``"666f6f"``, as a modelDescription writes a start value).
+
 A bool is never taken for a number.  Refusals raise :class:`BadValueError` (a
 ValueError) whose message completes a sentence about the variable (``quarter_car.m_R: needs a
 number, got 'heavy'``).
@@ -29,6 +33,7 @@ import re
 from collections.abc import Iterable
 from typing import Protocol
 
+from . import fmi_types
 from .errors import OrchestrateError
 
 #: The FMI 2.0 scalar variable types.
@@ -89,14 +94,15 @@ def to_real(value: object) -> float:
     return float(number)
 
 
-def to_integer(value: object) -> int:
-    """``value`` as an FMI Integer (or Enumeration value); ValueError unless whole and in range."""
+def to_integer(value: object, check_range: bool = True) -> int:
+    """``value`` as an FMI Integer (or Enumeration value); ValueError unless whole and in range
+    (the range of an FMI 2 Integer, unless ``check_range`` is False)."""
     number = _number(value, "an integer")
     if isinstance(number, float):
         if not number.is_integer():  # NaN and infinities are not whole either
             raise BadValueError(f"needs an integer, got {value!r}")
         number = int(number)
-    return integer_in_range(number)
+    return integer_in_range(number) if check_range else number
 
 
 def to_boolean(value: object) -> bool:
@@ -116,8 +122,43 @@ def to_string(value: object) -> str:
     return value
 
 
+def to_binary(value: object) -> bytes:
+    """``value`` as an FMI 3 Binary: bytes, or their text in hexadecimal (as a modelDescription writes them)."""
+    if isinstance(value, (bytes, bytearray)):
+        return bytes(value)
+    if isinstance(value, str):
+        try:
+            return bytes.fromhex(value)
+        except ValueError:
+            pass
+    raise BadValueError(f"needs bytes or their hexadecimal text, got {value!r}")
+
+
+def _sized_integer(type_name: str):
+    low, high = fmi_types.integer_range(type_name)
+
+    def convert(value: object) -> int:
+        number = to_integer(value, check_range=False)
+        if not low <= number <= high:
+            raise BadValueError(f"{number} does not fit an FMI {type_name}: it must be between "
+                                f"{low} and {high}")
+        return number
+    return convert
+
+
+def _to_float32(value: object) -> float:
+    number = to_real(value)
+    if abs(number) > fmi_types.FLOAT32_MAX:
+        raise BadValueError(f"{value!r} does not fit an FMI Float32: its magnitude must be at most "
+                            f"{fmi_types.FLOAT32_MAX:.8g}")
+    return number
+
+
 _CONVERTERS = {REAL: to_real, INTEGER: to_integer, ENUMERATION: to_integer,
-               BOOLEAN: to_boolean, STRING: to_string}
+               BOOLEAN: to_boolean, STRING: to_string,
+               # FMI 3.0
+               "Float64": to_real, "Float32": _to_float32, "Binary": to_binary,
+               **{name: _sized_integer(name) for name in fmi_types.INTEGERS}}
 
 
 def to_fmi(type_name: str, value: object) -> float | int | bool | str:

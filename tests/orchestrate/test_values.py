@@ -55,8 +55,26 @@ REFUSED = [
     (BOOLEAN, 0.5, "needs true or false, got 0.5"), (BOOLEAN, None, "needs true or false, got None"),
     (STRING, 1, "needs a string, got 1"), (STRING, None, "needs a string, got None"),
     (STRING, b"A", "needs a string, got b'A'"),
-    ("Binary", "00ff", "has the type 'Binary'"),
+    ("Clock", "1", "has the type 'Clock'"),
+    # FMI 3.0: each integer type has its own range, a Float32 its magnitude, a Binary needs bytes
+    ("Int8", 128, "128 does not fit an FMI Int8: it must be between -128 and 127"),
+    ("UInt8", -1, "-1 does not fit an FMI UInt8"), ("UInt64", 2 ** 64, "does not fit an FMI UInt64"),
+    ("Int64", 1.5, "needs an integer, got 1.5"),
+    ("Float32", 1e39, "does not fit an FMI Float32"), ("Float64", math.nan, "needs a finite number"),
+    ("Binary", "not hex", "needs bytes or their hexadecimal text"), ("Binary", 3, "needs bytes"),
 ]
+
+FMI3_ACCEPTED = [
+    ("Int8", "-128", -128), ("UInt64", 2 ** 64 - 1, 2 ** 64 - 1), ("Int64", -2 ** 63, -2 ** 63),
+    ("UInt32", 4294967295.0, 4294967295), ("Float32", "3.5", 3.5), ("Float64", 1, 1.0),
+    ("Binary", "666f6f", b"foo"), ("Binary", b"\x00\xff", b"\x00\xff"),
+]
+
+
+@pytest.mark.parametrize("type_name, value, expected", FMI3_ACCEPTED)
+def test_every_fmi3_type_takes_the_values_of_its_range(type_name, value, expected):
+    typed = to_fmi(type_name, value)
+    assert typed == expected and type(typed) is type(expected)
 
 
 @pytest.mark.parametrize("type_name, value, expected", ACCEPTED)

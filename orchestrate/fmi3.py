@@ -1,0 +1,334 @@
+"""FMI 3.0 Co-Simulation instances, behind the one choke point of :class:`orchestrate.fmu.Slave`.
+
+:class:`Slave3` is what ``Slave(fmu, name)`` makes of an FMI 3 FMU: the same
+interface as an FMI 2 instance (set-up by name, prepared channels, a raw step
+function, state), on the library that fmpy's :class:`fmpy.fmi3.FMU3Slave`
+loads.  Every call goes through :meth:`Slave._call
+<orchestrate.fmu.Slave._call>`, so a status worse than warning is an
+:class:`~orchestrate.errors.FMUError` for both versions, and a function the
+binary does not export (an FMU implementing part of the API) is a
+:class:`~orchestrate.errors.MissingFunctionError` naming it, never an abort.
+
+Capabilities are negotiated from the modelDescription: an instance asks for
+Event Mode (``eventModeUsed``) only if its FMU declares ``hasEventMode`` and the
+master asks for it, and allows early return (``earlyReturnAllowed``) only if the
+FMU declares ``mightReturnEarlyFromDoStep`` and the master asks for it.  Without
+Event Mode an FMU handles its own events inside ``fmi3DoStep`` (FMI 3.0,
+section 4.2): this is how orchestrate runs every FMI 3 FMU today, so each
+communication point is one ``fmi3DoStep``, as for FMI 2.
+
+``fmi3DoStep`` reports through out-arguments what FMI 2 reports through status
+queries; :meth:`Slave3.do_step_function` maps them onto the FMI 2 protocol the
+master algorithms speak: ``terminateSimulation`` is ``fmi2Discard`` with
+``fmi2Terminated`` (the run ends at ``lastSuccessfulTime``, as an FMI 2 FMU that
+ends the run does), and an early return the instance did not allow is an error.
+"""
+
+from __future__ import annotations
+
+import ctypes
+
+from fmpy.fmi3 import (FMU3Slave, fmi3Binary, fmi3Boolean, fmi3FMUState, fmi3Float64,
+                       fmi3IntermediateUpdateCallback, fmi3LogMessageCallback, fmi3ValueReference)
+
+from .errors import FMUError, FMULoadError
+from .fmi_types import FMI3_C_TYPES
+from .fmu import _INSTANCES, _KEYS, DISCARD, ERROR, WARNING, Clock, FMUFile, Slave, VariableInfo
+from .strings import StringValues, copying_get
+from .values import BadValueError, to_fmi
+
+#: FMI 3 type of the get/set calls of each variable type (``Real`` is how ports name a Float64).
+_CALL_TYPES = {"Real": "Float64", "Enumeration": "Int64"}
+
+
+def call_type(type_name: str) -> str:
+    """The FMI 3 type whose get/set calls serve variables of ``type_name`` (an Enumeration is an Int64)."""
+    return _CALL_TYPES.get(type_name, type_name)
+
+
+class _Absent:
+    """Stands for a function the library lacks while fmpy prepares its functions."""
+
+
+class _LenientDLL:
+    """A library whose missing functions are listed instead of raising (see :class:`_Library`)."""
+
+    def __init__(self, dll: ctypes.CDLL) -> None:
+        self._dll = dll
+        self.missing: list[str] = []
+
+    def __getattr__(self, name: str):
+        try:
+            return getattr(self._dll, name)
+        except AttributeError:
+            self.missing.append(name)
+            return _Absent()
+
+
+class _Library(FMU3Slave):
+    """fmpy's FMU3Slave whose binary may lack FMI functions: ``missing`` lists them.
+
+    fmpy prepares every FMI 3 function when it loads the library and fails on
+    the first one missing; here a missing function is left out, and calling it
+    is an error naming it (:meth:`orchestrate.fmu.Slave._function`).
+    """
+
+    def _loadFunctions(self) -> None:
+        real = self.dll
+        self.dll = _LenientDLL(real)
+        try:
+            super()._loadFunctions()
+        finally:
+            self.missing = self.dll.missing
+            self.dll = real
+        for name in self.missing:
+            self._functions.pop(name, None)
+
+
+def _log(environment, status, category, message) -> None:
+    """The one FMI 3 logger of the process: finds the instance from its instanceEnvironment."""
+    slave = _INSTANCES.get(environment or 0)
+    if slave is not None:
+        slave.log(b"", status, category, message)
+
+
+_LOGGER = fmi3LogMessageCallback(_log)
+_NO_INTERMEDIATE_UPDATE = fmi3IntermediateUpdateCallback()
+
+
+class BinaryValues(list):
+    """The values of a Binary channel: one ``bytes`` a variable, owned by orchestrate."""
+
+    def __init__(self, n: int) -> None:
+        super().__init__([b""] * n)
+
+
+def _binary_transfer(raw, direction: str, n: int):
+    """``f(component, vrs, n, values)`` over fmi3GetBinary / fmi3SetBinary for :class:`BinaryValues`."""
+    sizes = (ctypes.c_size_t * n)()
+    pointers = (fmi3Binary * n)()
+    if direction == "get":
+        def get(component, vrs, k, values) -> int:
+            status = raw(component, vrs, k, sizes, pointers, k)
+            if status <= WARNING:  # copied at once: the FMU owns its bytes only until the next call
+                values[:] = [ctypes.string_at(pointers[i], sizes[i]) for i in range(k)]
+            return status
+        return get
+
+    def put(component, vrs, k, values) -> int:
+        for i, data in enumerate(values):  # ``values`` keeps each bytes object alive
+            sizes[i] = len(data)
+            pointers[i] = ctypes.cast(ctypes.c_char_p(data), fmi3Binary)
+        return raw(component, vrs, k, sizes, pointers, k)
+    return put
+
+
+class Slave3(Slave):
+    """One instance of an FMI 3.0 Co-Simulation FMU (see the module docstring).
+
+    Parameters
+    ----------
+    fmu : FMUFile
+        An FMI 3 FMU.
+    name : str
+        Instance name (used in messages and results).
+    event_mode : bool
+        Ask for Event Mode; granted only if the FMU declares ``hasEventMode``.
+    early_return : bool
+        Allow early return from ``fmi3DoStep``; granted only if the FMU declares
+        ``mightReturnEarlyFromDoStep``.
+    """
+
+    PREFIX = "fmi3"
+    DO_STEP = "fmi3DoStep"
+
+    def __init__(self, fmu: FMUFile, name: str, event_mode: bool = False,
+                 early_return: bool = False) -> None:
+        self.fmu = fmu
+        self.name = name
+        self.messages = []
+        self.clock = Clock()
+        self.fatal = False
+        self.component = None
+        #: Event Mode granted (``eventModeUsed``) and early return allowed (``earlyReturnAllowed``).
+        self.event_mode = bool(event_mode and fmu.has_event_mode)
+        self.early_return = bool(early_return and fmu.might_return_early)
+        self._experiment = (0.0, None, None)
+        try:
+            self._fmu3 = _Library(guid=fmu.description.guid, unzipDirectory=fmu.unzip_dir,
+                                  modelIdentifier=fmu.model_identifier, instanceName=name)
+        except Exception as error:  # fmpy raises a bare Exception for a library it cannot load
+            raise FMULoadError(f"{name}: {fmu.binary_problem() or error}") from None
+        self.dll = self._fmu3.dll
+        self._key = next(_KEYS)
+        _INSTANCES[self._key] = self
+        instantiate = self._function("fmi3InstantiateCoSimulation")
+        resources = (fmu.unzip_dir.rstrip("/\\") + "/resources/").encode("utf-8")
+        self.component = instantiate(
+            name.encode("utf-8"), fmu.description.guid.encode("utf-8"), resources,
+            fmi3Boolean(False), fmi3Boolean(True), fmi3Boolean(self.event_mode),
+            fmi3Boolean(self.early_return), (fmi3ValueReference * 0)(), 0,
+            ctypes.c_void_p(self._key), _LOGGER, _NO_INTERMEDIATE_UPDATE)
+        if not self.component:
+            self.component = None
+            raise FMUError(name, "fmi3InstantiateCoSimulation", 0.0, "failed", self.messages)
+        self._prepare_step()
+
+    def _prepare_step(self) -> None:
+        """The raw step function and its out-arguments, made once."""
+        raw = self._function("fmi3DoStep")
+        self._event, self._terminate, self._early = fmi3Boolean(), fmi3Boolean(), fmi3Boolean()
+        self._last = fmi3Float64()
+        outs = (ctypes.byref(self._event), ctypes.byref(self._terminate), ctypes.byref(self._early),
+                ctypes.byref(self._last))
+        # the master may set an earlier state (adaptive, rollback) only where the FMU can
+        no_set_prior = fmi3Boolean(not self.fmu.can_get_set_state)
+        early, terminate = self._early, self._terminate
+        allowed = self.early_return
+
+        def do_step(component, t: float, h: float, _flag=None) -> int:
+            status = raw(component, t, h, no_set_prior, *outs)
+            if status <= WARNING:
+                if terminate.value:
+                    return DISCARD  # read as fmi2Discard + fmi2Terminated: see terminated()
+                if early.value and not allowed:
+                    self.log(b"", ERROR, b"orchestrate", b"fmi3DoStep returned early although "
+                             b"earlyReturnAllowed was false")
+                    return ERROR
+            return status
+
+        #: fmi3DoStep(component, t, h, ignored) -> status, called as fmi2DoStep is.
+        self.do_step_function = do_step
+
+    # -- life cycle -----------------------------------------------------------
+    def setup_experiment(self, start: float, stop: float | None = None,
+                         tolerance: float | None = None) -> None:
+        """Keep the experiment for fmi3EnterInitializationMode; the clock starts at ``start``."""
+        self.clock = Clock(start)
+        self._experiment = (start, stop, tolerance)
+
+    def enter_initialization_mode(self) -> None:
+        """fmi3EnterInitializationMode with the experiment of :meth:`setup_experiment`."""
+        start, stop, tolerance = self._experiment
+        self._call("fmi3EnterInitializationMode", fmi3Boolean(tolerance is not None), tolerance or 0.0,
+                   start, fmi3Boolean(stop is not None), stop if stop is not None else 0.0)
+
+    def exit_initialization_mode(self) -> None:
+        """fmi3ExitInitializationMode; with Event Mode, the first event iteration and Step Mode."""
+        super().exit_initialization_mode()
+        if self.event_mode:
+            self.update_discrete_states_to_settle()
+            self._call("fmi3EnterStepMode")
+
+    def update_discrete_states(self) -> tuple[bool, bool, float | None]:
+        """fmi3UpdateDiscreteStates: (needs another pass, terminate, next event time or None)."""
+        flags = [fmi3Boolean() for _ in range(5)]
+        next_time = fmi3Float64()
+        self._call("fmi3UpdateDiscreteStates", *(ctypes.byref(f) for f in flags), ctypes.byref(next_time))
+        again, terminate, _, _, defined = (f.value for f in flags)
+        return bool(again), bool(terminate), float(next_time.value) if defined else None
+
+    def update_discrete_states_to_settle(self, passes: int = 100) -> float | None:
+        """Call fmi3UpdateDiscreteStates until the FMU needs no other pass; its next event time.
+
+        Raises
+        ------
+        FMUError
+            The FMU still needs a pass after ``passes`` of them.
+        """
+        for _ in range(passes):
+            again, _, next_time = self.update_discrete_states()
+            if not again:
+                return next_time
+        self.messages.append(self._note(f"needs another fmi3UpdateDiscreteStates after {passes} passes"))
+        raise FMUError(self.name, "fmi3UpdateDiscreteStates", self.time, "never settles", self.messages[-20:])
+
+    def _note(self, text: str):
+        from .errors import LogMessage
+
+        return LogMessage(self.name, "error", "orchestrate", text)
+
+    def free(self) -> None:
+        """fmi3FreeInstance (not after fmi3Fatal: see :meth:`orchestrate.fmu.Slave.free`)."""
+        if self.component is not None and not self.fatal:
+            self._function("fmi3FreeInstance")(self.component)
+        self.component = None
+        _INSTANCES.pop(self._key, None)
+
+    # -- values by name (set-up) ------------------------------------------------
+    def _vr(self, name: str) -> tuple[VariableInfo, str, fmi3ValueReference]:
+        info = self.fmu.variable(name)
+        if info.shape:
+            raise BadValueError(f"{self.name}.{name} is an array {info.shape}: orchestrate sets "
+                                "and gets scalar FMI 3 variables only")
+        return info, call_type(info.type), fmi3ValueReference(info.value_reference)
+
+    def set(self, values: dict[str, object]) -> None:
+        """Set variables by name, each value converted to its variable's type (see :meth:`Slave.set`)."""
+        for name, value in values.items():
+            info, fmi_type, vr = self._vr(name)
+            try:
+                typed = to_fmi(info.type, value)
+            except BadValueError as error:
+                raise BadValueError(f"{self.name}.{name}: {error}") from None
+            call, function, new_values = self.transfer(fmi_type, "set", 1)
+            holder = new_values()
+            holder[0] = typed.encode("utf-8") if fmi_type == "String" else typed
+            self._check(call, function(self.component, ctypes.byref(vr), 1, holder))
+
+    def get(self, names: list[str]) -> dict[str, object]:
+        """Get variables by name, as Python values (bytes for a Binary)."""
+        result = {}
+        for name in names:
+            _, fmi_type, vr = self._vr(name)
+            call, function, new_values = self.transfer(fmi_type, "get", 1)
+            holder = new_values()
+            self._check(call, function(self.component, ctypes.byref(vr), 1, holder))
+            value = holder[0]
+            if fmi_type == "String":
+                value = (value or b"").decode("utf-8")
+            result[name] = value
+        return result
+
+    def transfer(self, type_name: str, direction: str, n: int) -> tuple[str, object, object]:
+        """How a channel of ``n`` scalar variables of ``type_name`` gets or sets them
+        (see :meth:`orchestrate.fmu.Slave.transfer`): fmi3Get/Set with ``nValues = n``."""
+        fmi_type = call_type(type_name)
+        call = f"fmi3{'Get' if direction == 'get' else 'Set'}{fmi_type}"
+        raw = self._function(call)
+        if fmi_type == "Binary":
+            return call, _binary_transfer(raw, direction, n), lambda: BinaryValues(n)
+
+        def function(component, vrs, k, values) -> int:
+            return raw(component, vrs, k, values, k)
+
+        if fmi_type == "String" and direction == "get":
+            function = copying_get(function, n)
+        return call, function, (FMI3_C_TYPES[fmi_type] * n)
+
+    # -- stepping ---------------------------------------------------------------
+    def terminated(self) -> bool:
+        """The last fmi3DoStep's ``terminateSimulation``."""
+        return bool(self._terminate.value)
+
+    def last_successful_time(self) -> float | None:
+        """The last fmi3DoStep's ``lastSuccessfulTime``."""
+        return float(self._last.value)
+
+    # -- FMU state ----------------------------------------------------------------
+    def get_state(self) -> fmi3FMUState:
+        """fmi3GetFMUState into a new state handle (free it with :meth:`free_state`)."""
+        state = fmi3FMUState()
+        self._call("fmi3GetFMUState", ctypes.byref(state))
+        return state
+
+    def set_state(self, state: fmi3FMUState) -> None:
+        """fmi3SetFMUState."""
+        self._call("fmi3SetFMUState", state)
+
+    def free_state(self, state: fmi3FMUState) -> None:
+        """fmi3FreeFMUState."""
+        self._call("fmi3FreeFMUState", ctypes.byref(state))
+
+
+__all__ = ["Slave3", "BinaryValues", "call_type", "StringValues"]

@@ -1,0 +1,214 @@
+"""FMI 3.0 Co-Simulation FMUs in orchestrate systems, alone and mixed with FMI 2.0 ones.
+
+The FMUs are the C test FMUs of ``tests/helpers/fmi3_fmus.py`` (their analytic
+behaviour is checked in ``test_fmi3_material.py``): what orchestrate reads of
+them, what it refuses, and that runs give their analytic values; the two-mass
+oscillator built as FMI 3 and as FMI 2 from one source couples across versions
+bit for bit like the FMI-2-only coupling.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from orchestrate import System, simulate
+from orchestrate.errors import FMUError, MissingFunctionError, OrchestrateError, ValidationError
+from orchestrate.fmi_types import ValueRangeError
+from orchestrate.fmu import FMUFile
+
+from tests.conformance.two_mass_oscillator import oscillator_system
+from tests.helpers.fmi3_fmus import fmi3_fmu  # noqa: F401 - fixture
+
+TYPES = ("Float32", "Float64", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64",
+         "UInt64", "Boolean", "String", "Binary", "Enumeration")
+
+
+# -- reading ---------------------------------------------------------------------------------
+def test_an_fmi3_model_description_reads_as_an_fmi2_one(fmi3_fmu):
+    fmu = FMUFile(fmi3_fmu("all_types"))
+    assert fmu.fmi_version == 3 and fmu.library_platform == "x86_64-linux"
+    for k, type_name in enumerate(TYPES, start=1):
+        source, sink = fmu.variable(f"{type_name}_input"), fmu.variable(f"{type_name}_output")
+        assert (source.type, source.causality, source.value_reference) == (type_name, "input", 2 * k - 1)
+        assert (sink.type, sink.causality, sink.dependencies) == (type_name, "output", (f"{type_name}_input",))
+    assert fmu.variable("fixed_input").shape == (3,)
+    assert fmu.variable("sized_input").shape == (4,)  # from the structural parameter n's start
+    assert fmu.variable("n").causality == "structuralParameter"
+    assert fmu.description_problems() == []
+
+
+def test_capability_flags_are_read(fmi3_fmu):
+    events, stop, partial = (FMUFile(fmi3_fmu(n)) for n in ("time_events", "stop_at", "partial_api"))
+    assert (events.has_event_mode, events.might_return_early, events.can_get_set_state) == (True, True, True)
+    assert (stop.has_event_mode, stop.might_return_early, stop.can_get_set_state) == (False, True, True)
+    assert (partial.has_event_mode, partial.might_return_early, partial.can_get_set_state) == (False, False, False)
+
+
+# -- types -----------------------------------------------------------------------------------
+def _chain(fmi3_fmu) -> System:
+    path = fmi3_fmu("all_types")
+    system = System().add("a", path).add("b", path)
+    for type_name in TYPES:
+        system.connect(f"a.{type_name}_output", f"b.{type_name}_input")
+    return system
+
+
+START = {"Float32": 0.25, "Float64": -1.5e300, "Int8": -128, "UInt8": 255, "Int16": -32768,
+         "UInt16": 65535, "Int32": -2 ** 31, "UInt32": 2 ** 32 - 1, "Int64": -2 ** 53,
+         "UInt64": 2 ** 53, "Boolean": True, "Enumeration": 3}
+
+
+@pytest.mark.parametrize("algorithm", ["jacobi", "gauss_seidel"])
+def test_every_type_passes_a_connection_unchanged(fmi3_fmu, algorithm):
+    system = _chain(fmi3_fmu)
+    for type_name, value in START.items():
+        system.set(f"a.{type_name}_input", value)
+    system.set("a.String_input", "héllo").set("a.Binary_input", b"\x00\xffbin")
+    assert system.validate() == []
+    result = simulate(system, 0.5, 0.125, algorithm=algorithm, progress=False,
+                      variables=[f"b.{t}_output" for t in START])
+    assert result.status == "completed" and len(result.time) == 5
+    for type_name, value in START.items():
+        assert np.all(result[f"b.{type_name}_output"] == float(value)), type_name
+
+
+def test_strings_and_binaries_reach_the_far_end(fmi3_fmu):
+    from orchestrate.execution import Execution
+
+    system = _chain(fmi3_fmu).set("a.String_input", "héllo").set("a.Binary_input", "00ff10")
+    execution = Execution(system, 0.25, 0.125, progress=False, variables=["b.Int8_output"])
+    execution.initialize()
+    try:
+        execution.algorithm.advance(0.0, 0.25)
+        b = execution.slaves["b"]
+        assert b.get(["String_output", "Binary_output"]) == {"String_output": "héllo",
+                                                            "Binary_output": b"\x00\xff\x10"}
+    finally:
+        execution.close()
+
+
+def test_default_recording_takes_every_scalar_number_output(fmi3_fmu):
+    result = simulate(System().add("a", fmi3_fmu("all_types")), 0.25, 0.125, progress=False)
+    assert result.columns == [f"a.{t}_output" for t in TYPES if t not in ("String", "Binary")] + ["a.sized_sum"]
+    assert result["a.sized_sum"][-1] == 0.0 and result["a.UInt8_output"][-1] == 0
+
+
+def test_widening_and_float_conversions_follow_the_rule_table(fmi3_fmu):
+    path = fmi3_fmu("all_types")
+    system = (System().add("a", path).add("b", path)
+              .connect("a.Int8_output", "b.Int64_input").connect("a.UInt16_output", "b.Int32_input")
+              .connect("a.Float32_output", "b.Float64_input").connect("a.Float64_output", "b.Float32_input")
+              .set("a.Int8_input", -7).set("a.UInt16_input", 60000).set("a.Float32_input", 0.1)
+              .set("a.Float64_input", 0.1))
+    assert system.validate() == []
+    result = simulate(system, 0.25, 0.125, progress=False,
+                      variables=["b.Int64_output", "b.Int32_output", "b.Float64_output", "b.Float32_output"])
+    assert np.all(result["b.Int64_output"] == -7) and np.all(result["b.Int32_output"] == 60000)
+    assert np.all(result["b.Float64_output"] == float(np.float32(0.1)))  # exact widening
+    assert np.all(result["b.Float32_output"] == float(np.float32(0.1)))  # rounded to nearest
+
+
+def test_an_int64_that_does_not_fit_an_int32_input_is_an_error_naming_connection_value_and_time(fmi3_fmu):
+    path = fmi3_fmu("all_types")
+    system = System().add("a", path).add("b", path).connect("a.Int64_output", "b.Int32_input")
+    system.set("a.Int64_input", 2 ** 31)
+    assert system.validate() == []  # allowed: checked at every exchange
+    with pytest.raises(ValueRangeError) as caught:
+        simulate(system, 0.25, 0.125, progress=False)
+    text = str(caught.value)
+    assert "a.Int64_output -> b.Int32_input" in text and "2147483648" in text and "t = 0" in text
+    assert "Int32" in text
+
+
+@pytest.mark.parametrize("source, sink", [("Float64", "Int32"), ("Int32", "Float64"), ("Boolean", "Int8"),
+                                          ("String", "Binary"), ("Enumeration", "Int64")])
+def test_conversions_outside_the_rule_table_are_refused_by_validate(fmi3_fmu, source, sink):
+    path = fmi3_fmu("all_types")
+    system = System().add("a", path).add("b", path).connect(f"a.{source}_output", f"b.{sink}_input")
+    problems = system.validate()
+    assert len(problems) == 1 and "type mismatch" in problems[0].message
+    assert f"a.{source}_output is {source}" in problems[0].message
+
+
+def test_array_variables_are_refused_in_connections_with_their_shape(fmi3_fmu):
+    path = fmi3_fmu("all_types")
+    system = System().add("a", path).add("b", path).connect("a.fixed_output", "b.fixed_input")
+    messages = [p.message for p in system.validate()]
+    assert any("a.fixed_output is an array of shape (3,)" in m for m in messages)
+
+
+# -- the API an FMU implements ---------------------------------------------------------------
+def test_a_function_missing_from_the_binary_is_an_error_naming_it(fmi3_fmu):
+    system = System().add("p", fmi3_fmu("partial_api_no_get_float32"))
+    with pytest.raises(MissingFunctionError) as caught:
+        simulate(system, 0.25, 0.125, progress=False, variables=["p.z"])
+    assert "p: the FMU's binary does not implement fmi3GetFloat32" in str(caught.value)
+    result = simulate(system, 0.25, 0.125, progress=False, variables=["p.y"])  # without it: runs
+    assert np.all(result["p.y"] == 2.0)
+
+
+def test_a_function_answering_error_is_an_fmu_error_with_the_fmus_message(fmi3_fmu):
+    with pytest.raises(FMUError) as caught:
+        simulate(System().add("p", fmi3_fmu("partial_api")), 0.25, 0.125, progress=False, variables=["p.k"])
+    assert caught.value.call == "fmi3GetInt32" and "not implemented by this FMU" in str(caught.value)
+
+
+def test_adaptive_needs_fmu_state_and_says_which_instance_lacks_it(fmi3_fmu):
+    with pytest.raises(OrchestrateError, match="p cannot do"):
+        simulate(System().add("p", fmi3_fmu("partial_api")), 0.25, 0.125, algorithm="adaptive",
+                 progress=False, variables=["p.y"])
+
+
+def test_adaptive_runs_an_fmi3_fmu_with_state(fmi3_fmu):
+    system = System().add("s", fmi3_fmu("stop_at")).set("s.t_stop", 10.0)
+    result = simulate(system, 1.0, 0.125, algorithm="adaptive", progress=False)
+    np.testing.assert_allclose(result["s.x"], 2.0 * result.time, rtol=0, atol=1e-12)
+
+
+# -- termination ------------------------------------------------------------------------------
+@pytest.mark.parametrize("step", [0.25, 0.2])  # 0.75 a communication point, or inside a step
+def test_terminate_simulation_ends_the_run_at_the_last_successful_time(fmi3_fmu, step):
+    result = simulate(System().add("s", fmi3_fmu("stop_at")), 2.0, step, progress=False)
+    assert result.status == "terminated" and result.time[-1] == pytest.approx(0.75, abs=1e-12)
+    assert result["s.x"][-1] == pytest.approx(1.5, abs=1e-12)
+
+
+# -- mixed versions -----------------------------------------------------------------------------
+def _mixed(fmi3_path, fmi2_path):
+    system = oscillator_system(fmi2_path)
+    system.instances["mass_2"].path = fmi3_path
+    return system
+
+
+@pytest.mark.parametrize("algorithm", ["jacobi", "gauss_seidel", "breakpoints"])
+def test_the_oscillator_coupled_across_versions_is_the_fmi2_coupling_bit_for_bit(fmi3_fmu, algorithm):
+    three, two = fmi3_fmu("oscillator_mass3"), fmi3_fmu("oscillator_mass2")
+    runs = {}
+    for label, system in (("fmi2", oscillator_system(two)), ("fmi3", oscillator_system(three)),
+                          ("mixed", _mixed(three, two)), ("mixed_other_way", _mixed(two, three))):
+        result = simulate(system, 2.0, 0.01, algorithm=algorithm, progress=False,
+                          variables=["mass_1.x", "mass_1.v", "mass_2.x", "mass_2.v", "mass_2.F_out"])
+        assert result.status == "completed" and len(result.time) == 201
+        runs[label] = result.values
+    for label in ("fmi3", "mixed", "mixed_other_way"):
+        assert np.array_equal(runs[label], runs["fmi2"]), label
+    assert np.ptp(runs["fmi2"][:, 0]) > 0.5  # it moves
+
+
+def test_validate_names_the_component_that_cannot_run_in_one_line(fmi3_fmu, tmp_path):
+    import zipfile
+
+    source = fmi3_fmu("stop_at")
+    broken = tmp_path / "me_only.fmu"
+    with zipfile.ZipFile(source) as zin, zipfile.ZipFile(broken, "w") as zout:
+        for item in zin.infolist():
+            data = zin.read(item)
+            if item.filename == "modelDescription.xml":
+                data = data.replace(b"<CoSimulation", b"<ModelExchange").replace(b"</CoSimulation", b"</ModelExchange")
+                data = data.replace(b'canHandleVariableCommunicationStepSize="true"', b"")
+                data = data.replace(b'mightReturnEarlyFromDoStep="true"', b"")
+            zout.writestr(item, data)
+    problems = System().add("me", broken).add("ok", source).validate()
+    assert [p.where for p in problems] == ["me"]
+    assert "Model Exchange only" in problems[0].message and "\n" not in problems[0].message
