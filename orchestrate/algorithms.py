@@ -46,6 +46,7 @@ from fmpy.fmi2 import fmi2True
 
 from .coupling import BREAKPOINT_VARIABLE, Port
 from .errors import FMUError, OrchestrateError, OrchestrateWarning
+from .events import EventHandler
 from .exchange import Exchange
 from .fmu import DISCARD, WARNING, Clock
 
@@ -81,6 +82,8 @@ class MasterAlgorithm:
     #: Places communication points on breakpoints: the execution also limits each step to the
     #: next row of an input table.
     lands_on_breakpoints = False
+    #: Meets the FMI 3 instances that have Event Mode at their events (:mod:`orchestrate.events`).
+    handles_events = True
 
     def __init__(self, step_size: float, **options: float) -> None:
         if not (isinstance(step_size, (int, float)) and math.isfinite(step_size) and step_size > 0):
@@ -108,6 +111,8 @@ class MasterAlgorithm:
         self._watch_breakpoints = bool(self._breakpoint_ports)
         # The raw fmi2DoStep of each port, prepared once for the stepping loop.
         self._steppers = [(p.slave.do_step_function, p.slave.component, p) for p in ports]
+        #: The events of the Event-Mode instances (false when there are none).
+        self.events = EventHandler(ports, self.exchange)
 
     def advance(self, t: float, t_limit: float) -> float:
         """Advance every instance from t, never beyond t_limit; return the time reached."""
@@ -202,6 +207,8 @@ class Jacobi(MasterAlgorithm):
 
     def advance(self, t: float, t_limit: float) -> float:
         t_new = self._next_grid_time(t, t_limit)
+        if self.events:
+            t_new = self.events.land(t, t_new)
         if self._watch_breakpoints:
             self.warn_of_skipped_breakpoint(t, t_new)
         self.jacobi_step(t, t_new - t)
@@ -215,6 +222,8 @@ class GaussSeidel(MasterAlgorithm):
 
     def advance(self, t: float, t_limit: float) -> float:
         t_new = self._next_grid_time(t, t_limit)
+        if self.events:
+            t_new = self.events.land(t, t_new)
         if self._watch_breakpoints:
             self.warn_of_skipped_breakpoint(t, t_new)
         self.gauss_seidel_step(t, t_new - t)
@@ -232,6 +241,8 @@ class Breakpoints(MasterAlgorithm):
         b = self.next_breakpoint(t)
         if b < t_new - 1e-9 * self.step_size:
             t_new = b
+        if self.events:
+            t_new = self.events.land(t, t_new)
         self.jacobi_step(t, t_new - t)
         return t_new
 
@@ -251,6 +262,7 @@ class Adaptive(MasterAlgorithm):
 
     name = "adaptive"
     needs_state = True
+    handles_events = False
     variable_step = True
     lands_on_breakpoints = True
 

@@ -76,6 +76,19 @@ class Port:
             sink[i] = source[j]
         for sink, i, source, j, factor, offset in self.scaled_feeds:
             sink[i] = factor * source[j] + offset
+        for function, component, vrs, n, values, channel in self._writes:
+            status = function(component, vrs, n, values)
+            if status > WARNING:
+                channel.failed(status)
+
+    def pull_checked(self) -> None:
+        """:meth:`pull`, after copying the checked feeds (the port's ``pull`` when it has any).
+
+        Raises
+        ------
+        ValueRangeError
+            A value does not fit its sink's type (naming the connection, the value and the time).
+        """
         for sink, i, source, j, fits, connection, target in self.checked_feeds:
             value = source[j]
             if not fits(value):
@@ -83,10 +96,7 @@ class Port:
                                       f"type {target} at t = {self.slave.time:g}: it is never "
                                       "wrapped around; connect a sink of a wider type")
             sink[i] = value
-        for function, component, vrs, n, values, channel in self._writes:
-            status = function(component, vrs, n, values)
-            if status > WARNING:
-                channel.failed(status)
+        Port.pull(self)
 
     def read(self) -> None:
         """Get all prepared outputs from the FMU."""
@@ -199,6 +209,9 @@ def build_ports(slaves: dict[str, Slave], connections: list[tuple[str, str, str,
             ports[dst].feeds.append((sink.values, i, source.values, j))
         else:  # only transformed connections pay for the arithmetic
             ports[dst].scaled_feeds.append((sink.values, i, source.values, j, factor, offset))
+    for port in ports.values():
+        if port.checked_feeds:  # only they pay for the checks
+            port.pull = port.pull_checked
     order = instance_order(list(slaves), [(c[0], c[2]) for c in connections])
     result = Ports(ports[n] for n in order)
     result.real_outputs = np.ctypeslib.as_array(block) if len(block) else np.zeros(0)

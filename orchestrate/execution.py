@@ -178,7 +178,12 @@ class Execution:
         for name, spec in self.system.instances.items():
             fmu = self.fmus[name]
             values = resolve_parameters(fmu, spec.parameter_set, spec.parameters)
-            slave = Slave(fmu, name) if self.slave_pool is None else self.slave_pool.acquire(fmu, name)
+            if self.slave_pool is not None:
+                slave = self.slave_pool.acquire(fmu, name)
+            elif fmu.fmi_version >= 3:  # Event Mode where the FMU has it and the algorithm handles events
+                slave = Slave(fmu, name, event_mode=self.algorithm.handles_events)
+            else:
+                slave = Slave(fmu, name)
             self.slaves[name] = slave
             slave.setup_experiment(self.start_time, self.stop_time)
             slave.set(values)
@@ -222,6 +227,7 @@ class Execution:
             self.initialize()
             stop, recorder, hooks, observers = self.stop_time, self.recorder, self.hooks, self.observers
             algorithm = self.algorithm
+            events = algorithm.events
             # a variable step is limited by the recorder's sample times, so it lands on them
             limit_by_samples = algorithm.variable_step
             end = stop - 1e-9 * self.step_size
@@ -236,6 +242,12 @@ class Execution:
                     hook.communication_point(t)
                 for observer in observers:
                     observer.step_complete(t)
+                if events and events.pending(t):  # the values before it are recorded: handle it
+                    ended = events.handle(t)
+                    if ended is not None:
+                        raise Terminated(ended, t, self.slaves[ended].messages[-5:])
+                    for observer in observers:
+                        observer.event_handled(t)
                 self._interrupts.check()
         except Terminated as ended:  # its last point is kept, at its last successful time
             try:  # the values read there are checked as every step's are
@@ -272,6 +284,7 @@ class Execution:
             "time_unit": self.experiment.time_unit,
             "start_time": self.start_time, "stop_time": self.stop_time, "end_time": t,
             "fmu_steps": self.algorithm.fmu_steps, "rejected_steps": self.algorithm.rejected,
+            "events": self.algorithm.events.count if getattr(self.algorithm, "events", None) else 0,
             "algebraic_loops": self.algebraic_loops,
             "wall_time_s": wallclock.perf_counter() - began,
             "instances": {n: str(Path(s.path)) for n, s in self.system.instances.items()},

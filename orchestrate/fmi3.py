@@ -14,8 +14,9 @@ Event Mode (``eventModeUsed``) only if its FMU declares ``hasEventMode`` and the
 master asks for it, and allows early return (``earlyReturnAllowed``) only if the
 FMU declares ``mightReturnEarlyFromDoStep`` and the master asks for it.  Without
 Event Mode an FMU handles its own events inside ``fmi3DoStep`` (FMI 3.0,
-section 4.2): this is how orchestrate runs every FMI 3 FMU today, so each
-communication point is one ``fmi3DoStep``, as for FMI 2.
+section 4.2), so each communication point is one ``fmi3DoStep``, as for FMI 2;
+with it, the master meets every Event-Mode instance at each event
+(:mod:`orchestrate.events`).
 
 ``fmi3DoStep`` reports through out-arguments what FMI 2 reports through status
 queries; :meth:`Slave3.do_step_function` maps them onto the FMI 2 protocol the
@@ -154,6 +155,8 @@ class Slave3(Slave):
         self.event_mode = bool(event_mode and fmu.has_event_mode)
         self.early_return = bool(early_return and fmu.might_return_early)
         self._experiment = (0.0, None, None)
+        #: The ``nextEventTime`` the FMU published last (Event Mode only), or None.
+        self.next_event_time: float | None = None
         try:
             self._fmu3 = _Library(guid=fmu.description.guid, unzipDirectory=fmu.unzip_dir,
                                   modelIdentifier=fmu.model_identifier, instanceName=name)
@@ -217,8 +220,21 @@ class Slave3(Slave):
         """fmi3ExitInitializationMode; with Event Mode, the first event iteration and Step Mode."""
         super().exit_initialization_mode()
         if self.event_mode:
-            self.update_discrete_states_to_settle()
-            self._call("fmi3EnterStepMode")
+            self.next_event_time = self.update_discrete_states_to_settle()
+            self.enter_step_mode()
+
+    def enter_event_mode(self) -> None:
+        """fmi3EnterEventMode."""
+        self._call("fmi3EnterEventMode")
+
+    def enter_step_mode(self) -> None:
+        """fmi3EnterStepMode."""
+        self._call("fmi3EnterStepMode")
+
+    @property
+    def event_needed(self) -> bool:
+        """The last fmi3DoStep's ``eventHandlingNeeded``."""
+        return bool(self._event.value)
 
     def update_discrete_states(self) -> tuple[bool, bool, float | None]:
         """fmi3UpdateDiscreteStates: (needs another pass, terminate, next event time or None)."""

@@ -50,6 +50,10 @@ class Observer:
         """Every instance reached the communication point ``t`` (models' time unit) and values
         were exchanged there."""
 
+    def event_handled(self, t: float) -> None:
+        """The instances handled an event at the communication point ``t`` (models' time unit):
+        the values now are those after it (:meth:`step_complete` saw those before it)."""
+
     def simulation_finished(self, t: float) -> None:
         """The run ended at ``t`` (models' time unit): stop time reached, terminated, or failed."""
 
@@ -75,6 +79,7 @@ class Recorder(Observer):
         self._chunks: list[np.ndarray] = []
         self._buffer = np.empty((0, 1))
         self._count = 0
+        self._last_recorded = math.nan
 
     #: Rows of one chunk of the recording (a run's first chunk is smaller when it needs less).
     CHUNK_ROWS = 65536
@@ -135,7 +140,7 @@ class Recorder(Observer):
             self._buffer = np.empty((self._chunk_rows, self._buffer.shape[1]))
             self._count = 0
         row = self._buffer[self._count]
-        row[0] = t
+        row[0] = self._last_recorded = t
         for array, first, count in self._copies:
             row[first:first + count] = array[:count]
         self._count += 1
@@ -149,6 +154,11 @@ class Recorder(Observer):
             while self._next <= t + self._tolerance:
                 self._k += 1
                 self._next = self._start + self._k * self.interval
+
+    def event_handled(self, t: float) -> None:
+        """Record the values after an event at ``t``, if the values before it were recorded there."""
+        if self._last_recorded == t:
+            self.record(t)
 
     def next_sample_time(self) -> float:
         """Next time at which a sample is due (inf when every point is recorded)."""
@@ -199,6 +209,10 @@ class FiniteCheck(Observer):
                 port, variable = names[bad]
                 raise NonFiniteValueError(port.name, variable, t, float(array[bad]),
                                           port.slave.messages[-20:])
+
+    def event_handled(self, t: float) -> None:
+        """Check the values after an event as every step's."""
+        self.step_complete(t)
 
 
 class ProgressBar(Observer):

@@ -212,3 +212,44 @@ def test_validate_names_the_component_that_cannot_run_in_one_line(fmi3_fmu, tmp_
     problems = System().add("me", broken).add("ok", source).validate()
     assert [p.where for p in problems] == ["me"]
     assert "Model Exchange only" in problems[0].message and "\n" not in problems[0].message
+
+
+# -- Event Mode across FMUs ---------------------------------------------------------------------
+EVENT_TIMES = (0.3, 0.7, 1.5, 2.0)
+LEVELS = (0.0, 1.5, -2.0, 4.25, 0.5)
+
+
+@pytest.mark.parametrize("algorithm", ["jacobi", "gauss_seidel", "breakpoints"])
+def test_time_events_land_exactly_and_give_two_rows_that_reach_the_next_fmu(fmi3_fmu, algorithm):
+    system = (System().add("events", fmi3_fmu("time_events")).add("echo", fmi3_fmu("all_types"))
+              .connect("events.n", "echo.Int32_input").connect("events.y", "echo.Float64_input"))
+    result = simulate(system, 2.5, 0.25, algorithm=algorithm, progress=False,
+                      variables=["events.y", "echo.Int32_output", "echo.Float64_output"])
+    assert result.info["events"] == 4 and result.status == "completed"
+    grid = set(np.round(np.arange(11) * 0.25, 12))
+    assert set(np.round(result.time, 12)) == grid | {0.3, 0.7}
+    for j, event in enumerate(EVENT_TIMES):
+        rows = np.flatnonzero(result.time == event)  # exactly: the points land on the event time
+        assert len(rows) == 2, event
+        before, after = rows
+        assert result["events.y"][before] == LEVELS[j] and result["events.y"][after] == LEVELS[j + 1]
+        assert result["echo.Int32_output"][after] == j + 1  # the new value reached the other FMU
+        assert result["echo.Float64_output"][after] == LEVELS[j + 1]
+    assert len(result.time) == len(grid) + 2 + len(EVENT_TIMES)
+
+
+def test_an_fmi3_event_source_drives_an_fmi2_fmu(fmi3_fmu):
+    system = (System().add("events", fmi3_fmu("time_events")).add("mass", fmi3_fmu("oscillator_mass2"))
+              .connect("events.y", "mass.F_in"))
+    result = simulate(system, 1.0, 0.25, progress=False, variables=["events.y", "mass.x"])
+    assert result.info["events"] == 2
+    # the mass at rest until the force of 1.5 starts at 0.3: x stays 0 up to the event
+    assert np.all(result["mass.x"][result.time <= 0.3] == 0.0) and result["mass.x"][-1] > 0.0
+
+
+def test_a_run_without_event_mode_instances_counts_no_events(fmi3_fmu):
+    result = simulate(System().add("events", fmi3_fmu("time_events")), 2.5, 0.25, algorithm="adaptive",
+                      progress=False)
+    assert result.info["events"] == 0 and len(set(result.time)) == len(result.time)
+    for t, y in zip(result.time, result["events.y"]):  # the FMU applied its own events
+        assert y == LEVELS[sum(1 for e in EVENT_TIMES if e <= t + 1e-9)]
