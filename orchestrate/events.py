@@ -23,7 +23,8 @@ strategy, one communication point at a time:
    values after the event are recorded at the same ``t`` (two rows at one
    time, as fmpy writes them) and ``result.info["events"]`` counts the event.
 4. **Termination.**  ``terminateSimulation`` from ``fmi3UpdateDiscreteStates``
-   ends the run at ``t`` like ``terminateSimulation`` from ``fmi3DoStep``.
+   ends the run at ``t`` like ``terminateSimulation`` from ``fmi3DoStep``, once
+   the pass's values (after the event) are exchanged and recorded.
 
 Early return is not allowed to any instance (``earlyReturnAllowed = false``):
 an FMU that may return early steps to the communication point it was asked
@@ -96,16 +97,19 @@ class EventHandler:
             slave.enter_event_mode()
         unsettled: list[str] = []
         for _ in range(MAX_PASSES):
-            unsettled = []
+            unsettled, ending = [], None
             for slave in self.slaves:
                 again, terminate, next_time = slave.update_discrete_states()
                 slave.next_event_time = next_time
-                if terminate:
-                    return slave.name
+                if terminate and ending is None:
+                    ending = slave.name
                 if again:
                     unsettled.append(slave.name)
             before = [a.copy() for a in self._inputs]
             self.exchange()
+            if ending is not None:  # the values after the event are read: the run ends with them
+                self.count += 1
+                return ending
             changed = any(not np.array_equal(a, b) for a, b in zip(self._inputs, before))
             if not unsettled and not changed:
                 break

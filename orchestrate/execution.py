@@ -244,10 +244,10 @@ class Execution:
                     observer.step_complete(t)
                 if events and events.pending(t):  # the values before it are recorded: handle it
                     ended = events.handle(t)
-                    if ended is not None:
-                        raise Terminated(ended, t, self.slaves[ended].messages[-5:])
                     for observer in observers:
                         observer.event_handled(t)
+                    if ended is not None:
+                        raise Terminated(ended, t, self.slaves[ended].messages[-5:])
                 self._interrupts.check()
         except Terminated as ended:  # its last point is kept, at its last successful time
             try:  # the values read there are checked as every step's are
