@@ -27,6 +27,7 @@ sys.path.insert(0, str(ROOT))
 
 from orchestrate import System  # noqa: E402
 from orchestrate.execution import Execution  # noqa: E402
+from orchestrate.experiment import Experiment
 from orchestrate.fmu import FMUFile, Slave  # noqa: E402
 from orchestrate.observers import FiniteCheck  # noqa: E402
 from orchestrate.course.scenarios import get_scenario  # noqa: E402
@@ -37,7 +38,8 @@ H, OSCILLATOR_STOP = 1e-3, 5.0
 
 
 def run(system: System, stop: float, with_check: bool) -> None:
-    execution = Execution(system, stop, H, algorithm="jacobi", progress=False)
+    execution = Execution(system.check(), Experiment(stop_time=stop, step_size=H, algorithm="jacobi"),
+                          progress=False)
     if not with_check:
         execution.observers = [o for o in execution.observers if not isinstance(o, FiniteCheck)]
     execution.run()

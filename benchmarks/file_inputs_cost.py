@@ -37,11 +37,11 @@ def car() -> System:
 def run_generator():
     system = car().add("road_profile", fmu_path("road_profile"), ROAD)
     system.connect("road_profile.y_S", "quarter_car.y_S").connect("road_profile.dy_S", "quarter_car.dy_S")
-    return simulate(system, STOP, STEP, progress=False, variables=["quarter_car.y_R"])
+    return simulate(system, stop_time=STOP, step_size=STEP, progress=False, variables=["quarter_car.y_R"])
 
 
 def run_table():
-    return simulate(car(), STOP, STEP, progress=False, variables=["quarter_car.y_R"], inputs=TABLE)
+    return simulate(car(), stop_time=STOP, step_size=STEP, progress=False, variables=["quarter_car.y_R"], inputs=TABLE)
 
 
 def run_fmpy():

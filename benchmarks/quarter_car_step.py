@@ -100,7 +100,7 @@ def set_start_values(setters, references: dict[str, int], values: dict[str, obje
 # -- the runs ------------------------------------------------------------------------
 def run_orchestrate():
     case = get_scenario("quarter_car_step").cases()[0]
-    return simulate(case.system, STOP, STEP, algorithm="jacobi", progress=False)
+    return simulate(case.system, stop_time=STOP, step_size=STEP, algorithm="jacobi", progress=False)
 
 
 class RawPair:

@@ -10,14 +10,15 @@
 """
 
 from .algorithms import ALGORITHMS, MasterAlgorithm
+from .case import Case
 from .errors import FMUError, FMULoadError, OrchestrateError, Problem, ValidationError
 from .execution import Execution, simulate
 from .experiment import Experiment
 from .results import Result
-from .structure import Connection, InstanceSpec, System
+from .structure import CheckedSystem, Connection, InstanceSpec, System
 
 __all__ = [
-    "ALGORITHMS", "Connection", "Execution", "Experiment", "FMUError", "FMULoadError", "InstanceSpec",
+    "ALGORITHMS", "Case", "CheckedSystem", "Connection", "Execution", "Experiment", "FMUError", "FMULoadError", "InstanceSpec",
     "MasterAlgorithm", "OrchestrateError", "Problem", "Result", "System", "ValidationError",
     "simulate",
 ]

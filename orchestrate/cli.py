@@ -15,7 +15,6 @@ algebraic loops of what it runs before running (``note: algebraic loop ...``).
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import importlib
 import sys
 import time
@@ -23,6 +22,7 @@ import warnings
 from pathlib import Path
 
 from .algorithms import ALGORITHMS
+from .experiment import ExperimentOverrides
 from .errors import AlgebraicLoopWarning, FMUError, OrchestrateError, ValidationError
 from .extras import MissingExtraError
 from .files import output_path
@@ -61,26 +61,24 @@ def _note_algebraic_loops(systems: list) -> None:
     warnings.simplefilter("ignore", AlgebraicLoopWarning)
 
 
-def _settings(args: argparse.Namespace) -> dict[str, object]:
+def _overrides(args: argparse.Namespace) -> ExperimentOverrides:
     """The experiment settings given on the command line (they win over a scenario's or SSP's)."""
-    return {key: value for key, value in (("algorithm", args.algorithm), ("step_size", args.step),
-                                          ("stop_time", args.stop),
-                                          ("output_interval", args.output_interval))
-            if value is not None}
+    return ExperimentOverrides(stop_time=args.stop, step_size=args.step, algorithm=args.algorithm,
+                               output_interval=args.output_interval)
 
 
 def _run_ssp(args: argparse.Namespace) -> int:
-    from .execution import simulate
-    from .ssp import load_ssp
+    from .ssp import load_case
 
-    system, info = load_ssp(args.target)
+    case = load_case(args.target)
     for reference, value in args.set:
-        system.set(reference, value)
+        case.system.set(reference, value)
     # what the SSP states; the command line wins
-    experiment = dataclasses.replace(info.experiment, **_settings(args))
-    inputs = _input_table(args, [system]) if args.input_file is not None else None
-    _note_algebraic_loops([system])
-    result = simulate(system, progress=args.progress, inputs=inputs, experiment=experiment)
+    case = case.replace(experiment=_overrides(args).apply(case.experiment))
+    if args.input_file is not None:
+        case = case.replace(inputs=_input_table(args, [case.system]))
+    _note_algebraic_loops([case.system])
+    result = case.run(progress=args.progress)
     path = result.to_csv(Path(args.output) / f"{Path(args.target).stem}.csv")
     _print_case(Path(args.target).name, result)
     print(f"  -> {path}")
@@ -93,7 +91,7 @@ def _input_table(args: argparse.Namespace, systems: list):
 
     table = read_table(args.input_file)
     for system in systems:
-        bind_inputs(table, system, system.check())
+        bind_inputs(table, system, system.check().fmus)
     return table
 
 
@@ -118,15 +116,15 @@ def _run(args: argparse.Namespace) -> int:
             find_instance(split_reference(reference)[0], sorted(instances))
         except UnknownReferenceError as error:
             return _fail("run", f"--set {reference}: {args.target} has {error}")
-    settings = _settings(args)
     cases = [case for scenario_id in ids for case in get_scenario(scenario_id).cases()]
+    inputs = None
     if args.input_file is not None:  # every case must take the file before the first one runs
-        settings["inputs"] = _input_table(args, [case.system for case in cases])
+        inputs = _input_table(args, [case.system for case in cases])
     _note_algebraic_loops([case.system for case in cases])
     began = time.perf_counter()
     for scenario_id in ids:
         run = run_scenario(scenario_id, args.output, dict(args.set), args.progress,
-                           not args.no_figures, settings, _print_case)
+                           not args.no_figures, _overrides(args), inputs, _print_case)
         figures = sum(1 for f in run.files if f.suffix == ".png")
         print(f"  {scenario_id}: {len(run.results)} CSV, {figures} figure(s) in {args.output} "
               f"({run.seconds:.1f} s)")

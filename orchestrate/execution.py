@@ -15,12 +15,14 @@ input holds its source's value at the start time.
 
 from __future__ import annotations
 
+import dataclasses
 import time as wallclock
 import warnings
 from pathlib import Path
+from collections.abc import Sequence
 from typing import Protocol
 
-from .algorithms import MasterAlgorithm, Terminated, make_algorithm
+from .algorithms import Terminated, make_algorithm
 from .coupling import Ports, build_ports
 from .experiment import Experiment
 from .errors import (AlgebraicLoopWarning, FMUError, NonFiniteValueError, OrchestrateError,
@@ -31,10 +33,9 @@ from .fmu import FMUFile, Slave
 from .inputs import FileInputs, InputSource, bind_inputs
 from .interrupts import defer_interrupts
 from .observers import FiniteCheck, Observer, ProgressBar, Recorder
-from .parameter_sets import resolve_parameters
 from .results import Result
 from .references import UnknownReferenceError, lookup, split_reference
-from .structure import System
+from .structure import CheckedSystem, System
 
 
 def _recorded_variables(system: System, fmus: dict[str, FMUFile],
@@ -74,64 +75,51 @@ class CommunicationHook(Protocol):
 
 
 class Execution:
-    """A prepared run of a system; use :func:`simulate` unless you need the steps.
+    """A prepared run of a checked system; use :func:`simulate` unless you need the steps.
 
     Parameters
     ----------
-    system : System
-        What to simulate.
-    stop_time, step_size, start_time : float, optional
-        Experiment; defaults come from the FMUs' DefaultExperiment.
-    algorithm : str, class or MasterAlgorithm
-        Master algorithm (see :mod:`orchestrate.algorithms`).
-    output_interval : float, optional
-        Recording interval (None: every communication point).
+    checked : CheckedSystem
+        What to simulate, as :meth:`orchestrate.System.check` returns it (FMUs
+        opened, start values and connections resolved).
+    experiment : Experiment
+        When and how; unset values come from the FMUs' DefaultExperiment.
+    inputs : str, Path, array or mapping, optional
+        Inputs from a table (CSV file: ``time`` and ``instance.variable`` columns),
+        set before every step; see :mod:`orchestrate.inputs`.
     variables : list of str, optional
         ``instance.variable`` to record (None: every output).
+    observers : sequence of Observer
+        More :class:`~orchestrate.observers.Observer` objects, told of the run after
+        the built-in ones (see :mod:`orchestrate.observers`).
     progress : bool, optional
         Show a progress bar (None: only on a terminal).
-    algorithm_options : dict, optional
-        Options of the algorithm (``rtol``, ``atol``, ``min_step``, ``max_step`` for adaptive).
-    experiment : Experiment, optional
-        The whole experiment in one value; if given, ``stop_time``, ``step_size``,
-        ``start_time``, ``algorithm``, ``output_interval`` and ``algorithm_options``
-        must be left at their defaults.
     slave_pool : optional
         Where instances come from and go back to, for many runs in one process
         (see :class:`orchestrate.sweep.pool.SlavePool`): an object with
         ``acquire(fmu, name) -> Slave`` (an instance fresh from fmi2Instantiate or
         fmi2Reset) and ``release(slave)`` (called once per acquired instance when the
         run ends). None (default): instantiate every FMU and free it after the run.
-    inputs : str, Path, array or mapping, optional
-        Inputs from a table (CSV file: ``time`` and ``instance.variable`` columns),
-        set before every step; see :mod:`orchestrate.inputs`.
-    observers : list of Observer, optional
-        More :class:`~orchestrate.observers.Observer` objects, told of the run after
-        the built-in ones (see :mod:`orchestrate.observers`).
     """
 
-    def __init__(self, system: System, stop_time: float | None = None, step_size: float | None = None,
-                 start_time: float | None = None, algorithm: str | type | MasterAlgorithm = "jacobi",
-                 output_interval: float | None = None, variables: list[str] | None = None,
-                 progress: bool | None = None, algorithm_options: dict | None = None,
-                 slave_pool=None, inputs: InputSource | None = None,
-                 experiment: Experiment | None = None,
-                 observers: list[Observer] | None = None) -> None:
-        self.system = system
+    def __init__(self, checked: CheckedSystem, experiment: Experiment, *,
+                 inputs: InputSource | None = None, variables: list[str] | None = None,
+                 observers: Sequence[Observer] = (), progress: bool | None = None,
+                 slave_pool=None) -> None:
+        if not isinstance(checked, CheckedSystem):
+            raise OrchestrateError("Execution takes a checked system: Execution(system.check(), "
+                                   "experiment), or use simulate(system, ...)")
+        if not isinstance(experiment, Experiment):
+            raise OrchestrateError(f"Execution takes an Experiment, not {type(experiment).__name__}: "
+                                   "Execution(checked, Experiment(stop_time=..., step_size=...))")
+        self.checked = checked
+        self.system = checked.system
         self.slave_pool = slave_pool
-        self.fmus = system.check()
-        if experiment is None:
-            experiment = Experiment(start_time, stop_time, step_size, algorithm,
-                                    algorithm_options or {}, output_interval)
-        elif (stop_time, step_size, start_time, algorithm, output_interval, algorithm_options) != (
-                None, None, None, "jacobi", None, None):
-            raise OrchestrateError("pass either an experiment or its settings as keywords, not "
-                                   "both: put every setting into the Experiment")
+        self.fmus = checked.fmus
         #: The experiment with every default filled in from the FMUs.
         self.experiment = experiment.with_defaults(self.fmus)
         self.start_time, self.stop_time, self.step_size = (
             self.experiment.start_time, self.experiment.stop_time, self.experiment.step_size)
-        output_interval = self.experiment.output_interval
         self.algorithm = make_algorithm(self.experiment.algorithm, self.step_size,
                                         **self.experiment.algorithm_options)
         if self.algorithm.needs_state:
@@ -140,37 +128,36 @@ class Execution:
                 raise OrchestrateError(f"algorithm {self.algorithm.name!r} saves and restores FMU "
                                        f"state, which {', '.join(lacking)} cannot do: choose "
                                        "jacobi, gauss_seidel or breakpoints")
-        self.recorded = _recorded_variables(system, self.fmus, variables)
+        self.recorded = _recorded_variables(self.system, self.fmus, variables)
         self.requested = list(variables) if variables else None
         if self.step_size > self.stop_time - self.start_time:
             warnings.warn(f"step size {self.step_size:g} is larger than the run from "
                           f"{self.start_time:g} to {self.stop_time:g}: the run takes a single step "
                           f"of {self.stop_time - self.start_time:g}. Choose a step size of at most "
-                          f"{self.stop_time - self.start_time:g}", OrchestrateWarning, stacklevel=2)
-        self.recorder = Recorder(self.recorded, output_interval)
+                          f"{self.stop_time - self.start_time:g}", OrchestrateWarning, stacklevel=3)
+        self.recorder = Recorder(self.recorded, self.experiment.output_interval)
         self.recorder.check_fits(self.start_time, self.stop_time, self.step_size,
                                  sum(len(names) for names in self.recorded.values()))
-        self.inputs = None if inputs is None else FileInputs(bind_inputs(inputs, system, self.fmus),
-                                                             self.step_size)
+        self.inputs = None if inputs is None else FileInputs(
+            bind_inputs(inputs, self.system, self.fmus), self.step_size)
         #: Called at each accepted communication point before the observers, so that
         #: recorded outputs see the inputs of their time.
         self.hooks: list[CommunicationHook] = [] if self.inputs is None else [self.inputs]
         # the finite check comes before the recorder: a NaN stops the run before it is recorded
         self.finite_check = FiniteCheck()
-        self.observers = [self.finite_check, self.recorder, ProgressBar(progress), *(observers or [])]
+        self.observers = [self.finite_check, self.recorder, ProgressBar(progress), *observers]
         self._started: list[Observer] = []  # the observers told of the initialization
         self.slaves: dict[str, Slave] = {}
         #: The algebraic loops of the system (known after initialization).
         self.algebraic_loops: list[str] = []
 
     def _instantiate(self) -> None:
-        for name, spec in self.system.instances.items():
+        for name in self.system.instances:
             fmu = self.fmus[name]
-            values = resolve_parameters(fmu, spec.parameter_set, spec.parameters)
             slave = Slave(fmu, name) if self.slave_pool is None else self.slave_pool.acquire(fmu, name)
             self.slaves[name] = slave
             slave.setup_experiment(self.start_time, self.stop_time)
-            slave.set(values)
+            slave.set(self.checked.start_values[name])
             slave.enter_initialization_mode()
             if self.inputs is not None:
                 slave.set(self.inputs.start_values(name, self.start_time))
@@ -178,7 +165,7 @@ class Execution:
     def initialize(self) -> None:
         """Instantiate, set parameters, propagate initial values, leave initialization mode."""
         self._instantiate()
-        connections = [(*c.split(), c.factor, c.offset) for c in self.system.resolved_connections(self.fmus)]
+        connections = [(*c.split(), c.factor, c.offset) for c in self.checked.connections]
         self.ports = build_ports(self.slaves, connections, self.recorded)
         self.algorithm.setup(self.ports, self.start_time)
         exchange = self.algorithm.exchange
@@ -280,47 +267,66 @@ class Execution:
         self.slaves.clear()
 
 
-def simulate(system: System, stop_time: float | None = None, step_size: float | None = None,
-             start_time: float | None = None, algorithm: str | type | MasterAlgorithm = "jacobi",
-             output_interval: float | None = None, variables: list[str] | None = None,
-             progress: bool | None = None, algorithm_options: dict | None = None,
-             inputs: InputSource | None = None, experiment: Experiment | None = None,
-             observers: list[Observer] | None = None) -> Result:
+def simulate(system: System, experiment: Experiment | None = None, *,
+             inputs: InputSource | None = None, variables: list[str] | None = None,
+             observers: Sequence[Observer] = (), progress: bool | None = None,
+             **experiment_keywords: object) -> Result:
     """Simulate a system and return its :class:`~orchestrate.results.Result`.
 
     Parameters
     ----------
     system : System
         Instances and connections.
-    stop_time, step_size, start_time : float, optional
-        Experiment, in the models' time unit (s for the quarter car, months for
-        predator-prey); defaults from the FMUs' DefaultExperiment.
-    algorithm : str
-        ``jacobi`` (default), ``gauss_seidel``, ``breakpoints`` or ``adaptive``.
-    output_interval : float, optional
-        Recording interval; None records every communication point.
-    variables : list of str, optional
-        ``instance.variable`` names to record; None records every output.
-    progress : bool, optional
-        Progress bar; None shows one only on a terminal.
-    algorithm_options : dict, optional
-        ``rtol``, ``atol``, ``min_step``, ``max_step`` of the adaptive algorithm.
+    experiment : Experiment, optional
+        When and how (default: ``Experiment()``, every value from the FMUs'
+        DefaultExperiment and the ``jacobi`` algorithm).
     inputs : str, Path, numpy structured array or mapping, optional
         Inputs from a table: a CSV file with ``time`` and ``instance.variable``
         columns (see :mod:`orchestrate.inputs`), as ``fmpy simulate --input-file``.
-    experiment : Experiment, optional
-        The experiment in one value, instead of the keywords above it.
-    observers : list of Observer, optional
+    variables : list of str, optional
+        ``instance.variable`` names to record; None records every output.
+    observers : sequence of Observer
         More observers of the run, told after the built-in ones (see :mod:`orchestrate.observers`).
+    progress : bool, optional
+        Progress bar; None shows one only on a terminal.
+    **experiment_keywords
+        Settings of the experiment (the fields of :class:`~orchestrate.experiment.Experiment`:
+        ``start_time``, ``stop_time``, ``step_size`` in the models' time unit,
+        ``algorithm`` (``jacobi``, ``gauss_seidel``, ``breakpoints``, ``adaptive``),
+        ``algorithm_options``, ``output_interval``, ``time_unit``); they replace
+        those of ``experiment``.
 
     Raises
     ------
     ValidationError
         The system has problems (every one is listed).
+    OrchestrateError
+        The experiment is not valid (the message names the setting), or an
+        unknown keyword is given.
     FMUError
         An FMU failed; the exception names instance, call, time and the FMU's
         messages, and carries the partial result as ``.result``.
+
+    Examples
+    --------
+    >>> result = simulate(system, stop_time=8.0, step_size=1e-3)             # doctest: +SKIP
+    >>> result = simulate(system, Experiment(0.0, 8.0, 1e-3, "breakpoints"))  # doctest: +SKIP
     """
-    return Execution(system, stop_time, step_size, start_time, algorithm, output_interval,
-                     variables, progress, algorithm_options, inputs=inputs,
-                     experiment=experiment, observers=observers).run()
+    return Execution(system.check(), _experiment_of(experiment, experiment_keywords),
+                     inputs=inputs, variables=variables, observers=observers,
+                     progress=progress).run()
+
+
+def _experiment_of(experiment: Experiment | None, keywords: dict[str, object]) -> Experiment:
+    """``experiment`` (default ``Experiment()``) with the settings given as keywords replaced."""
+    if experiment is None:
+        experiment = Experiment()
+    elif not isinstance(experiment, Experiment):
+        raise OrchestrateError(f"simulate's second argument is an Experiment, not {experiment!r}: "
+                               "pass stop_time=..., step_size=... as keywords")
+    known = {f.name for f in dataclasses.fields(Experiment)}
+    unknown = sorted(set(keywords) - known)
+    if unknown:
+        raise OrchestrateError(f"simulate has no setting {', '.join(map(repr, unknown))}: the "
+                               f"experiment's settings are {', '.join(sorted(known))}")
+    return dataclasses.replace(experiment, **keywords) if keywords else experiment

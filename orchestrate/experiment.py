@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 from typing import TYPE_CHECKING
 
 from .errors import OrchestrateError
@@ -178,6 +178,29 @@ class Experiment:
 def _is_finite(value: object) -> bool:
     """Whether ``value`` is a finite real number (not a bool, not a text)."""
     return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+@dataclass(frozen=True)
+class ExperimentOverrides:
+    """Settings a user gives (on the command line) that win over a case's or an SSP's own.
+
+    Attributes
+    ----------
+    stop_time, step_size, output_interval : float or None
+        [time unit]; None keeps the experiment's own.
+    algorithm : str or None
+        Master algorithm; None keeps the experiment's own.
+    """
+
+    stop_time: float | None = None
+    step_size: float | None = None
+    algorithm: str | None = None
+    output_interval: float | None = None
+
+    def apply(self, experiment: Experiment) -> Experiment:
+        """``experiment`` with every setting given here (not None) replaced."""
+        given = {f.name: getattr(self, f.name) for f in fields(self) if getattr(self, f.name) is not None}
+        return replace(experiment, **given)
+
 
 class HoldsExperiment:
     """Read-only views of an ``experiment`` attribute, for code that reads a case's settings."""

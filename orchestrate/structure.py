@@ -172,10 +172,16 @@ class System:
             Also require each FMU's binary for this platform to load (False to
             check only the structure, e.g. to package FMUs built for other platforms).
         """
+        return self._examine(binaries)[0]
+
+    def _examine(self, binaries: bool) -> tuple[list[Problem], dict[str, FMUFile],
+                                                 dict[str, dict[str, object]]]:
+        """Problems, the FMUs that opened and each instance's start values, in one pass."""
         from .parameter_sets import resolve_parameters
 
         problems: list[Problem] = []
         fmus: dict[str, FMUFile] = {}
+        start_values: dict[str, dict[str, object]] = {}
         if not self.instances:
             problems.append(Problem("system", "has no instances: add FMUs with System.add"))
         for spec in self.instances.values():
@@ -195,11 +201,12 @@ class System:
                 values = dict(spec.parameters)
             for name, value in values.items():
                 problems.extend(_check_start_value(fmu, spec.name, name, value))
+            start_values[spec.name] = dict(values)
         fed: dict[str, Connection] = {}
         for connection in self.connections:
             problems.extend(_check_connection(connection, fmus, self.instances, fed))
         problems.extend(_check_fed_start_values(self.instances, fed))
-        return problems
+        return problems, fmus, start_values
 
     def algebraic_loops(self) -> list[str]:
         """The algebraic loops of the system, named before it runs (they are allowed).
@@ -220,7 +227,7 @@ class System:
         ValidationError
             The system has problems (every one is listed); binaries are not required.
         """
-        fmus = self.check(binaries=False)
+        fmus = self.check(binaries=False).fmus
         connections = [c.split() for c in self.connections]
         order = instance_order(list(self.instances), [(c[0], c[2]) for c in connections])
         # listed by sink in instance order, as the exchange of a run lists them
@@ -228,12 +235,48 @@ class System:
         variables = {name: fmu.variables for name, fmu in fmus.items()}
         return [describe(loop) for loop in algebraic_loops(variables, connections)]
 
-    def check(self, binaries: bool = True) -> dict[str, FMUFile]:
-        """Validate (see :meth:`validate`) and open the FMUs; raise ValidationError with every problem."""
-        problems = self.validate(binaries)
+    def check(self, binaries: bool = True) -> "CheckedSystem":
+        """Validate (see :meth:`validate`) and return the system ready to run.
+
+        The FMUs are opened once; the checked system carries them, each
+        instance's start values (its parameter set, then its own values) and
+        the connections with their unit conversions, for every run that reuses it.
+
+        Raises
+        ------
+        ValidationError
+            The system has problems (every one is listed).
+        """
+        problems, fmus, start_values = self._examine(binaries)
         if problems:
             raise ValidationError(problems)
-        return self.load()
+        return CheckedSystem(self, fmus, start_values, self.resolved_connections(fmus))
+
+
+@dataclass(frozen=True)
+class CheckedSystem:
+    """A system that passed :meth:`System.check`, with what checking it found out.
+
+    Its start values and connections are those of the moment of the check:
+    check again after changing the :class:`System`.
+
+    Attributes
+    ----------
+    system : System
+        The system checked.
+    fmus : dict of str to FMUFile
+        The opened FMU of each instance.
+    start_values : dict of str to dict
+        Each instance's start values by variable name: its parameter set's,
+        then its own (checked against the variable's type and range).
+    connections : list of Connection
+        The connections, unit conversions made explicit as factor and offset.
+    """
+
+    system: System
+    fmus: dict[str, FMUFile]
+    start_values: dict[str, dict[str, object]]
+    connections: list[Connection]
 
 
 def _check_start_value(fmu: FMUFile, instance: str, name: str, value: object) -> list[Problem]:

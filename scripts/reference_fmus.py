@@ -158,7 +158,7 @@ def run_orchestrate(path: Path, model: str, run: Experiment, outputs: list[str],
 
     system = System().add(model, path)
     extra = {"inputs": inputs} if inputs else {}
-    result = simulate(system, run.stop, run.step, start_time=run.start, algorithm="jacobi",
+    result = simulate(system, stop_time=run.stop, step_size=run.step, start_time=run.start, algorithm="jacobi",
                       output_interval=run.interval, variables=[f"{model}.{n}" for n in outputs],
                       progress=False, **extra)
     return result.time, {n: result[f"{model}.{n}"] for n in outputs}, result.status

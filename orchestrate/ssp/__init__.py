@@ -2,8 +2,9 @@
 
 >>> from orchestrate.ssp import export_ssp, load_ssp
 >>> export_ssp(system, "system.ssp", 0.0, 8.0, 1e-3)                # doctest: +SKIP
->>> system, experiment = load_ssp("system.ssp")                      # doctest: +SKIP
->>> result = simulate(system, **experiment.simulate_kwargs())        # doctest: +SKIP
+>>> system, info = load_ssp("system.ssp")                            # doctest: +SKIP
+>>> result = simulate(system, info.experiment)                       # doctest: +SKIP
+>>> result = load_case("system.ssp").run()                           # doctest: +SKIP
 
 See :mod:`orchestrate.ssp.importer` for what an imported SSP may contain and
 how unit conversions and linear transformations are applied, and
@@ -17,8 +18,8 @@ require_extra("ssp", "orchestrate.ssp")
 from .errors import SSPError, SSPWarning, UnsupportedSSPError
 from .experiment import DefaultExperimentInfo
 from .exporter import PARAMETER_SET_NAME, export_ssp
-from .importer import load_ssp
+from .importer import load_case, load_ssp
 from .schema import validate_ssp
 
 __all__ = ["DefaultExperimentInfo", "PARAMETER_SET_NAME", "SSPError", "SSPWarning",
-           "UnsupportedSSPError", "export_ssp", "load_ssp", "validate_ssp"]
+           "UnsupportedSSPError", "export_ssp", "load_case", "load_ssp", "validate_ssp"]

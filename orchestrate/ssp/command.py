@@ -60,9 +60,8 @@ def export_ssp_command(args: argparse.Namespace) -> int:
         target = output if args.case != "all" or len(cases) == 1 else \
             output.with_name(f"{output.stem}_{case.name}{output.suffix}")
         try:
-            path = export_ssp(case.system, target, case.start_time, case.stop_time, case.step_size,
+            path = export_ssp(case.system, target, experiment=case.experiment,
                               parameter_values="inline" if args.inline else "ssv",
-                              algorithm=case.algorithm, output_interval=case.output_interval,
                               name=args.scenario if len(cases) == 1 else f"{args.scenario}_{case.name}")
         except OrchestrateError as error:
             message = str(error)

@@ -47,10 +47,3 @@ class DefaultExperimentInfo:
         """The experiment the SSP states (unstated values None, the algorithm jacobi if unnamed)."""
         return Experiment(self.start_time, self.stop_time, self.step_size, self.algorithm,
                           output_interval=self.output_interval)
-
-    def simulate_kwargs(self) -> dict[str, object]:
-        """Keyword arguments for :func:`orchestrate.simulate` (only those the SSP states)."""
-        kwargs = {"start_time": self.start_time, "stop_time": self.stop_time,
-                  "step_size": self.step_size, "algorithm": self.algorithm,
-                  "output_interval": self.output_interval}
-        return {k: v for k, v in kwargs.items() if v is not None}

@@ -166,7 +166,7 @@ def export_ssp(system: System, path: str | Path, start_time: float = 0.0,
         start_time = 0.0 if experiment.start_time is None else experiment.start_time
         stop_time, step_size = experiment.stop_time, experiment.step_size
         algorithm, output_interval = str(experiment.algorithm), experiment.output_interval
-    fmus = system.check(binaries=False)  # a package may carry FMUs for other platforms
+    fmus = system.check(binaries=False).fmus  # a package may carry FMUs for other platforms
     path = Path(path)
     if stop_time is None:
         stop_time = _latest_default_stop(fmus)

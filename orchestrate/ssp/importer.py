@@ -41,6 +41,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from xml.etree.ElementTree import Element
 
+from ..case import Case
 from ..errors import FMULoadError, OrchestrateError
 from ..experiment import Experiment
 from ..fmu import FMUFile
@@ -741,7 +742,7 @@ def load_ssp(path: str | Path, workdir: str | Path | None = None,
     Returns
     -------
     (System, DefaultExperimentInfo)
-        Run it with ``simulate(system, **experiment.simulate_kwargs())``.
+        Run it with ``simulate(system, info.experiment)``, or use :func:`load_case`.
 
     Raises
     ------
@@ -753,8 +754,8 @@ def load_ssp(path: str | Path, workdir: str | Path | None = None,
 
     Examples
     --------
-    >>> system, experiment = load_ssp("quarter_car_step.ssp")      # doctest: +SKIP
-    >>> result = simulate(system, **experiment.simulate_kwargs())   # doctest: +SKIP
+    >>> system, info = load_ssp("quarter_car_step.ssp")       # doctest: +SKIP
+    >>> result = simulate(system, info.experiment)             # doctest: +SKIP
     """
     root, ssd = _find_ssd(Path(path), workdir)
     report = _ImportReport(ssd.resolve().name, strict, str(path))
@@ -789,3 +790,17 @@ def _find_ssd(path: Path, workdir: str | Path | None) -> tuple[Path, Path]:
         raise SSPError(f"{path}: has no {SSD_NAME} at its root (it holds: "
                        f"{', '.join(listing) or 'nothing'})")
     return root, ssd
+
+
+def load_case(path: str | Path, workdir: str | Path | None = None, strict: bool = False) -> Case:
+    """Read an SSP 1.0 package into a :class:`~orchestrate.case.Case` named after the file.
+
+    Parameters are those of :func:`load_ssp`; the case's experiment is the one
+    the SSP states (unstated values come from the FMUs when it runs).
+
+    Examples
+    --------
+    >>> result = load_case("quarter_car_step.ssp").run()    # doctest: +SKIP
+    """
+    system, info = load_ssp(path, workdir, strict)
+    return Case(system, info.experiment, name=Path(path).stem)

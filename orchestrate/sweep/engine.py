@@ -234,7 +234,7 @@ class Sweep:
         """Refuse a stop time, step size or algorithm no run could use (as Execution would)."""
         base = self.base
         try:
-            fmus = base.system.check()
+            fmus = base.system.check().fmus
             experiment = base.experiment.with_defaults(fmus)
             make_algorithm(experiment.algorithm, experiment.step_size,
                            **experiment.algorithm_options)
@@ -330,7 +330,7 @@ def execute_run(job: Job, run: Run, fmu_paths: dict[str, Path] | None = None) ->
         for reference, value in run.parameters.items():
             system.set(reference, value)
         base = job.base
-        execution = Execution(system, experiment=base.experiment, variables=job.variables,
+        execution = Execution(system.check(), base.experiment, variables=job.variables,
                               progress=False, slave_pool=process_pool(), inputs=base.inputs)
         result = execution.run()
         status, message = result.status, one_line(result.message)

@@ -11,7 +11,7 @@ The FMU files themselves are opened and extracted once per process by
 
     pool = SlavePool()
     for system in systems:
-        Execution(system, ..., slave_pool=pool).run()
+        Execution(system.check(), experiment, slave_pool=pool).run()
 """
 
 from __future__ import annotations

@@ -23,7 +23,7 @@ def test_the_fmu_validates(c_fmu):
 def test_enumeration_outputs_are_recorded_and_inputs_set(c_fmu):
     path = c_fmu("gear_selector")
     system = System().add("box", path, {"demand": 2})
-    result = simulate(system, 1.0, 0.1, progress=False)
+    result = simulate(system, stop_time=1.0, step_size=0.1, progress=False)
     assert {"box.gear", "box.cycle", "box.ratio"} <= set(result.columns)
     steps = np.arange(len(result.time))
     assert np.array_equal(result["box.cycle"], steps % 3 + 1)

@@ -26,7 +26,7 @@ TEXT = "time,typed_echo.r_in,typed_echo.s_in,mode\n0,1,ab,2\n0.25,1,hello,2\n0.2
 
 def _run(c_fmu, path, **kwargs):
     system = System().add("typed_echo", c_fmu("typed_echo"))
-    return simulate(system, STOP, STEP, inputs=path, progress=False, **kwargs)
+    return simulate(system, stop_time=STOP, step_size=STEP, inputs=path, progress=False, **kwargs)
 
 
 @pytest.fixture

@@ -44,7 +44,7 @@ def _echo_pair(c_fmu) -> System:
 def test_a_string_connection_passes_the_text(c_fmu, text_table, algorithm):
     system = _echo_pair(c_fmu)
     assert system.validate() == []
-    result = simulate(system, STOP, STEP, algorithm=algorithm, inputs=text_table, progress=False,
+    result = simulate(system, stop_time=STOP, step_size=STEP, algorithm=algorithm, inputs=text_table, progress=False,
                       variables=["receiver.s_length", "receiver.s_first", "sender.s_length"])
     assert result.status == "completed" and result.time[-1] == STOP
     texts = [_text_at(t).encode() for t in result.time]
@@ -55,14 +55,14 @@ def test_a_string_connection_passes_the_text(c_fmu, text_table, algorithm):
 
 def test_a_string_start_value_reaches_the_receiver(c_fmu):
     system = _echo_pair(c_fmu).set("sender.s_in", "héllo")  # 6 bytes in UTF-8
-    result = simulate(system, STOP, STEP, progress=False, variables=["receiver.s_length"])
+    result = simulate(system, stop_time=STOP, step_size=STEP, progress=False, variables=["receiver.s_length"])
     assert np.all(result["receiver.s_length"] == len("héllo".encode()))
 
 
 def test_a_string_connection_to_a_number_is_refused(c_fmu):
     system = _echo_pair(c_fmu).connect("sender.s_out", "receiver.i_in")
     with pytest.raises(ValidationError) as caught:
-        simulate(system, STOP, STEP, progress=False)
+        simulate(system, stop_time=STOP, step_size=STEP, progress=False)
     (problem,) = caught.value.problems
     assert problem.where == "sender.s_out -> receiver.i_in"
     assert "type mismatch" in problem.message and "String" in problem.message
@@ -73,7 +73,7 @@ def test_enumeration_connections_pass_the_value(c_fmu):
     system = (System().add("box", c_fmu("gear_selector"), {"demand": 3})
               .add("cyclic", c_fmu("typed_echo")).add("held", c_fmu("typed_echo"))
               .connect("box.cycle", "cyclic.mode").connect("box.gear", "held.mode"))
-    result = simulate(system, STOP, 0.1, progress=False,
+    result = simulate(system, stop_time=STOP, step_size=0.1, progress=False,
                       variables=["box.cycle", "cyclic.mode_out", "held.mode_out"])
     steps = np.arange(len(result.time))
     assert np.array_equal(result["box.cycle"], steps % 3 + 1)  # low, mid, high, low ...

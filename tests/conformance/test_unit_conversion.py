@@ -38,7 +38,7 @@ def _system(c_fmu, pairs) -> System:
 def test_compatible_units_are_converted_exactly(c_fmu, algorithm):
     system = _system(c_fmu, [(s, sink) for s, (sink, _, _) in CONVERSIONS.items()])
     assert system.validate() == []
-    result = simulate(system, 1.0, 0.125, algorithm=algorithm, progress=False)
+    result = simulate(system, stop_time=1.0, step_size=0.125, algorithm=algorithm, progress=False)
     t = result.time
     assert np.array_equal(result["src.length"], 250.0 * t + 12.5)  # the source is what it says
     for source, (sink, factor, offset) in CONVERSIONS.items():
@@ -61,7 +61,7 @@ def test_the_conversion_is_the_connections_factor_and_offset(c_fmu):
 def test_a_stated_factor_wins_over_unit_conversion(c_fmu):
     system = System().add("src", c_fmu("unit_probe")).add("snk", c_fmu("unit_probe"))
     system.connect("src.length", "snk.length_in", factor=2.0)
-    result = simulate(system, 1.0, 0.125, progress=False)
+    result = simulate(system, stop_time=1.0, step_size=0.125, progress=False)
     assert np.array_equal(result["snk.length_seen"], 2.0 * result["src.length"])
 
 
@@ -77,7 +77,7 @@ def test_incompatible_dimensions_are_refused_naming_both_units(c_fmu, source, si
     assert "measure different quantities" in problem.message
     assert all(u in problem.message for u in units)
     with pytest.raises(ValidationError, match="different quantities"):
-        simulate(system, 1.0, 0.125, progress=False)
+        simulate(system, stop_time=1.0, step_size=0.125, progress=False)
 
 
 def test_one_side_without_a_unit_passes_with_a_warning(c_fmu):
@@ -90,7 +90,7 @@ def test_one_side_without_a_unit_passes_with_a_warning(c_fmu):
     assert "snk.duration_in is in s" in str(warning.message)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UnitWarning)
-        result = simulate(system, 1.0, 0.125, progress=False)
+        result = simulate(system, stop_time=1.0, step_size=0.125, progress=False)
     assert np.array_equal(result["snk.duration_seen"], result["src.plain"])  # copied unconverted
 
 
@@ -102,6 +102,6 @@ def test_an_exported_ssp_converts_the_same_way(c_fmu, tmp_path):
     imported, _ = load_ssp(package)
     assert [(c.factor, c.offset) for c in imported.connections] == \
         [(f, o) for _, f, o in CONVERSIONS.values()]
-    direct = simulate(system, 1.0, 0.125, progress=False)
-    again = simulate(imported, 1.0, 0.125, progress=False)
+    direct = simulate(system, stop_time=1.0, step_size=0.125, progress=False)
+    again = simulate(imported, stop_time=1.0, step_size=0.125, progress=False)
     assert direct.columns == again.columns and np.array_equal(direct.values, again.values)

@@ -40,7 +40,7 @@ def test_percent_signs_in_messages_arrive_intact(fmu_paths, tmp_path):
     system = System().add("road_profile", fmu_paths["road_profile"],
                           parameters={"kind": "table", "table_file": str(missing)})
     with pytest.raises(FMUError) as caught:
-        simulate(system, 1.0, 0.1, progress=False)
+        simulate(system, stop_time=1.0, step_size=0.1, progress=False)
     assert caught.value.call == "fmi2ExitInitializationMode" and caught.value.status == "error"
     assert any(str(missing) in m.message for m in caught.value.messages)
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 import ctypes
 
 from orchestrate.execution import Execution
+from orchestrate.experiment import Experiment
 from orchestrate.course.scenarios import get_scenario
 
 #: Environment variable that keeps every FMI call in pythonfmu's Python (the reference path).
@@ -112,8 +113,8 @@ def stepped_quarter_car_step(steps: int):
     """orchestrate's quarter_car_step system (Jacobi, every output recorded) after ``steps``
     steps: the Execution, the time reached and each instance's Python entries in those steps."""
     case = get_scenario("quarter_car_step").cases()[0]
-    execution = Execution(case.system, stop_time=case.stop_time, step_size=1e-3,
-                          algorithm="jacobi", progress=False)
+    experiment = Experiment(stop_time=case.experiment.stop_time, step_size=1e-3, algorithm="jacobi")
+    execution = Execution(case.system.check(), experiment, progress=False)
     execution.initialize()
     slaves = execution.slaves
     before = {name: python_entries(s.dll, s.component) for name, s in slaves.items()}

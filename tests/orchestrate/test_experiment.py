@@ -16,7 +16,7 @@ from orchestrate.execution import Execution
 from orchestrate.experiment import Experiment, time_unit_of
 from orchestrate.fmu import FMUFile
 from orchestrate.results import Result
-from orchestrate.course.scenarios import Case
+from orchestrate.case import Case
 from orchestrate.ssp import export_ssp, load_ssp
 from orchestrate.sweep import BaseCase
 from tests.helpers.archives import edited_copy
@@ -78,14 +78,27 @@ def test_a_missing_stop_time_names_the_keyword(fmu_paths, tmp_path):
         Experiment(step_size=0.1).with_defaults({"pp": FMUFile(bare)})
 
 
-def test_execution_takes_the_experiment_or_the_keywords_not_both(fmu_paths):
+def test_simulate_makes_one_experiment_of_its_value_and_keywords(fmu_paths):
     system = predator_prey_system()
-    with pytest.raises(OrchestrateError, match="not both"):
-        Execution(system, stop_time=1.0, experiment=Experiment(stop_time=2.0))
-    by_value = simulate(system, experiment=Experiment(0.0, 1.0, 0.1, "gauss_seidel"))
-    by_keywords = simulate(system, 1.0, 0.1, algorithm="gauss_seidel")
+    by_value = simulate(system, Experiment(0.0, 1.0, 0.1, "gauss_seidel"))
+    by_keywords = simulate(system, stop_time=1.0, step_size=0.1, algorithm="gauss_seidel")
+    keywords_win = simulate(system, Experiment(0.0, 2.0, 0.1, "jacobi"), stop_time=1.0,
+                            algorithm="gauss_seidel")
     assert (by_value.values == by_keywords.values).all()
+    assert (keywords_win.values == by_value.values).all()
     assert by_value.info["algorithm"] == "gauss_seidel" and by_value.info["stop_time"] == 1.0
+
+
+def test_simulate_and_execution_refuse_what_is_not_an_experiment(fmu_paths):
+    system = predator_prey_system()
+    with pytest.raises(OrchestrateError, match="second argument is an Experiment.*keywords"):
+        simulate(system, 1.0)
+    with pytest.raises(OrchestrateError, match="no setting 'stop'.*stop_time"):
+        simulate(system, stop=1.0)
+    with pytest.raises(OrchestrateError, match="checked system"):
+        Execution(system, Experiment(stop_time=1.0))
+    with pytest.raises(OrchestrateError, match="takes an Experiment"):
+        Execution(system.check(), {"stop_time": 1.0})
 
 
 @pytest.mark.parametrize("name", ["quarter_car", "road_profile", "predator_prey", "fishing_input"])
@@ -132,8 +145,8 @@ def test_the_experiment_survives_ssp_export_and_import(fmu_paths, tmp_path):
 
 
 def test_a_sweep_base_case_holds_the_scenario_case_experiment(fmu_paths):
-    case = Case("c", predator_prey_system(), 0.0, 3.0, 0.05, algorithm="jacobi",
-                output_interval=0.5)
+    case = Case(predator_prey_system(), Experiment(0.0, 3.0, 0.05, "jacobi", output_interval=0.5),
+                name="c")
     base = BaseCase.from_case(case)
     assert base.experiment is case.experiment
     assert (base.stop_time, base.step_size, base.time_unit) == (3.0, 0.05, None)
@@ -145,7 +158,7 @@ def test_the_explorer_model_holds_its_experiment_and_checks_it_the_same_way(fmu_
 
     model = ExplorerModel("predator_prey", experiment=Experiment(stop_time=5.0, step_size=0.1),
                           simulate_now=False)
-    assert model.experiment == Experiment(0.0, 5.0, 0.1, model.algorithm, time_unit="month")
+    assert model.experiment == Experiment(0.0, 5.0, 0.1, model.experiment.algorithm, time_unit="month")
     with pytest.raises(ExploreError, match="stop time -1.0 must be a number greater than the "
                                            "start time 0.0"):
         ExplorerModel("predator_prey", experiment=Experiment(stop_time=-1.0), simulate_now=False)
@@ -180,4 +193,4 @@ def test_export_and_import_refuse_a_bad_experiment_with_the_same_check(fmu_paths
 
 def test_a_text_is_refused_not_read_as_a_number(fmu_paths):
     with pytest.raises(OrchestrateError, match="step size '0.1' must be a positive number"):
-        simulate(predator_prey_system(), 1.0, "0.1")
+        simulate(predator_prey_system(), stop_time=1.0, step_size="0.1")

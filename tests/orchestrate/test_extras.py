@@ -37,7 +37,7 @@ def test_the_master_simulates_with_none_of_the_optional_modules(fmu_paths):
         "s.add('road_profile', fmu_path('road_profile'))\n"
         "s.add('quarter_car', fmu_path('quarter_car'), parameter_set='report')\n"
         "s.connect('road_profile.y_S', 'quarter_car.y_S')\n"
-        "r = simulate(s, 0.01, 1e-3, progress=False)\n"
+        "r = simulate(s, stop_time=0.01, step_size=1e-3, progress=False)\n"
         "print(len(r.time), r.status)\n"))
     assert run.returncode == 0, run.stderr
     assert run.stdout.split() == ["11", "completed"]

@@ -41,7 +41,7 @@ def generator_fed() -> System:
 
 @pytest.fixture(scope="module")
 def reference(fmu_paths):
-    return simulate(generator_fed(), STOP, STEP, progress=False)
+    return simulate(generator_fed(), stop_time=STOP, step_size=STEP, progress=False)
 
 
 @pytest.fixture
@@ -58,7 +58,7 @@ def _same_trajectory(result, reference) -> None:
 
 # -- the API --------------------------------------------------------------------------------
 def test_file_input_drives_the_model_like_the_generator(reference, window_csv):
-    result = simulate(lake(), STOP, STEP, inputs=window_csv, progress=False,
+    result = simulate(lake(), stop_time=STOP, step_size=STEP, inputs=window_csv, progress=False,
                       variables=["predator_prey.x1", "predator_prey.x2", "predator_prey.u"])
     _same_trajectory(result, reference)
     on = (result.time >= 2.0) & (result.time < 5.0)
@@ -68,7 +68,7 @@ def test_file_input_drives_the_model_like_the_generator(reference, window_csv):
 def test_a_plain_variable_column_is_the_only_instances_input(reference, tmp_path):
     path = tmp_path / "plain.csv"
     path.write_text(WINDOW_CSV.replace("predator_prey.u", "u"))
-    _same_trajectory(simulate(lake(), STOP, STEP, inputs=path, progress=False), reference)
+    _same_trajectory(simulate(lake(), stop_time=STOP, step_size=STEP, inputs=path, progress=False), reference)
 
 
 def test_arrays_and_mappings_are_tables_too(reference):
@@ -76,13 +76,15 @@ def test_arrays_and_mappings_are_tables_too(reference):
     values = [0.0, 0.0, 1.0, 1.0, 0.0, 0.0]
     structured = np.array(list(zip(times, values)), dtype=[("time", float), ("u", float)])
     for table in (structured, {"time": times, "predator_prey.u": values}):
-        _same_trajectory(simulate(lake(), STOP, STEP, inputs=table, progress=False), reference)
+        _same_trajectory(simulate(lake(), stop_time=STOP, step_size=STEP, inputs=table, progress=False), reference)
 
 
 def test_execution_takes_inputs(reference, window_csv):
     from orchestrate.execution import Execution
+    from orchestrate.experiment import Experiment
 
-    result = Execution(lake(), STOP, STEP, progress=False, inputs=window_csv).run()
+    result = Execution(lake().check(), Experiment(stop_time=STOP, step_size=STEP), progress=False,
+                       inputs=window_csv).run()
     _same_trajectory(result, reference)
 
 
@@ -142,7 +144,7 @@ def test_bad_tables_are_refused_naming_the_place(case, fmu_paths, tmp_path):
     path = tmp_path / "bad.csv"
     path.write_text(text)
     with pytest.raises(ValidationError) as caught:
-        simulate(lake(), 1.0, 0.1, inputs=path, progress=False)
+        simulate(lake(), stop_time=1.0, step_size=0.1, inputs=path, progress=False)
     (problem,) = caught.value.problems
     assert problem.where == f"{path} {where}".strip(), problem
     assert all(w in problem.message for w in words), problem
@@ -150,12 +152,12 @@ def test_bad_tables_are_refused_naming_the_place(case, fmu_paths, tmp_path):
 
 def test_an_input_fed_by_a_connection_is_refused(fmu_paths, window_csv):
     with pytest.raises(ValidationError, match="already fed by the connection from fishing_input.u"):
-        simulate(generator_fed(), 1.0, 0.1, inputs=window_csv, progress=False)
+        simulate(generator_fed(), stop_time=1.0, step_size=0.1, inputs=window_csv, progress=False)
 
 
 def test_a_missing_file_is_one_problem(fmu_paths, tmp_path):
     with pytest.raises(ValidationError, match="cannot read the input file"):
-        simulate(lake(), 1.0, 0.1, inputs=tmp_path / "nothing.csv", progress=False)
+        simulate(lake(), stop_time=1.0, step_size=0.1, inputs=tmp_path / "nothing.csv", progress=False)
 
 
 # -- command line ------------------------------------------------------------------------
@@ -194,7 +196,7 @@ def test_every_run_of_a_sweep_takes_the_inputs(fmu_paths, window_csv, tmp_path):
     for v1, final in zip(table["predator_prey.v1"], table["final:predator_prey.x1"]):
         expected = generator_fed()
         expected.set("predator_prey.v1", v1)
-        assert final == simulate(expected, STOP, STEP, progress=False)["predator_prey.x1"][-1]
+        assert final == simulate(expected, stop_time=STOP, step_size=STEP, progress=False)["predator_prey.x1"][-1]
 
 
 def test_sweep_command_takes_an_input_file(lake_ssp, window_csv, tmp_path, capsys):
@@ -215,7 +217,7 @@ def test_sweep_command_takes_an_input_file(lake_ssp, window_csv, tmp_path, capsy
 
 # -- variable-step algorithms land on the rows -------------------------------------------
 def test_adaptive_steps_onto_the_rows_and_keeps_the_trajectory(reference, window_csv):
-    result = simulate(lake(), STOP, STEP, algorithm="adaptive", inputs=window_csv, progress=False,
+    result = simulate(lake(), stop_time=STOP, step_size=STEP, algorithm="adaptive", inputs=window_csv, progress=False,
                       variables=["predator_prey.x1", "predator_prey.u"])
     assert {2.0, 5.0} <= set(result.time)  # never steps over the window's edges
     assert len(result.time) < 100  # and still takes long steps elsewhere
@@ -227,7 +229,7 @@ def test_adaptive_steps_onto_the_rows_and_keeps_the_trajectory(reference, window
 def test_breakpoints_adds_communication_points_at_rows_off_the_grid(fmu_paths, tmp_path):
     path = tmp_path / "off_grid.csv"
     path.write_text(WINDOW_CSV.replace("\n2,", "\n2.005,"))
-    jacobi = simulate(lake(), STOP, STEP, inputs=path, progress=False)
-    breakpoints = simulate(lake(), STOP, STEP, algorithm="breakpoints", inputs=path, progress=False)
+    jacobi = simulate(lake(), stop_time=STOP, step_size=STEP, inputs=path, progress=False)
+    breakpoints = simulate(lake(), stop_time=STOP, step_size=STEP, algorithm="breakpoints", inputs=path, progress=False)
     assert 2.005 in set(breakpoints.time) and 2.005 not in set(jacobi.time)
     assert len(breakpoints.time) == len(jacobi.time) + 1

@@ -13,6 +13,7 @@ import pytest
 
 from fmus import fmu_path
 from orchestrate import Execution, System, simulate
+from orchestrate.experiment import Experiment
 from orchestrate.algorithms import Jacobi
 from orchestrate.observers import Observer
 
@@ -48,7 +49,7 @@ def lake() -> System:
 
 def test_a_user_observer_sees_every_communication_point_and_the_end(fmu_paths):
     watcher = Watcher()
-    result = simulate(lake(), 1.0, 0.01, observers=[watcher], progress=False,
+    result = simulate(lake(), stop_time=1.0, step_size=0.01, observers=[watcher], progress=False,
                       variables=["predator_prey.x1"])
     grid = [0.01 * n for n in range(1, 101)]  # orchestrate's grid is t0 + n h
     assert watcher.initialized == [0.0]
@@ -67,7 +68,8 @@ def test_an_execution_takes_observers_and_tells_them_after_the_built_in_ones(fmu
             # the built-in recorder has already sampled this point
             order.append((t, execution.recorder.data()[0][-1]))
 
-    execution = Execution(lake(), 0.05, 0.01, progress=False, observers=[Recording()])
+    execution = Execution(lake().check(), Experiment(stop_time=0.05, step_size=0.01), progress=False,
+                          observers=[Recording()])
     execution.run()
     assert [t for t, _ in order] == [recorded for _, recorded in order]
     assert len(order) == 5
@@ -89,7 +91,7 @@ class LandingJacobi(Jacobi):
 
 def _points(algorithm, **options) -> list[float]:
     watcher = Watcher()
-    simulate(lake(), 0.1, 0.02, algorithm=algorithm, observers=[watcher], progress=False, **options)
+    simulate(lake(), stop_time=0.1, step_size=0.02, algorithm=algorithm, observers=[watcher], progress=False, **options)
     return watcher.points
 
 

@@ -40,7 +40,7 @@ def max_error(result, t_on: float, t_off: float, amplitude: float = 0.1) -> floa
 
 def test_jacobi_and_gauss_seidel_are_bit_identical_under_constant_fishing(fmu_paths):
     """u is constant: the order of stepping cannot matter, to the last bit."""
-    runs = {name: simulate(fishing_system({"kind": "constant", "value": 1.0}), 12.0, 0.01,
+    runs = {name: simulate(fishing_system({"kind": "constant", "value": 1.0}), stop_time=12.0, step_size=0.01,
                            algorithm=name)
             for name in ("jacobi", "gauss_seidel", "breakpoints")}
     jacobi = runs["jacobi"]
@@ -58,7 +58,7 @@ def test_gauss_seidel_is_jacobi_one_step_ahead(fmu_paths, t_on, t_off):
     """GS feeds the car the road's newest value (end of the step), Jacobi the value at the
     step's start: the car of GS at t_n is the car of Jacobi at t_(n+1)."""
     h = 1e-3
-    runs = {name: simulate(car_system(step_road(t_on, t_off)), 6.0, h, algorithm=name, variables=CAR)
+    runs = {name: simulate(car_system(step_road(t_on, t_off)), stop_time=6.0, step_size=h, algorithm=name, variables=CAR)
             for name in ("jacobi", "gauss_seidel")}
     jac, gs = runs["jacobi"], runs["gauss_seidel"]
     np.testing.assert_array_equal(jac.time, gs.time)
@@ -84,7 +84,7 @@ def test_fixed_step_converges_at_first_order_when_jumps_are_off_grid(fmu_paths, 
     for h in steps:
         t_on, t_off = 1.0 + h / 2, 4.0 + h / 2
         for name in errors:
-            result = simulate(car_system(step_road(t_on, t_off)), 5.0, h, algorithm=name,
+            result = simulate(car_system(step_road(t_on, t_off)), stop_time=5.0, step_size=h, algorithm=name,
                               variables=["quarter_car.y_R"])
             errors[name].append(max_error(result, t_on, t_off))
     with capsys.disabled():
@@ -100,7 +100,7 @@ def test_fixed_step_converges_at_first_order_when_jumps_are_off_grid(fmu_paths, 
 def test_breakpoints_land_exactly_on_off_grid_jumps(fmu_paths):
     h = 1e-3
     t_on, t_off = 1.0005, 4.0005
-    result = simulate(car_system(step_road(t_on, t_off)), 6.0, h, algorithm="breakpoints",
+    result = simulate(car_system(step_road(t_on, t_off)), stop_time=6.0, step_size=h, algorithm="breakpoints",
                       variables=CAR)
     assert max_error(result, t_on, t_off) < 1e-12
     t = result.time
@@ -110,7 +110,7 @@ def test_breakpoints_land_exactly_on_off_grid_jumps(fmu_paths):
     np.testing.assert_array_equal(t[~extra], n * h)  # the grid goes on undisturbed
     y_s = np.where((t >= t_on) & (t < t_off), 0.1, 0.0)
     np.testing.assert_array_equal(result["quarter_car.y_S"], y_s)
-    jacobi = simulate(car_system(step_road(t_on, t_off)), 6.0, h, variables=CAR)
+    jacobi = simulate(car_system(step_road(t_on, t_off)), stop_time=6.0, step_size=h, variables=CAR)
     assert max_error(jacobi, t_on, t_off) > 1e6 * max_error(result, t_on, t_off)
 
 
@@ -154,7 +154,7 @@ def test_adaptive_meets_its_tolerance_with_fewer_fmu_steps_than_fixed_step(fmu_p
         err = np.abs(x - x_ref)
         return float(err.max()), float((err / (atol + rtol * np.abs(x_ref))).max())
 
-    adaptive = simulate(fishing_system(PERIODIC), HORIZON, 0.01, algorithm="adaptive",
+    adaptive = simulate(fishing_system(PERIODIC), stop_time=HORIZON, step_size=0.01, algorithm="adaptive",
                         variables=variables, algorithm_options={"rtol": rtol, "atol": atol})
     e_adaptive, scaled = error(adaptive)
     n_adaptive = adaptive.info["fmu_steps"]
@@ -167,7 +167,7 @@ def test_adaptive_meets_its_tolerance_with_fewer_fmu_steps_than_fixed_step(fmu_p
     reached = None
     h = 0.1
     while True:
-        result = simulate(fishing_system(PERIODIC), HORIZON, h, variables=variables)
+        result = simulate(fishing_system(PERIODIC), stop_time=HORIZON, step_size=h, variables=variables)
         e, _ = error(result)
         fixed.append((h, e, result.info["fmu_steps"]))
         if e <= e_adaptive:
@@ -206,7 +206,7 @@ def test_the_time_grid_never_drifts(fmu_paths, algorithm):
     """Recorded times are t0 + n h exactly (the end snapped onto the stop time)."""
     t0, h, n = 0.3, 0.1, 3000
     stop = t0 + n * h
-    result = simulate(fishing_system({"kind": "constant", "value": 0.0}), stop, h, start_time=t0,
+    result = simulate(fishing_system({"kind": "constant", "value": 0.0}), stop_time=stop, step_size=h, start_time=t0,
                       algorithm=algorithm, variables=["predator_prey.x1"])
     expected = np.arange(n + 1) * h + t0
     np.testing.assert_array_equal(result.time, expected)
@@ -215,7 +215,7 @@ def test_the_time_grid_never_drifts(fmu_paths, algorithm):
 
 
 def test_the_millisecond_grid_of_the_quarter_car(fmu_paths):
-    result = simulate(car_system(step_road(1.0, 4.0)), 8.0, 1e-3, variables=["quarter_car.y_R"])
+    result = simulate(car_system(step_road(1.0, 4.0)), stop_time=8.0, step_size=1e-3, variables=["quarter_car.y_R"])
     np.testing.assert_array_equal(result.time, np.arange(8001) * 1e-3 + 0.0)
 
 
@@ -224,19 +224,19 @@ def test_initial_outputs_propagate_before_the_first_step(fmu_paths, road_first):
     """A road step from t = 0 reaches the car before the first step: F_tyre(0) = c_R * 0.05.
     (0.05, not the car's own y_S start of 0.1, so an unconnected input would show.)"""
     result = simulate(car_system(step_road(0.0, 4.0, amplitude=0.05), road_first=road_first),
-                      0.01, 1e-3, variables=["quarter_car.F_tyre", "quarter_car.y_S",
+                      stop_time=0.01, step_size=1e-3, variables=["quarter_car.F_tyre", "quarter_car.y_S",
                                              "road_profile.y_S"])
     assert result.time[0] == 0.0
     assert result["quarter_car.F_tyre"][0] == REPORT_CAR["c_R"] * 0.05
     assert result["quarter_car.y_S"][0] == 0.05 == result["road_profile.y_S"][0]
     late = simulate(car_system(step_road(1.0, 4.0, amplitude=0.05), road_first=road_first),
-                    0.01, 1e-3, variables=["quarter_car.F_tyre"])
+                    stop_time=0.01, step_size=1e-3, variables=["quarter_car.F_tyre"])
     assert late["quarter_car.F_tyre"][0] == 0.0
 
 
 def test_initial_fishing_effort_reaches_the_rates_at_t0(fmu_paths):
     """dx1 depends directly on u: its first recorded value uses the generator's u = 3."""
-    result = simulate(fishing_system({"kind": "constant", "value": 3.0}), 0.1, 0.01,
+    result = simulate(fishing_system({"kind": "constant", "value": 3.0}), stop_time=0.1, step_size=0.01,
                       variables=["predator_prey.dx1", "predator_prey.dx2"])
     p, x1, x2, u = REPORT_TEXT, 6.0, 2.0, 3.0
     dx1 = p["a1"] * x1 - p["b1"] * x1 * x2 - p["c1"] * x1 - p["v1"] * u

@@ -21,6 +21,7 @@ from fmus import fmu_path
 from fmus.build import RUNTIME_DIR, build_unit
 from orchestrate import FMUError, Problem, System, ValidationError, simulate
 from orchestrate.execution import Execution
+from orchestrate.experiment import Experiment
 from orchestrate.fmu import FMUFile, Slave
 
 DATA = write_broken_fmus(Path(tempfile.mkdtemp(prefix="broken_fmus_")))
@@ -112,7 +113,7 @@ def test_validate_reports_every_problem_at_once(fmu_paths):
         system.check()
     assert caught.value.problems == problems
     with pytest.raises(ValidationError) as caught:
-        simulate(system, 1.0, 0.1)
+        simulate(system, stop_time=1.0, step_size=0.1)
     message = str(caught.value)
     assert f"{len(problems)} problem(s)" in message
     assert all(str(p) in message for p in problems)
@@ -129,7 +130,7 @@ def test_a_valid_system_has_no_problems(fmu_paths):
 def test_a_missing_fmu_file_is_named_with_the_fix(fmu_paths, tmp_path):
     system = System().add("car", tmp_path / "nowhere" / "quarter_car.fmu")
     with pytest.raises(ValidationError) as caught:
-        simulate(system, 1.0, 0.1)
+        simulate(system, stop_time=1.0, step_size=0.1)
     (problem,) = caught.value.problems
     assert problem.where == "car"
     assert "nowhere/quarter_car.fmu" in problem.message and "does not exist" in problem.message
@@ -183,7 +184,7 @@ def test_an_fmu_failing_mid_run_raises_fmuerror_with_the_partial_result(failing_
     # the failure is in the unit's Python step, which the front end's C step of the car bypasses
     monkeypatch.setenv("FMU_COURSE_PURE_PYTHONFMU", "1")
     with pytest.raises(FMUError) as caught:
-        simulate(_car_on_road(failing_car), 8.0, 1e-3)
+        simulate(_car_on_road(failing_car), stop_time=8.0, step_size=1e-3)
     error = caught.value
     assert error.instance == "wheel"  # the instance, not the model
     assert error.call == "fmi2DoStep"
@@ -195,11 +196,11 @@ def test_an_fmu_failing_mid_run_raises_fmuerror_with_the_partial_result(failing_
     partial = error.result
     assert partial.status == "failed"
     assert partial.time[-1] == FAIL_AT and len(partial.time) == 2001
-    healthy = simulate(_car_on_road(fmu_path("quarter_car")), FAIL_AT, 1e-3)
+    healthy = simulate(_car_on_road(fmu_path("quarter_car")), stop_time=FAIL_AT, step_size=1e-3)
     assert partial.columns == healthy.columns
     np.testing.assert_array_equal(partial.values, healthy.values)  # everything up to the failure
     # the process is still fine: the same FMU runs again up to its failure
-    again = simulate(_car_on_road(failing_car), 1.5, 1e-3)
+    again = simulate(_car_on_road(failing_car), stop_time=1.5, step_size=1e-3)
     assert again.status == "completed"
 
 
@@ -219,7 +220,7 @@ def test_a_failing_read_mid_run_names_the_time_it_was_made(failing_reads_car, al
     # the read fails in the unit's Python get_real, which only the pure-pythonfmu path enters
     monkeypatch.setenv("FMU_COURSE_PURE_PYTHONFMU", "1")
     with pytest.raises(FMUError) as caught:
-        simulate(_car_on_road(failing_reads_car), 8.0, 1e-3, algorithm=algorithm)
+        simulate(_car_on_road(failing_reads_car), stop_time=8.0, step_size=1e-3, algorithm=algorithm)
     error = caught.value
     assert error.instance == "wheel" and error.call == "fmi2GetReal"
     assert error.time == pytest.approx(FAIL_AT, abs=1e-12)
@@ -229,8 +230,8 @@ def test_a_failing_read_mid_run_names_the_time_it_was_made(failing_reads_car, al
 
 @pytest.mark.parametrize("algorithm", ["jacobi", "gauss_seidel", "breakpoints", "adaptive"])
 def test_every_instance_names_the_time_the_algorithm_reached(fmu_paths, algorithm):
-    execution = Execution(_car_on_road(fmu_path("quarter_car")), 1.0, 0.01, algorithm=algorithm,
-                          progress=False)
+    execution = Execution(_car_on_road(fmu_path("quarter_car")).check(),
+                          Experiment(stop_time=1.0, step_size=0.01, algorithm=algorithm), progress=False)
     execution.initialize()
     try:
         t = execution.start_time
@@ -300,9 +301,9 @@ def test_an_fmu_ending_the_run_the_fmi_way_keeps_the_results(fmu_paths):
         s.connect("fishing_input.u", "predator_prey.u")
         return s
 
-    free = simulate(system(1e6), 12.0, 0.01)
+    free = simulate(system(1e6), stop_time=12.0, step_size=0.01)
     limit = 0.5 * (6.0 + free["predator_prey.x1"].max())  # reached on the way up
-    ended = simulate(system(limit), 12.0, 0.01)
+    ended = simulate(system(limit), stop_time=12.0, step_size=0.01)
     assert ended.status == "terminated"
     assert "max_population" in ended.message and "predator_prey" in ended.message
     n = len(ended.time)
@@ -317,7 +318,7 @@ def test_a_refused_parameter_names_itself(fmu_paths):
     system = _car_on_road(fmu_path("quarter_car"), name="quarter_car")
     system.set("quarter_car.m_R", -1.0)
     with pytest.raises(FMUError) as caught:
-        simulate(system, 1.0, 1e-3)
+        simulate(system, stop_time=1.0, step_size=1e-3)
     assert caught.value.call == "fmi2ExitInitializationMode"
     assert caught.value.instance == "quarter_car"
     assert any("m_R" in m.message for m in caught.value.messages)

@@ -131,7 +131,7 @@ def test_random_quarter_cars_match_the_exact_discrete_solution(fmu_paths, p, amp
     system.connect("road_profile.y_S", "quarter_car.y_S")
     system.connect("road_profile.dy_S", "quarter_car.dy_S")
     names = ["y_R", "v_R"] if p["fixed_body"] else ["y_A", "v_A", "y_R", "v_R"]
-    result = simulate(system, STEPS * H, H, variables=[f"quarter_car.{v}" for v in names])
+    result = simulate(system, stop_time=STEPS * H, step_size=H, variables=[f"quarter_car.{v}" for v in names])
     assert result.status == "completed" and len(result.time) == STEPS + 1
     x = exact_discrete(p, amplitude, n_on, n_off)
     for i, name in enumerate(names):
@@ -146,6 +146,6 @@ def test_non_positive_masses_and_stiffnesses_are_refused(fmu_paths, name, value)
     system = System()
     system.add("quarter_car", fmu_path("quarter_car"), parameter_set="report", parameters={name: value})
     with pytest.raises(FMUError) as caught:
-        simulate(system, 0.01, H)
+        simulate(system, stop_time=0.01, step_size=H)
     assert caught.value.call == "fmi2ExitInitializationMode"
     assert any(name in m.message for m in caught.value.messages)

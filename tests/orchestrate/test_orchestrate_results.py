@@ -37,11 +37,11 @@ def fishing_system(value: float = 1.0) -> System:
 
 @pytest.fixture(scope="module")
 def every_step(fmu_paths) -> Result:
-    return simulate(car_system(), 8.0, 1e-3, variables=["quarter_car.y_R", "road_profile.y_S"])
+    return simulate(car_system(), stop_time=8.0, step_size=1e-3, variables=["quarter_car.y_R", "road_profile.y_S"])
 
 
 def test_output_interval_is_independent_of_the_step(every_step):
-    sampled = simulate(car_system(), 8.0, 1e-3, output_interval=0.1,
+    sampled = simulate(car_system(), stop_time=8.0, step_size=1e-3, output_interval=0.1,
                        variables=["quarter_car.y_R", "road_profile.y_S"])
     assert len(sampled.time) == 81
     grid = np.arange(0, 8001, 100)
@@ -54,7 +54,7 @@ def test_output_interval_is_independent_of_the_step(every_step):
 def test_output_interval_not_a_multiple_of_the_step(fmu_paths):
     """A sample is taken at the first communication point at or after each k * interval."""
     h, interval, stop = 0.003, 0.01, 0.5
-    result = simulate(car_system(), stop, h, output_interval=interval, variables=["quarter_car.y_R"])
+    result = simulate(car_system(), stop_time=stop, step_size=h, output_interval=interval, variables=["quarter_car.y_R"])
     points = np.arange(round(stop / h) + 1) * h
     points[-1] = min(points[-1], stop)
     if points[-1] < stop:
@@ -67,16 +67,16 @@ def test_output_interval_not_a_multiple_of_the_step(fmu_paths):
 
 
 def test_adaptive_lands_on_the_output_samples(fmu_paths):
-    result = simulate(fishing_system(), 12.0, 0.01, algorithm="adaptive", output_interval=1.0,
+    result = simulate(fishing_system(), stop_time=12.0, step_size=0.01, algorithm="adaptive", output_interval=1.0,
                       variables=["predator_prey.x1"], algorithm_options={"rtol": 1e-6, "atol": 1e-8})
     np.testing.assert_allclose(result.time, np.arange(13.0), rtol=0, atol=1e-12)
-    fixed = simulate(fishing_system(), 12.0, 0.01, output_interval=1.0, variables=["predator_prey.x1"])
+    fixed = simulate(fishing_system(), stop_time=12.0, step_size=0.01, output_interval=1.0, variables=["predator_prey.x1"])
     np.testing.assert_allclose(result["predator_prey.x1"], fixed["predator_prey.x1"], rtol=1e-8)
 
 
 def test_only_the_chosen_variables_are_recorded(fmu_paths, tmp_path):
     chosen = ["quarter_car.F_tyre", "road_profile.y_S", "quarter_car.y_S", "quarter_car.c_R"]
-    result = simulate(car_system(), 2.0, 1e-3, variables=chosen)
+    result = simulate(car_system(), stop_time=2.0, step_size=1e-3, variables=chosen)
     assert sorted(result.columns) == sorted(chosen)
     # an input and a parameter can be recorded too: the value the car received, its stiffness
     np.testing.assert_array_equal(result["quarter_car.y_S"], result["road_profile.y_S"])
@@ -110,7 +110,7 @@ def test_csv_and_sidecar_round_trip(every_step, tmp_path):
 
 
 def test_booleans_are_written_as_numbers(fmu_paths, tmp_path):
-    result = simulate(fishing_system(), 1.0, 0.1,
+    result = simulate(fishing_system(), stop_time=1.0, step_size=0.1,
                       variables=["predator_prey.prey_extinct", "predator_prey.x1"])
     path = result.to_csv(tmp_path / "b.csv")
     traj = read_csv(str(path))
@@ -189,10 +189,10 @@ def test_columns_come_in_the_requested_order_and_sys_path_does_not_grow(fmu_path
     system.add("quarter_car", fmu_paths["quarter_car"], parameter_set="report")
     system.connect("road_profile.y_S", "quarter_car.y_S")
     wanted = ["quarter_car.y_R", "road_profile.y_S", "quarter_car.F_tyre", "road_profile.t_next"]
-    simulate(system, 0.01, 0.001, variables=wanted, progress=False)
+    simulate(system, stop_time=0.01, step_size=0.001, variables=wanted, progress=False)
     entries = len(sys.path)
-    result = simulate(system, 0.01, 0.001, variables=wanted, progress=False)
+    result = simulate(system, stop_time=0.01, step_size=0.001, variables=wanted, progress=False)
     assert result.columns == wanted
     assert len(sys.path) == entries
-    everything = simulate(system, 0.01, 0.001, progress=False)
+    everything = simulate(system, stop_time=0.01, step_size=0.001, progress=False)
     assert everything.columns[:3] == ["road_profile.y_S", "road_profile.dy_S", "road_profile.t_next"]

@@ -136,7 +136,7 @@ def test_a_set_added_to_any_fmu_is_used_by_name(fmu_paths, tmp_path):
     lake = _copy_without_sets(fmu_paths["predator_prey"], tmp_path / "lake.fmu",
                               {"resources/many_prey.ssv": heavy})
     assert FMUFile(lake).parameter_sets == ("many_prey",)
-    result = simulate(System().add("lake", lake, parameter_set="many_prey"), 1.0, 0.5,
+    result = simulate(System().add("lake", lake, parameter_set="many_prey"), stop_time=1.0, step_size=0.5,
                       progress=False)
     assert result["lake.x1"][0] == 9.5 and result["lake.x2"][0] == 0.5
 
@@ -188,7 +188,7 @@ def test_orchestrate_runs_a_named_set_without_the_fmus_package(fmu_paths, tmp_pa
         "import orchestrate\n"
         "from orchestrate import System, simulate\n"
         "result = simulate(System().add('lake', 'lake.fmu', parameter_set='report_table'),"
-        " 2.0, 0.25, progress=False)\n"
+        " stop_time=2.0, step_size=0.25, progress=False)\n"
         "print(json.dumps(list(map(float, result['lake.x1']))))\n"
         "print(sorted(m for m in sys.modules if m == 'fmus' or m.startswith('fmus.')))\n"
     )
@@ -199,7 +199,7 @@ def test_orchestrate_runs_a_named_set_without_the_fmus_package(fmu_paths, tmp_pa
     assert modules_line == "['fmus']"  # only the blocking entry: nothing of fmus was imported
     explicit = System().add("lake", tmp_path / "lake.fmu",
                             dict(predator_prey.PARAMETER_SETS["report_table"]))
-    reference = simulate(explicit, 2.0, 0.25, progress=False)["lake.x1"]
+    reference = simulate(explicit, stop_time=2.0, step_size=0.25, progress=False)["lake.x1"]
     np.testing.assert_array_equal(np.array(json.loads(x1_line)), reference)
     assert reference[0] == predator_prey.PARAMETER_SETS["report_table"]["x1_0"]
 

@@ -11,11 +11,11 @@ from orchestrate.pythonfmu_exit import loaded_libraries, release_pythonfmu_state
 
 def test_release_finds_the_loaded_binaries_and_fmus_still_work(fmu_paths):
     system = System().add("fishing_input", fmu_paths["fishing_input"])
-    first = simulate(system, 1.0, 0.1, progress=False)
+    first = simulate(system, stop_time=1.0, step_size=0.1, progress=False)
     assert any(path.endswith("fishing_input.so") for path in loaded_libraries())
     assert release_pythonfmu_states() >= 1
     # a new instance after the release makes its own interpreter state again
-    second = simulate(system, 1.0, 0.1, progress=False)
+    second = simulate(system, stop_time=1.0, step_size=0.1, progress=False)
     assert (first.values == second.values).all()
 
 

@@ -12,6 +12,7 @@ import pytest
 from orchestrate import System, simulate
 from orchestrate.errors import OrchestrateError
 from orchestrate.execution import Execution
+from orchestrate.experiment import Experiment
 from orchestrate.memory import available_memory, check_recording_fits
 from orchestrate.observers import Recorder
 from orchestrate.course.scenarios import get_scenario
@@ -47,7 +48,7 @@ def _prey_run(stop_time: float) -> Execution:
     system = System()
     system.add("predator_prey", fmu_path("predator_prey"), parameter_set="report_text",
                parameters={"max_population": 6.1})
-    return Execution(system, stop_time, 0.01)
+    return Execution(system.check(), Experiment(stop_time=stop_time, step_size=0.01))
 
 
 def test_memory_grows_with_the_samples_taken_not_with_the_stop_time(fmu_paths):
@@ -62,9 +63,9 @@ def test_memory_grows_with_the_samples_taken_not_with_the_stop_time(fmu_paths):
 
 def test_samples_across_many_chunks_are_kept_in_order(fmu_paths, monkeypatch):
     system = get_scenario("quarter_car_step").cases()[0].system
-    whole = simulate(system, 1.0, 1e-3)
+    whole = simulate(system, stop_time=1.0, step_size=1e-3)
     monkeypatch.setattr(Recorder, "CHUNK_ROWS", 7)   # 1001 samples: 143 chunks
-    chunked = simulate(system, 1.0, 1e-3)
+    chunked = simulate(system, stop_time=1.0, step_size=1e-3)
     np.testing.assert_array_equal(chunked.time, whole.time)
     np.testing.assert_array_equal(chunked.values, whole.values)
     assert len(chunked.time) == 1001
@@ -73,10 +74,10 @@ def test_samples_across_many_chunks_are_kept_in_order(fmu_paths, monkeypatch):
 def test_a_step_far_too_long_for_the_dynamics_ends_with_the_reason_and_the_fix(fmu_paths):
     system = get_scenario("fishing_steady").cases()[0].system
     began = time.perf_counter()
-    result = simulate(system, 1e9, 1e8)                 # months
+    result = simulate(system, stop_time=1e9, step_size=1e8)                 # months
     assert time.perf_counter() - began < 120             # not hours
     assert result.status == "terminated"
     assert "too long" in result.message and "communication steps of at most" in result.message
     advised = float(re.search(r"at most ([0-9.e+]+) month", result.message).group(1))
-    followed = simulate(system, 2 * advised, advised)
+    followed = simulate(system, stop_time=2 * advised, step_size=advised)
     assert followed.status == "completed" and followed.time[-1] == pytest.approx(2 * advised)

@@ -82,7 +82,7 @@ def test_every_place_names_an_unknown_instance_the_same_way(fmu_paths):
             "quarter_car", fmu_paths["quarter_car"]).set("car.m_R", 1.0)
     assert message in str(caught.value)
     with pytest.raises(ValidationError) as caught:
-        simulate(system, 0.1, 0.01, variables=["car.y_R"], progress=False)
+        simulate(system, stop_time=0.1, step_size=0.01, variables=["car.y_R"], progress=False)
     assert f"car.y_R: cannot record: {message}" in str(caught.value)
     wired = _car_on_road(fmu_paths).connect("road_profile.dy_S", "car.dy_S")
     assert f"sink 'car.dy_S': {message}" in [p.message for p in wired.validate()]
@@ -96,7 +96,7 @@ def test_every_place_names_an_unknown_instance_the_same_way(fmu_paths):
 def test_every_place_names_an_unknown_variable_the_same_way(fmu_paths):
     system = _car_on_road(fmu_paths)
     with pytest.raises(ValidationError) as caught:
-        simulate(system, 0.1, 0.01, variables=["quarter_car.height"], progress=False)
+        simulate(system, stop_time=0.1, step_size=0.01, variables=["quarter_car.height"], progress=False)
     assert "cannot record: quarter_car.fmu has no variable 'height'; its outputs are y_A, y_R" in str(caught.value)
     base = BaseCase(system, stop_time=0.1, step_size=0.01)
     with pytest.raises(SweepError, match="quarter_car.fmu has no variable 'height'; its outputs are y_A"):

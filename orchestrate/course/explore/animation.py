@@ -123,7 +123,7 @@ def build_figure(model: ExplorerModel, size: tuple[int, int], dpi: float,
 def frame_times(model: ExplorerModel, frames: int) -> np.ndarray:
     """Times of ``frames`` frames spread evenly over the simulated interval."""
     result = model.result
-    return np.linspace(model.start_time, float(result.time[-1]), frames)
+    return np.linspace(model.experiment.start_time, float(result.time[-1]), frames)
 
 
 def render(model: ExplorerModel, path: str | Path, fps: float = 12.0, duration: float = 8.0,

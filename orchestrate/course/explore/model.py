@@ -20,14 +20,14 @@ import copy
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 from fmus import fmu_path
 from fmus.runtime.slaves import SLAVES
 from fmus.runtime.spec import BOOLEAN, INTEGER, REAL, STRING, Variable
 
 from ...errors import OrchestrateError
-from ...experiment import Experiment, HoldsExperiment
+from ...case import Case
+from ...experiment import Experiment
 from ...results import Result
 from ...references import is_reference, split_reference, unknown_instance
 from ...structure import System
@@ -36,8 +36,6 @@ from .errors import ExploreError
 from .setups import Setup, get_setup
 from .simulation import Simulator, explorer_experiment
 
-if TYPE_CHECKING:
-    from ..scenarios import Case
 
 #: Runtime model classes, to check a parameter combination before simulating
 #: (the very code the FMU runs at initialization).
@@ -368,7 +366,7 @@ class _ParameterViews:
                            doc="How many simulations have run.")
 
 
-class ExplorerModel(HoldsExperiment, _ParameterViews):
+class ExplorerModel(_ParameterViews):
     """State of the explorer and the simulations behind it.
 
     Parameters
@@ -423,7 +421,7 @@ class ExplorerModel(HoldsExperiment, _ParameterViews):
         if kind is not None:
             self.parameters.set_kind(kind)
         self.parameters.check_combination()
-        self.simulator = Simulator(self.experiment)
+        self.simulator = Simulator()
         self.case_name: str | None = None
         if simulate_now:
             self.simulate()
@@ -503,9 +501,13 @@ class ExplorerModel(HoldsExperiment, _ParameterViews):
         """A new :class:`System` with the current values (what :meth:`simulate` runs)."""
         return self.parameters.system()
 
+    def case(self) -> Case:
+        """The current values and the experiment as a :class:`~orchestrate.case.Case`."""
+        return Case(self.system(), self.experiment, name=self.case_name or self.unit)
+
     def simulate(self) -> Result:
         """Simulate the current values through the FMUs; store and return the result."""
-        return self.simulator.run(self.system())
+        return self.simulator.run(self.case())
 
     def describe(self) -> str:
         """One line: unit, set, input kind and experiment."""
@@ -519,8 +521,9 @@ class ExplorerModel(HoldsExperiment, _ParameterViews):
         def amount(x: float) -> str:
             return f"{x:g} {unit}" + ("s" if unit == "month" and x != 1 else "")
 
-        return (f"{amount(self.stop_time - self.start_time)} at steps of "
-                f"{amount(self.step_size)}")
+        experiment = self.experiment
+        return (f"{amount(experiment.stop_time - experiment.start_time)} at steps of "
+                f"{amount(experiment.step_size)}")
 
 
 def _setup_of(case: Case) -> Setup:

@@ -62,13 +62,13 @@ class Scene:
                 style = {"drawstyle": "steps-post"} if column == "fishing_input.u" else {}
                 self.lines[column], = ax.plot([], [], color=colors[column], lw=1.4, label=label,
                                               **style)
-            self.cursors.append(ax.axvline(model.start_time, color="0.4", lw=0.9, ls=":"))
+            self.cursors.append(ax.axvline(model.experiment.start_time, color="0.4", lw=0.9, ls=":"))
             if index == len(setup.plots) - 1:
                 ax.set_xlabel(f"time [{setup.time_unit}]", fontsize=fontsize)
             else:
                 ax.tick_params(labelbottom=False)
             self.axes.append(ax)
-        self.t = model.start_time
+        self.t = model.experiment.start_time
         self.refresh()
 
     # -- data -----------------------------------------------------------------------
@@ -120,8 +120,8 @@ class Scene:
             if getattr(ax, "_explore_shown", None) != shown:  # a legend costs a few ms
                 ax.legend(loc="upper right", fontsize=7)
                 ax._explore_shown = shown
-        self.axes[0].set_xlim(model.start_time, model.stop_time)
-        self.show(min(max(self.t, model.start_time), float(result.time[-1])))
+        self.axes[0].set_xlim(model.experiment.start_time, model.experiment.stop_time)
+        self.show(min(max(self.t, model.experiment.start_time), float(result.time[-1])))
 
     def show(self, t: float) -> list:
         """Move the drawing and the cursors to time ``t``; return the changed artists."""

@@ -1,8 +1,8 @@
 """The explorer's experiment and its simulations: what each slider move runs, and the last result.
 
 :func:`explorer_experiment` fills an :class:`~orchestrate.experiment.Experiment`
-from the setup's short run and checks it; a :class:`Simulator` runs Systems with
-it through the FMUs (:func:`orchestrate.simulate`) and keeps the last result
+from the setup's short run and checks it; a :class:`Simulator` runs cases
+(:class:`orchestrate.Case`) through the FMUs and keeps the last result
 and its wall time.
 """
 
@@ -13,10 +13,9 @@ import time
 from dataclasses import replace
 
 from ...errors import OrchestrateError
-from ...execution import simulate
+from ...case import Case
 from ...experiment import Experiment
 from ...results import Result
-from ...structure import System
 from .errors import ExploreError
 from .setups import Setup
 
@@ -64,12 +63,7 @@ def explorer_experiment(setup: Setup, experiment: Experiment | None = None) -> E
 
 
 class Simulator:
-    """Runs Systems with one experiment; keeps the last result and how long it took.
-
-    Parameters
-    ----------
-    experiment : Experiment
-        What every simulation runs (see :func:`explorer_experiment`).
+    """Runs cases; keeps the last result and how long it took.
 
     Attributes
     ----------
@@ -81,14 +75,13 @@ class Simulator:
         How many simulations have run.
     """
 
-    def __init__(self, experiment: Experiment) -> None:
-        self.experiment = experiment
+    def __init__(self) -> None:
         self.result: Result | None = None
         self.update_seconds = math.nan
         self.simulations = 0
 
-    def run(self, system: System) -> Result:
-        """Simulate ``system`` through the FMUs; store and return the result.
+    def run(self, case: Case) -> Result:
+        """Simulate ``case`` through the FMUs; store and return the result.
 
         Raises
         ------
@@ -98,7 +91,7 @@ class Simulator:
             The simulation failed.
         """
         began = time.perf_counter()
-        result = simulate(system, progress=False, experiment=self.experiment)
+        result = case.run(progress=False)
         if len(result.time) < 2:
             raise ExploreError(f"the simulation ended at once: {result.message or result.status}")
         self.update_seconds = time.perf_counter() - began

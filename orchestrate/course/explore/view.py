@@ -255,7 +255,7 @@ class ExplorerView:
         self.status.set_color("black")
         self.status.set_text(
             f"re-simulated through the FMUs in {1000 * m.update_seconds:.0f} ms "
-            f"({m.experiment_in_words()}, {m.algorithm}){ended}"[:160])
+            f"({m.experiment_in_words()}, {m.experiment.algorithm}){ended}"[:160])
 
     # -- time ---------------------------------------------------------------------------
     def show_time(self, t: float) -> None:
@@ -268,8 +268,8 @@ class ExplorerView:
         m = self.model
         if self._playing and m.result is not None:
             end = float(m.result.time[-1])
-            t = self.scene.t + (m.stop_time - m.start_time) * FRAME_MS / 1000 / PLAYBACK_SECONDS
-            return self.scene.show(m.start_time if t > end else t)
+            t = self.scene.t + (m.experiment.stop_time - m.experiment.start_time) * FRAME_MS / 1000 / PLAYBACK_SECONDS
+            return self.scene.show(m.experiment.start_time if t > end else t)
         return self.scene.show(self.scene.t)
 
     def start(self) -> None:

@@ -12,61 +12,27 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 
-from ...execution import simulate
-from ...experiment import Experiment, HoldsExperiment
+from ...case import Case
+from ...experiment import Experiment, ExperimentOverrides
 from ...references import split_reference
+from ...inputs import InputSource
 from ...results import Result
 from ...structure import System
 
 
-@dataclass(init=False)
-class Case(HoldsExperiment):
-    """One simulation of a scenario: a system and its experiment.
+#: The study's master algorithm: communication points land on the generators' breakpoints.
+STUDY_ALGORITHM = "breakpoints"
 
-    Parameters
-    ----------
-    name : str
-        Name of the case (and of its CSV file).
-    system : System
-        What to simulate.
-    start_time, stop_time, step_size : float
-        Span and step [time unit].
-    algorithm : str
-        Master algorithm.
-    output_interval : float, optional
-        Recording interval [time unit]; None: every communication point.
-    label : str
-        Legend of the case in the figures.
-    time_unit : str, optional
-        Unit of the times; None: the unit the FMUs declare (``s`` if none does).
-    inputs : optional
-        Inputs from a table (see :mod:`orchestrate.inputs`), or None.
-    """
 
-    name: str
-    system: System
-    experiment: Experiment
-    label: str
-    inputs: object
-
-    def __init__(self, name: str, system: System, start_time: float, stop_time: float,
-                 step_size: float, algorithm: str = "breakpoints",
-                 output_interval: float | None = None, label: str = "",
-                 time_unit: str | None = None, inputs: object = None) -> None:
-        self.name, self.system, self.label, self.inputs = name, system, label, inputs
-        self.experiment = Experiment(start_time, stop_time, step_size, algorithm,
-                                     output_interval=output_interval, time_unit=time_unit)
-
-    def run(self, progress: bool | None = None) -> Result:
-        """Simulate this case."""
-        result = simulate(self.system, experiment=self.experiment, progress=progress,
-                          inputs=self.inputs)
-        result.info["start_values"] = {name: dict(spec.parameters)
-                                       for name, spec in self.system.instances.items()}
-        return result
+def study_case(name: str, system: System, start_time: float, stop_time: float, step_size: float,
+               label: str = "") -> Case:
+    """A case of the study: ``system`` from ``start_time`` to ``stop_time`` [time unit] with
+    the communication step ``step_size``, by :data:`STUDY_ALGORITHM`, legend ``label``."""
+    return Case(system, Experiment(start_time, stop_time, step_size, STUDY_ALGORITHM),
+                name=name, label=label)
 
 
 def start_value(result: Result, reference: str, default: object = None) -> object:
@@ -149,9 +115,9 @@ def apply_overrides(cases: list[Case], overrides: dict[str, object]) -> None:
                 case.system.set(reference, value)
 
 
-def run_scenario(scenario_id: str, directory: str | Path, overrides: dict[str, object] | None = None,
+def run_scenario(scenario_id: str, directory: str | Path, start_values: dict[str, object] | None = None,
                  progress: bool | None = None, figures: bool = True,
-                 settings: dict[str, object] | None = None,
+                 overrides: ExperimentOverrides | None = None, inputs: InputSource | None = None,
                  report: Callable[[str, Result], None] | None = None) -> ScenarioRun:
     """Run every case of a scenario, write CSVs (and figures) under ``directory``.
 
@@ -160,23 +126,28 @@ def run_scenario(scenario_id: str, directory: str | Path, overrides: dict[str, o
 
     Parameters
     ----------
-    overrides : dict, optional
-        ``instance.variable`` start values applied to every case.
-    settings : dict, optional
-        Case settings to replace (``algorithm``, ``step_size``, ``stop_time``, ...).
+    start_values : dict, optional
+        ``instance.variable`` start values applied to every case that has the instance.
+    overrides : ExperimentOverrides, optional
+        Experiment settings that win over the cases' own (``algorithm``, ``step_size``, ...).
+    inputs : optional
+        Inputs from a table for every case (see :mod:`orchestrate.inputs`).
     report : callable, optional
         Called as ``report(file_stem, result)`` after each case.
     """
     began = time.perf_counter()
     scenario = get_scenario(scenario_id)
     cases = scenario.cases()
-    apply_overrides(cases, overrides or {})
+    apply_overrides(cases, start_values or {})
     directory = Path(directory)
     results: dict[str, Result] = {}
     files: list[Path] = []
     for case in cases:
-        case.experiment = replace(case.experiment, **(settings or {}))
-        result = case.run(progress)
+        if overrides is not None:
+            case = case.replace(experiment=overrides.apply(case.experiment))
+        if inputs is not None:
+            case = case.replace(inputs=inputs)
+        result = case.run(progress=progress)
         results[case.name] = result
         stem = scenario.id if len(cases) == 1 else f"{scenario.id}_{case.name}"
         files.append(result.to_csv(directory / f"{stem}.csv"))

@@ -15,7 +15,8 @@ from ...plotting import legend_outside, new_figure, save_figure
 from ...results import Result
 from ..studies.colors import COLORS
 from ...structure import System
-from . import Case, Scenario, start_value
+from ...case import Case
+from . import Scenario, start_value, study_case
 
 #: The report's four fishing cases (v1, v2) [thousand/month].
 FISHING_RATES = ((0.01, 0.01), (0.1, 0.1), (0.1, 0.0), (0.0, 0.1))
@@ -49,19 +50,19 @@ def _case_name(v1: float, v2: float) -> str:
 
 
 def _fishing_cases(fishing: dict[str, object]) -> list[Case]:
-    return [Case(_case_name(v1, v2),
+    return [study_case(_case_name(v1, v2),
                  fishing_system(fishing, {**equilibrium_start(), "v1": v1, "v2": v2}),
                  0.0, LONG_RUN, LONG_STEP, label=f"v1 = {v1:g}, v2 = {v2:g}")
             for v1, v2 in FISHING_RATES]
 
 
 def _report_cases() -> list[Case]:
-    return [Case("report", fishing_system({"kind": "constant", "value": 1.0}), 0.0, 12.0, 0.01,
+    return [study_case("report", fishing_system({"kind": "constant", "value": 1.0}), 0.0, 12.0, 0.01,
                  label="report_text, x0 = (6, 2), u = 1")]
 
 
 def _steady_cases() -> list[Case]:
-    return [Case("equilibrium", fishing_system({"kind": "constant", "value": 0.0}, equilibrium_start()),
+    return [study_case("equilibrium", fishing_system({"kind": "constant", "value": 0.0}, equilibrium_start()),
                  0.0, LONG_RUN, LONG_STEP, label="start at (3, 1.4), no fishing")]
 
 

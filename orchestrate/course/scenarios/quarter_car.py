@@ -13,7 +13,8 @@ from ...plotting import legend_outside, new_figure, save_figure
 from ...results import Result
 from ..studies.colors import COLORS
 from ...structure import System
-from . import Case, Scenario, start_value
+from ...case import Case
+from . import Scenario, start_value, study_case
 
 STEP_SIZE = 1e-3  # s
 STOP_TIME = 8.0  # s
@@ -43,19 +44,19 @@ def road_and_car(road: dict[str, object], parameter_set: str = "report",
 
 def _step_cases() -> list[Case]:
     road = {"kind": "step", "amplitude": 0.1, "t_start": 1.0, "t_end": 4.0}
-    return [Case("report", road_and_car(road), 0.0, STOP_TIME, STEP_SIZE,
+    return [study_case("report", road_and_car(road), 0.0, STOP_TIME, STEP_SIZE,
                  label="report set, fixed body, 0.1 m step on [1, 4) s")]
 
 
 def _sine_cases() -> list[Case]:
     road = {"kind": "sine", "amplitude": 0.05, "frequency": 1.0, "t_start": 0.0}
-    return [Case("report", road_and_car(road), 0.0, STOP_TIME, STEP_SIZE,
+    return [study_case("report", road_and_car(road), 0.0, STOP_TIME, STEP_SIZE,
                  label="report set, fixed body, sine road")]
 
 
 def _two_mass_cases() -> list[Case]:
     road = {"kind": "step", "amplitude": 0.1, "t_start": 1.0, "t_end": 4.0}
-    return [Case(name, road_and_car(road, name), 0.0, STOP_TIME, STEP_SIZE, label=f"{name}, two masses")
+    return [study_case(name, road_and_car(road, name), 0.0, STOP_TIME, STEP_SIZE, label=f"{name}, two masses")
             for name in ("report_two_mass", "passenger_car")]
 
 

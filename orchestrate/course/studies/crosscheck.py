@@ -22,14 +22,14 @@ from __future__ import annotations
 import argparse
 import tempfile
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
+from ...case import Case
 from ...execution import simulate
 from ...results import Result
-from ...structure import System
 from ...ssp.exporter import export_ssp
 from ...ssp.importer import load_ssp
 
@@ -42,25 +42,15 @@ VARIABLES = {
 }
 
 
-@dataclass
-class ReferenceCase:
-    """A system and its experiment."""
-
-    name: str
-    system: System
-    start_time: float
-    stop_time: float
-    step_size: float
-
-
-def reference_cases() -> dict[str, ReferenceCase]:
-    """quarter_car_step and predator_prey: the first case of each scenario."""
+def reference_cases() -> dict[str, Case]:
+    """quarter_car_step and predator_prey: the first case of each scenario, by ``jacobi``
+    (the algorithm every tool of the cross-check runs)."""
     from ..scenarios import get_scenario
 
     cases = {}
     for name in VARIABLES:
         case = get_scenario(name).cases()[0]
-        cases[name] = ReferenceCase(name, case.system, case.start_time, case.stop_time, case.step_size)
+        cases[name] = case.replace(name=name, experiment=replace(case.experiment, algorithm="jacobi"))
     return cases
 
 
@@ -84,49 +74,48 @@ def _difference(reference: Result, other: Result, variables: list[str], shift: i
     return {v: float(np.max(np.abs(reference[v][shift:shift + n] - other[v][:n]))) for v in variables}
 
 
-def run_fmpy_ssp(ssp: Path, case: ReferenceCase, variables: list[str], stop_time: float) -> Result:
+def run_fmpy_ssp(ssp: Path, case: Case, variables: list[str], stop_time: float) -> Result:
     """fmpy.ssp.simulate_ssp on the SSP, as a Result (rows as fmpy labels them)."""
     from fmpy.ssp.simulation import simulate_ssp
 
-    rows = simulate_ssp(str(ssp), start_time=case.start_time, stop_time=stop_time,
-                        step_size=case.step_size)
+    rows = simulate_ssp(str(ssp), start_time=case.experiment.start_time, stop_time=stop_time,
+                        step_size=case.experiment.step_size)
     return Result(np.asarray(rows["time"], dtype=float), list(variables),
                   np.column_stack([np.asarray(rows[v], dtype=float) for v in variables]))
 
 
-def crosscheck(case: ReferenceCase, directory: Path, stop_time: float | None = None,
+def crosscheck(case: Case, directory: Path, stop_time: float | None = None,
                tools: tuple[str, ...] = ("roundtrip", "ecospy", "ecos", "libcosim", "fmpy")) -> list[Comparison]:
     """Export ``case``, run it in every tool, return the differences against orchestrate's jacobi."""
     from ...ssp.ecos import run_ecos, run_ecos_cli
     from ...ssp.libcosim import run_libcosim
 
-    stop = case.stop_time if stop_time is None else stop_time
+    experiment = case.experiment
+    stop = experiment.stop_time if stop_time is None else stop_time
+    start, step = experiment.start_time, experiment.step_size
     variables = VARIABLES.get(case.name, [])
-    ssp = export_ssp(case.system, directory / f"{case.name}.ssp", case.start_time, case.stop_time,
-                     case.step_size, algorithm="jacobi")
-    direct = simulate(case.system, stop, case.step_size, start_time=case.start_time,
-                      algorithm="jacobi", variables=variables, progress=False)
+    ssp = export_ssp(case.system, directory / f"{case.name}.ssp", experiment=experiment)
+    direct = simulate(case.system, experiment, stop_time=stop, variables=variables, progress=False)
     comparisons = []
     for tool in tools:
         try:
             if tool == "roundtrip":
-                system, experiment = load_ssp(ssp, directory / f"{case.name}_unpacked")
-                other = simulate(system, stop, experiment.step_size, start_time=experiment.start_time,
-                                 algorithm="jacobi", variables=variables, progress=False)
+                system, info = load_ssp(ssp, directory / f"{case.name}_unpacked")
+                other = simulate(system, info.experiment, stop_time=stop, variables=variables,
+                                 progress=False)
                 comparisons.append(Comparison("orchestrate (SSP import)", _difference(direct, other, variables),
                                               "bit-identical" if np.array_equal(direct.values, other.values)
                                               else "not bit-identical"))
             elif tool == "ecospy":
-                other = run_ecos(ssp, case.step_size, stop, variables, case.start_time)
+                other = run_ecos(ssp, step, stop, variables, start)
                 comparisons.append(Comparison("ecospy (in process)", _difference(direct, other, variables)))
             elif tool == "ecos":
-                other = run_ecos_cli(ssp, case.step_size, stop, variables, directory / f"{case.name}_ecos",
-                                     case.start_time)
+                other = run_ecos_cli(ssp, step, stop, variables, directory / f"{case.name}_ecos", start)
                 comparisons.append(Comparison("ecos simulate (command line)",
                                               _difference(direct, other, variables),
                                               "CSV has 6 decimals"))
             elif tool == "libcosim":
-                other = run_libcosim(ssp, case.step_size, stop, variables, case.start_time)
+                other = run_libcosim(ssp, step, stop, variables, start)
                 comparisons.append(Comparison("libcosim (libcosimpy)", _difference(direct, other, variables),
                                               "direct-feedthrough outputs read before the new inputs"))
             elif tool == "fmpy":
@@ -149,8 +138,9 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     with tempfile.TemporaryDirectory(prefix="ssp_crosscheck_") as temp:
         for case in reference_cases().values():
-            stop = case.stop_time if args.stop is None else args.stop
-            print(f"\n{case.name}: step {case.step_size:g}, {case.start_time:g} to {stop:g}, "
+            experiment = case.experiment
+            stop = experiment.stop_time if args.stop is None else args.stop
+            print(f"\n{case.name}: step {experiment.step_size:g}, {experiment.start_time:g} to {stop:g}, "
                   "against orchestrate jacobi")
             for c in crosscheck(case, Path(temp), args.stop, tuple(args.tools.split(","))):
                 print(f"  {c.tool:32s} largest |difference| {c.largest:.3g}  {c.note}")

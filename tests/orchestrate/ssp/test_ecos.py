@@ -41,7 +41,7 @@ def ssps(fmu_paths, tmp_path_factory):
 
 def _orchestrate(ssp, step, stop, variables):
     system, _ = load_ssp(ssp)
-    return simulate(system, stop, step, algorithm="jacobi", variables=variables, progress=False)
+    return simulate(system, stop_time=stop, step_size=step, algorithm="jacobi", variables=variables, progress=False)
 
 
 @pytest.mark.parametrize("name", list(CASES))
@@ -87,7 +87,7 @@ def test_ecospy_applies_a_foreign_linear_transformation_like_orchestrate(fmu_pat
     with pytest.warns(Warning):
         system, experiment = load_ssp(ssp)
     variables = ["lake.x1", "lake.x2", "lake.u"]
-    ours = simulate(system, **experiment.simulate_kwargs(), variables=variables, progress=False)
+    ours = simulate(system, experiment.experiment, variables=variables, progress=False)
     theirs = run_ecos(ssp, experiment.step_size, experiment.stop_time, variables,
                       parameter_set="initialValues")
     assert theirs["lake.u"][-1] == 0.75 == ours["lake.u"][-1]

@@ -33,7 +33,7 @@ FISH = ["fishing_input.u", "predator_prey.x1", "predator_prey.x2", "predator_pre
 def _both(system, path, step, stop, variables):
     ssp = export_ssp(system, path, 0.0, stop, step, algorithm="jacobi")
     imported, _ = load_ssp(ssp)
-    ours = simulate(imported, stop, step, algorithm="jacobi", variables=variables, progress=False)
+    ours = simulate(imported, stop_time=stop, step_size=step, algorithm="jacobi", variables=variables, progress=False)
     return ours, run_libcosim(ssp, step, stop, variables)
 
 

@@ -50,8 +50,8 @@ def test_reversed_connections_import_and_run_the_same(fixture, input_first, fmu_
         [(c.source, c.sink) for c in system_a.connections]
     assert [(c.factor, c.offset) for c in system_b.connections] == \
         [(c.factor, c.offset) for c in system_a.connections]
-    a = simulate(system_a, **experiment.simulate_kwargs(), progress=False)
-    b = simulate(system_b, **experiment.simulate_kwargs(), progress=False)
+    a = simulate(system_a, experiment.experiment, progress=False)
+    b = simulate(system_b, experiment.experiment, progress=False)
     assert a.columns == b.columns and np.array_equal(a.values, b.values)
 
 

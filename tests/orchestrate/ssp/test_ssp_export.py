@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from defusedxml import ElementTree
 
+from orchestrate.experiment import Experiment
 from orchestrate import OrchestrateError, ValidationError, simulate
 from orchestrate.ssp import PARAMETER_SET_NAME, SSPError, export_ssp, load_ssp, validate_ssp
 from orchestrate.ssp.command import format_environment, register
@@ -104,10 +105,10 @@ def test_export_is_reproducible(fmu_paths, tmp_path):
 def test_round_trip_is_bit_identical(exported, name, stop, step, tmp_path):
     original = {"quarter_car_step": quarter_car_system, "predator_prey": predator_prey_system,
                 "inline": predator_prey_system, "transformed": _transformed}[name]()
-    direct = simulate(original, stop, step, algorithm="jacobi", progress=False)
+    direct = simulate(original, stop_time=stop, step_size=step, algorithm="jacobi", progress=False)
     system, experiment = load_ssp(exported[name], tmp_path / "unpacked")
     assert experiment.step_size == step and experiment.start_time == 0.0
-    imported = simulate(system, stop, experiment.step_size, algorithm="jacobi", progress=False)
+    imported = simulate(system, stop_time=stop, step_size=experiment.step_size, algorithm="jacobi", progress=False)
     assert imported.columns == direct.columns
     assert np.array_equal(imported.time, direct.time)
     assert np.array_equal(imported.values, direct.values)
@@ -119,8 +120,7 @@ def test_experiment_annotation_round_trips(exported):
     assert experiment.output_interval == 0.1 and experiment.parameter_set == PARAMETER_SET_NAME
     _, experiment = load_ssp(exported["quarter_car_step"])
     assert experiment.algorithm == "jacobi"
-    assert experiment.simulate_kwargs() == {"start_time": 0.0, "stop_time": 8.0, "step_size": 0.001,
-                                            "algorithm": "jacobi"}
+    assert experiment.experiment == Experiment(0.0, 8.0, 0.001, "jacobi")
 
 
 def test_export_refuses_an_invalid_system_and_writes_nothing(fmu_paths, tmp_path):

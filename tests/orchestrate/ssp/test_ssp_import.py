@@ -57,7 +57,7 @@ def test_parameter_precedence_and_units(nested):
 
 def test_nested_run_applies_conversions_numerically(nested):
     system, experiment, _ = _load(nested)
-    imported = simulate(system, **experiment.simulate_kwargs(), algorithm="jacobi", progress=False)
+    imported = simulate(system, experiment.experiment, algorithm="jacobi", progress=False)
     # the same signal made by the road itself: 0.5 * 0.08 step + 0.01 offset
     reference = System()
     reference.add("road", fmu_path("road_profile"),
@@ -65,7 +65,7 @@ def test_nested_run_applies_conversions_numerically(nested):
     reference.add("wheel", fmu_path("quarter_car"), parameter_set="report")
     reference.connect("road.y_S", "wheel.y_S")
     reference.connect("road.dy_S", "wheel.dy_S")
-    direct = simulate(reference, 2.0, 1e-3, algorithm="jacobi", progress=False)
+    direct = simulate(reference, stop_time=2.0, step_size=1e-3, algorithm="jacobi", progress=False)
     assert np.array_equal(imported.time, direct.time)
     for name in ("y_R", "v_R", "F_tyre", "deflection"):
         np.testing.assert_allclose(imported[f"chassis/wheel.{name}"], direct[f"wheel.{name}"],
@@ -92,12 +92,12 @@ def test_linear_transformation_is_applied(fishing):
     assert experiment.step_size == 0.01 and experiment.stop_time == 1.0
     (connection,) = system.connections
     assert (connection.factor, connection.offset) == (0.5, 0.25)
-    imported = simulate(system, **experiment.simulate_kwargs(), progress=False)
+    imported = simulate(system, experiment.experiment, progress=False)
     reference = System()
     reference.add("effort", fmu_path("fishing_input"), {"kind": "constant", "value": 0.75})
     reference.add("lake", fmu_path("predator_prey"), {"x1_0": 6.0, "x2_0": 2.0, "v1": 0.1, "v2": 0.1})
     reference.connect("effort.u", "lake.u")
-    direct = simulate(reference, 1.0, 0.01, progress=False)
+    direct = simulate(reference, stop_time=1.0, step_size=0.01, progress=False)
     assert imported["effort.u"][0] == 1.0
     # 0.5 * 1 + 0.25 is exactly 0.75: the trajectories agree to the bit
     assert np.array_equal(imported["lake.x1"], direct["lake.x1"])
@@ -330,7 +330,7 @@ def test_a_start_value_bound_to_a_connected_input_is_dropped_with_a_warning(fmu_
     system, experiment, warned = _load(bound)
     assert "u" not in system.instances["lake"].parameters
     assert any("connected inputs are not used" in m and "lake.u" in m for m in warned)
-    result = simulate(system, **experiment.simulate_kwargs(), progress=False)
+    result = simulate(system, experiment.experiment, progress=False)
     reference_system, reference_experiment, _ = _load(plain)
-    reference = simulate(reference_system, **reference_experiment.simulate_kwargs(), progress=False)
+    reference = simulate(reference_system, reference_experiment.experiment, progress=False)
     assert np.array_equal(result["lake.x1"], reference["lake.x1"])

@@ -50,7 +50,7 @@ def test_an_fmu_expanding_beyond_its_budget_is_refused(fmu_paths, tmp_path):
         FMUFile.open(fmu)
     system = System().add("lake", fmu)
     with pytest.raises(OrchestrateError, match="lake.fmu: refused"):
-        simulate(system, 1.0, 0.01, progress=False)
+        simulate(system, stop_time=1.0, step_size=0.01, progress=False)
 
 
 def test_an_oversized_fmu_inside_an_ssp_names_the_component(fmu_paths, tmp_path):

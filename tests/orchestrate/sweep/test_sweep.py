@@ -152,13 +152,14 @@ def test_wk_weighting_matches_iso_2631_table_and_filters_a_sine():
 # -- runs ----------------------------------------------------------------------------------
 def test_instances_are_reused_and_results_unchanged(fmu_paths):
     from orchestrate import Execution
+    from orchestrate.experiment import Experiment
 
     base = quarter_car_case(fmu_paths, stop_time=0.2)
     pool = SlavePool()
-    first = [Execution(base.system, stop_time=0.2, step_size=0.001, slave_pool=pool).run()
-             for _ in range(3)]
+    experiment = Experiment(stop_time=0.2, step_size=0.001)
+    first = [Execution(base.system.check(), experiment, slave_pool=pool).run() for _ in range(3)]
     assert pool.instantiated == 2 and pool.reused == 4 and len(pool) == 2
-    fresh = Execution(base.system, stop_time=0.2, step_size=0.001).run()
+    fresh = Execution(base.system.check(), experiment).run()
     for result in first:
         assert np.array_equal(result.values, fresh.values)
     pool.close()

@@ -50,11 +50,11 @@ def fishing_system(fishing: dict, model: dict | None = None) -> System:
 
 
 def car_run(road: dict, car: dict | None = None):
-    return simulate(car_system(road, car), 8.0, 0.005, algorithm="breakpoints", progress=False)
+    return simulate(car_system(road, car), stop_time=8.0, step_size=0.005, algorithm="breakpoints", progress=False)
 
 
 def fishing_run(fishing: dict, model: dict | None = None):
-    return simulate(fishing_system(fishing, model), 60.0, 0.1, algorithm="breakpoints",
+    return simulate(fishing_system(fishing, model), stop_time=60.0, step_size=0.1, algorithm="breakpoints",
                     progress=False)
 
 
@@ -120,8 +120,8 @@ def test_fixed_body_switch_shows_the_body():
     assert not view.model.fixed_body and view.lines["quarter_car.y_A"].get_visible()
     view.check.set_active(0)  # hold the body
     assert view.model.fixed_body and not view.lines["quarter_car.y_A"].get_visible()
-    expected = simulate(car_system({"kind": "step"}, {"fixed_body": True}, "passenger_car"), 8.0,
-                        0.005, algorithm="breakpoints", progress=False)
+    expected = simulate(car_system({"kind": "step"}, {"fixed_body": True}, "passenger_car"), stop_time=8.0,
+                        step_size=0.005, algorithm="breakpoints", progress=False)
     np.testing.assert_array_equal(view.lines["quarter_car.y_R"].get_ydata(),
                                   expected["quarter_car.y_R"])
 
@@ -215,9 +215,7 @@ def test_refused_combination_reverts_the_slider():
 def test_model_from_a_scenario_case_reproduces_it():
     case = get_scenario("quarter_car_sine").cases()[0]
     model = ExplorerModel.from_case(case)
-    direct = simulate(case.system, case.stop_time, case.step_size, start_time=case.start_time,
-                      algorithm=case.algorithm, output_interval=case.output_interval,
-                      progress=False)
+    direct = case.run(progress=False)
     assert model.kind == "sine"
     np.testing.assert_array_equal(model.result.values, direct.values)
     np.testing.assert_array_equal(model.result.time, direct.time)
@@ -227,7 +225,7 @@ def test_a_case_runs_with_the_experiment_given_instead_of_its_own():
     case = get_scenario("quarter_car_two_mass").cases()[1]
     shorter = replace(case.experiment, stop_time=3.0, step_size=0.004)
     model = ExplorerModel.from_case(case, experiment=shorter)
-    direct = simulate(case.system, 3.0, 0.004, algorithm=case.algorithm, progress=False)
+    direct = simulate(case.system, shorter, progress=False)
     assert model.result.time[-1] == pytest.approx(3.0, abs=1e-12)
     np.testing.assert_array_equal(model.result.values, direct.values)
 
@@ -235,9 +233,10 @@ def test_a_case_runs_with_the_experiment_given_instead_of_its_own():
 def test_an_experiment_takes_its_unset_times_from_the_setup():
     model = ExplorerModel("predator_prey", experiment=Experiment(step_size=0.25,
                                                                  algorithm="gauss_seidel"))
-    assert (model.start_time, model.stop_time, model.time_unit) == (0.0, 60.0, "month")
-    direct = simulate(fishing_system({"kind": "window", "t_start": 20.0, "t_end": 30.0}), 60.0,
-                      0.25, algorithm="gauss_seidel", progress=False)
+    assert (model.experiment.start_time, model.experiment.stop_time, model.experiment.time_unit) == (
+        0.0, 60.0, "month")
+    direct = simulate(fishing_system({"kind": "window", "t_start": 20.0, "t_end": 30.0}), stop_time=60.0,
+                      step_size=0.25, algorithm="gauss_seidel", progress=False)
     np.testing.assert_array_equal(model.result.values, direct.values)
     assert model.describe().endswith("60 months at steps of 0.25 months")
 

@@ -82,7 +82,7 @@ def _sine_frequency(t: np.ndarray, y: np.ndarray) -> float:
 @pytest.mark.parametrize("overrides", [{}, {"road_profile.amplitude": 0.02, "road_profile.frequency": 3.0}])
 def test_sine_figure_states_the_amplitude_and_frequency_it_shows(exported, overrides, tmp_path):  # noqa: F811
     if overrides:
-        result = run_scenario("quarter_car_sine", tmp_path, overrides=overrides, progress=False,
+        result = run_scenario("quarter_car_sine", tmp_path, start_values=overrides, progress=False,
                               figures=False).results["report"]
     else:
         result = exported["runs"]["quarter_car_sine"].results["report"]

@@ -256,7 +256,7 @@ def test_unforced_orbit_period_and_first_integral(fmu_paths, tmp_path, capsys):
     system.add("predator_prey", fmu_path("predator_prey"), parameter_set="report_text",
                parameters={"x1_0": 6.0, "x2_0": 2.0})
     system.connect("fishing_input.u", "predator_prey.u")
-    path = simulate(system, 12.0, 0.01).to_csv(tmp_path / "orbit.csv")
+    path = simulate(system, stop_time=12.0, step_size=0.01).to_csv(tmp_path / "orbit.csv")
     traj = read_csv(str(path))
     t, x1, x2, dx1 = (traj[c] for c in ("time", "predator_prey.x1", "predator_prey.x2",
                                         "predator_prey.dx1"))
