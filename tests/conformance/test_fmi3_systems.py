@@ -66,7 +66,7 @@ def test_every_type_passes_a_connection_unchanged(fmi3_fmu, algorithm):
         system.set(f"a.{type_name}_input", value)
     system.set("a.String_input", "héllo").set("a.Binary_input", b"\x00\xffbin")
     assert system.validate() == []
-    result = simulate(system, 0.5, 0.125, algorithm=algorithm, progress=False,
+    result = simulate(system, stop_time=0.5, step_size=0.125, algorithm=algorithm, progress=False,
                       variables=[f"b.{t}_output" for t in START])
     assert result.status == "completed" and len(result.time) == 5
     for type_name, value in START.items():
@@ -75,9 +75,11 @@ def test_every_type_passes_a_connection_unchanged(fmi3_fmu, algorithm):
 
 def test_strings_and_binaries_reach_the_far_end(fmi3_fmu):
     from orchestrate.execution import Execution
+    from orchestrate.experiment import Experiment
 
     system = _chain(fmi3_fmu).set("a.String_input", "héllo").set("a.Binary_input", "00ff10")
-    execution = Execution(system, 0.25, 0.125, progress=False, variables=["b.Int8_output"])
+    execution = Execution(system.check(), Experiment(stop_time=0.25, step_size=0.125), progress=False,
+                          variables=["b.Int8_output"])
     execution.initialize()
     try:
         execution.algorithm.advance(0.0, 0.25)
@@ -89,7 +91,7 @@ def test_strings_and_binaries_reach_the_far_end(fmi3_fmu):
 
 
 def test_default_recording_takes_every_scalar_number_output(fmi3_fmu):
-    result = simulate(System().add("a", fmi3_fmu("all_types")), 0.25, 0.125, progress=False)
+    result = simulate(System().add("a", fmi3_fmu("all_types")), stop_time=0.25, step_size=0.125, progress=False)
     assert result.columns == [f"a.{t}_output" for t in TYPES if t not in ("String", "Binary")] + ["a.sized_sum"]
     assert result["a.sized_sum"][-1] == 0.0 and result["a.UInt8_output"][-1] == 0
 
@@ -102,7 +104,7 @@ def test_widening_and_float_conversions_follow_the_rule_table(fmi3_fmu):
               .set("a.Int8_input", -7).set("a.UInt16_input", 60000).set("a.Float32_input", 0.1)
               .set("a.Float64_input", 0.1))
     assert system.validate() == []
-    result = simulate(system, 0.25, 0.125, progress=False,
+    result = simulate(system, stop_time=0.25, step_size=0.125, progress=False,
                       variables=["b.Int64_output", "b.Int32_output", "b.Float64_output", "b.Float32_output"])
     assert np.all(result["b.Int64_output"] == -7) and np.all(result["b.Int32_output"] == 60000)
     assert np.all(result["b.Float64_output"] == float(np.float32(0.1)))  # exact widening
@@ -115,7 +117,7 @@ def test_an_int64_that_does_not_fit_an_int32_input_is_an_error_naming_connection
     system.set("a.Int64_input", 2 ** 31)
     assert system.validate() == []  # allowed: checked at every exchange
     with pytest.raises(ValueRangeError) as caught:
-        simulate(system, 0.25, 0.125, progress=False)
+        simulate(system, stop_time=0.25, step_size=0.125, progress=False)
     text = str(caught.value)
     assert "a.Int64_output -> b.Int32_input" in text and "2147483648" in text and "t = 0" in text
     assert "Int32" in text
@@ -142,34 +144,34 @@ def test_array_variables_are_refused_in_connections_with_their_shape(fmi3_fmu):
 def test_a_function_missing_from_the_binary_is_an_error_naming_it(fmi3_fmu):
     system = System().add("p", fmi3_fmu("partial_api_no_get_float32"))
     with pytest.raises(MissingFunctionError) as caught:
-        simulate(system, 0.25, 0.125, progress=False, variables=["p.z"])
+        simulate(system, stop_time=0.25, step_size=0.125, progress=False, variables=["p.z"])
     assert "p: the FMU's binary does not implement fmi3GetFloat32" in str(caught.value)
-    result = simulate(system, 0.25, 0.125, progress=False, variables=["p.y"])  # without it: runs
+    result = simulate(system, stop_time=0.25, step_size=0.125, progress=False, variables=["p.y"])  # without it: runs
     assert np.all(result["p.y"] == 2.0)
 
 
 def test_a_function_answering_error_is_an_fmu_error_with_the_fmus_message(fmi3_fmu):
     with pytest.raises(FMUError) as caught:
-        simulate(System().add("p", fmi3_fmu("partial_api")), 0.25, 0.125, progress=False, variables=["p.k"])
+        simulate(System().add("p", fmi3_fmu("partial_api")), stop_time=0.25, step_size=0.125, progress=False, variables=["p.k"])
     assert caught.value.call == "fmi3GetInt32" and "not implemented by this FMU" in str(caught.value)
 
 
 def test_adaptive_needs_fmu_state_and_says_which_instance_lacks_it(fmi3_fmu):
     with pytest.raises(OrchestrateError, match="p cannot do"):
-        simulate(System().add("p", fmi3_fmu("partial_api")), 0.25, 0.125, algorithm="adaptive",
+        simulate(System().add("p", fmi3_fmu("partial_api")), stop_time=0.25, step_size=0.125, algorithm="adaptive",
                  progress=False, variables=["p.y"])
 
 
 def test_adaptive_runs_an_fmi3_fmu_with_state(fmi3_fmu):
     system = System().add("s", fmi3_fmu("stop_at")).set("s.t_stop", 10.0)
-    result = simulate(system, 1.0, 0.125, algorithm="adaptive", progress=False)
+    result = simulate(system, stop_time=1.0, step_size=0.125, algorithm="adaptive", progress=False)
     np.testing.assert_allclose(result["s.x"], 2.0 * result.time, rtol=0, atol=1e-12)
 
 
 # -- termination ------------------------------------------------------------------------------
 @pytest.mark.parametrize("step", [0.25, 0.2])  # 0.75 a communication point, or inside a step
 def test_terminate_simulation_ends_the_run_at_the_last_successful_time(fmi3_fmu, step):
-    result = simulate(System().add("s", fmi3_fmu("stop_at")), 2.0, step, progress=False)
+    result = simulate(System().add("s", fmi3_fmu("stop_at")), stop_time=2.0, step_size=step, progress=False)
     assert result.status == "terminated" and result.time[-1] == pytest.approx(0.75, abs=1e-12)
     assert result["s.x"][-1] == pytest.approx(1.5, abs=1e-12)
 
@@ -187,7 +189,7 @@ def test_the_oscillator_coupled_across_versions_is_the_fmi2_coupling_bit_for_bit
     runs = {}
     for label, system in (("fmi2", oscillator_system(two)), ("fmi3", oscillator_system(three)),
                           ("mixed", _mixed(three, two)), ("mixed_other_way", _mixed(two, three))):
-        result = simulate(system, 2.0, 0.01, algorithm=algorithm, progress=False,
+        result = simulate(system, stop_time=2.0, step_size=0.01, algorithm=algorithm, progress=False,
                           variables=["mass_1.x", "mass_1.v", "mass_2.x", "mass_2.v", "mass_2.F_out"])
         assert result.status == "completed" and len(result.time) == 201
         runs[label] = result.values
@@ -223,7 +225,7 @@ LEVELS = (0.0, 1.5, -2.0, 4.25, 0.5)
 def test_time_events_land_exactly_and_give_two_rows_that_reach_the_next_fmu(fmi3_fmu, algorithm):
     system = (System().add("events", fmi3_fmu("time_events")).add("echo", fmi3_fmu("all_types"))
               .connect("events.n", "echo.Int32_input").connect("events.y", "echo.Float64_input"))
-    result = simulate(system, 2.5, 0.25, algorithm=algorithm, progress=False,
+    result = simulate(system, stop_time=2.5, step_size=0.25, algorithm=algorithm, progress=False,
                       variables=["events.y", "echo.Int32_output", "echo.Float64_output"])
     assert result.info["events"] == 4 and result.status == "completed"
     grid = set(np.round(np.arange(11) * 0.25, 12))
@@ -241,14 +243,14 @@ def test_time_events_land_exactly_and_give_two_rows_that_reach_the_next_fmu(fmi3
 def test_an_fmi3_event_source_drives_an_fmi2_fmu(fmi3_fmu):
     system = (System().add("events", fmi3_fmu("time_events")).add("mass", fmi3_fmu("oscillator_mass2"))
               .connect("events.y", "mass.F_in"))
-    result = simulate(system, 1.0, 0.25, progress=False, variables=["events.y", "mass.x"])
+    result = simulate(system, stop_time=1.0, step_size=0.25, progress=False, variables=["events.y", "mass.x"])
     assert result.info["events"] == 2
     # the mass at rest until the force of 1.5 starts at 0.3: x stays 0 up to the event
     assert np.all(result["mass.x"][result.time <= 0.3] == 0.0) and result["mass.x"][-1] > 0.0
 
 
 def test_a_run_without_event_mode_instances_counts_no_events(fmi3_fmu):
-    result = simulate(System().add("events", fmi3_fmu("time_events")), 2.5, 0.25, algorithm="adaptive",
+    result = simulate(System().add("events", fmi3_fmu("time_events")), stop_time=2.5, step_size=0.25, algorithm="adaptive",
                       progress=False)
     assert result.info["events"] == 0 and len(set(result.time)) == len(result.time)
     for t, y in zip(result.time, result["events.y"]):  # the FMU applied its own events
