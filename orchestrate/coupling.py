@@ -150,6 +150,18 @@ class Ports(list):
     real_output_names: list[tuple[Port, str]]
 
 
+def _elementwise(slaves: dict[str, Slave], connection: tuple) -> list[tuple]:
+    """A connection of two arrays as the connections of their elements (others as they are)."""
+    src, src_var, dst, dst_var, factor, offset = connection
+    source = slaves[src].fmu.variables[src_var]
+    if not source.shape:
+        return [connection]
+    from .fmi3 import element_names
+
+    return [(src, a, dst, b, factor, offset) for a, b in zip(element_names(src_var, source.shape),
+                                                             element_names(dst_var, source.shape))]
+
+
 def port_key(info) -> str:
     """The key of the channel of a variable (``VariableInfo``) in a port: its type, ``Real`` for a Float64."""
     return "Real" if info.type == "Float64" else info.type
@@ -170,6 +182,7 @@ def build_ports(slaves: dict[str, Slave], connections: list[tuple[str, str, str,
         Output or input variables to record, by instance.
     """
     connections = [tuple(c) if len(c) == 6 else (*c, 1.0, 0.0) for c in connections]
+    connections = [element for c in connections for element in _elementwise(slaves, c)]
     outputs: dict[str, dict[str, list[str]]] = {n: {} for n in slaves}
     inputs: dict[str, dict[str, list[str]]] = {n: {} for n in slaves}
 

@@ -48,6 +48,19 @@ def _recordable(info) -> str | None:
     return None
 
 
+def _with_elements(references: list[str], fmus: dict[str, FMUFile]) -> list[str]:
+    """``references`` with each array (``a.x``) replaced by its elements (``a.x[1]``, ...)."""
+    result = []
+    for ref in references:
+        instance, name = split_reference(ref)
+        variables = fmus[instance].variables if instance in fmus else {}
+        if name in variables and variables[name].shape:
+            result.extend(f"{instance}.{n}" for n, v in variables.items() if v.array == name)
+        else:
+            result.append(ref)
+    return result
+
+
 def _recorded_variables(system: System, fmus: dict[str, FMUFile],
                         variables: list[str] | None) -> dict[str, list[str]]:
     if variables is None:  # every scalar output that has a number type
@@ -62,7 +75,10 @@ def _recorded_variables(system: System, fmus: dict[str, FMUFile],
             problems.append(Problem(ref, f"cannot record: {error}"))
             continue
         refusal = _recordable(info)
-        if refusal:
+        if info.shape and info.type not in NOT_NUMBERS:  # an array: its elements
+            recorded.setdefault(instance, []).extend(
+                n for n in fmus[instance].variables if fmus[instance].variables[n].array == name)
+        elif refusal:
             problems.append(Problem(ref, f"cannot record {refusal}"))
         else:
             recorded.setdefault(instance, []).append(name)
@@ -140,7 +156,7 @@ class Execution:
                                        f"state, which {', '.join(lacking)} cannot do: choose "
                                        "jacobi, gauss_seidel or breakpoints")
         self.recorded = _recorded_variables(self.system, self.fmus, variables)
-        self.requested = list(variables) if variables else None
+        self.requested = _with_elements(variables, self.fmus) if variables else None
         if self.step_size > self.stop_time - self.start_time:
             warnings.warn(f"step size {self.step_size:g} is larger than the run from "
                           f"{self.start_time:g} to {self.stop_time:g}: the run takes a single step "

@@ -28,6 +28,9 @@ ends the run does), and an early return the instance did not allow is an error.
 from __future__ import annotations
 
 import ctypes
+import dataclasses
+import itertools
+import math
 
 from fmpy.fmi3 import (FMU3Slave, fmi3Binary, fmi3Boolean, fmi3FMUState, fmi3Float64,
                        fmi3IntermediateUpdateCallback, fmi3LogMessageCallback, fmi3ValueReference)
@@ -45,6 +48,41 @@ _CALL_TYPES = {"Real": "Float64", "Enumeration": "Int64"}
 def call_type(type_name: str) -> str:
     """The FMI 3 type whose get/set calls serve variables of ``type_name`` (an Enumeration is an Int64)."""
     return _CALL_TYPES.get(type_name, type_name)
+
+
+def element_names(name: str, shape: tuple[int, ...]) -> list[str]:
+    """The references of the elements of array ``name`` of ``shape``, row-major: ``x[1,1]``, ``x[1,2]``, ..."""
+    return [f"{name}[{','.join(str(i + 1) for i in index)}]" for index in itertools.product(*map(range, shape))]
+
+
+def with_elements(variables: dict[str, VariableInfo]) -> dict[str, VariableInfo]:
+    """``variables`` with, after each array, one variable per element (``x[2,1]``, see
+    :func:`element_names`); every dependency on an array also names its elements.
+
+    An element is a scalar of the array's type, causality and unit; its start value is
+    the array's start value at its place (FMI 3 writes them separated by spaces).
+    """
+    arrays = {name: info for name, info in variables.items() if info.shape and all(info.shape)}
+    if not arrays:
+        return variables
+    expanded = {name: element_names(name, info.shape) for name, info in arrays.items()}
+
+    def dependencies(info: VariableInfo) -> tuple[str, ...] | None:
+        if info.dependencies is None:
+            return None
+        return tuple(d for name in info.dependencies for d in (name, *expanded.get(name, ())))
+
+    result: dict[str, VariableInfo] = {}
+    for name, info in variables.items():
+        info = dataclasses.replace(info, dependencies=dependencies(info))
+        result[name] = info
+        if name in expanded:
+            starts = str(info.start).split() if info.start is not None else []
+            for k, element in enumerate(expanded[name]):
+                result[element] = dataclasses.replace(
+                    info, name=element, shape=(), array=name, element=k,
+                    start=starts[k] if k < len(starts) else (starts[0] if len(starts) == 1 else None))
+    return result
 
 
 class _Absent:
@@ -122,6 +160,47 @@ def _binary_transfer(raw, direction: str, n: int):
             pointers[i] = ctypes.cast(ctypes.c_char_p(data), fmi3Binary)
         return raw(component, vrs, k, sizes, pointers, k)
     return put
+
+
+def _element_transfer(slave: "Slave3", raw, get, direction: str, infos: list[VariableInfo], c_type):
+    """``f(component, vrs, n, values)`` for a channel whose variables include array elements.
+
+    The FMU gets and sets whole arrays: the call transfers every array named (and
+    every scalar) into a buffer of all their values, and each channel value is the
+    element at its place.  A set writes the arrays' other elements back unchanged
+    (read from the FMU at the first set).
+    """
+    references, offsets, total = [], {}, 0
+    for info in infos:
+        if info.value_reference not in offsets:
+            owner = slave.fmu.variables[info.array] if info.array else info
+            offsets[info.value_reference] = total
+            references.append(info.value_reference)
+            total += math.prod(owner.shape) if owner.shape else 1
+    places = [offsets[info.value_reference] + (info.element or 0) for info in infos]
+    vrs = (fmi3ValueReference * len(references))(*references)
+    buffer = (c_type * total)()
+    if direction == "get":
+        def gather(component, _vrs, _n, values) -> int:
+            status = raw(component, vrs, len(references), buffer, total)
+            if status <= WARNING:
+                for k, place in enumerate(places):
+                    values[k] = buffer[place]
+            return status
+        return gather
+
+    read = []
+
+    def scatter(component, _vrs, _n, values) -> int:
+        if not read:  # the elements no channel value covers keep the FMU's values
+            status = get(component, vrs, len(references), buffer, total)
+            if status > WARNING:
+                return status
+            read.append(True)
+        for k, place in enumerate(places):
+            buffer[place] = values[k]
+        return raw(component, vrs, len(references), buffer, total)
+    return scatter
 
 
 class Slave3(Slave):
@@ -275,8 +354,8 @@ class Slave3(Slave):
     def _vr(self, name: str) -> tuple[VariableInfo, str, fmi3ValueReference]:
         info = self.fmu.variable(name)
         if info.shape:
-            raise BadValueError(f"{self.name}.{name} is an array {info.shape}: orchestrate sets "
-                                "and gets scalar FMI 3 variables only")
+            raise BadValueError(f"{self.name}.{name} is an array {info.shape}: set and get its "
+                                f"elements ({', '.join(element_names(name, info.shape)[:2])}, ...)")
         return info, call_type(info.type), fmi3ValueReference(info.value_reference)
 
     def set(self, values: dict[str, object]) -> None:
@@ -287,7 +366,7 @@ class Slave3(Slave):
                 typed = to_fmi(info.type, value)
             except BadValueError as error:
                 raise BadValueError(f"{self.name}.{name}: {error}") from None
-            call, function, new_values = self.transfer(fmi_type, "set", 1)
+            call, function, new_values = self.transfer(fmi_type, "set", 1, [name])
             holder = new_values()
             holder[0] = typed.encode("utf-8") if fmi_type == "String" else typed
             self._check(call, function(self.component, ctypes.byref(vr), 1, holder))
@@ -297,7 +376,7 @@ class Slave3(Slave):
         result = {}
         for name in names:
             _, fmi_type, vr = self._vr(name)
-            call, function, new_values = self.transfer(fmi_type, "get", 1)
+            call, function, new_values = self.transfer(fmi_type, "get", 1, [name])
             holder = new_values()
             self._check(call, function(self.component, ctypes.byref(vr), 1, holder))
             value = holder[0]
@@ -306,12 +385,25 @@ class Slave3(Slave):
             result[name] = value
         return result
 
-    def transfer(self, type_name: str, direction: str, n: int) -> tuple[str, object, object]:
+    def transfer(self, type_name: str, direction: str, n: int,
+                 names: list[str] | None = None) -> tuple[str, object, object]:
         """How a channel of ``n`` scalar variables of ``type_name`` gets or sets them
-        (see :meth:`orchestrate.fmu.Slave.transfer`): fmi3Get/Set with ``nValues = n``."""
+        (see :meth:`orchestrate.fmu.Slave.transfer`): fmi3Get/Set with ``nValues = n``.
+
+        Elements of arrays among ``names`` (the channel's variables) are gathered from,
+        or scattered into, their whole arrays (:func:`_element_transfer`).
+        """
         fmi_type = call_type(type_name)
         call = f"fmi3{'Get' if direction == 'get' else 'Set'}{fmi_type}"
         raw = self._function(call)
+        infos = [self.fmu.variables[name] for name in names or ()]
+        if any(info.array for info in infos):
+            if fmi_type in ("String", "Binary"):
+                raise BadValueError(f"{self.name}: elements of {fmi_type} arrays cannot be "
+                                    "transferred: orchestrate transfers numeric array elements only")
+            get = raw if direction == "get" else self._function(f"fmi3Get{fmi_type}")
+            return call, _element_transfer(self, raw, get, direction, infos, FMI3_C_TYPES[fmi_type]), \
+                (FMI3_C_TYPES[fmi_type] * n)
         if fmi_type == "Binary":
             return call, _binary_transfer(raw, direction, n), lambda: BinaryValues(n)
 

@@ -97,6 +97,10 @@ class VariableInfo:
     #: Its array shape (FMI 3 ``<Dimension>``, from a fixed size or a structural parameter's
     #: start value); ``()`` for a scalar.
     shape: tuple[int, ...] = ()
+    #: For one element of an array (``x[2,1]``): the array's name and the element's
+    #: index in its values (row-major, from 0); None for a variable of its own.
+    array: str | None = None
+    element: int | None = None
 
 
 def _shape(variable, starts: dict[int, object]) -> tuple[int, ...]:
@@ -181,6 +185,10 @@ class FMUFile:
                 v.start, v.description or "", dependencies, self.fmi_version,
                 _shape(v, starts),
             )
+        if self.fmi_version >= 3:
+            from .fmi3 import with_elements
+
+            self.variables = with_elements(self.variables)
         experiment = description.defaultExperiment
         self.default_start = float(experiment.startTime) if experiment and experiment.startTime else 0.0
         self.default_stop = float(experiment.stopTime) if experiment and experiment.stopTime else None
@@ -374,7 +382,8 @@ class Channel:
         # a slave's own transfer (FMI 3), or the FMI 2 calls of its library (also of a test double)
         transfer = getattr(slave, "transfer", None)
         self._call, self._function, new_values = (
-            transfer(type_name, direction, n) if transfer else fmi2_transfer(slave.dll, type_name, direction, n))
+            transfer(type_name, direction, n, self.names) if transfer else
+            fmi2_transfer(slave.dll, type_name, direction, n))
         self.values = new_values() if values is None else values
         if type_name in ("String", "Binary"):
             self.array = StringValues(self.values)
@@ -602,8 +611,9 @@ class Slave:
         fmi_type = call_type(info.type)
         return fmi_type, fmi2ValueReference(info.value_reference)
 
-    def transfer(self, type_name: str, direction: str, n: int) -> tuple[str, object, object]:
-        """How a :class:`Channel` of ``n`` variables of ``type_name`` gets or sets them.
+    def transfer(self, type_name: str, direction: str, n: int,
+                 names: list[str] | None = None) -> tuple[str, object, object]:
+        """How a :class:`Channel` of ``n`` variables of ``type_name`` (called ``names``) gets or sets them.
 
         Returns
         -------

@@ -394,11 +394,13 @@ def _check_connection(connection: Connection, fmus: dict[str, FMUFile],
         if role == "sink" and info.causality != "input":
             problems.append(Problem(where, f"sink {ref} is {article(info.causality)}, not an input: "
                                            "connect an output to an input"))
-    for role, info, ref in ends:
-        if info.shape:
-            problems.append(Problem(where, f"{role} {ref} is an array of shape {info.shape}: "
-                                           "orchestrate connects scalar variables only"))
-    if len(ends) == 2:
+    shapes = [info.shape for _, info, _ in ends]
+    if len(ends) == 2 and shapes[0] != shapes[1]:
+        (_, a, _), (_, b, _) = ends
+        problems.append(Problem(where, f"shape mismatch: {connection.source} has shape "
+                                       f"{a.shape or 'scalar'}, {connection.sink} {b.shape or 'scalar'}: "
+                                       "connect arrays of one shape, or single elements ('x[2,1]')"))
+    if len(ends) == 2 and not problems:
         (_, a, _), (_, b, _) = ends
         if rule((a.type, a.fmi_version), (b.type, b.fmi_version)) is None:
             problems.append(Problem(where, f"type mismatch: {connection.source} is {a.type}, "

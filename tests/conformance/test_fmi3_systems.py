@@ -92,7 +92,9 @@ def test_strings_and_binaries_reach_the_far_end(fmi3_fmu):
 
 def test_default_recording_takes_every_scalar_number_output(fmi3_fmu):
     result = simulate(System().add("a", fmi3_fmu("all_types")), stop_time=0.25, step_size=0.125, progress=False)
-    assert result.columns == [f"a.{t}_output" for t in TYPES if t not in ("String", "Binary")] + ["a.sized_sum"]
+    elements = [f"a.fixed_output[{i}]" for i in (1, 2, 3)] + [f"a.sized_output[{i}]" for i in (1, 2, 3, 4)]
+    assert result.columns == ([f"a.{t}_output" for t in TYPES if t not in ("String", "Binary")]
+                              + elements[:3] + elements[3:] + ["a.sized_sum"])
     assert result["a.sized_sum"][-1] == 0.0 and result["a.UInt8_output"][-1] == 0
 
 
@@ -133,11 +135,33 @@ def test_conversions_outside_the_rule_table_are_refused_by_validate(fmi3_fmu, so
     assert f"a.{source}_output is {source}" in problems[0].message
 
 
-def test_array_variables_are_refused_in_connections_with_their_shape(fmi3_fmu):
+def test_arrays_connect_whole_or_element_by_element_and_record_by_element(fmi3_fmu):
     path = fmi3_fmu("all_types")
-    system = System().add("a", path).add("b", path).connect("a.fixed_output", "b.fixed_input")
-    messages = [p.message for p in system.validate()]
-    assert any("a.fixed_output is an array of shape (3,)" in m for m in messages)
+    system = (System().add("a", path).add("b", path)
+              .connect("a.fixed_output", "b.fixed_input")            # same shape (3,): whole
+              .connect("a.fixed_output[3]", "b.sized_input[2]")      # one element
+              .set("a.fixed_input[2]", 5.0))
+    assert system.validate() == []
+    result = simulate(system, stop_time=0.25, step_size=0.125, progress=False,
+                      variables=["b.fixed_output", "b.sized_output[2]", "b.sized_sum"])
+    assert result.columns == ["b.fixed_output[1]", "b.fixed_output[2]", "b.fixed_output[3]",
+                              "b.sized_output[2]", "b.sized_sum"]
+    assert result.values[-1].tolist() == [1.0, 5.0, 3.0, 3.0, 3.0]  # start 1 2 3, [2] set to 5
+
+
+def test_arrays_of_other_shapes_are_refused_naming_both_shapes(fmi3_fmu):
+    path = fmi3_fmu("all_types")
+    system = System().add("a", path).add("b", path).connect("a.fixed_output", "b.sized_input")
+    problems = system.validate()
+    assert len(problems) == 1 and "shape mismatch" in problems[0].message
+    assert "a.fixed_output has shape (3,), b.sized_input (4,)" in problems[0].message
+    scalar = System().add("a", path).add("b", path).connect("a.fixed_output", "b.Float64_input")
+    assert "b.Float64_input scalar" in scalar.validate()[0].message
+
+
+def test_an_array_element_reference_names_the_elements_it_knows(fmi3_fmu):
+    problems = System().add("a", fmi3_fmu("all_types")).set("a.fixed_input[4]", 1.0).validate()
+    assert len(problems) == 1 and "fixed_input[3]" in problems[0].message
 
 
 # -- the API an FMU implements ---------------------------------------------------------------
