@@ -21,6 +21,13 @@ name               what it does
                    differ by more than ``rtol``/``atol``; lands on breakpoints
 =================  ==========================================================
 
+``jacobi``, ``gauss_seidel`` and ``breakpoints`` also land on the next event
+times of FMI 3 instances in Event Mode and meet them there
+(:mod:`orchestrate.events`); with the option ``early_return=True`` an FMI 3
+FMU that may return early does so, and the whole system is rolled back and
+stepped to the time it returned at (:meth:`MasterAlgorithm.step_to`: every
+instance must save and restore its state).
+
 ``jacobi``, ``breakpoints`` and ``adaptive`` share one exchange after every step
 (:class:`orchestrate.exchange.Exchange`): every output is read, then every input
 set, and an output that depends directly on an input is read again once that
@@ -85,15 +92,25 @@ class MasterAlgorithm:
     #: Meets the FMI 3 instances that have Event Mode at their events (:mod:`orchestrate.events`).
     handles_events = True
 
-    def __init__(self, step_size: float, **options: float) -> None:
+    def __init__(self, step_size: float, early_return: bool = False, **options: float) -> None:
         if not (isinstance(step_size, (int, float)) and math.isfinite(step_size) and step_size > 0):
             raise OrchestrateError(f"step size {step_size!r} must be a positive number")
         if options:
             raise OrchestrateError(f"algorithm {self.name!r} takes no options "
                                    f"{', '.join(options)}; see orchestrate.algorithms")
+        if early_return and not self.handles_events:
+            raise OrchestrateError(f"algorithm {self.name!r} takes no option early_return: its FMUs "
+                                   "handle their events inside their steps; choose jacobi, "
+                                   "gauss_seidel or breakpoints")
         self.step_size = float(step_size)
+        #: Allows early return (FMI 3 ``earlyReturnAllowed``) where an FMU may return early:
+        #: the system is rolled back and stepped to the time it returned at (see :meth:`step_to`).
+        self.early_return = bool(early_return)
+        self.needs_state = self.needs_state or self.early_return
         self.fmu_steps = 0
         self.rejected = 0
+        #: Steps that an FMU ended early, to which the system was rolled back and stepped again.
+        self.early_returns = 0
 
     def setup(self, ports: list[Port], start_time: float) -> None:
         """Attach the ports (in instance order) and the start of the grid; prepare the exchange."""
@@ -113,6 +130,10 @@ class MasterAlgorithm:
         self._steppers = [(p.slave.do_step_function, p.slave.component, p) for p in ports]
         #: The events of the Event-Mode instances (false when there are none).
         self.events = EventHandler(ports, self.exchange)
+        self._landing = self.events.active
+        #: The exchanged values, saved with the FMU states by a step that may be taken again.
+        self._arrays = [c.array for p in ports for c in (*p.outputs.values(), *p.inputs.values())]
+        self._returning = [p.slave for p in ports if getattr(p.slave, "early_return", False)]
 
     def advance(self, t: float, t_limit: float) -> float:
         """Advance every instance from t, never beyond t_limit; return the time reached."""
@@ -175,6 +196,39 @@ class MasterAlgorithm:
             raise FMUError(port.name, port.slave.DO_STEP, t, "discard", port.slave.messages[-20:])
         port.slave.fail(port.slave.DO_STEP, status)
 
+    def step_to(self, step, t: float, t_new: float) -> float:
+        """``step(t, t_new - t)``; the time reached, earlier than ``t_new`` if an FMU returned early.
+
+        With early return allowed, every FMU state is saved at ``t``; when an
+        instance returns early at its ``lastSuccessfulTime`` t_e, every instance
+        is set back to ``t`` (state and exchanged values) and the step is taken
+        again to the earliest such t_e, which becomes the communication point.
+        """
+        states = [p.slave.get_state() for p in self.ports]
+        saved = [a.copy() for a in self._arrays]
+        try:
+            step(t, t_new - t)
+            ends = [s.last_successful_time() for s in self._returning if s.returned_early]
+            ends = [e for e in ends if t < e < t_new]
+            if not ends:
+                return t_new
+            t_end = min(ends)
+            self._restore(states, saved, t)
+            self.early_returns += 1
+            step(t, t_end - t)
+            return t_end
+        finally:
+            for p, state in zip(self.ports, states):
+                p.slave.free_state(state)
+
+    def _restore(self, states: list, saved_values: list, t: float) -> None:
+        """Set every FMU back to its state saved at ``t``, and the exchanged values with it."""
+        for p, s in zip(self.ports, states):
+            p.slave.set_state(s)
+        self.clock.time = t
+        for a, v in zip(self._arrays, saved_values):
+            a[:] = v
+
     # -- the two coupling schemes --------------------------------------------
     def jacobi_step(self, t: float, h: float) -> None:
         """All instances step on the inputs of time t, then exchange (:mod:`orchestrate.exchange`)."""
@@ -207,10 +261,12 @@ class Jacobi(MasterAlgorithm):
 
     def advance(self, t: float, t_limit: float) -> float:
         t_new = self._next_grid_time(t, t_limit)
-        if self.events:
+        if self._landing:
             t_new = self.events.land(t, t_new)
         if self._watch_breakpoints:
             self.warn_of_skipped_breakpoint(t, t_new)
+        if self._returning:
+            return self.step_to(self.jacobi_step, t, t_new)
         self.jacobi_step(t, t_new - t)
         return t_new
 
@@ -222,10 +278,12 @@ class GaussSeidel(MasterAlgorithm):
 
     def advance(self, t: float, t_limit: float) -> float:
         t_new = self._next_grid_time(t, t_limit)
-        if self.events:
+        if self._landing:
             t_new = self.events.land(t, t_new)
         if self._watch_breakpoints:
             self.warn_of_skipped_breakpoint(t, t_new)
+        if self._returning:
+            return self.step_to(self.gauss_seidel_step, t, t_new)
         self.gauss_seidel_step(t, t_new - t)
         return t_new
 
@@ -241,8 +299,10 @@ class Breakpoints(MasterAlgorithm):
         b = self.next_breakpoint(t)
         if b < t_new - 1e-9 * self.step_size:
             t_new = b
-        if self.events:
+        if self._landing:
             t_new = self.events.land(t, t_new)
+        if self._returning:
+            return self.step_to(self.jacobi_step, t, t_new)
         self.jacobi_step(t, t_new - t)
         return t_new
 
@@ -282,7 +342,6 @@ class Adaptive(MasterAlgorithm):
 
     def setup(self, ports: list[Port], start_time: float) -> None:
         super().setup(ports, start_time)
-        self._arrays = [c.array for p in ports for c in (*p.outputs.values(), *p.inputs.values())]
         self._compared = [(p.outputs["Real"].array, [i for i, n in enumerate(p.outputs["Real"].names)
                                                      if n != BREAKPOINT_VARIABLE])
                           for p in ports if "Real" in p.outputs]
@@ -318,13 +377,6 @@ class Adaptive(MasterAlgorithm):
                 for p, s in zip(self.ports, states):
                     p.slave.free_state(s)
 
-    def _restore(self, states: list, saved_values: list, t: float) -> None:
-        """Set every FMU back to its state saved at ``t``, and the exchanged values with it."""
-        for p, s in zip(self.ports, states):
-            p.slave.set_state(s)
-        self.clock.time = t
-        for a, v in zip(self._arrays, saved_values):
-            a[:] = v
 
 
 ALGORITHMS: dict[str, type[MasterAlgorithm]] = {

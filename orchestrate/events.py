@@ -62,9 +62,8 @@ class EventHandler:
                         if c.type not in ("String", "Binary")]
         #: Events handled so far.
         self.count = 0
-
-    def __bool__(self) -> bool:
-        return bool(self.slaves)
+        #: True if any instance uses Event Mode.
+        self.active = bool(self.slaves)
 
     def next_time(self, t: float) -> float:
         """The earliest ``nextEventTime`` after ``t`` published by an instance (inf if none)."""

@@ -151,6 +151,12 @@ class Execution:
                                         **self.experiment.algorithm_options)
         if self.algorithm.needs_state:
             lacking = [n for n, f in self.fmus.items() if not f.can_get_set_state]
+            if lacking and self.algorithm.early_return:
+                early = [n for n, f in self.fmus.items() if f.might_return_early]
+                raise OrchestrateError(
+                    f"early return rolls every instance back to the time an FMU returned early "
+                    f"({', '.join(early) or 'none of them may'}), which needs FMU state that "
+                    f"{', '.join(lacking)} cannot save and restore: run without early_return")
             if lacking:
                 raise OrchestrateError(f"algorithm {self.algorithm.name!r} saves and restores FMU "
                                        f"state, which {', '.join(lacking)} cannot do: choose "
@@ -184,7 +190,8 @@ class Execution:
             if self.slave_pool is not None:
                 slave = self.slave_pool.acquire(fmu, name)
             elif fmu.fmi_version >= 3:  # Event Mode where the FMU has it and the algorithm handles events
-                slave = Slave(fmu, name, event_mode=self.algorithm.handles_events)
+                slave = Slave(fmu, name, event_mode=self.algorithm.handles_events,
+                              early_return=self.algorithm.early_return)
             else:
                 slave = Slave(fmu, name)
             self.slaves[name] = slave
@@ -230,7 +237,7 @@ class Execution:
             self.initialize()
             stop, recorder, hooks, observers = self.stop_time, self.recorder, self.hooks, self.observers
             algorithm = self.algorithm
-            events = algorithm.events
+            events = algorithm.events if algorithm.events.active else None
             # a variable step is limited by the recorder's sample times, so it lands on them
             limit_by_samples = algorithm.variable_step
             end = stop - 1e-9 * self.step_size
@@ -245,7 +252,7 @@ class Execution:
                     hook.communication_point(t)
                 for observer in observers:
                     observer.step_complete(t)
-                if events and events.pending(t):  # the values before it are recorded: handle it
+                if events is not None and events.pending(t):  # the values before it are recorded: handle it
                     ended = events.handle(t)
                     for observer in observers:
                         observer.event_handled(t)
@@ -287,7 +294,8 @@ class Execution:
             "time_unit": self.experiment.time_unit,
             "start_time": self.start_time, "stop_time": self.stop_time, "end_time": t,
             "fmu_steps": self.algorithm.fmu_steps, "rejected_steps": self.algorithm.rejected,
-            "events": self.algorithm.events.count if getattr(self.algorithm, "events", None) else 0,
+            "events": self.algorithm.events.count if hasattr(self.algorithm, "events") else 0,
+            "early_returns": getattr(self.algorithm, "early_returns", 0),
             "algebraic_loops": self.algebraic_loops,
             "wall_time_s": wallclock.perf_counter() - began,
             "instances": {n: str(Path(s.path)) for n, s in self.system.instances.items()},

@@ -311,6 +311,11 @@ class Slave3(Slave):
         self._call("fmi3EnterStepMode")
 
     @property
+    def returned_early(self) -> bool:
+        """The last fmi3DoStep's ``earlyReturn``."""
+        return bool(self._early.value)
+
+    @property
     def event_needed(self) -> bool:
         """The last fmi3DoStep's ``eventHandlingNeeded``."""
         return bool(self._event.value)

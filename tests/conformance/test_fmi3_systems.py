@@ -279,3 +279,48 @@ def test_a_run_without_event_mode_instances_counts_no_events(fmi3_fmu):
     assert result.info["events"] == 0 and len(set(result.time)) == len(result.time)
     for t, y in zip(result.time, result["events.y"]):  # the FMU applied its own events
         assert y == LEVELS[sum(1 for e in EVENT_TIMES if e <= t + 1e-9)]
+
+
+# -- early return -----------------------------------------------------------------------------------
+IMPACTS = (1.0, 2.0, 2.5, 2.75)  # bouncing_ball: impact times [s], speeds 10, 5, 2.5, 1.25 m/s
+
+
+@pytest.mark.parametrize("algorithm", ["jacobi", "gauss_seidel"])
+def test_early_return_brings_the_system_to_each_impact_exactly(fmi3_fmu, algorithm):
+    system = (System().add("ball", fmi3_fmu("bouncing_ball")).add("echo", fmi3_fmu("all_types"))
+              .connect("ball.h", "echo.Float64_input"))
+    result = simulate(system, stop_time=3.0, step_size=0.3, algorithm=algorithm, progress=False,
+                      algorithm_options={"early_return": True},
+                      variables=["ball.h", "ball.v", "echo.Float64_output"])
+    assert result.status == "completed" and result.info["events"] == 4
+    assert result.info["early_returns"] == 4  # no impact is a point of the 0.3 grid
+    for impact, speed in zip(IMPACTS, (10.0, 5.0, 2.5, 1.25)):
+        rows = np.flatnonzero(np.abs(result.time - impact) <= 1e-12)
+        assert len(rows) == 2, impact
+        before, after = rows
+        assert result["ball.v"][before] == pytest.approx(-speed, abs=1e-9)
+        assert result["ball.h"][before] == pytest.approx(0.0, abs=1e-9)
+        expected_after = 0.0 if impact == 2.75 else speed / 2  # at rest from the last impact
+        assert result["ball.v"][after] == pytest.approx(expected_after, abs=1e-9)
+    # between impacts the flight is exact: h = u (t - t_k) - 5 (t - t_k)^2 after the impact at 1 s
+    flight = (result.time > 1.0) & (result.time < 2.0)
+    tau = result.time[flight] - 1.0
+    np.testing.assert_allclose(result["ball.h"][flight], 5.0 * tau - 5.0 * tau ** 2, rtol=0, atol=1e-9)
+    # the echo (rolled back and stepped with the ball) carries the ball's height at every row
+    np.testing.assert_array_equal(result["echo.Float64_output"], result["ball.h"])
+
+
+def test_early_return_refuses_up_front_an_instance_without_fmu_state(fmi3_fmu):
+    system = System().add("ball", fmi3_fmu("bouncing_ball")).add("p", fmi3_fmu("partial_api"))
+    with pytest.raises(OrchestrateError) as caught:
+        simulate(system, stop_time=3.0, step_size=0.3, progress=False,
+                 algorithm_options={"early_return": True})
+    text = str(caught.value)
+    assert "ball" in text and "p cannot save and restore" in text
+
+
+def test_without_early_return_an_fmu_that_may_return_early_steps_to_the_grid(fmi3_fmu):
+    result = simulate(System().add("ball", fmi3_fmu("bouncing_ball")), stop_time=3.0, step_size=0.3,
+                      progress=False)
+    assert result.info["early_returns"] == 0
+    assert set(np.round(result.time, 12)) <= set(np.round(np.arange(11) * 0.3, 12)) | set(IMPACTS)

@@ -44,7 +44,7 @@ def _handler(*slaves):
 def test_passes_repeat_until_no_instance_needs_another():
     a, b = _Slave("a", 1, next_time=0.5), _Slave("b", 3)
     handler, exchanges = _handler(a, b)
-    assert handler.handle(0.3) is None
+    assert handler.active and handler.handle(0.3) is None
     assert (a.updates, b.updates, len(exchanges)) == (3, 3, 3)
     assert a.modes == b.modes == ["event", "step"] and handler.count == 1
     assert handler.next_time(0.3) == 0.5 and handler.land(0.3, 0.6) == 0.5 and handler.land(0.3, 0.4) == 0.4
