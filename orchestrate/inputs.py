@@ -40,6 +40,7 @@ import numpy as np
 
 from .coupling import Port
 from .errors import Problem, ValidationError
+from .fmi_types import FLOATS, storage
 from .fmu import WARNING, FMUFile, call_type
 from .references import split_reference, unknown_variable
 from .structure import System
@@ -263,7 +264,7 @@ def bind_inputs(inputs: InputSource, system: System, fmus: dict[str, FMUFile]) -
                                            "one column per input"))
             continue
         seen[reference] = column
-        if hold and info.type != "Real":
+        if hold and storage(info.type) not in FLOATS:
             problems.append(Problem(where, f"{HOLD_SUFFIX} applies to Real inputs; {reference} is "
                                            f"{info.type}, which is always held"))
             continue
@@ -276,11 +277,19 @@ def bind_inputs(inputs: InputSource, system: System, fmus: dict[str, FMUFile]) -
         if bad:
             problems.extend(bad[:3])
             continue
-        linear = info.type == "Real" and not hold and info.variability != "discrete"
+        linear = storage(info.type) in FLOATS and not hold and info.variability != "discrete"
         signals.append(InputSignal(column, instance, variable, info.type, linear, table.times, values))
     if problems:
         raise ValidationError(problems)
     return signals
+
+
+def _channel_key(slave, type_name: str) -> str:
+    """The type of the set-channel of a file input of ``type_name``: the FMI 2 call type
+    (an Enumeration is an Integer), an FMI 3 type as it is (a Float64 keyed ``Real``)."""
+    if getattr(slave.fmu, "fmi_version", 2) >= 3:
+        return "Real" if type_name == "Float64" else type_name
+    return call_type(type_name)
 
 
 def _resolve(name: str, system: System, fmus: dict[str, FMUFile]) -> tuple[str, str] | str:
@@ -342,12 +351,10 @@ class FileInputs:
         self._propagate = ports[min(order.index(n) for n in fed):] if fed else []
         for instance in fed:
             slave = by_name[instance].slave
-            for type_name in ("Real", "Integer", "Boolean", "String"):
-                chosen = [s for s in self.signals if s.instance == instance and
-                          call_type(s.type) == type_name]
-                if not chosen:
-                    continue
-                if type_name == "String":
+            keys = {s.variable: _channel_key(slave, s.type) for s in self.signals if s.instance == instance}
+            for type_name in dict.fromkeys(keys.values()):
+                chosen = [s for s in self.signals if s.instance == instance and keys[s.variable] == type_name]
+                if type_name in ("String", "Binary"):
                     self._writes.append((None, chosen, slave))
                 else:
                     self._writes.append((slave.channel([s.variable for s in chosen], type_name, "set"),

@@ -97,7 +97,10 @@ def to_real(value: object) -> float:
 def to_integer(value: object, check_range: bool = True) -> int:
     """``value`` as an FMI Integer (or Enumeration value); ValueError unless whole and in range
     (the range of an FMI 2 Integer, unless ``check_range`` is False)."""
-    number = _number(value, "an integer")
+    if isinstance(value, str) and _WHOLE_NUMBER.fullmatch(value.strip()):
+        number = int(value.strip())  # exact, also beyond 2**53 (an Int64, a UInt64)
+    else:
+        number = _number(value, "an integer")
     if isinstance(number, float):
         if not number.is_integer():  # NaN and infinities are not whole either
             raise BadValueError(f"needs an integer, got {value!r}")

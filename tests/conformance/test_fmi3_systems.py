@@ -324,3 +324,35 @@ def test_without_early_return_an_fmu_that_may_return_early_steps_to_the_grid(fmi
                       progress=False)
     assert result.info["early_returns"] == 0
     assert set(np.round(result.time, 12)) <= set(np.round(np.arange(11) * 0.3, 12)) | set(IMPACTS)
+
+
+# -- everything else as for FMI 2 --------------------------------------------------------------------
+def test_file_inputs_feed_fmi3_types(fmi3_fmu, tmp_path):
+    table = tmp_path / "inputs.csv"
+    table.write_text("time,a.Float64_input,a.Int8_input,a.Boolean_input,a.UInt64_input\n"
+                     "0,0.0,-3,false,18446744073709551615\n1,2.0,7,true,5\n")
+    result = simulate(System().add("a", fmi3_fmu("all_types")), stop_time=1.0, step_size=0.25,
+                      inputs=table, progress=False,
+                      variables=["a.Float64_output", "a.Int8_output", "a.Boolean_output", "a.UInt64_output"])
+    np.testing.assert_allclose(result["a.Float64_output"], 2.0 * result.time, rtol=0, atol=1e-15)  # linear
+    assert result["a.Int8_output"].tolist() == [-3, -3, -3, -3, 7]  # held
+    assert result["a.Boolean_output"].tolist() == [0, 0, 0, 0, 1]
+    assert result["a.UInt64_output"][0] == float(2 ** 64 - 1) and result["a.UInt64_output"][-1] == 5
+
+
+def test_validate_names_a_component_with_clocks_in_one_line(fmi3_fmu, tmp_path):
+    import zipfile
+
+    source = fmi3_fmu("stop_at")
+    clocked = tmp_path / "clocked.fmu"
+    with zipfile.ZipFile(source) as zin, zipfile.ZipFile(clocked, "w") as zout:
+        for item in zin.infolist():
+            data = zin.read(item)
+            if item.filename == "modelDescription.xml":
+                data = data.replace(b"</ModelVariables>", b'<Clock name="tick" valueReference="99" '
+                                    b'causality="input" variability="discrete" intervalVariability="triggered"/>'
+                                    b"</ModelVariables>")
+            zout.writestr(item, data)
+    problems = System().add("c", clocked).validate()
+    assert any(p.where == "c" and "clocks" in p.message and "tick" in p.message and "\n" not in p.message
+               for p in problems), problems
