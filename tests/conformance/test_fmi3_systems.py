@@ -356,3 +356,15 @@ def test_validate_names_a_component_with_clocks_in_one_line(fmi3_fmu, tmp_path):
     problems = System().add("c", clocked).validate()
     assert any(p.where == "c" and "clocks" in p.message and "tick" in p.message and "\n" not in p.message
                for p in problems), problems
+
+
+def test_units_convert_across_versions_with_the_fmus_unit_definitions(fmi3_fmu, c_fmu):
+    # unit_probe (FMI 2): length = 250 t + 12.5 mm; the FMI 3 mass takes x_in in m
+    system = (System().add("probe", c_fmu("unit_probe")).add("mass", fmi3_fmu("oscillator_mass3"))
+              .connect("probe.length", "mass.x_in").set("mass.c_k", 1.0).set("mass.m", 1e30))
+    assert system.validate() == []
+    checked = system.check()
+    assert checked.connections[0].factor == pytest.approx(1e-3) and checked.connections[0].offset == 0.0
+    result = simulate(system, stop_time=1.0, step_size=0.25, progress=False, variables=["mass.F_out"])
+    # the mass (1e30 kg) stays at rest: F_out = c_k (0 - x_in), x_in the probe's length in m
+    np.testing.assert_allclose(result["mass.F_out"], -(250.0 * result.time + 12.5) / 1000.0, rtol=1e-12)
