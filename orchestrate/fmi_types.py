@@ -157,6 +157,17 @@ def rule(source: tuple[str, int], sink: tuple[str, int]) -> Rule | None:
     return None
 
 
+def ssp_type(type_name: str) -> str:
+    """The SSP 1.0 type (``ssc:``/``ssv:`` element) of FMI type ``type_name``: every float is a
+    Real, every integer and an Enumeration (its item's value) an Integer."""
+    store = storage(type_name)
+    if store in FLOATS:
+        return "Real"
+    if store in INTEGERS:
+        return "Integer"
+    return type_name
+
+
 def describe_refusal(source: tuple[str, int], sink: tuple[str, int]) -> str:
     """Why :func:`rule` refuses a connection from ``source`` to ``sink`` (the end of a sentence)."""
     return (f"orchestrate connects floats to floats, integers to integers, enumerations to "

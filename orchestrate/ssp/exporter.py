@@ -26,6 +26,7 @@ from xml.etree.ElementTree import Element, SubElement, register_namespace, tostr
 from ..errors import OrchestrateError
 from ..experiment import Experiment
 from ..files import atomic_path
+from ..fmi_types import ssp_type
 from ..fmu import FMUFile
 from ..parameter_sets import resolve_parameters
 from ..structure import Connection, InstanceSpec, System
@@ -51,7 +52,7 @@ def _number(value: float) -> str:
 
 
 def _ssv_value(parameter: Element, type_name: str, value: object, unit: str | None) -> None:
-    ssv_type = "Integer" if type_name == "Enumeration" else type_name  # an item's value
+    ssv_type = ssp_type(type_name)  # an Enumeration: its item's value
     element = SubElement(parameter, q("ssv", ssv_type), value=to_text(type_name, value))
     if unit:
         element.set("unit", unit)
@@ -288,21 +289,20 @@ class _SystemStructureWriter:
             self._bindings(SubElement(component, q("ssd", "ParameterBindings")), spec, fmu, values)
             for value_name in values:
                 variable = fmu.variables[value_name]
-                if variable.unit and variable.type == "Real":
+                if variable.unit and ssp_type(variable.type) == "Real":
                     self.units_used.setdefault(variable.unit, definitions.get(variable.unit))
 
     def _connectors(self, connectors: Element, fmu: FMUFile, definitions: dict[str, object]) -> None:
         """One typed ``ssd:Connector`` per input, output and parameter of ``fmu``."""
         for variable in fmu.variables.values():
-            if variable.causality not in ("input", "output", "parameter"):
-                continue
+            if variable.causality not in ("input", "output", "parameter") or variable.shape:
+                continue  # an FMI 3 array: its elements are connectors
             connector = SubElement(connectors, q("ssd", "Connector"), name=variable.name,
                                    kind=variable.causality)
             if variable.description:
                 connector.set("description", variable.description)
-            type_name = "Integer" if variable.type == "Enumeration" else variable.type
-            type_element = SubElement(connector, q("ssc", type_name))
-            if variable.type == "Real" and variable.unit:
+            type_element = SubElement(connector, q("ssc", ssp_type(variable.type)))
+            if ssp_type(variable.type) == "Real" and variable.unit:
                 type_element.set("unit", variable.unit)
                 self.units_used.setdefault(variable.unit, definitions.get(variable.unit))
 

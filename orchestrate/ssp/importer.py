@@ -44,10 +44,11 @@ from xml.etree.ElementTree import Element
 from ..case import Case
 from ..errors import FMULoadError, OrchestrateError
 from ..experiment import Experiment
+from ..fmi_types import ssp_type
 from ..fmu import FMUFile
 from ..references import split_reference
 from ..structure import System
-from ..values import to_fmi
+from ..values import to_fmi, to_integer
 from .archive import SSD_NAME, extract_package, resolve_reference
 from .errors import SSPError, SSPWarning, UnsupportedSSPError
 from .experiment import DefaultExperimentInfo
@@ -276,10 +277,7 @@ class _DocumentReader:
             for candidate in _TYPES:
                 type_element = child(connector, "ssc", candidate)
                 if type_element is not None:
-                    type_name, unit = candidate, type_element.get("unit")
-                    if candidate == "Binary":
-                        self.report.unsupported(type_element, f"{owner} connector {name!r}",
-                                                "binary values")
+                    type_name, unit = candidate, type_element.get("unit")  # Binary: FMI 3
             self.report.check_annotations(connector, f"{owner} connector {name!r}")
             result[name] = _Connector(name, connector.get("kind", ""), type_name, unit)
         return result
@@ -354,7 +352,7 @@ class _DocumentReader:
             if variable is None:
                 raise SSPError(f"{where}: {owner}: connector {connector.name!r} is not a variable "
                                f"of {fmu_path.name}; its variables are {', '.join(fmu.variables)}")
-            declared = "Integer" if variable.type == "Enumeration" else variable.type
+            declared = ssp_type(variable.type)  # an Enumeration's value is an Integer
             if connector.type and connector.type not in (variable.type, declared):
                 raise SSPError(f"{where}: {owner}: connector {connector.name!r} is declared "
                                f"{connector.type} but the FMU variable is {variable.type}")
@@ -435,7 +433,9 @@ class _ParameterSetReader:
             if text is None:
                 raise SSPError(f"{where}: ssv:Parameter {name!r}: {pretty(typed.tag)} has no value")
             try:  # an Enumeration is written as the name of its item
-                value = text if type_name == "Enumeration" else to_fmi(type_name, text)
+                # an Integer is checked against its variable's type (an FMI 3 Int64 is wider)
+                value = text if type_name == "Enumeration" else \
+                    to_integer(text, check_range=False) if type_name == "Integer" else to_fmi(type_name, text)
             except ValueError as error:
                 raise SSPError(f"{where}: ssv:Parameter {name!r}: {text!r} is not a valid "
                                f"{type_name}: {error}") from None
@@ -573,7 +573,7 @@ class _SystemBuilder:
         where = self.report.where
         if type_name == "Enumeration":
             value = _enumeration_value(node.fmu, name, value, where)
-        if unit and variable.type == "Real" and variable.unit and unit != variable.unit:
+        if unit and ssp_type(variable.type) == "Real" and variable.unit and unit != variable.unit:
             factor, offset = conversion(unit, variable.unit, self.units, fmu_units(node.fmu.description),
                                         where=f"{where}: parameter {name!r}")
             value = factor * value + offset

@@ -368,3 +368,40 @@ def test_units_convert_across_versions_with_the_fmus_unit_definitions(fmi3_fmu, 
     result = simulate(system, stop_time=1.0, step_size=0.25, progress=False, variables=["mass.F_out"])
     # the mass (1e30 kg) stays at rest: F_out = c_k (0 - x_in), x_in the probe's length in m
     np.testing.assert_allclose(result["mass.F_out"], -(250.0 * result.time + 12.5) / 1000.0, rtol=1e-12)
+
+
+def _exported(system: System, path, **experiment) -> str:
+    from orchestrate.ssp.exporter import export_ssp
+
+    export_ssp(system, path, **experiment)
+    return str(path)
+
+
+def test_orchestrate_run_takes_an_ssp_with_fmi3_and_fmi2_components(fmi3_fmu, tmp_path):
+    from tests.helpers.cli import orchestrate
+
+    system = (System().add("events", fmi3_fmu("time_events")).add("mass", fmi3_fmu("oscillator_mass2"))
+              .add("echo", fmi3_fmu("all_types")).connect("events.y", "mass.F_in")
+              .connect("events.n", "echo.Int64_input").set("echo.Int8_input", -5))
+    package = _exported(system, tmp_path / "mixed.ssp", stop_time=1.0, step_size=0.25)
+    run = orchestrate("run", package, "-o", str(tmp_path / "out"), "--no-figures")
+    assert run.returncode == 0, run.stderr
+    import pandas as pd
+
+    frame = pd.read_csv(tmp_path / "out" / "mixed.csv")
+    at = frame[np.isclose(frame.time, 0.3, rtol=0, atol=1e-12)]
+    assert at["events.y"].tolist() == [0.0, 1.5] and at["echo.Int64_output"].tolist() == [0, 1]
+    assert (frame["echo.Int8_output"] == -5).all()
+
+
+def test_orchestrate_run_exits_2_naming_a_value_that_does_not_fit(fmi3_fmu, tmp_path):
+    from tests.helpers.cli import orchestrate
+
+    path = fmi3_fmu("all_types")
+    system = (System().add("a", path).add("b", path).connect("a.Int64_output", "b.Int32_input")
+              .set("a.Int64_input", -2 ** 40))
+    run = orchestrate("run", _exported(system, tmp_path / "overflow.ssp", stop_time=0.5, step_size=0.25),
+                      "-o", str(tmp_path / "out"), "--no-figures")
+    assert run.returncode == 2
+    lines = run.stderr.strip().splitlines()
+    assert len(lines) == 1 and "a.Int64_output -> b.Int32_input" in lines[0] and "-1099511627776" in lines[0]
