@@ -35,10 +35,10 @@ import math
 from fmpy.fmi3 import (FMU3Slave, fmi3Binary, fmi3Boolean, fmi3FMUState, fmi3Float64,
                        fmi3IntermediateUpdateCallback, fmi3LogMessageCallback, fmi3ValueReference)
 
-from .errors import FMUError, FMULoadError
+from .errors import FMUError
 from .fmi_types import FMI3_C_TYPES
 from .fmu import _INSTANCES, _KEYS, DISCARD, ERROR, WARNING, Clock, FMUFile, Slave, VariableInfo
-from .strings import StringValues, copying_get
+from .strings import copying_get
 from .values import BadValueError, to_fmi
 
 #: FMI 3 type of the get/set calls of each variable type (``Real`` is how ports name a Float64).
@@ -221,6 +221,7 @@ class Slave3(Slave):
 
     PREFIX = "fmi3"
     DO_STEP = "fmi3DoStep"
+    STATE_TYPE, STATE = fmi3FMUState, "FMUState"
 
     def __init__(self, fmu: FMUFile, name: str, event_mode: bool = False,
                  early_return: bool = False) -> None:
@@ -236,11 +237,7 @@ class Slave3(Slave):
         self._experiment = (0.0, None, None)
         #: The ``nextEventTime`` the FMU published last (Event Mode only), or None.
         self.next_event_time: float | None = None
-        try:
-            self._fmu3 = _Library(guid=fmu.description.guid, unzipDirectory=fmu.unzip_dir,
-                                  modelIdentifier=fmu.model_identifier, instanceName=name)
-        except Exception as error:  # fmpy raises a bare Exception for a library it cannot load
-            raise FMULoadError(f"{name}: {fmu.binary_problem() or error}") from None
+        self._fmu3 = self._load(_Library)
         self.dll = self._fmu3.dll
         self._key = next(_KEYS)
         _INSTANCES[self._key] = self
@@ -427,21 +424,3 @@ class Slave3(Slave):
     def last_successful_time(self) -> float | None:
         """The last fmi3DoStep's ``lastSuccessfulTime``."""
         return float(self._last.value)
-
-    # -- FMU state ----------------------------------------------------------------
-    def get_state(self) -> fmi3FMUState:
-        """fmi3GetFMUState into a new state handle (free it with :meth:`free_state`)."""
-        state = fmi3FMUState()
-        self._call("fmi3GetFMUState", ctypes.byref(state))
-        return state
-
-    def set_state(self, state: fmi3FMUState) -> None:
-        """fmi3SetFMUState."""
-        self._call("fmi3SetFMUState", state)
-
-    def free_state(self, state: fmi3FMUState) -> None:
-        """fmi3FreeFMUState."""
-        self._call("fmi3FreeFMUState", ctypes.byref(state))
-
-
-__all__ = ["Slave3", "BinaryValues", "call_type", "StringValues"]

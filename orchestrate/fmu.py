@@ -439,11 +439,7 @@ class Slave:
         self.messages: list[LogMessage] = []
         self.clock = Clock()
         self.fatal = False
-        try:
-            self._fmu2 = FMU2Slave(guid=fmu.description.guid, unzipDirectory=fmu.unzip_dir,
-                                   modelIdentifier=fmu.model_identifier, instanceName=name)
-        except Exception as error:  # fmpy raises a bare Exception for a library it cannot load
-            raise FMULoadError(f"{name}: {fmu.binary_problem() or error}") from None
+        self._fmu2 = self._load(FMU2Slave)
         self.dll = self._fmu2.dll
         callbacks = fmi2CallbackFunctions()
         callbacks.logger = _LOGGER
@@ -464,6 +460,21 @@ class Slave:
         #: The raw fmi2DoStep(component, t, h, noSetFMUStatePriorToCurrentPoint).
         self.do_step_function = self.dll.fmi2DoStep
         self._terminated = fmi2Boolean()
+
+    def _load(self, library_class: type):
+        """The fmpy object of class ``library_class`` (FMU2Slave, ...) that loads this instance's library.
+
+        Raises
+        ------
+        FMULoadError
+            The library cannot be loaded (the message says why, see :meth:`FMUFile.binary_problem`).
+        """
+        fmu = self.fmu
+        try:
+            return library_class(guid=fmu.description.guid, unzipDirectory=fmu.unzip_dir,
+                                 modelIdentifier=fmu.model_identifier, instanceName=self.name)
+        except Exception as error:  # fmpy raises a bare Exception for a library it cannot load
+            raise FMULoadError(f"{self.name}: {fmu.binary_problem() or error}") from None
 
     @property
     def time(self) -> float:
@@ -649,16 +660,19 @@ class Slave:
         return float(value.value) if status == OK else None
 
     # -- FMU state ----------------------------------------------------------------
+    #: The state handle's type and the suffix of the state functions (FMI 3 writes ``FMUState``).
+    STATE_TYPE, STATE = fmi2FMUstate, "FMUstate"
+
     def get_state(self) -> fmi2FMUstate:
         """fmi2GetFMUstate into a new state handle (free it with :meth:`free_state`)."""
-        state = fmi2FMUstate()
-        self._call("fmi2GetFMUstate", ctypes.byref(state))
+        state = self.STATE_TYPE()
+        self._call(f"{self.PREFIX}Get{self.STATE}", ctypes.byref(state))
         return state
 
     def set_state(self, state: fmi2FMUstate) -> None:
         """fmi2SetFMUstate."""
-        self._call("fmi2SetFMUstate", state)
+        self._call(f"{self.PREFIX}Set{self.STATE}", state)
 
     def free_state(self, state: fmi2FMUstate) -> None:
         """fmi2FreeFMUstate."""
-        self._call("fmi2FreeFMUstate", ctypes.byref(state))
+        self._call(f"{self.PREFIX}Free{self.STATE}", ctypes.byref(state))

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from orchestrate import System, simulate
-from orchestrate.errors import FMUError, MissingFunctionError, OrchestrateError, ValidationError
+from orchestrate.errors import FMUError, MissingFunctionError, OrchestrateError
 from orchestrate.fmi_types import ValueRangeError
 from orchestrate.fmu import FMUFile
 
@@ -222,19 +222,26 @@ def test_the_oscillator_coupled_across_versions_is_the_fmi2_coupling_bit_for_bit
     assert np.ptp(runs["fmi2"][:, 0]) > 0.5  # it moves
 
 
-def test_validate_names_the_component_that_cannot_run_in_one_line(fmi3_fmu, tmp_path):
+def _with_description(source, target, *replacements: tuple[bytes, bytes]):
+    """A copy of the FMU ``source`` at ``target`` whose modelDescription.xml has ``replacements`` made."""
     import zipfile
 
-    source = fmi3_fmu("stop_at")
-    broken = tmp_path / "me_only.fmu"
-    with zipfile.ZipFile(source) as zin, zipfile.ZipFile(broken, "w") as zout:
+    with zipfile.ZipFile(source) as zin, zipfile.ZipFile(target, "w") as zout:
         for item in zin.infolist():
             data = zin.read(item)
             if item.filename == "modelDescription.xml":
-                data = data.replace(b"<CoSimulation", b"<ModelExchange").replace(b"</CoSimulation", b"</ModelExchange")
-                data = data.replace(b'canHandleVariableCommunicationStepSize="true"', b"")
-                data = data.replace(b'mightReturnEarlyFromDoStep="true"', b"")
+                for old, new in replacements:
+                    data = data.replace(old, new)
             zout.writestr(item, data)
+    return target
+
+
+def test_validate_names_the_component_that_cannot_run_in_one_line(fmi3_fmu, tmp_path):
+    source = fmi3_fmu("stop_at")
+    broken = _with_description(source, tmp_path / "me_only.fmu", (b"<CoSimulation", b"<ModelExchange"),
+                               (b"</CoSimulation", b"</ModelExchange"),
+                               (b'canHandleVariableCommunicationStepSize="true"', b""),
+                               (b'mightReturnEarlyFromDoStep="true"', b""))
     problems = System().add("me", broken).add("ok", source).validate()
     assert [p.where for p in problems] == ["me"]
     assert "Model Exchange only" in problems[0].message and "\n" not in problems[0].message
@@ -341,18 +348,9 @@ def test_file_inputs_feed_fmi3_types(fmi3_fmu, tmp_path):
 
 
 def test_validate_names_a_component_with_clocks_in_one_line(fmi3_fmu, tmp_path):
-    import zipfile
-
-    source = fmi3_fmu("stop_at")
-    clocked = tmp_path / "clocked.fmu"
-    with zipfile.ZipFile(source) as zin, zipfile.ZipFile(clocked, "w") as zout:
-        for item in zin.infolist():
-            data = zin.read(item)
-            if item.filename == "modelDescription.xml":
-                data = data.replace(b"</ModelVariables>", b'<Clock name="tick" valueReference="99" '
-                                    b'causality="input" variability="discrete" intervalVariability="triggered"/>'
-                                    b"</ModelVariables>")
-            zout.writestr(item, data)
+    clocked = _with_description(fmi3_fmu("stop_at"), tmp_path / "clocked.fmu", (
+        b"</ModelVariables>", b'<Clock name="tick" valueReference="99" causality="input" '
+                              b'variability="discrete" intervalVariability="triggered"/></ModelVariables>'))
     problems = System().add("c", clocked).validate()
     assert any(p.where == "c" and "clocks" in p.message and "tick" in p.message and "\n" not in p.message
                for p in problems), problems
