@@ -394,13 +394,12 @@ def _check_connection(connection: Connection, fmus: dict[str, FMUFile],
         if role == "sink" and info.causality != "input":
             problems.append(Problem(where, f"sink {ref} is {article(info.causality)}, not an input: "
                                            "connect an output to an input"))
-    shapes = [info.shape for _, info, _ in ends]
-    if len(ends) == 2 and shapes[0] != shapes[1]:
+    if len(ends) == 2 and ends[0][1].shape != ends[1][1].shape:
         (_, a, _), (_, b, _) = ends
         problems.append(Problem(where, f"shape mismatch: {connection.source} has shape "
                                        f"{a.shape or 'scalar'}, {connection.sink} {b.shape or 'scalar'}: "
                                        "connect arrays of one shape, or single elements ('x[2,1]')"))
-    if len(ends) == 2 and not problems:
+    elif len(ends) == 2:
         (_, a, _), (_, b, _) = ends
         if rule((a.type, a.fmi_version), (b.type, b.fmi_version)) is None:
             problems.append(Problem(where, f"type mismatch: {connection.source} is {a.type}, "
