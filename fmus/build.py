@@ -28,6 +28,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from xml.etree import ElementTree
 
+from ssp_values import parameter_values_file
+
 from . import FMU_DIR, UNITS
 from . import shim
 from .runtime.fmi_slave import build_guid
@@ -121,7 +123,8 @@ def parameter_set_files(spec, folder: Path) -> list[Path]:
     """Write each named parameter set of a unit as ``folder/<set>.ssv``; return the files.
 
     The files are SSP 1.0 parameter values (``ssv:ParameterSet`` named after the set),
-    checked against the SSP 1.0 schema.  Reals carry no ``unit`` attribute: they are in
+    written by :mod:`ssp_values` with the standard library only; the tests check
+    them against the SSP 1.0 schema.  Reals carry no ``unit`` attribute: they are in
     the unit of their variable in the FMU's model description.
 
     Parameters
@@ -134,28 +137,22 @@ def parameter_set_files(spec, folder: Path) -> list[Path]:
     Raises
     ------
     BuildError
-        If a set's name cannot be a file name, or a file is not valid SSP 1.0.
+        If a set's name cannot be a file name, or a value is outside its parameter's
+        declared range (the check the FMU makes at initialization).
     """
-    from orchestrate.ssp.exporter import parameter_values_file
-    from orchestrate.ssp.schema import validate_ssv
-
     folder.mkdir()
     files = []
     for set_name, values in spec.parameter_sets.items():
         if not SET_NAME.fullmatch(set_name):
             raise BuildError(f"{spec.name}: parameter set {set_name!r} cannot be a file name "
                              "(resources/<set>.ssv): rename it with letters, digits, '_', '.' and '-'")
+        problems = spec.check_parameters(values)
+        if problems:
+            raise BuildError(f"{spec.name}: parameter set {set_name!r}: {problems[0]}; "
+                             "fix its values in the unit's source")
         file = folder / f"{set_name}.ssv"
         typed = ((k, spec.variable(k).type, value, None) for k, value in values.items())
-        try:
-            file.write_bytes(parameter_values_file(set_name, typed))
-        except ValueError as error:  # a value its variable's type cannot take
-            problems = [str(error)]
-        else:
-            problems = validate_ssv(file)
-        if problems:
-            raise BuildError(f"{spec.name}: parameter set {set_name!r} is not valid SSP 1.0 "
-                             f"({problems[0]}); fix its values in the unit's source")
+        file.write_bytes(parameter_values_file(set_name, typed))
         files.append(file)
     return files
 

@@ -18,10 +18,11 @@ from __future__ import annotations
 
 import re
 import zipfile
-from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from xml.etree.ElementTree import Element, SubElement, register_namespace, tostring
+from xml.etree.ElementTree import Element, SubElement, register_namespace
+
+from ssp_values import parameter_set_element, xml_bytes
 
 from ..errors import OrchestrateError
 from ..experiment import Experiment
@@ -29,7 +30,7 @@ from ..files import atomic_path
 from ..fmu import FMUFile
 from ..parameter_sets import resolve_parameters
 from ..structure import Connection, InstanceSpec, System
-from ..values import to_text
+from ..values import to_fmi
 from .archive import SSD_NAME
 from .errors import SSPError
 from .units import BASE_UNITS, fmu_units
@@ -50,56 +51,12 @@ def _number(value: float) -> str:
     return repr(float(value))
 
 
-def _ssv_value(parameter: Element, type_name: str, value: object, unit: str | None) -> None:
-    ssv_type = "Integer" if type_name == "Enumeration" else type_name  # an item's value
-    element = SubElement(parameter, q("ssv", ssv_type), value=to_text(type_name, value))
-    if unit:
-        element.set("unit", unit)
-
-
-def parameter_set_element(name: str, parameters: Iterable[tuple[str, str, object, str | None]]) -> Element:
-    """An ``ssv:ParameterSet`` (SSP 1.0 SystemStructureParameterValues).
-
-    Parameters
-    ----------
-    name : str
-        The set's ``name`` attribute.
-    parameters : iterable of (str, str, object, str or None)
-        Variable name, FMI type (``Real``, ``Integer``, ``Enumeration``, ``Boolean``,
-        ``String``), value and unit (written for Reals only; None for the unit of the
-        variable itself).
-    """
-    root = Element(q("ssv", "ParameterSet"), version="1.0", name=name)
-    elements = SubElement(root, q("ssv", "Parameters"))
-    for variable, type_name, value, unit in parameters:
-        parameter = SubElement(elements, q("ssv", "Parameter"), name=variable)
-        _ssv_value(parameter, type_name, value, unit if type_name == "Real" else None)
-    return root
-
-
-def parameter_values_file(name: str, parameters: Iterable[tuple[str, str, object, str | None]]) -> bytes:
-    """The bytes of an ``.ssv`` file holding one :func:`parameter_set_element`."""
-    return _xml(parameter_set_element(name, parameters))
-
-
 def _parameter_set(fmu: FMUFile, values: dict[str, object]) -> Element:
+    """The ``ssv:ParameterSet`` of one instance's start values, each checked against its type."""
+    variables = [fmu.variables[name] for name in values]
     return parameter_set_element(PARAMETER_SET_NAME, (
-        (name, fmu.variables[name].type, value, fmu.variables[name].unit) for name, value in values.items()))
-
-
-def _xml(element: Element) -> bytes:
-    _indent(element)
-    return b'<?xml version="1.0" encoding="UTF-8"?>\n' + tostring(element, encoding="utf-8") + b"\n"
-
-
-def _indent(element: Element, level: int = 0) -> None:
-    pad = "\n" + "  " * (level + 1)
-    if len(element):
-        element.text = pad
-        for item in element:
-            _indent(item, level + 1)
-            item.tail = pad
-        element[-1].tail = "\n" + "  " * level
+        (variable.name, variable.type, to_fmi(variable.type, value), variable.unit)
+        for variable, value in zip(variables, values.values())))
 
 
 def _resource_names(system: System) -> dict[Path, str]:
@@ -271,7 +228,7 @@ class _SystemStructureWriter:
         if self.units_used:
             _write_units(SubElement(root, q("ssd", "Units")), self.units_used)
         experiment.write(root)
-        return {SSD_NAME: _xml(root), **self.package}
+        return {SSD_NAME: xml_bytes(root), **self.package}
 
     def _component(self, elements: Element, spec: InstanceSpec) -> None:
         """``ssd:Component`` of one instance: its FMU, connectors and parameter bindings."""
@@ -312,7 +269,7 @@ class _SystemStructureWriter:
         parameter_set = _parameter_set(fmu, values)
         if self.parameter_values == "ssv":
             ssv_name = f"resources/{_safe_name(spec.name)}.ssv"
-            self.package[ssv_name] = _xml(parameter_set)
+            self.package[ssv_name] = xml_bytes(parameter_set)
             SubElement(bindings, q("ssd", "ParameterBinding"), source=ssv_name)
         else:
             binding = SubElement(bindings, q("ssd", "ParameterBinding"))

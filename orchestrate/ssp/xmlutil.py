@@ -16,17 +16,15 @@ from xml.etree.ElementTree import Element, ParseError
 import defusedxml.ElementTree as SafeET
 from defusedxml import DefusedXmlException
 
+from ssp_values import NAMESPACES as SSP_NAMESPACES
+
 from .errors import SSPError, SSPWarning
 
-SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
-SSC = "http://ssp-standard.org/SSP1/SystemStructureCommon"
-SSV = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
-SSM = "http://ssp-standard.org/SSP1/SystemStructureParameterMapping"
-SSB = "http://ssp-standard.org/SSP1/SystemStructureSignalDictionary"
 OSP = "http://opensimulationplatform.com/SSP/OSPAnnotations"
 #: Namespace of orchestrate's own annotation (step size, algorithm, output interval).
 ORC = "https://github.com/fmu-course/orchestrate/SSP"
-NAMESPACES = {"ssd": SSD, "ssc": SSC, "ssv": SSV, "ssm": SSM, "ssb": SSB, "osp": OSP, "orc": ORC}
+#: The SSP 1.0 namespaces and the annotations' ones, by prefix.
+NAMESPACES = {**SSP_NAMESPACES, "osp": OSP, "orc": ORC}
 PREFIXES = {uri: prefix for prefix, uri in NAMESPACES.items()}
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
 import sys
@@ -105,12 +106,72 @@ def test_broken_source_gives_exit_status_1(tmp_path):
     shutil.copy2(ROOT / "build_fmus.py", project)
     shutil.copytree(ROOT / "fmus", project / "fmus",
                     ignore=shutil.ignore_patterns("__pycache__", "*.fmu"))
+    shutil.copytree(ROOT / "ssp_values", project / "ssp_values",
+                    ignore=shutil.ignore_patterns("__pycache__"))
     broken = project / "fmus" / "runtime" / "signals.py"
     broken.write_text(broken.read_text() + "\nthis is not python\n")
     run = build_cli("--out", str(tmp_path / "out"), cwd=project, script=project / "build_fmus.py")
     assert run.returncode == 1
     assert "FAILED" in run.stderr and "signals.py" in run.stderr and "line" in run.stderr
     assert not (tmp_path / "out").exists() or list((tmp_path / "out").iterdir()) == []
+
+
+#: Installed as ``sitecustomize``: importing the master or the ``ssp`` extra fails.
+BLOCK_THE_MASTER = """
+import sys
+
+BLOCKED = ("orchestrate", "xmlschema", "defusedxml")
+
+
+class BlockTheMaster:
+    def find_spec(self, name, path=None, target=None):
+        if name.split(".")[0] in BLOCKED:
+            raise ImportError(f"{name} is blocked: the units build with the base dependencies")
+        return None
+
+
+sys.meta_path.insert(0, BlockTheMaster())
+"""
+
+
+def _ssv_members(fmu: Path) -> dict[str, bytes]:
+    with zipfile.ZipFile(fmu) as archive:
+        return {n: archive.read(n) for n in archive.namelist() if n.endswith(".ssv")}
+
+
+def test_the_units_build_without_the_master_or_the_ssp_extra(fmu_paths, tmp_path):
+    blocker = tmp_path / "site"
+    blocker.mkdir()
+    (blocker / "sitecustomize.py").write_text(BLOCK_THE_MASTER, encoding="utf-8")
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(blocker), str(ROOT)])}
+    for module in ("orchestrate", "xmlschema", "defusedxml"):
+        refused = subprocess.run([sys.executable, "-c", f"import {module}"], env=env,
+                                 capture_output=True, text=True, timeout=60)
+        assert refused.returncode == 1 and f"{module} is blocked" in refused.stderr, module
+    out = tmp_path / "fmus"
+    run = subprocess.run([sys.executable, str(ROOT / "build_fmus.py"), "--out", str(out)], env=env,
+                         cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    for name in UNITS:
+        members = _ssv_members(out / f"{name}.fmu")
+        sets = unit_module(name).SPEC.parameter_sets
+        assert sorted(members) == sorted(f"resources/{s}.ssv" for s in sets)
+        assert members == _ssv_members(fmu_paths[name]), name
+
+
+def test_a_set_file_is_written_byte_for_byte(fmu_paths):
+    """The bytes of quarter_car's ``report`` set: SSP prefix, attribute order, indentation."""
+    parameters = "".join(
+        f'    <ssv:Parameter name="{name}">\n      <ssv:{kind} value="{value}" />\n'
+        f'    </ssv:Parameter>\n'
+        for name, kind, value in [("m_A", "Real", "250.0"), ("m_R", "Real", "60.0"),
+                                  ("c_A", "Real", "2000.0"), ("c_R", "Real", "20000.0"),
+                                  ("d", "Real", "2000.0"), ("fixed_body", "Boolean", "true")])
+    expected = ('<?xml version="1.0" encoding="UTF-8"?>\n'
+                '<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues"'
+                ' version="1.0" name="report">\n  <ssv:Parameters>\n'
+                f'{parameters}  </ssv:Parameters>\n</ssv:ParameterSet>\n')
+    assert _ssv_members(fmu_paths["quarter_car"])["resources/report.ssv"] == expected.encode()
 
 
 def test_unknown_unit_in_build_unit():

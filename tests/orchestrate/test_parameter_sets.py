@@ -122,9 +122,9 @@ def test_a_set_name_that_cannot_be_a_file_name_fails_the_build(tmp_path):
         parameter_set_files(spec, tmp_path / "sets")
 
 
-def test_the_build_refuses_a_set_that_is_not_valid_ssp(tmp_path):
+def test_the_build_refuses_a_set_outside_the_declared_ranges(tmp_path):
     spec = dataclasses.replace(quarter_car.SPEC, parameter_sets={"nan": {"m_A": float("nan")}})
-    with pytest.raises(BuildError, match=r"'nan' is not valid SSP 1.0.*fix its values"):
+    with pytest.raises(BuildError, match=r"'nan': parameter m_A = nan kg is not finite.*fix its values"):
         parameter_set_files(spec, tmp_path / "sets")
 
 
