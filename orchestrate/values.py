@@ -29,6 +29,8 @@ import re
 from collections.abc import Iterable
 from typing import Protocol
 
+from ssp_values import value_text
+
 from .errors import OrchestrateError
 
 #: The FMI 2.0 scalar variable types.
@@ -152,17 +154,15 @@ def to_text(type_name: str, value: object) -> str:
     """``value`` checked against FMI type ``type_name`` and written as text that reads back.
 
     Reals are written with ``repr`` (they read back bit-identical), Booleans as
-    ``true``/``false`` (as SSV and XML Schema write them).
+    ``true``/``false`` (as SSV and XML Schema write them): the text of
+    :func:`ssp_values.value_text`.
 
     Raises
     ------
     BadValueError
         As :func:`to_fmi`.
     """
-    typed = to_fmi(type_name, value)
-    if isinstance(typed, bool):
-        return "true" if typed else "false"
-    return repr(typed) if isinstance(typed, float) else str(typed)
+    return value_text(type_name, to_fmi(type_name, value))
 
 
 def parse_scalar(text: str) -> bool | int | float | str:
