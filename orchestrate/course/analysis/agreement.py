@@ -113,11 +113,6 @@ class SweepPoint:
         """``angle(G_sim / G)`` [rad]."""
         return float(np.angle(self.simulated / self.analytic))
 
-    @property
-    def relative_error(self) -> float:
-        """``|G_sim - G| / |G|``: bounds both magnitude and phase error."""
-        return abs(self.simulated - self.analytic) / abs(self.analytic)
-
 
 def sweep_frequencies(a: QuarterCarAnalysis, factors: Sequence[float] = (0.6, 0.85, 1.0, 1.15, 1.5)
                       ) -> list[float]:

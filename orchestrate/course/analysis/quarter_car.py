@@ -55,11 +55,6 @@ class Mode:
         """Natural frequency [Hz]."""
         return self.natural_frequency / (2.0 * np.pi)
 
-    @property
-    def damped_frequency(self) -> float:
-        """Damped frequency ``|Im(pole)|`` [rad/s] (0 for a real pole)."""
-        return abs(self.pole.imag)
-
 
 @dataclass(frozen=True)
 class TransferResult:

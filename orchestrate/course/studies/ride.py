@@ -210,16 +210,3 @@ def window_spread(parameters: dict, road: dict | None, t1: float, t2: float, sam
         expected = math.sqrt(0.5 * np.sum((amplitude * np.abs(h)) ** 2))
         out[k] = float(np.std(values / expected))
     return out
-
-
-def error_budget(parameters: dict, road: dict | None, t1: float, t2: float) -> dict[str, dict[str, float]]:
-    """For each output: Lyapunov, band, line and window RMS and the relative deviations."""
-    r = _road(road)
-    lyap = lyapunov_rms(parameters, r["iso_class"], r["speed"])
-    band, lines = band_rms(parameters, r), line_rms(parameters, r)
-    window = window_rms(parameters, r, t1, t2)
-    spread = window_spread(parameters, r, t1, t2, samples=100)
-    return {k: {"lyapunov": lyap[k], "band": band[k], "lines": lines[k], "window": window[k],
-                "band_limit": band[k] / lyap[k] - 1.0, "line_sampling": lines[k] / band[k] - 1.0,
-                "window_spread": spread[k], "realization": window[k] / lines[k] - 1.0}
-            for k in lyap}
