@@ -6,19 +6,22 @@ input holds its source's value at the start time), each communication point
 reached, and the end.  :class:`Recorder` samples chosen variables at an output interval independent of
 the step size; :class:`ProgressBar` shows progress on a terminal;
 :class:`FiniteCheck` stops the run at the first NaN or infinite Real value.
+:func:`check_recording_fits` refuses, before the run, a recording that the memory
+this process may still use (:func:`available_memory`) cannot hold.
 """
 
 from __future__ import annotations
 
 import math
+import os
 import sys
 import warnings
+from pathlib import Path
 
 import numpy as np
 
 from .coupling import Ports
 from .errors import NonFiniteValueError, OrchestrateError
-from .memory import check_recording_fits
 
 
 class Observer:
@@ -110,7 +113,7 @@ class Recorder(Observer):
         return sum(chunk.nbytes for chunk in self._chunks) + self._buffer.nbytes
 
     def check_fits(self, start: float, stop: float, step_size: float, columns: int) -> None:
-        """Refuse up front a recording that memory cannot hold (see :mod:`orchestrate.memory`).
+        """Refuse up front a recording that memory cannot hold (see :func:`check_recording_fits`).
 
         Parameters
         ----------
@@ -232,3 +235,85 @@ class ProgressBar(Observer):
         """Close the bar."""
         if self._bar is not None:
             self._bar.close()
+
+
+# -- what memory a recording may use ------------------------------------------------------
+#: Bytes in a GiB.
+GIB = 1024.0**3
+
+
+def _meminfo_available() -> float | None:
+    """MemAvailable of /proc/meminfo [bytes] (Linux), else None."""
+    try:
+        for line in Path("/proc/meminfo").read_text().splitlines():
+            if line.startswith("MemAvailable:"):
+                return float(line.split()[1]) * 1024.0
+    except (OSError, ValueError, IndexError):
+        pass
+    return None
+
+
+def _cgroup_available() -> float | None:
+    """What the cgroup (v2) memory limit leaves [bytes], or None without a limit."""
+    try:
+        limit = Path("/sys/fs/cgroup/memory.max").read_text().strip()
+        if limit == "max":
+            return None
+        used = float(Path("/sys/fs/cgroup/memory.current").read_text())
+        return max(0.0, float(limit) - used)
+    except (OSError, ValueError):
+        return None
+
+
+def available_memory() -> float | None:
+    """Memory this process can still allocate without swapping [bytes]; None if unknown.
+
+    The smaller of the system's available memory and what the process's cgroup
+    limit leaves.
+    """
+    candidates = [v for v in (_meminfo_available(), _cgroup_available()) if v is not None]
+    if not candidates:
+        try:
+            candidates = [float(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))]
+        except (ValueError, OSError, AttributeError):
+            return None
+    return min(candidates)
+
+
+def check_recording_fits(rows: int, columns: int, span: float,
+                         available: float | None = None) -> None:
+    """Refuse a recording of ``rows`` x ``columns`` float64 values that memory cannot hold.
+
+    The recording and the result assembled from it are held at the same time,
+    so twice ``rows * columns * 8`` bytes must be available.
+
+    Parameters
+    ----------
+    rows : int
+        Samples the run will record.
+    columns : int
+        Values per sample (the time included).
+    span : float
+        Recorded time span (stop - start), in the models' time unit; used to
+        suggest an output interval that fits.
+    available : float, optional
+        Available memory [bytes]; measured with :func:`available_memory` when omitted.
+
+    Raises
+    ------
+    OrchestrateError
+        Naming the sizes and the options that make the recording smaller.
+    """
+    needed = 2.0 * rows * columns * 8.0
+    if available is None:
+        available = available_memory()
+    if available is None or needed <= available:
+        return
+    fitting_rows = max(1.0, 0.5 * available / (2.0 * columns * 8.0))  # half of what is free
+    interval = float(f"{span / fitting_rows:.1e}") * 2
+    raise OrchestrateError(
+        f"the run would record {rows:.3g} samples of {columns} values: about "
+        f"{needed / GIB:.3g} GiB with the result assembled from them, more than the "
+        f"{available / GIB:.3g} GiB of memory available: record fewer samples with a "
+        f"coarser output interval (e.g. --output-interval {interval:g}, output_interval="
+        f"{interval:g}), fewer variables (variables=), or a shorter --stop")

@@ -12,8 +12,7 @@ import pytest
 from orchestrate import System, simulate
 from orchestrate.errors import OrchestrateError
 from orchestrate.execution import Execution
-from orchestrate.memory import available_memory, check_recording_fits
-from orchestrate.observers import Recorder
+from orchestrate.observers import Recorder, available_memory, check_recording_fits
 from orchestrate.course.scenarios import get_scenario
 from fmus import fmu_path
 from tests.helpers.cli import orchestrate
