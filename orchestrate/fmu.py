@@ -46,8 +46,6 @@ from .units import Unit, fmu_units
 from .unpacking import oversized
 from .values import BadValueError, to_fmi
 
-pythonfmu_exit.install()
-
 STATUS_NAMES = ("ok", "warning", "discard", "error", "fatal", "pending")
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)
 _C_TYPES = {"Real": fmi2Real, "Integer": fmi2Integer, "Boolean": fmi2Boolean, "String": fmi2String}
@@ -360,6 +358,7 @@ class Slave:
         except Exception as error:  # fmpy raises a bare Exception for a library it cannot load
             raise FMULoadError(f"{name}: {fmu.binary_problem() or error}") from None
         self.dll = self._fmu2.dll
+        pythonfmu_exit.guard(self.dll)
         callbacks = fmi2CallbackFunctions()
         callbacks.logger = _LOGGER
         callbacks.allocateMemory = defaultCallbacks.allocateMemory

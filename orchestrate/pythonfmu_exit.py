@@ -15,6 +15,12 @@ alive.  It is then empty, and both later releases do nothing.  (A new FMU
 instance would simply make a new one.)  Binaries loaded by fmpy itself, or by any
 other code of the process, are found in the process's memory map, so the guard
 covers them too.  Linux only: elsewhere it does nothing.
+
+A pythonfmu binary is one that exports ``finalizePythonInterpreter``.  The guard
+is installed, once per process, when orchestrate first instantiates such an FMU
+(:func:`guard`, called by :class:`orchestrate.fmu.Slave`); an FMU behind the
+project's C front end (``fmus/shim``) exports only the FMI functions, and its
+front end releases the state itself.
 """
 
 from __future__ import annotations
@@ -59,6 +65,18 @@ def release_pythonfmu_states() -> int:
             function()
             released += 1
     return released
+
+
+def guard(library: ctypes.CDLL) -> None:
+    """Install the exit guard (:func:`install`) if ``library`` is a pythonfmu binary.
+
+    Parameters
+    ----------
+    library : ctypes.CDLL
+        The loaded shared library of an FMU about to be instantiated.
+    """
+    if not _installed and hasattr(library, _SYMBOL.decode()):
+        install()
 
 
 def install() -> None:
