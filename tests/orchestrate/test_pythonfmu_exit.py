@@ -64,7 +64,7 @@ def _run_and_watch(*fmus: Path) -> list[str]:
 
 def test_the_guard_is_installed_once_by_the_first_pythonfmu_instance(fmu_paths, tmp_path):
     plain = _pythonfmu_binary_only(fmu_paths["fishing_input"], tmp_path / "fishing_input.fmu")
-    assert _run_and_watch() == ["ran 0"]  # importing orchestrate installs nothing
+    assert _run_and_watch() == ["ran 0"]  # no FMU, no guard
     assert _run_and_watch(fmu_paths["road_profile"]) == ["ran 1"]  # the front end releases it
     # one guard, for two instances of the plain FMU, releases every pythonfmu binary mapped:
     # the plain one and the core behind road_profile's front end
