@@ -21,9 +21,10 @@ each ``<T>_output`` replaced by the file's ``<T>_input``.
 For a master's own result, :func:`max_errors` (or :func:`compare` for the
 details) takes the reference and the result's times and columns::
 
-    import importlib.util
+    import importlib.util, sys
     spec = importlib.util.spec_from_file_location("reference_fmus3", "scripts/reference_fmus3.py")
-    reference_fmus3 = importlib.util.module_from_spec(spec); spec.loader.exec_module(reference_fmus3)
+    reference_fmus3 = sys.modules["reference_fmus3"] = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(reference_fmus3)
     reference = reference_fmus3.reference_result("BouncingBall.fmu")
     errors = reference_fmus3.max_errors(reference, result_time, {"h": h, "v": v})   # {"h": ..., "v": ...}
 
