@@ -15,11 +15,11 @@ from orchestrate.pythonfmu_exit import loaded_libraries, release_pythonfmu_state
 
 def test_release_finds_the_loaded_binaries_and_fmus_still_work(fmu_paths):
     system = System().add("fishing_input", fmu_paths["fishing_input"])
-    first = simulate(system, 1.0, 0.1, progress=False)
+    first = simulate(system, stop_time=1.0, step_size=0.1, progress=False)
     assert any(path.endswith("fishing_input.so") for path in loaded_libraries())
     assert release_pythonfmu_states() >= 1
     # a new instance after the release makes its own interpreter state again
-    second = simulate(system, 1.0, 0.1, progress=False)
+    second = simulate(system, stop_time=1.0, step_size=0.1, progress=False)
     assert (first.values == second.values).all()
 
 
@@ -50,7 +50,7 @@ def announce():
 pythonfmu_exit.release_pythonfmu_states = announce
 for path in sys.argv[1:]:
     system = System().add("a", path).add("b", path)
-    simulate(system, 0.2, 0.1, progress=False)
+    simulate(system, stop_time=0.2, step_size=0.1, progress=False)
 print("ran", len(sys.argv) - 1, flush=True)
 """
 
@@ -77,7 +77,7 @@ def test_a_process_that_ran_every_unit_exits_cleanly(fmu_paths, tmp_path):
     script = f"""
 from fmpy import simulate_fmu
 from orchestrate import System, simulate
-simulate(System().add("fishing_input", {str(plain)!r}), 0.1, 0.05, progress=False)
+simulate(System().add("fishing_input", {str(plain)!r}), stop_time=0.1, step_size=0.05, progress=False)
 for path in {[str(p) for p in fmu_paths.values()]!r}:
     simulate_fmu(path, stop_time=0.1)
 """
