@@ -3,6 +3,9 @@
 ``c_fmu``
     factory ``c_fmu(name) -> Path`` of ``models/<name>.c`` built into an FMU
     (see ``cfmu/README.md``); each model is compiled once per session.
+``fmi3_fmu``
+    factory ``fmi3_fmu(name) -> Path`` of the FMI 3.0 test FMU ``name`` (one of
+    :data:`tests.helpers.fmi3_fmus.NAMES`, see ``cfmu3/README.md``), built once per session.
 """
 
 from __future__ import annotations
@@ -13,6 +16,7 @@ from pathlib import Path
 import pytest
 
 from .cfmu.build import build_c_fmu
+from .cfmu3.build import build_fmu
 
 
 @pytest.fixture(scope="session")
@@ -23,6 +27,20 @@ def c_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
     def get(name: str) -> Path:
         if name not in built:
             built[name] = build_c_fmu(name, folder)
+        return built[name]
+
+    return get
+
+
+@pytest.fixture(scope="session")
+def fmi3_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
+    """Factory ``fmi3_fmu(name) -> Path`` of the FMU ``name`` (one of :data:`NAMES`), built once per session."""
+    folder = tmp_path_factory.mktemp("fmi3_fmus")
+    built: dict[str, Path] = {}
+
+    def get(name: str) -> Path:
+        if name not in built:
+            built[name] = build_fmu(name, folder)
         return built[name]
 
     return get

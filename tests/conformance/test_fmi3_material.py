@@ -6,14 +6,12 @@ these tests say what the FMUs do, not what orchestrate does with them.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
-from tests.helpers.fmi3_fmus import NAMES, fmi3_fmu, free, run, slave  # noqa: F401 - fixture
+from tests.helpers.fmi3_fmus import NAMES, free, run, slave
 
 EVENT_TIMES = (0.3, 0.7, 1.5, 2.0)
 LEVELS = (0.0, 1.5, -2.0, 4.25, 0.5)

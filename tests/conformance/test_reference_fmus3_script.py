@@ -19,7 +19,6 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from tests.helpers.fmi3_fmus import fmi3_fmu  # noqa: F401 - fixture
 
 SCRIPT = Path(__file__).resolve().parents[2] / "scripts" / "reference_fmus3.py"
 _spec = importlib.util.spec_from_file_location("reference_fmus3", SCRIPT)

@@ -6,8 +6,7 @@ fmpy installs) into a temporary folder, once per test session:
 
 .. code-block:: python
 
-    from tests.helpers.fmi3_fmus import fmi3_fmu   # the fixture, imported into a test module
-
+    # in a test of tests/conformance, whose conftest.py holds the fixture
     def test_something(fmi3_fmu):
         path = fmi3_fmu("time_events")              # Path of time_events.fmu
 
@@ -117,26 +116,10 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import pytest
-
 from tests.conformance.cfmu3.build import RECIPES, build_fmu
 
-#: The FMU names :func:`fmi3_fmu` builds.
+#: The FMU names the fixture ``fmi3_fmu`` (tests/conformance/conftest.py) builds.
 NAMES = tuple(sorted(RECIPES))
-
-
-@pytest.fixture(scope="session")
-def fmi3_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
-    """Factory ``fmi3_fmu(name) -> Path`` of the FMU ``name`` (one of :data:`NAMES`), built once per session."""
-    folder = tmp_path_factory.mktemp("fmi3_fmus")
-    built: dict[str, Path] = {}
-
-    def get(name: str) -> Path:
-        if name not in built:
-            built[name] = build_fmu(name, folder)
-        return built[name]
-
-    return get
 
 
 def slave(path: str | Path, *, event_mode: bool = False, early_return: bool = False,
