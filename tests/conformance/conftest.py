@@ -19,28 +19,25 @@ from .cfmu.build import build_c_fmu
 from .cfmu3.build import build_fmu
 
 
-@pytest.fixture(scope="session")
-def c_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
-    folder = tmp_path_factory.mktemp("c_fmus")
+def _built_once(build: Callable[[str, Path], Path], folder: Path) -> Callable[[str], Path]:
+    """Factory ``get(name) -> Path`` that builds each FMU with ``build(name, folder)`` once."""
     built: dict[str, Path] = {}
 
     def get(name: str) -> Path:
         if name not in built:
-            built[name] = build_c_fmu(name, folder)
+            built[name] = build(name, folder)
         return built[name]
 
     return get
+
+
+@pytest.fixture(scope="session")
+def c_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
+    """Factory ``c_fmu(name) -> Path`` of ``cfmu/models/<name>.c`` built into an FMU, once per session."""
+    return _built_once(build_c_fmu, tmp_path_factory.mktemp("c_fmus"))
 
 
 @pytest.fixture(scope="session")
 def fmi3_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
-    """Factory ``fmi3_fmu(name) -> Path`` of the FMU ``name`` (one of :data:`NAMES`), built once per session."""
-    folder = tmp_path_factory.mktemp("fmi3_fmus")
-    built: dict[str, Path] = {}
-
-    def get(name: str) -> Path:
-        if name not in built:
-            built[name] = build_fmu(name, folder)
-        return built[name]
-
-    return get
+    """Factory ``fmi3_fmu(name) -> Path`` of the FMI 3.0 test FMU ``name``, built once per session."""
+    return _built_once(build_fmu, tmp_path_factory.mktemp("fmi3_fmus"))
