@@ -47,8 +47,6 @@ from .units import Unit, fmu_units
 from .unpacking import oversized
 from .values import BadValueError, to_fmi
 
-pythonfmu_exit.install()
-
 STATUS_NAMES = ("ok", "warning", "discard", "error", "fatal", "pending")
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)
 _C_TYPES = {"Real": fmi2Real, "Integer": fmi2Integer, "Boolean": fmi2Boolean, "String": fmi2String}
@@ -441,6 +439,7 @@ class Slave:
         self.fatal = False
         self._fmu2 = self._load(FMU2Slave)
         self.dll = self._fmu2.dll
+        pythonfmu_exit.guard(self.dll)
         callbacks = fmi2CallbackFunctions()
         callbacks.logger = _LOGGER
         callbacks.allocateMemory = defaultCallbacks.allocateMemory
