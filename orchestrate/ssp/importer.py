@@ -48,7 +48,7 @@ from ..fmi_types import ssp_type
 from ..fmu import FMUFile
 from ..references import split_reference
 from ..structure import System
-from ..values import to_fmi, to_integer
+from ..values import to_fmi
 from .archive import SSD_NAME, extract_package, resolve_reference
 from .errors import SSPError, SSPWarning, UnsupportedSSPError
 from .experiment import DefaultExperimentInfo
@@ -433,9 +433,7 @@ class _ParameterSetReader:
             if text is None:
                 raise SSPError(f"{where}: ssv:Parameter {name!r}: {pretty(typed.tag)} has no value")
             try:  # an Enumeration is written as the name of its item
-                # an Integer is checked against its variable's type (an FMI 3 Int64 is wider)
-                value = text if type_name == "Enumeration" else \
-                    to_integer(text, check_range=False) if type_name == "Integer" else to_fmi(type_name, text)
+                value = text if type_name == "Enumeration" else to_fmi(type_name, text)
             except ValueError as error:
                 raise SSPError(f"{where}: ssv:Parameter {name!r}: {text!r} is not a valid "
                                f"{type_name}: {error}") from None

@@ -18,7 +18,6 @@ from orchestrate.fmi_types import ValueRangeError
 from orchestrate.fmu import FMUFile
 
 from tests.conformance.two_mass_oscillator import oscillator_system
-from tests.helpers.fmi3_fmus import fmi3_fmu  # noqa: F401 - fixture
 
 TYPES = ("Float32", "Float64", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64",
          "UInt64", "Boolean", "String", "Binary", "Enumeration")
@@ -396,10 +395,12 @@ def test_orchestrate_run_exits_2_naming_a_value_that_does_not_fit(fmi3_fmu, tmp_
     from tests.helpers.cli import orchestrate
 
     path = fmi3_fmu("all_types")
-    system = (System().add("a", path).add("b", path).connect("a.Int64_output", "b.Int32_input")
-              .set("a.Int64_input", -2 ** 40))
+    system = System().add("a", path).add("b", path).connect("a.Int64_output", "b.Int32_input")
+    table = tmp_path / "big.csv"  # an SSV Integer is 32 bits: the Int64 value comes from a file
+    table.write_text("time,a.Int64_input\n0,0\n0.25,-1099511627776\n")
     run = orchestrate("run", _exported(system, tmp_path / "overflow.ssp", stop_time=0.5, step_size=0.25),
-                      "-o", str(tmp_path / "out"), "--no-figures")
+                      "--input-file", str(table), "-o", str(tmp_path / "out"), "--no-figures")
     assert run.returncode == 2
     lines = run.stderr.strip().splitlines()
     assert len(lines) == 1 and "a.Int64_output -> b.Int32_input" in lines[0] and "-1099511627776" in lines[0]
+    assert "t = 0.25" in lines[0]
