@@ -30,11 +30,11 @@ def main(argv: list[str] | None = None) -> int:
     unknown = [u for u in args.units if u not in UNITS]
     if unknown:
         parser.error(f"unknown unit(s) {', '.join(unknown)}: choose from {', '.join(UNITS)}")
-    from fmus import shim
+    from fmus import frontend
 
-    if sys.platform.startswith("linux") and not shim.available():
+    if sys.platform.startswith("linux") and not frontend.available():
         print("build_fmus: note: no C compiler (cc or gcc): the FMUs keep pythonfmu's own Linux "
-              "binary, without the status front end of fmus/shim (see README)", file=sys.stderr)
+              "binary, without the front end of fmus/frontend (see README)", file=sys.stderr)
     failed = False
     for name in args.units or UNITS:
         start = time.perf_counter()

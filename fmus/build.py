@@ -29,7 +29,7 @@ from pathlib import Path
 from xml.etree import ElementTree
 
 from . import FMU_DIR, UNITS
-from . import shim
+from . import frontend
 from .runtime.fmi_slave import build_guid
 
 RUNTIME_DIR = Path(__file__).resolve().parent / "runtime"
@@ -63,8 +63,8 @@ def source_hash(name: str, runtime_dir: Path = RUNTIME_DIR) -> str:
     digest.update(_entry_point(name, "PACKAGE").encode() + b"\0")
     for path in sorted(runtime_dir.glob("*.py")):
         digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
-    if shim.available():  # the Linux front end is part of the FMU where it can be built
-        digest.update(shim.SOURCE.read_bytes() + "\0".join(shim.libpython()).encode())
+    if frontend.available():  # the Linux front end is part of the FMU where it can be built
+        digest.update(frontend.digest_input())
     return digest.hexdigest()[:12]
 
 
@@ -231,8 +231,8 @@ def build_unit(name: str, out_dir: Path = FMU_DIR, force: bool = False,
             partial = out_dir / f".{name}.partial.fmu"
             FmuBuilder.build_FMU(script, dest=partial, project_files=[temp_dir / package, *sets],
                                  documentation_folder=docs)
-            if shim.available():
-                shim.install_shim(partial, name)
+            if frontend.available():
+                frontend.install_front_end(partial, name)
             os.replace(partial, target)
         except BuildError:
             raise

@@ -1,11 +1,12 @@
 """Values shared with the FMU's Linux front end, so that get and set stay in C.
 
-The front end (``fmus/shim/fmi2_status_shim.c``) answers fmi2GetReal/Integer/
+The front end (``fmus/frontend/fmi2_frontend.c``) answers fmi2GetReal/Integer/
 Boolean of outputs from a buffer this module fills, and keeps fmi2SetReal/
 Integer/Boolean of inputs there until the next ``do_step`` takes them.  It calls
 the step function the unit offers (:meth:`SharedValues.offer_step`) directly for
-fmi2DoStep, past pythonfmu.  The layout below is the C struct ``Shared``; the
-roles and types are its ``KIND``.
+fmi2DoStep, past pythonfmu.  The buffer is the struct ``Shared`` of
+:mod:`.frontend_layout`, whose layout :func:`attach` checks against the front end's
+before it uses it.
 
 Where there is no front end (pythonfmu's own binary, Windows) or it was switched
 off (``FMU_COURSE_PURE_PYTHONFMU=1`` at fmi2Instantiate), :func:`attach` returns
@@ -23,40 +24,20 @@ import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from .linear_exchange import Clock, FrontEndStep, _Linear, fits, hand_over
+from . import frontend_layout as layout
+from .frontend_layout import ROLE_AFFINE, ROLE_FEEDTHROUGH, ROLE_INPUT, ROLE_OUTPUT, ROLE_PARAMETER
+from .linear_exchange import Clock, FrontEndStep, fits, hand_over
 from .model import UnitModel
-from .signal_exchange import FrontEndSignal, _Signal
+from .signal_exchange import FrontEndSignal
 from .spec import BOOLEAN, INTEGER, REAL, Variable
 
-ROLE_OUTPUT, ROLE_INPUT, ROLE_FEEDTHROUGH, ROLE_AFFINE, ROLE_PARAMETER = 1, 2, 3, 4, 5
-_TYPE_CODES = {REAL: 0, INTEGER: 1, BOOLEAN: 2}
+_TYPE_CODES = {REAL: layout.TYPE_REAL, INTEGER: layout.TYPE_INTEGER, BOOLEAN: layout.TYPE_BOOLEAN}
 #: Causalities of the variables a step changes (published after every step).
 _STEPPED = ("output", "independent")
 
 
-class _Shared(ctypes.Structure):
-    _fields_ = [
-        ("size", ctypes.c_int32),
-        ("serving", ctypes.c_int32),
-        ("accepting", ctypes.c_int32),
-        ("pending", ctypes.c_int32),
-        ("kind", ctypes.POINTER(ctypes.c_ubyte)),
-        ("dirty", ctypes.POINTER(ctypes.c_ubyte)),
-        ("real", ctypes.POINTER(ctypes.c_double)),
-        ("integer", ctypes.POINTER(ctypes.c_int32)),
-        ("source", ctypes.POINTER(ctypes.c_int32)),
-        ("base", ctypes.POINTER(ctypes.c_double)),
-        ("gain", ctypes.POINTER(ctypes.c_double)),
-        ("reference", ctypes.POINTER(ctypes.c_double)),
-        ("owner", ctypes.c_void_p),
-        ("step", ctypes.c_void_p),
-        ("linear", _Linear),
-        ("signal", _Signal),
-    ]
-
-
 #: ``Shared *fmu_course_attach(int32_t size)`` of the front end.
-_ATTACH = ctypes.CFUNCTYPE(ctypes.POINTER(_Shared), ctypes.c_int32)
+_ATTACH = ctypes.CFUNCTYPE(ctypes.POINTER(layout.Shared), ctypes.c_int32)
 #: ``void fmu_course_log(void *owner, int status, const char *category, const char *message)``.
 _LOG = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_char_p)
 
@@ -138,7 +119,7 @@ class SharedValues:
 
     Parameters
     ----------
-    shared : _Shared
+    shared : frontend_layout.Shared
         The front end's struct (owned by the front end).
     variables : sequence of Variable
         The unit's variables; their index is their value reference.
@@ -151,7 +132,7 @@ class SharedValues:
         The front end can make a :class:`~.linear_step.LinearStep` in C.
     """
 
-    def __init__(self, shared: _Shared, variables: Sequence[Variable], model: UnitModel,
+    def __init__(self, shared: layout.Shared, variables: Sequence[Variable], model: UnitModel,
                  log: Callable[[int, int, bytes, bytes], None] | None = None,
                  steps_linear: bool = False) -> None:
         self._shared = shared
@@ -275,6 +256,13 @@ def attach(resources: str | None, model_identifier: str, variables: Sequence[Var
     Call while the instance is created (in ``__init__``, inside fmi2Instantiate
     or fmi2Reset).  None where there is no front end or it keeps every call in
     Python.
+
+    Raises
+    ------
+    frontend_layout.LayoutMismatch
+        If the front end's shared structs are not the runtime's (``sizeof`` or
+        ``offsetof`` of a struct or field, or a constant, differs): it is not attached
+        to, so every call goes through pythonfmu.
     """
     import _ctypes
 
@@ -291,6 +279,9 @@ def attach(resources: str | None, model_identifier: str, variables: Sequence[Var
 
     try:
         attach_address = symbol("fmu_course_attach")  # None: a front end without shared values
+        if attach_address:  # its structs must be ours before anything is written into them
+            table_address = symbol("fmu_course_layout")
+            layout.check(layout.read_table(table_address) if table_address else {})
         pointer = _ATTACH(attach_address)(len(variables)) if attach_address else None
         log_address = symbol("fmu_course_log")  # None: it cannot step the unit directly
         log = _LOG(log_address) if pointer and log_address else None

@@ -9,7 +9,7 @@ and an FMI status instead of a Python exception.
 pythonfmu 0.7 maps any Python exception to fmi2Fatal and cannot return fmi2Error
 itself.  So parameters that fail their checks are reported with log messages of
 status fmi2Error in fmi2ExitInitializationMode, and the instance then refuses to
-step, repeating the reason.  The FMU's Linux front end (``fmus/shim``) turns a call
+step, repeating the reason.  The FMU's Linux front end (``fmus/frontend``) turns a call
 that logged an error into fmi2Error; pythonfmu's own binary (Windows) returns
 fmi2OK and then fmi2Discard with ``fmi2Terminated`` set.  The instance stays
 usable: it can be reset, re-parameterized or freed.
@@ -26,6 +26,7 @@ from pythonfmu.enums import Fmi2Causality, Fmi2Status, Fmi2Variability
 from pythonfmu.variables import Boolean, Integer, Real, String
 
 from . import exchange, pythonfmu_refs
+from .frontend_layout import LayoutMismatch
 from .lifecycle import STEP_COMPLETE, Lifecycle
 from .model import UnitModel
 from .spec import BOOLEAN, INTEGER, REAL, STRING, UNIT_DEFINITIONS, UnitSpec, Variable
@@ -171,7 +172,11 @@ class UnitSlave(Fmi2Slave):
                 self._setters[v.type][vr] = setter
         self.lifecycle = Lifecycle()
         #: Values shared with the Linux front end (None: every get and set comes here).
-        self._shared = exchange.attach(self.resources, spec.name, spec.variables, self.model)
+        try:
+            self._shared = exchange.attach(self.resources, spec.name, spec.variables, self.model)
+        except LayoutMismatch as mismatch:  # a front end built from other structs: not used
+            self._shared = None
+            self.log(str(mismatch), Fmi2Status.warning)
         if self._shared is not None:
             self._shared.offer_step(self._direct_step, self.lifecycle, self._accepts_step)
         self._names = {vr: v.name for vr, v in enumerate(spec.variables)}

@@ -1,13 +1,13 @@
 """The linear step the FMU's Linux front end makes in C, as Python publishes it.
 
 A model that describes its step as a :class:`~.linear_step.LinearStep` (the
-quarter car) is stepped by the front end (``fmus/shim/fmi2_status_shim.c``,
+quarter car) is stepped by the front end (``fmus/frontend/fast_steps.c``,
 "the linear step in C") while the unit would accept the step: Python publishes
 the state, the unit's time, the output forms and, once per step size, the
 matrices; the front end calls :meth:`FrontEndStep.discretize` for a step size
 it has not seen and :meth:`FrontEndStep.pull` before any call that enters
-Python, so that Python's state is the front end's.  The layout below is the C
-struct ``Linear``.
+Python, so that Python's state is the front end's.  It writes them into the
+struct ``Linear`` of :mod:`.frontend_layout`.
 
 Standard library only: this runs inside the FMUs.
 """
@@ -18,52 +18,10 @@ import ctypes
 from collections.abc import Callable
 from typing import Protocol
 
+from . import frontend_layout as layout
+from .frontend_layout import INTO_REAL, INTO_REFERENCE, LINEAR_FORMS, LINEAR_SLOTS, LINEAR_STATES
 from .lifecycle import TIME_TOLERANCE
 from .linear_step import Form, LinearStep
-
-#: Capacity of the front end's linear step (``LINEAR_STATES``, ``LINEAR_FORMS``, ``LINEAR_SLOTS``).
-LINEAR_STATES, LINEAR_FORMS, LINEAR_SLOTS = 8, 16, 4
-INTO_REAL, INTO_REFERENCE = 0, 1
-
-
-class _Form(ctypes.Structure):
-    _fields_ = [
-        ("target", ctypes.c_int32),
-        ("into", ctypes.c_int32),
-        ("terms", ctypes.c_int32),
-        ("negate", ctypes.c_int32),
-        ("scaled", ctypes.c_int32 * 2),
-        ("minuend", ctypes.c_int32 * 2),
-        ("subtrahend", ctypes.c_int32 * 2),
-        ("divided", ctypes.c_int32),
-        ("gain", ctypes.c_double * 2),
-        ("divisor", ctypes.c_double),
-    ]
-
-
-class _Linear(ctypes.Structure):
-    _fields_ = [
-        ("n", ctypes.c_int32),
-        ("stepping", ctypes.c_int32),
-        ("ahead", ctypes.c_int32),
-        ("input", ctypes.c_int32),
-        ("rate", ctypes.c_int32),
-        ("forms", ctypes.c_int32),
-        ("clock", ctypes.c_int32),
-        ("sized", ctypes.c_int32 * LINEAR_SLOTS),
-        ("shortest", ctypes.c_double * LINEAR_SLOTS),
-        ("longest", ctypes.c_double * LINEAR_SLOTS),
-        ("time", ctypes.c_double),
-        ("tolerance", ctypes.c_double),
-        ("x", ctypes.c_double * LINEAR_STATES),
-        ("phi", ctypes.c_double * (LINEAR_STATES * LINEAR_STATES) * LINEAR_SLOTS),
-        ("gamma0", ctypes.c_double * LINEAR_STATES * LINEAR_SLOTS),
-        ("gamma1", ctypes.c_double * LINEAR_STATES * LINEAR_SLOTS),
-        ("form", _Form * LINEAR_FORMS),
-        ("discretize", ctypes.c_void_p),
-        ("pull", ctypes.c_void_p),
-    ]
-
 
 class Clock(Protocol):
     """The unit's time as the FMI state machine keeps it (:class:`~.lifecycle.Lifecycle`)."""
@@ -79,7 +37,7 @@ def hand_over(callback: Callable) -> int:
     return id(callback)
 
 
-def _write_form(target: _Form, vr: int, into: int, form: Form) -> None:
+def _write_form(target: layout.Form, vr: int, into: int, form: Form) -> None:
     """Write ``form`` of the output with value reference ``vr`` into the front end's ``target``."""
     target.target, target.into, target.terms = vr, into, len(form.terms)
     target.negate = int(form.negate)
@@ -104,7 +62,7 @@ class FrontEndStep:
 
     Parameters
     ----------
-    linear : _Linear
+    linear : frontend_layout.Linear
         The front end's struct (owned by the front end).
     model : UnitModel
         A model whose :meth:`~.model.UnitModel.linear_step` is not None.
@@ -119,7 +77,7 @@ class FrontEndStep:
         end serves and updates with each step it makes; -1 if the unit has none.
     """
 
-    def __init__(self, linear: _Linear, model, index: dict[str, int], clock: Clock,
+    def __init__(self, linear: layout.Linear, model, index: dict[str, int], clock: Clock,
                  may_step: Callable[[], bool], time_reference: int = -1) -> None:
         self._linear, self._model, self._index = linear, model, index
         linear.clock = time_reference

@@ -3,7 +3,7 @@
 A model whose step is ``x(t + h) = Phi x + Gamma0 u + Gamma1 du`` (the quarter
 car, integrated exactly) describes it as a :class:`LinearStep`: its state, the
 two inputs, the discretization for a step size h and how each output follows
-from the state.  The front end (``fmus/shim``) then advances the state and the
+from the state.  The front end (``fmus/frontend``) then advances the state and the
 outputs itself, with the floating-point operations of the Python step in the
 same order, so both give the same bits (``runtime/exchange.py`` publishes it).
 

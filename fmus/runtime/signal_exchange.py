@@ -2,51 +2,24 @@
 
 A generator that describes its profile as a :class:`~.signal_step.SignalStep`
 (the road profile's step, sine and bump) is stepped by the front end
-(``fmus/shim/fmi2_status_shim.c``, "the generator step in C") while the unit
+(``fmus/frontend/fast_steps.c``, "the generator step in C") while the unit
 would accept the step: Python publishes the shape, its parameters, the
 breakpoints and the unit's time; the front end calls :meth:`FrontEndSignal.pull`
 before any call that enters Python, so that Python's time is the front end's.
-The layout below is the C struct ``Signal``.
+It writes them into the struct ``Signal`` of :mod:`.frontend_layout`.
 
 Standard library only: this runs inside the FMUs.
 """
 
 from __future__ import annotations
 
-import ctypes
 from collections.abc import Callable, Sequence
 
+from . import frontend_layout as layout
+from .frontend_layout import SIGNAL_BREAKPOINTS
 from .lifecycle import TIME_TOLERANCE
 from .linear_exchange import Clock, hand_over
 from .signal_step import SHAPES, SignalStep
-
-#: Capacity of the front end's breakpoints (``SIGNAL_BREAKPOINTS``).
-SIGNAL_BREAKPOINTS = 8
-
-
-class _Signal(ctypes.Structure):
-    _fields_ = [
-        ("shape", ctypes.c_int32),
-        ("stepping", ctypes.c_int32),
-        ("ahead", ctypes.c_int32),
-        ("value", ctypes.c_int32),
-        ("slope", ctypes.c_int32),
-        ("next", ctypes.c_int32),
-        ("clock", ctypes.c_int32),
-        ("breakpoints", ctypes.c_int32),
-        ("time", ctypes.c_double),
-        ("tolerance", ctypes.c_double),
-        ("snap", ctypes.c_double),
-        ("none", ctypes.c_double),
-        ("offset", ctypes.c_double),
-        ("amplitude", ctypes.c_double),
-        ("start", ctypes.c_double),
-        ("end", ctypes.c_double),
-        ("omega", ctypes.c_double),
-        ("breakpoint", ctypes.c_double * SIGNAL_BREAKPOINTS),
-        ("pull", ctypes.c_void_p),
-    ]
-
 
 def covers(plan: SignalStep, outputs: Sequence[str]) -> bool:
     """True if the front end has room for ``plan`` and it computes every one of ``outputs``."""
@@ -64,7 +37,7 @@ class FrontEndSignal:
     of the unit's outputs, all of which the plan must compute.
     """
 
-    def __init__(self, signal: _Signal, model, index: dict[str, int], outputs: Sequence[str],
+    def __init__(self, signal: layout.Signal, model, index: dict[str, int], outputs: Sequence[str],
                  clock: Clock, may_step: Callable[[], bool], time_reference: int = -1) -> None:
         self._signal, self._model, self._index, self._outputs = signal, model, index, tuple(outputs)
         self._clock, self._may_step = clock, may_step

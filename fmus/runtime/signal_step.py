@@ -3,7 +3,7 @@
 A generator (:class:`~.signals.Generator`) whose profile is one of the
 :data:`SHAPES` describes it as a :class:`SignalStep`: the shape and its
 parameters, the breakpoints it publishes and the names of its outputs.  The
-front end (``fmus/shim``) then makes fmi2DoStep itself: the new time ``t + h``,
+front end (``fmus/frontend``) then makes fmi2DoStep itself: the new time ``t + h``,
 the value, the slope and the next breakpoint with the operations of the Python
 step in the same order (``runtime/road_profile.py``), so both give the same bits
 (``runtime/signal_exchange.py`` publishes it).  ``reached`` and

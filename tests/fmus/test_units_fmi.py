@@ -206,7 +206,7 @@ BAD_PARAMETERS = [
 def test_bad_parameter_is_refused_then_instance_is_freed(open_unit, tmp_path, name, parameters, words):
     parameters = {k: (_malformed(tmp_path) if v == "MALFORMED" else v) for k, v in parameters.items()}
     unit = open_unit(name, instance_name="bad")
-    # fmi2Error: the FMU's Linux front end (fmus/shim) turns the logged error into the status
+    # fmi2Error: the FMU's Linux front end (fmus/frontend) turns the logged error into the status
     assert unit.initialize(**parameters) == FMI_ERROR
     errors = unit.messages_with("error")
     assert len(errors) >= 1, unit.messages

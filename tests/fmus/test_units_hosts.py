@@ -185,10 +185,10 @@ def test_without_a_libpython_to_load_the_fmu_says_how_to_fix_it(ecos, tmp_path, 
     (ecos prints FMU messages at debug level, then goes on with the failed instance and
     writes zeros, which is its own doing.)
     """
-    from fmus import shim
+    from fmus import frontend
     from fmus.build import build_unit
 
-    monkeypatch.setattr(shim, "libpython", lambda: ("/nonexistent/libpython3.so", "libpython-none.so"))
+    monkeypatch.setattr(frontend, "libpython", lambda: ("/nonexistent/libpython3.so", "libpython-none.so"))
     fmu = build_unit("quarter_car", tmp_path / "out", force=True).path
     run = _ecos_without_environment(ecos, fmu, tmp_path)
     output = run.stdout + run.stderr

@@ -31,10 +31,12 @@
  * Boolean of inputs are kept there until the unit's next fmi2DoStep.  Only
  * fmi2DoStep and set-up calls enter Python, and fmi2DoStep calls the unit's own
  * step function directly through the CPython C API (see "the step in C"); a
- * linear unit's fmi2DoStep is computed here without Python (see "the linear step
- * in C"), and so is a generator's whose profile the front end knows (see "the
- * generator step in C").  FMU_COURSE_PURE_PYTHONFMU=1 in the environment at fmi2Instantiate
- * turns this off for that instance.
+ * linear unit's fmi2DoStep is computed without Python, and so is a generator's
+ * whose profile the front end knows (fast_steps.c, compiled into the same
+ * library).  FMU_COURSE_PURE_PYTHONFMU=1 in the environment at fmi2Instantiate
+ * turns this off for that instance.  The structs shared with Python are those of
+ * layouts.h, generated from the runtime's ctypes declarations; the sizes and
+ * offsets they have here are exported (fmu_course_layout) for Python to check.
  *
  * And a host that has no libpython loaded (a C or C++ tool) gets one: when the
  * core cannot be loaded for undefined symbols, the library named by the
@@ -50,7 +52,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <math.h>
+
+#include "fast_steps.h" /* and layouts.h: the structs shared with Python */
 
 #ifndef CORE_LIBRARY
 #error "compile with -DCORE_LIBRARY=\"<modelIdentifier>_pythonfmu.so\""
@@ -90,121 +93,20 @@ typedef struct {
 #define EXPORT __attribute__((visibility("default")))
 
 /* -- values in C ----------------------------------------------------------------
- * The buffer one instance shares with its Python object (fmus/runtime/exchange.py
- * reads the same layout).  ``kind[vr]`` says what C may do with a value reference
- * (gets of outputs, inputs and parameters are served, sets only of inputs):
- * a role (low three bits) and a type (next two bits).  An output that depends
- * directly on an input is either left to Python while that input is pending
- * (ROLE_FEEDTHROUGH) or, where the unit publishes it as an affine function of
- * one input, ``base + gain * (input - reference)``, computed here (ROLE_AFFINE)
- * with the same three operations as the unit's Python.  Python fills ``kind`` when it
- * attaches, publishes every output into ``real``/``integer`` and raises ``serving``
- * when the published values are current, and raises ``accepting`` while inputs
- * may be set.  C clears both flags on every call that changes the mode (set-up,
- * reset, terminate, a failed step), so those calls and everything after them go
- * to Python until it raises them again. */
-enum { ROLE_PYTHON = 0, ROLE_OUTPUT = 1, ROLE_INPUT = 2, ROLE_FEEDTHROUGH = 3, ROLE_AFFINE = 4,
-       ROLE_PARAMETER = 5 };
-enum { TYPE_REAL = 0, TYPE_INTEGER = 1, TYPE_BOOLEAN = 2 };
+ * The buffer one instance shares with its Python object is ``Shared`` of layouts.h
+ * (generated from fmus/runtime/frontend_layout.py, which exchange.py reads).
+ * ``kind[vr]`` says what C may do with a value reference (gets of outputs, inputs
+ * and parameters are served, sets only of inputs): a role (low three bits) and a
+ * type (next two bits).  An output that depends directly on an input is either
+ * left to Python while that input is pending (ROLE_FEEDTHROUGH) or, where the unit
+ * publishes it as an affine function of one input, ``base + gain * (input -
+ * reference)``, computed here (ROLE_AFFINE) with the same three operations as the
+ * unit's Python.  Python fills ``kind`` when it attaches, publishes every output
+ * into ``real``/``integer`` and raises ``serving`` when the published values are
+ * current, and raises ``accepting`` while inputs may be set.  C clears both flags
+ * on every call that changes the mode (set-up, reset, terminate, a failed step),
+ * so those calls and everything after them go to Python until it raises them again. */
 #define KIND(role, type) ((unsigned char)((role) | ((type) << 3)))
-
-/* -- the linear step in C --------------------------------------------------------------
- * A linear unit (fmus/runtime/linear_step.py) publishes its state x, the
- * discretization x' = Phi x + gamma0 u + gamma1 du for the step sizes in use and
- * its outputs as forms of the state; fmi2DoStep then advances it here, with the
- * operations of the Python step in its order (compiled with -ffp-contract=off:
- * the same bits).  Python's copy of the state is brought up to date (``pull``)
- * before any call that enters Python. */
-#define LINEAR_STATES 8
-#define LINEAR_FORMS 16
-#define LINEAR_SLOTS 4   /* discretizations kept (a grid's step sizes round to two or three) */
-/* Values beyond this bound, or not finite, are left to the Python step, which
- * makes the same step and applies its own checks (and names what went wrong). */
-#define LINEAR_BOUND 1e290
-enum { INTO_REAL = 0, INTO_REFERENCE = 1 };
-
-/* One output: [-](term0 [+ term1]) [/ divisor], term k = [gain[k] *](x[minuend[k]] [- x[subtrahend[k]]]),
- * the operand index n standing for 0.0 (see linear_step.py Form.at). */
-typedef struct {
-    int32_t target;         /* value reference written */
-    int32_t into;           /* INTO_REAL: real[target]; INTO_REFERENCE: reference[target] */
-    int32_t terms;          /* 1 or 2 */
-    int32_t negate;
-    int32_t scaled[2];      /* term k is multiplied by gain[k] */
-    int32_t minuend[2];
-    int32_t subtrahend[2];  /* -1: none */
-    int32_t divided;        /* divided by divisor */
-    double gain[2];
-    double divisor;
-} Form;
-
-typedef struct {
-    int32_t n;              /* number of states; 0: the unit steps in Python */
-    int32_t stepping;       /* set by Python: the unit would accept a step from ``time`` */
-    int32_t ahead;          /* C stepped since Python last saw the state */
-    int32_t input, rate;    /* value references of u and du */
-    int32_t forms;          /* number of ``form`` */
-    int32_t clock;          /* value reference of the unit's time variable, served from real[]; -1: none */
-    int32_t sized[LINEAR_SLOTS]; /* slot k holds the matrices of the step sizes from
-                             * shortest[k] to longest[k] (step sizes between two that
-                             * share matrices share them too); written by Python */
-    double shortest[LINEAR_SLOTS], longest[LINEAR_SLOTS];
-    double time;            /* the unit's time */
-    double tolerance;       /* a step from t is accepted if |t - time| <= tolerance * max(|t|, |time|, |h|, 1) */
-    double x[LINEAR_STATES];
-    double phi[LINEAR_SLOTS][LINEAR_STATES * LINEAR_STATES]; /* row-major */
-    double gamma0[LINEAR_SLOTS][LINEAR_STATES];
-    double gamma1[LINEAR_SLOTS][LINEAR_STATES];
-    Form form[LINEAR_FORMS];
-    void *discretize;       /* Python callable discretize(h) -> the slot it put h in, -1: cannot */
-    void *pull;             /* Python callable pull(): the state and time from here */
-} Linear;
-
-/* -- the generator step in C -----------------------------------------------------------
- * A generator (fmus/runtime/signal_step.py) whose profile is a step, a sine or a bump
- * publishes the shape, its parameters and its breakpoints; fmi2DoStep then computes
- * the new time, the value, the slope and the next breakpoint here, with the
- * operations of the Python step in its order (sin and cos are the C library's, as
- * Python's math.sin and math.cos).  Python's time is brought up to date (``pull``)
- * before any call that enters Python. */
-#define SIGNAL_BREAKPOINTS 8
-enum { SHAPE_NONE = 0, SHAPE_STEP = 1, SHAPE_SINE = 2, SHAPE_HALF_SINE = 3, SHAPE_HAVERSINE = 4 };
-
-typedef struct {
-    int32_t shape;          /* SHAPE_*; SHAPE_NONE: the unit steps in Python */
-    int32_t stepping;       /* set by Python: the unit would accept a step from ``time`` */
-    int32_t ahead;          /* C stepped since Python last saw the time */
-    int32_t value, slope, next; /* value references of the outputs: value, its rate, next breakpoint */
-    int32_t clock;          /* value reference of the unit's time variable; -1: none */
-    int32_t breakpoints;    /* number of ``breakpoint`` */
-    double time;            /* the unit's time */
-    double tolerance;       /* of the step's start, as Linear.tolerance */
-    double snap;            /* t is at breakpoint b if t >= b - snap * max(1, |b|) (signals.py reached) */
-    double none;            /* the next breakpoint when none follows */
-    double offset, amplitude, start, end, omega; /* see signal_step.py SHAPES */
-    double breakpoint[SIGNAL_BREAKPOINTS]; /* increasing */
-    void *pull;             /* Python callable pull(): the time from here */
-} Signal;
-
-typedef struct {
-    int32_t size;           /* number of value references, 0 .. size - 1 */
-    int32_t serving;        /* outputs may be read from the buffer */
-    int32_t accepting;      /* inputs may be written into the buffer */
-    int32_t pending;        /* some input was set here and not yet taken by Python */
-    unsigned char *kind;    /* [size] KIND(role, type) */
-    unsigned char *dirty;   /* [size] 1: input set here, not yet taken */
-    double *real;           /* [size] values of Real variables */
-    int32_t *integer;       /* [size] values of Integer and Boolean variables */
-    int32_t *source;        /* [size] ROLE_AFFINE: value reference of the input */
-    double *base;           /* [size] ROLE_AFFINE: base + gain * (input - reference) */
-    double *gain;
-    double *reference;
-    void *owner;            /* the Wrapper (set by C): fmu_course_log's first argument */
-    void *step;             /* a Python callable step(t, h) -> int status, or NULL: set by Python
-                             * with one reference for C, released by drop_step (see "the step in C") */
-    Linear linear;          /* its callables are released by drop_step too */
-    Signal signal;          /* its callable too */
-} Shared;
 
 /* One instance: the core's component, the host's callbacks and ours. */
 typedef struct Wrapper {
@@ -378,20 +280,52 @@ static const CPython *cpython(void)
     return state == 1 ? &api : NULL;
 }
 
-/* Release C's reference to the unit's step callable (takes the interpreter lock). */
+/* Release C's references to the unit's step and the fast steps' callables (takes the
+ * interpreter lock). */
 static void drop_step(Shared *s)
 {
-    const CPython *api = s && (s->step || s->linear.discretize || s->linear.pull || s->signal.pull)
-                         ? cpython() : NULL;
+    void **slots[1 + FAST_STEP_CALLABLES];
+    int n = 0, held = 0;
+    if (s) {
+        slots[n++] = &s->step;
+        n += fast_step_callables(s, slots + n);
+    }
+    for (int i = 0; i < n; i++) held |= *slots[i] != NULL;
+    const CPython *api = held ? cpython() : NULL;
     if (api) {
         PyLockState lock = api->ensure();
-        if (s->step) api->decref(s->step);
-        if (s->linear.discretize) api->decref(s->linear.discretize);
-        if (s->linear.pull) api->decref(s->linear.pull);
-        if (s->signal.pull) api->decref(s->signal.pull);
+        for (int i = 0; i < n; i++)
+            if (*slots[i]) api->decref(*slots[i]);
         api->release(lock);
     }
-    if (s) s->step = s->linear.discretize = s->linear.pull = s->signal.pull = NULL;
+    for (int i = 0; i < n; i++) *slots[i] = NULL;
+}
+
+int python_available(void) { return cpython() != NULL; }
+
+static void log_exception(Wrapper *w, const CPython *api);
+
+int call_python(Wrapper *w, void *callable, const double *argument, long *result, int report)
+{
+    const CPython *api = cpython();
+    if (!api) return 0;
+    w->python_entries++;
+    PyLockState lock = api->ensure();
+    void *number = argument ? api->from_double(*argument) : NULL;
+    void *returned = NULL;
+    if (!argument) returned = api->call(callable, NULL);
+    else if (number) returned = api->call(callable, number, NULL);
+    if (returned) {
+        if (result) *result = api->as_long(returned);
+        api->decref(returned);
+    }
+    if (number) api->decref(number);
+    if (api->occurred()) {
+        if (report) log_exception(w, api);
+        else api->clear();
+    }
+    api->release(lock);
+    return returned != NULL;
 }
 
 /* -- values in C: attaching, serving, accepting, handing inputs over ------------------- */
@@ -438,8 +372,7 @@ EXPORT Shared *fmu_course_attach(int32_t size)
     s->owner = w;
     drop_step(s); /* the object that offered it is being replaced */
     s->serving = s->accepting = s->pending = 0;
-    memset(&s->linear, 0, sizeof s->linear);
-    memset(&s->signal, 0, sizeof s->signal);
+    clear_fast_steps(s);
     memset(s->kind, 0, (size_t)size);
     memset(s->dirty, 0, (size_t)size);
     return s;
@@ -463,11 +396,22 @@ EXPORT unsigned long fmu_course_c_steps(fmi2Component c)
     return c ? ((Wrapper *)c)->c_steps : 0;
 }
 
+/* The sizes, offsets and constants of the shared structs as compiled here, by name (the
+ * runtime attaches only if they are its own: fmus/runtime/frontend_layout.py). */
+EXPORT const LayoutEntry *fmu_course_layout(void)
+{
+    static const LayoutEntry table[] = LAYOUT_TABLE;
+    return table;
+}
+
 /* The mode changes: every value goes to Python until the unit raises the flags again. */
 static void stop_serving(Wrapper *w)
 {
     if (w->shared)
-        w->shared->serving = w->shared->accepting = w->shared->linear.stepping = w->shared->signal.stepping = 0;
+    {
+        w->shared->serving = w->shared->accepting = 0;
+        stop_fast_steps(w->shared);
+    }
 }
 
 /* All of vr[0..n) are variables of ``type`` in ``role`` (a feedthrough output
@@ -504,219 +448,6 @@ static void mark_set(Shared *s, const fmi2ValueReference vr[], size_t n)
     if (n) s->pending = 1;
 }
 
-static void log_exception(Wrapper *w, const CPython *api);
-
-/* Call ``pull`` if C stepped ahead of Python (``*ahead``). */
-static void pull_if_ahead(Wrapper *w, int32_t *ahead, void *pull)
-{
-    const CPython *api = *ahead && pull ? cpython() : NULL;
-    if (!api) return;
-    *ahead = 0;
-    w->python_entries++;
-    PyLockState lock = api->ensure();
-    void *result = api->call(pull, NULL);
-    if (result) api->decref(result);
-    if (api->occurred()) log_exception(w, api);
-    api->release(lock);
-}
-
-/* Python's state and time after steps made in C (before anything enters Python). */
-static void bring_python_up_to_date(Wrapper *w)
-{
-    if (!w->shared) return;
-    pull_if_ahead(w, &w->shared->linear.ahead, w->shared->linear.pull);
-    pull_if_ahead(w, &w->shared->signal.ahead, w->shared->signal.pull);
-}
-
-/* The slot of the matrices of step size h, or -1. */
-static int slot_of(const Linear *l, double h)
-{
-    for (int k = 0; k < LINEAR_SLOTS; k++)
-        if (l->sized[k] && h >= l->shortest[k] && h <= l->longest[k]) return k;
-    return -1;
-}
-
-/* Python publishes the matrices of step size h (one entry into Python per new h):
- * the slot they are in, or -1 if the Python step is to make this step. */
-static int ask_discretization(Wrapper *w, const CPython *api, double h)
-{
-    Linear *l = &w->shared->linear;
-    long answer = -1;
-    w->python_entries++;
-    PyLockState lock = api->ensure();
-    void *size = api->from_double(h);
-    void *result = size ? api->call(l->discretize, size, NULL) : NULL;
-    if (result) {
-        answer = api->as_long(result);
-        api->decref(result);
-    }
-    if (size) api->decref(size);
-    if (api->occurred()) api->clear(); /* the Python step meets the same problem and reports it */
-    api->release(lock);
-    return answer >= 0 && answer < LINEAR_SLOTS ? (int)answer : -1;
-}
-
-static double term_at(const Form *f, int k, const double operands[])
-{
-    double value = operands[f->minuend[k]];
-    if (f->subtrahend[k] >= 0) value = value - operands[f->subtrahend[k]];
-    if (f->scaled[k]) value = f->gain[k] * value;
-    return value;
-}
-
-static double form_at(const Form *f, const double operands[])
-{
-    double total = term_at(f, 0, operands);
-    if (f->terms > 1) total = total + term_at(f, 1, operands);
-    if (f->negate) total = -total;
-    if (f->divided) total = total / f->divisor;
-    return total;
-}
-
-static int bounded(double value) { return value >= -LINEAR_BOUND && value <= LINEAR_BOUND; }
-
-/* The step from t over h starts at the unit's time, as the unit's Python decides it
- * (lifecycle.py Lifecycle.do_step: the same operations). */
-static int from_the_units_time(double time, double tolerance, double t, double h)
-{
-    if (t == time) return 1;
-    double largest = fabs(t) > fabs(time) ? fabs(t) : fabs(time);
-    if (fabs(h) > largest) largest = fabs(h);
-    if (1.0 > largest) largest = 1.0;
-    return fabs(t - time) <= tolerance * largest;
-}
-
-/* The unit would accept a step from t over h made here: its flags, finite bounded
- * times, from its time (else Python makes the step, and refuses it or names the problem). */
-static int may_step_here(const Shared *s, int32_t stepping, double time, double tolerance,
-                         double t, double h)
-{
-    return stepping && s->serving && s->accepting && h >= 0.0 && bounded(h) && bounded(t)
-           && from_the_units_time(time, tolerance, t, h);
-}
-
-/* fmi2DoStep made here: 1 if done (state, outputs and time updated), 0 if Python is to make it.
- * Only from the unit's time, with the flags Python raised when it would accept the step. */
-static int linear_step(Wrapper *w, fmi2Real t, fmi2Real h)
-{
-    Shared *s = w->shared;
-    Linear *l = s ? &s->linear : NULL;
-    if (!l || !l->n || !may_step_here(s, l->stepping, l->time, l->tolerance, t, h))
-        return 0;
-    const CPython *api = cpython();
-    if (!api || !l->pull || !l->discretize) return 0;
-    int slot = slot_of(l, h);
-    if (slot < 0 && (slot = ask_discretization(w, api, h)) < 0) return 0;
-    int32_t n = l->n;
-    const double *phi = l->phi[slot], *gamma0 = l->gamma0[slot], *gamma1 = l->gamma1[slot];
-    double u = s->real[l->input], du = s->real[l->rate];
-    double operands[LINEAR_STATES + 1], values[LINEAR_FORMS];
-    if (!bounded(u) || !bounded(du)) return 0;
-    for (int32_t i = 0; i < n; i++) {
-        double sum = 0.0; /* Python's sum(map(operator.mul, row, x)): from 0, in order */
-        for (int32_t j = 0; j < n; j++) sum += phi[i * n + j] * l->x[j];
-        operands[i] = sum + gamma0[i] * u + gamma1[i] * du;
-        if (!bounded(operands[i])) return 0;
-    }
-    operands[n] = 0.0;
-    for (int32_t k = 0; k < l->forms; k++) {
-        values[k] = form_at(&l->form[k], operands);
-        if (!bounded(values[k])) return 0;
-    }
-    for (int32_t k = 0; k < l->forms; k++) {
-        const Form *f = &l->form[k];
-        if (f->into == INTO_REFERENCE) {
-            double output = s->base[f->target] + s->gain[f->target] * (s->real[s->source[f->target]] - values[k]);
-            if (!bounded(output)) return 0;
-        }
-    }
-    memcpy(l->x, operands, (size_t)n * sizeof(double));
-    for (int32_t k = 0; k < l->forms; k++) {
-        const Form *f = &l->form[k];
-        (f->into == INTO_REFERENCE ? s->reference : s->real)[f->target] = values[k];
-    }
-    l->time = t + h;
-    if (l->clock >= 0) s->real[l->clock] = l->time;
-    l->ahead = 1;
-    return 1;
-}
-
-/* signals.py reached: t is at or after breakpoint b, within the tolerance. */
-static int reached(const Signal *g, double t, double b)
-{
-    return t >= b - g->snap * (fabs(b) > 1.0 ? fabs(b) : 1.0);
-}
-
-/* signals.py next_breakpoint: the first breakpoint after t + snap(t) (bisect_right), or none. */
-static double next_breakpoint(const Signal *g, double t)
-{
-    double x = t + g->snap * (fabs(t) > 1.0 ? fabs(t) : 1.0);
-    int32_t lo = 0, hi = g->breakpoints;
-    while (lo < hi) {
-        int32_t mid = (lo + hi) / 2;
-        if (x < g->breakpoint[mid]) hi = mid; else lo = mid + 1;
-    }
-    return lo < g->breakpoints ? g->breakpoint[lo] : g->none;
-}
-
-/* The C library's sin and cos, called as Python's math module calls them (through a
- * pointer): the compiler may not merge a sin and a cos of one angle into sincos. */
-static double (*volatile c_sin)(double) = sin;
-static double (*volatile c_cos)(double) = cos;
-
-/* road_profile.py RoadProfileModel._profile at t, for the shapes of signal_step.py:
- * 1 if done, 0 if an argument of sin or cos is not finite (Python's math raises: its step
- * reports it). */
-static int profile(const Signal *g, double t, double *value, double *slope)
-{
-    double tau = t - g->start;
-    *value = *slope = 0.0;
-    if (!reached(g, t, g->start)) return 1;
-    if (g->shape != SHAPE_STEP && !isfinite(g->omega * tau)) return 0;
-    switch (g->shape) {
-    case SHAPE_STEP:
-        if (!reached(g, t, g->end)) *value = g->amplitude;
-        break;
-    case SHAPE_SINE: {
-        double phase = g->omega * tau;
-        *value = g->amplitude * c_sin(phase);
-        *slope = g->amplitude * g->omega * c_cos(phase);
-        break;
-    }
-    case SHAPE_HALF_SINE:
-        if (reached(g, t, g->end)) break;
-        *value = g->amplitude * c_sin(g->omega * tau);
-        *slope = g->amplitude * g->omega * c_cos(g->omega * tau);
-        break;
-    case SHAPE_HAVERSINE:
-        if (reached(g, t, g->end)) break;
-        *value = 0.5 * g->amplitude * (1.0 - c_cos(g->omega * tau));
-        *slope = 0.5 * g->amplitude * g->omega * c_sin(g->omega * tau);
-        break;
-    }
-    return 1;
-}
-
-/* fmi2DoStep of a generator made here: 1 if done (outputs and time updated), 0 if Python is
- * to make it.  Only from the unit's time, with the flags Python raised when it would accept it. */
-static int signal_step(Wrapper *w, fmi2Real t, fmi2Real h)
-{
-    Shared *s = w->shared;
-    Signal *g = s ? &s->signal : NULL;
-    if (!g || g->shape == SHAPE_NONE || !may_step_here(s, g->stepping, g->time, g->tolerance, t, h)
-        || !g->pull || !cpython())
-        return 0;
-    double time = t + h, value, slope;
-    if (!profile(g, time, &value, &slope)) return 0;
-    s->real[g->value] = g->offset + value;
-    s->real[g->slope] = slope;
-    s->real[g->next] = next_breakpoint(g, time);
-    g->time = time;
-    if (g->clock >= 0) s->real[g->clock] = time;
-    g->ahead = 1;
-    return 1;
-}
-
 /* Before any call that Python answers (other than fmi2DoStep, which takes them
  * itself): hand the inputs set here over through the core's own set functions. */
 static fmi2Status flush_inputs(Wrapper *w)
@@ -725,7 +456,7 @@ static fmi2Status flush_inputs(Wrapper *w)
     typedef fmi2Status (*SetInteger)(fmi2Component, const fmi2ValueReference[], size_t, const fmi2Integer[]);
     Shared *s = w->shared;
     fmi2Status worst = fmi2OK;
-    bring_python_up_to_date(w);
+    catch_up(w, s);
     if (!s || !s->pending) return fmi2OK;
     CORE(fmi2SetReal, SetReal);
     CORE(fmi2SetInteger, SetInteger);
@@ -891,7 +622,10 @@ EXPORT fmi2Status fmi2Terminate(fmi2Component c)
     BEGIN(c); CORE(fmi2Terminate, F);
     if (!core_fmi2Terminate) MISSING(fmi2Terminate);
     fmi2Status handed = flush_inputs(w);
-    if (w->shared) w->shared->accepting = w->shared->linear.stepping = w->shared->signal.stepping = 0;
+    if (w->shared) {
+        w->shared->accepting = 0;
+        stop_fast_steps(w->shared);
+    }
     if (handed >= fmi2Error) return handed;
     w->python_entries++;
     return checked(w, core_fmi2Terminate(INNER));
@@ -967,12 +701,12 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
     typedef fmi2Status (*F)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
     BEGIN(c); CORE(fmi2DoStep, F);
     if (!core_fmi2DoStep) MISSING(fmi2DoStep);
-    if (linear_step(w, t, h) || signal_step(w, t, h)) {
+    if (fast_step(w, w->shared, t, h)) {
         w->c_steps++;
         w->last_successful = t + h;
         return fmi2OK;
     }
-    bring_python_up_to_date(w);
+    catch_up(w, w->shared);
     w->python_entries++;
     const CPython *api = w->shared && w->shared->step ? cpython() : NULL;
     fmi2Status raw = api ? direct_step(w, api, t, h) : core_fmi2DoStep(INNER, t, h, noSetPrior);
