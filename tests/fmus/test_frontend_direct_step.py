@@ -1,4 +1,4 @@
-"""fmi2DoStep called by the Linux front end directly (fmus/shim, runtime/fmi_slave.py).
+"""fmi2DoStep called by the Linux front end directly (fmus/frontend, runtime/fmi_slave.py).
 
 The front end calls the unit's own step function through the CPython C API instead
 of pythonfmu's dispatch; a counter (``fmu_course_direct_steps``) shows which steps

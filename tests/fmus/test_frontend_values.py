@@ -1,4 +1,4 @@
-"""Values served by the Linux front end without entering Python (fmus/shim, runtime/exchange.py).
+"""Values served by the Linux front end without entering Python (fmus/frontend, runtime/exchange.py).
 
 Outputs are read from a buffer the unit publishes, inputs are kept there until the
 next fmi2DoStep.  A counter in the front end (``fmu_course_python_entries``) shows

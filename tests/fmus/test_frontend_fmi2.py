@@ -1,4 +1,4 @@
-"""The Linux front end of the pythonfmu binary (fmus/shim): statuses, messages, fatal errors."""
+"""The Linux front end of the pythonfmu binary (fmus/frontend): statuses, messages, fatal errors."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The quarter car's fmi2DoStep made in C by the Linux front end (fmus/shim, runtime/linear_exchange.py).
+"""The quarter car's fmi2DoStep made in C by the Linux front end (fmus/frontend, runtime/linear_exchange.py).
 
 The front end advances the exactly discretized state with the Python step's
 operations in its order; a counter (``fmu_course_c_steps``) shows which steps were

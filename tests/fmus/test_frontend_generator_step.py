@@ -1,4 +1,4 @@
-"""The road profile's fmi2DoStep made in C by the Linux front end (fmus/shim, runtime/signal_exchange.py).
+"""The road profile's fmi2DoStep made in C by the Linux front end (fmus/frontend, runtime/signal_exchange.py).
 
 For the step, sine and bump profiles the front end computes the new time, the road
 height, its rate and the next breakpoint itself; a counter (``fmu_course_c_steps``)
