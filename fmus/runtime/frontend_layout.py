@@ -15,6 +15,7 @@ Standard library only: this runs inside the FMUs.
 from __future__ import annotations
 
 import ctypes
+import functools
 
 from .signal_step import SHAPES
 
@@ -195,6 +196,12 @@ def expected_layout(structs: tuple[type[ctypes.Structure], ...] = STRUCTS,
     return table
 
 
+@functools.cache
+def runtime_layout() -> dict[str, int]:
+    """:func:`expected_layout` of this runtime's structs and constants (made once)."""
+    return expected_layout()
+
+
 def read_table(address: int) -> dict[str, int]:
     """The front end's layout table, from the address of its ``fmu_course_layout``."""
     rows = LAYOUT_FUNCTION(address)()
@@ -215,7 +222,7 @@ def mismatches(front_end: dict[str, int], expected: dict[str, int] | None = None
     Each item names the entry and both values, e.g.
     ``"offsetof Shared.linear: 88 in the front end, 96 in the runtime"``.
     """
-    expected = expected_layout() if expected is None else expected
+    expected = runtime_layout() if expected is None else expected
     problems = [f"{name}: {front_end[name]} in the front end, {value} in the runtime"
                 for name, value in expected.items() if name in front_end and front_end[name] != value]
     problems += [f"{name}: missing in the front end" for name in expected if name not in front_end]
