@@ -97,15 +97,15 @@ def main() -> None:
     sweep = Sweep(base, [f"quarter_car.c_A=8000:40000:{args.runs}"],
                   ["rms:quarter_car.a_A", "rms:quarter_car.F_tyre"])
     c_values = [r.parameters["quarter_car.c_A"] for r in sweep.runs]
-    steps = int(round(args.stop_time / base.step_size))
+    steps = int(round(args.stop_time / base.experiment.step_size))
     print(f"load average before: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores "
           "(other processes on the machine lower the speed-up)")
     print(f"workload: {args.runs} runs of road_profile(iso8608) -> quarter_car, "
-          f"{steps} steps of {base.step_size * 1e3:g} ms each")
+          f"{steps} steps of {base.experiment.step_size * 1e3:g} ms each")
 
     run_sweep(Sweep(base, ["quarter_car.c_A=8000:40000:2"], sweep.metrics), scheduler="serial",
               progress=False)  # warm-up: extraction, first instantiation
-    plain, plain_results = min((plain_loop(c_values, args.stop_time, base.step_size)
+    plain, plain_results = min((plain_loop(c_values, args.stop_time, base.experiment.step_size)
                                 for _ in range(args.repeat)), key=lambda x: x[0])
 
     began = time.perf_counter()

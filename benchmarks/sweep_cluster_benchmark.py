@@ -76,7 +76,7 @@ def main() -> None:
     print(f"load average before: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores (a shared "
           "machine slows either path at random: compare within one run of this script)")
     print(f"workload: {args.runs} runs of {args.stop_time:g} s, "
-          f"{int(round(args.stop_time / base.step_size))} steps each, {args.workers} workers")
+          f"{int(round(args.stop_time / base.experiment.step_size))} steps each, {args.workers} workers")
 
     cluster = local_cluster(args.workers)
     local = Client(cluster, set_as_default=False)

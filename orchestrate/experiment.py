@@ -201,15 +201,3 @@ class ExperimentOverrides:
         given = {f.name: getattr(self, f.name) for f in fields(self) if getattr(self, f.name) is not None}
         return replace(experiment, **given)
 
-
-class HoldsExperiment:
-    """Read-only views of an ``experiment`` attribute, for code that reads a case's settings."""
-
-    experiment: Experiment
-    start_time = property(lambda self: self.experiment.start_time)
-    stop_time = property(lambda self: self.experiment.stop_time)
-    step_size = property(lambda self: self.experiment.step_size)
-    algorithm = property(lambda self: self.experiment.algorithm)
-    algorithm_options = property(lambda self: self.experiment.algorithm_options)
-    output_interval = property(lambda self: self.experiment.output_interval)
-    time_unit = property(lambda self: self.experiment.time_unit)

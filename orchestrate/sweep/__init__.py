@@ -1,7 +1,8 @@
 """Parameter studies at scale: grids and random samples of runs, on Dask.
 
->>> from orchestrate.sweep import BaseCase, Sweep, run_sweep          # doctest: +SKIP
->>> sweep = Sweep(BaseCase(system, stop_time=10, step_size=1e-3),
+>>> from orchestrate import Case, Experiment                          # doctest: +SKIP
+>>> from orchestrate.sweep import Sweep, run_sweep                    # doctest: +SKIP
+>>> sweep = Sweep(Case(system, Experiment(stop_time=10, step_size=1e-3)),
 ...               axes=["car.k=8000:40000:5", "car.d=500:4000:5"],
 ...               metrics=["rms:car.a@5", "peak:car.a@5"])
 >>> outcome = run_sweep(sweep, "out/sweep")                           # doctest: +SKIP
@@ -20,12 +21,12 @@ from ..extras import require_extra
 
 require_extra("sweep", "orchestrate.sweep")
 
-from .engine import BaseCase, Run, Sweep, SweepError, SweepOutcome, execute_run, run_sweep
+from .engine import Run, Sweep, SweepError, SweepOutcome, execute_run, run_sweep
 from .metrics import Metric, MetricError, parse_metric
 from .params import Axis, ParameterError, parse_axis
 from .pool import SlavePool
 from .study import Study
 
-__all__ = ["Axis", "BaseCase", "Metric", "MetricError", "ParameterError", "Run", "SlavePool",
+__all__ = ["Axis", "Metric", "MetricError", "ParameterError", "Run", "SlavePool",
            "Study", "Sweep", "SweepError", "SweepOutcome", "execute_run", "parse_axis", "parse_metric",
            "run_sweep"]

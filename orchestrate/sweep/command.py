@@ -20,7 +20,7 @@ from pathlib import Path
 
 from ..errors import OrchestrateError
 from ..files import output_path
-from .engine import BaseCase, Sweep, SweepError, run_sweep
+from .engine import Sweep, SweepError, run_sweep
 from .metrics import SYNTAX as METRIC_SYNTAX, MetricError, parse_metric, reducer_names
 from .params import SYNTAX as PARAM_SYNTAX, ParameterError, parse_axis
 
@@ -106,7 +106,12 @@ def _base_and_study(args):
     if target.lower().endswith(".ssp"):
         if not Path(target).is_file():
             raise UsageError(f"SSP file {target} does not exist")
-        return BaseCase.from_ssp(target), None
+        try:
+            from ..ssp import load_case
+        except ImportError:
+            raise SweepError("SSP files need orchestrate.ssp, which this installation does "
+                             "not have yet") from None
+        return load_case(target), None
     try:
         from ..course.scenarios import get_scenario
     except ImportError:
@@ -124,11 +129,11 @@ def _base_and_study(args):
         if not chosen:
             raise UsageError(f"scenario {target} has no case {args.case!r}; its cases: "
                              f"{', '.join(c.name for c in cases)}")
-        return BaseCase.from_case(chosen[0]), None
+        return chosen[0], None
     if len(cases) != 1:
         raise UsageError(f"scenario {target} has {len(cases)} cases: choose one with --case "
                          f"({', '.join(c.name for c in cases)})")
-    return BaseCase.from_case(cases[0]), None
+    return cases[0], None
 
 
 def build(args) -> tuple[Sweep, object]:
@@ -141,7 +146,7 @@ def build(args) -> tuple[Sweep, object]:
     if args.input_file is not None:
         from ..inputs import read_table
 
-        base.inputs = read_table(args.input_file)
+        base = base.replace(inputs=read_table(args.input_file))
     if study is not None:
         axes = axes or [parse_axis(a) for a in study.axes]
         metrics = metrics or [parse_metric(m) for m in study.metrics]
@@ -150,9 +155,9 @@ def build(args) -> tuple[Sweep, object]:
                          "final:INSTANCE.VARIABLE (or use a study)")
     stop, step = _number(args.stop_time, "--stop-time"), _number(args.step_size, "--step-size")
     if stop is not None:
-        base.experiment = replace(base.experiment, stop_time=stop)
+        base = base.replace(experiment=replace(base.experiment, stop_time=stop))
     if step is not None:
-        base.experiment = replace(base.experiment, step_size=step)
+        base = base.replace(experiment=replace(base.experiment, step_size=step))
     if samples is not None:
         for axis in axes:
             if axis.count is not None and axis.count > 1:

@@ -4,8 +4,9 @@
     outcome = run_sweep(sweep, "out/", scheduler="local")     # or "serial", "tcp://host:port"
     outcome.table                                             # pandas DataFrame, one row per run
 
-A *base case* is a System plus its experiment (start, stop, step, algorithm,
-output interval); it can come from a scenario case, an SSP file or code.  Each
+A *base case* is an :class:`orchestrate.case.Case` (a System, its Experiment,
+its inputs); it comes from a scenario, an SSP file
+(:func:`orchestrate.ssp.load_case`) or code.  Each
 run sets its parameters on a copy of the base system, runs it with the
 process's :class:`~orchestrate.sweep.pool.SlavePool` (FMUs extracted once per
 process, instances reused with fmi2Reset) and reduces the trajectory to the
@@ -28,12 +29,12 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Callable
 
+from ..case import Case
 from ..errors import OrchestrateError
 from ..algorithms import make_algorithm
 from ..execution import Execution
-from ..experiment import Experiment, HoldsExperiment
 from ..fmu import FMUFile
-from ..inputs import InputSource, bind_inputs, read_table
+from ..inputs import bind_inputs, read_table
 from ..interrupts import Interrupts, defer_interrupts
 from ..parameter_sets import resolve_parameters
 from ..references import UnknownReferenceError, find_instance, find_variable, split_reference
@@ -51,71 +52,39 @@ if TYPE_CHECKING:
 STATUS_COLUMNS = ("status", "end_time", "message")
 
 
-@dataclass(init=False)
-class BaseCase(HoldsExperiment):
-    """A system and its experiment: what every run of a sweep starts from.
+def describe_case(case: Case) -> dict:
+    """The JSON-able description of a sweep's base case, stored in ``sweep.json``.
+
+    It fingerprints the FMU builds by GUID: a resumed sweep must match it.
 
     Parameters
     ----------
-    system : System
-        What every run simulates (each run sets its parameters on a copy).
-    stop_time, step_size, start_time, algorithm, output_interval, algorithm_options : optional
-        The experiment as keywords, a convenience that builds ``experiment``.
-    name : str
-        Name of the case.
-    inputs : optional
-        Inputs from a table for every run (see :mod:`orchestrate.inputs`), or None.
-    experiment : Experiment, optional
-        The experiment in one value (instead of the keywords).
+    case : Case
+        The base case.
+
+    Returns
+    -------
+    dict
+        Its name, each instance's FMU file name, GUID, parameter set and
+        parameters, the connections, the experiment's settings (times in the
+        models' time unit) and, with inputs, a digest of their table.
     """
-
-    system: System
-    experiment: Experiment
-    name: str
-    inputs: InputSource | None
-
-    def __init__(self, system: System, stop_time: float | None = None,
-                 step_size: float | None = None, start_time: float | None = None,
-                 algorithm: str = "jacobi", output_interval: float | None = None,
-                 algorithm_options: dict | None = None, name: str = "case",
-                 inputs: InputSource | None = None, experiment: Experiment | None = None) -> None:
-        self.system, self.name, self.inputs = system, name, inputs
-        self.experiment = experiment if experiment is not None else Experiment(
-            start_time, stop_time, step_size, algorithm, algorithm_options or {}, output_interval)
-
-    @classmethod
-    def from_case(cls, case) -> "BaseCase":
-        """A base case from a scenario case (or any object with ``system`` and ``experiment``)."""
-        return cls(case.system, name=case.name, inputs=case.inputs, experiment=case.experiment)
-
-    @classmethod
-    def from_ssp(cls, path: str | Path) -> "BaseCase":
-        """A base case from an SSP file (needs :mod:`orchestrate.ssp`)."""
-        try:
-            from ..ssp import load_ssp
-        except ImportError:
-            raise SweepError("SSP files need orchestrate.ssp, which this installation does "
-                             "not have yet") from None
-        system, info = load_ssp(path)
-        return cls(system, name=Path(path).stem, experiment=info.experiment)
-
-    def describe(self) -> dict:
-        """JSON-able description (also fingerprints the FMU builds by GUID)."""
-        instances = {}
-        for name, spec in self.system.instances.items():
-            fmu = FMUFile.open(spec.path)
-            # the file name and GUID, not the folder: an SSP file unpacks to a new temporary
-            # folder each time it is loaded, and a resumed sweep must still match
-            instances[name] = {"fmu": Path(spec.path).name, "guid": fmu.description.guid,
-                               "parameter_set": spec.parameter_set,
-                               "parameters": {k: clean_value(v) for k, v in spec.parameters.items()}}
-        return {"name": self.name, "instances": instances,
-                "connections": [[c.source, c.sink] for c in self.system.connections],
-                "start_time": self.start_time, "stop_time": self.stop_time,
-                "step_size": self.step_size, "algorithm": str(self.algorithm),
-                "output_interval": self.output_interval,
-                "algorithm_options": dict(self.algorithm_options),
-                **({} if self.inputs is None else {"inputs": read_table(self.inputs).fingerprint()})}
+    system, experiment = case.system, case.experiment
+    instances = {}
+    for name, spec in system.instances.items():
+        fmu = FMUFile.open(spec.path)
+        # the file name and GUID, not the folder: an SSP file unpacks to a new temporary
+        # folder each time it is loaded, and a resumed sweep must still match
+        instances[name] = {"fmu": Path(spec.path).name, "guid": fmu.description.guid,
+                           "parameter_set": spec.parameter_set,
+                           "parameters": {k: clean_value(v) for k, v in spec.parameters.items()}}
+    return {"name": case.name, "instances": instances,
+            "connections": [[c.source, c.sink] for c in system.connections],
+            "start_time": experiment.start_time, "stop_time": experiment.stop_time,
+            "step_size": experiment.step_size, "algorithm": str(experiment.algorithm),
+            "output_interval": experiment.output_interval,
+            "algorithm_options": dict(experiment.algorithm_options),
+            **({} if case.inputs is None else {"inputs": read_table(case.inputs).fingerprint()})}
 
 
 @dataclass(frozen=True)
@@ -132,8 +101,9 @@ class Sweep:
 
     Parameters
     ----------
-    base : BaseCase
-        The case every run starts from.
+    base : Case
+        The case every run starts from (each run sets its parameters on a copy
+        of its system).
     axes : list of Axis or str
         Swept parameters (``"car.k=8000:40000:5"``, see :mod:`.params`).
     metrics : list of Metric or str
@@ -151,7 +121,7 @@ class Sweep:
         the same keys) instead of a grid or sample of ``axes``.
     """
 
-    base: BaseCase
+    base: Case
     axes: list = field(default_factory=list)
     metrics: list = field(default_factory=list)
     samples: int | None = None
@@ -272,7 +242,7 @@ class Sweep:
 
     def definition(self) -> dict:
         """JSON-able definition, stored in ``sweep.json`` and compared on resume."""
-        return {"base": self.base.describe(), "axes": [a.describe() for a in self.axes],
+        return {"base": describe_case(self.base), "axes": [a.describe() for a in self.axes],
                 "metrics": [{"column": m.column, "metric": m.text} for m in self.metrics],
                 "samples": self.samples, "seed": self.seed if self.samples else None,
                 "sampling": ("points" if self.points is not None else
@@ -290,20 +260,20 @@ class Sweep:
         Parameter sets are resolved here into explicit values (read from the FMUs'
         ``resources/<set>.ssv``), so a worker reads no parameter set files.
         """
-        base = copy.deepcopy(self.base)
-        for spec in base.system.instances.values():
+        system = copy.deepcopy(self.base.system)
+        for spec in system.instances.values():
             if spec.parameter_set:
                 fmu = FMUFile.open(spec.path)
                 spec.parameters = resolve_parameters(fmu, spec.parameter_set, spec.parameters)
                 spec.parameter_set = None
-        return replace(self.job(), base=base)
+        return replace(self.job(), base=self.base.replace(system=system))
 
 
 @dataclass(frozen=True)
 class Job:
     """The part of a sweep shipped to the workers."""
 
-    base: BaseCase
+    base: Case
     metrics: list
     variables: list | None
     keep_trajectory: bool

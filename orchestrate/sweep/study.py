@@ -11,7 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Callable
 
-from .engine import BaseCase, Sweep
+from ..case import Case
+from .engine import Sweep
 
 
 @dataclass
@@ -24,7 +25,7 @@ class Study:
         Name on the command line (``orchestrate sweep NAME``).
     description : str
         One line saying what it studies.
-    base : BaseCase
+    base : Case
         The case every run starts from.
     axes : list of str
         Default swept parameters (see :mod:`.params`).
@@ -40,7 +41,7 @@ class Study:
 
     name: str
     description: str
-    base: BaseCase
+    base: Case
     axes: list
     metrics: list
     report: Callable | None = field(repr=False, default=None)

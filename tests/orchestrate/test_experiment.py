@@ -18,7 +18,8 @@ from orchestrate.fmu import FMUFile
 from orchestrate.results import Result
 from orchestrate.case import Case
 from orchestrate.ssp import export_ssp, load_ssp
-from orchestrate.sweep import BaseCase
+from orchestrate.sweep import Sweep
+from orchestrate.sweep.engine import describe_case
 from tests.helpers.archives import edited_copy
 from tests.helpers.ssp import predator_prey_system
 
@@ -144,12 +145,15 @@ def test_the_experiment_survives_ssp_export_and_import(fmu_paths, tmp_path):
     assert info.experiment == experiment
 
 
-def test_a_sweep_base_case_holds_the_scenario_case_experiment(fmu_paths):
+def test_a_sweep_base_case_is_the_scenario_case_and_describes_its_experiment(fmu_paths):
     case = Case(predator_prey_system(), Experiment(0.0, 3.0, 0.05, "jacobi", output_interval=0.5),
                 name="c")
-    base = BaseCase.from_case(case)
-    assert base.experiment is case.experiment
-    assert (base.stop_time, base.step_size, base.time_unit) == (3.0, 0.05, None)
+    assert Sweep(case).base is case
+    description = describe_case(case)
+    assert {k: description[k] for k in ("name", "start_time", "stop_time", "step_size", "algorithm",
+                                        "output_interval", "algorithm_options")} == {
+        "name": "c", "start_time": 0.0, "stop_time": 3.0, "step_size": 0.05, "algorithm": "jacobi",
+        "output_interval": 0.5, "algorithm_options": {}}
     assert case.run().info["time_unit"] == "month"
 
 

@@ -14,12 +14,12 @@ import pandas as pd
 import pytest
 
 from fmus import fmu_path
-from orchestrate import System, simulate
+from orchestrate import Case, Experiment, System, simulate
 from orchestrate.cli import main
 from orchestrate.errors import ValidationError
 from orchestrate.inputs import InputSignal, bind_inputs
 from orchestrate.ssp import export_ssp
-from orchestrate.sweep import BaseCase, Sweep, run_sweep
+from orchestrate.sweep import Sweep, run_sweep
 from orchestrate.sweep.command import register
 
 STOP, STEP = 8.0, 0.01
@@ -190,7 +190,7 @@ def test_run_with_a_bad_input_file_is_status_2_and_writes_nothing(target, lake_s
 
 # -- sweeps ------------------------------------------------------------------------------
 def test_every_run_of_a_sweep_takes_the_inputs(fmu_paths, window_csv, tmp_path):
-    sweep = Sweep(BaseCase(lake(), stop_time=STOP, step_size=STEP, inputs=window_csv),
+    sweep = Sweep(Case(lake(), Experiment(stop_time=STOP, step_size=STEP), inputs=window_csv),
                   ["predator_prey.v1=0.1,0.2"], ["final:predator_prey.x1"])
     table = run_sweep(sweep, None, scheduler="serial", progress=False).table
     for v1, final in zip(table["predator_prey.v1"], table["final:predator_prey.x1"]):

@@ -16,11 +16,11 @@ import numpy as np
 import pytest
 from fmpy import read_model_description
 
-from orchestrate import simulate
+from orchestrate import Case, simulate
 from orchestrate.errors import ValidationError
 from orchestrate.experiment import Experiment
 from orchestrate.ssp import export_ssp, load_ssp
-from orchestrate.sweep import BaseCase, Sweep, SweepError
+from orchestrate.sweep import Sweep, SweepError
 from tests.helpers.ssp import predator_prey_system
 
 SSD = "{http://ssp-standard.org/SSP1/SystemStructureDescription}"
@@ -58,7 +58,7 @@ def test_ssp_connectors_are_the_inputs_outputs_and_parameters(fmu_paths, tmp_pat
 
 
 def test_time_is_not_a_sweep_axis(fmu_paths):
-    base = BaseCase(predator_prey_system(), stop_time=1.0, step_size=0.1)
+    base = Case(predator_prey_system(), Experiment(stop_time=1.0, step_size=0.1))
     with pytest.raises(SweepError, match=r"predator_prey.time is an independent .*not a parameter: "
                                          r"sweep one of a1, b1"):
         Sweep(base, ["predator_prey.time=0:1:2"], ["max:predator_prey.x1"]).check()

@@ -12,12 +12,12 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from orchestrate import System, simulate
+from orchestrate import Case, Experiment, System, simulate
 from orchestrate.errors import OrchestrateError, ValidationError
 from orchestrate.fmu import FMUFile
 from orchestrate.references import (UnknownReferenceError, find_instance, find_variable,
                                     is_reference, lookup, split_reference)
-from orchestrate.sweep import BaseCase, Sweep, SweepError
+from orchestrate.sweep import Sweep, SweepError
 
 
 def _declared(path) -> dict[str, tuple[int, str]]:
@@ -86,7 +86,7 @@ def test_every_place_names_an_unknown_instance_the_same_way(fmu_paths):
     assert f"car.y_R: cannot record: {message}" in str(caught.value)
     wired = _car_on_road(fmu_paths).connect("road_profile.dy_S", "car.dy_S")
     assert f"sink 'car.dy_S': {message}" in [p.message for p in wired.validate()]
-    base = BaseCase(system, stop_time=0.1, step_size=0.01)
+    base = Case(system, Experiment(stop_time=0.1, step_size=0.01))
     with pytest.raises(SweepError, match=f"unknown parameter car.m_R: {message}"):
         Sweep(base, ["car.m_R=1:2:2"], ["rms:quarter_car.y_R"]).check()
     with pytest.raises(SweepError, match=f"rms:car.y_R.*{message}"):
@@ -98,7 +98,7 @@ def test_every_place_names_an_unknown_variable_the_same_way(fmu_paths):
     with pytest.raises(ValidationError) as caught:
         simulate(system, stop_time=0.1, step_size=0.01, variables=["quarter_car.height"], progress=False)
     assert "cannot record: quarter_car.fmu has no variable 'height'; its outputs are y_A, y_R" in str(caught.value)
-    base = BaseCase(system, stop_time=0.1, step_size=0.01)
+    base = Case(system, Experiment(stop_time=0.1, step_size=0.01))
     with pytest.raises(SweepError, match="quarter_car.fmu has no variable 'height'; its outputs are y_A"):
         Sweep(base, ["quarter_car.m_R=40:50:2"], ["rms:quarter_car.height"]).check()
     with pytest.raises(SweepError, match="quarter_car.fmu has no variable 'mass'; its parameters are m_A, m_R"):

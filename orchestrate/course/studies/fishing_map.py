@@ -13,9 +13,10 @@ import json
 import math
 from pathlib import Path
 
+from ...case import Case
+from ...experiment import Experiment
 from ...files import atomic_path
 from ..scenarios.predator_prey import fishing_system
-from ...sweep.engine import BaseCase
 from ...sweep.study import Study
 
 #: The report's four continuous-fishing cases (v1, v2) [thousand/month].
@@ -24,7 +25,7 @@ REPORT_CASES = ((0.01, 0.01), (0.1, 0.1), (0.1, 0.0), (0.0, 0.1))
 ONE_ANIMAL = 0.001
 
 
-def fishing_map_case(step_size: float = 0.5) -> BaseCase:
+def fishing_map_case(step_size: float = 0.5) -> Case:
     """Predator-prey from the equilibrium (3, 1.4) under constant fishing u = 1, 600 months.
 
     The predator_prey unit integrates internally with error control and locates
@@ -32,8 +33,8 @@ def fishing_map_case(step_size: float = 0.5) -> BaseCase:
     resolution of the recorded trajectory, not the extinction times.
     """
     system = fishing_system({"kind": "constant", "value": 1.0}, {"x1_0": 3.0, "x2_0": 1.4})
-    return BaseCase(system, start_time=0.0, stop_time=600.0, step_size=step_size,
-                    algorithm="jacobi", name="fishing_map")
+    return Case(system, Experiment(start_time=0.0, stop_time=600.0, step_size=step_size,
+                                   algorithm="jacobi"), name="fishing_map")
 
 
 FISHING_METRICS = [

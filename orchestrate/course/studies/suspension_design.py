@@ -17,9 +17,10 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from ...case import Case
+from ...experiment import Experiment
 from ...files import atomic_path
 from ..scenarios.quarter_car import road_and_car
-from ...sweep.engine import BaseCase
 from ...sweep.metrics import register_weighted_rms
 from ...sweep.study import Study
 from .comfort import wk_filter
@@ -33,15 +34,15 @@ SUSPENSION_T1, SUSPENSION_T2 = 6.0, 36.0
 SUSPENSION_ROAD = {"kind": "iso8608", "iso_class": "C", "speed": 20.0, "seed": 1}
 
 
-def suspension_design_case(stop_time: float = SUSPENSION_T2, seed: int = 1) -> BaseCase:
+def suspension_design_case(stop_time: float = SUSPENSION_T2, seed: int = 1) -> Case:
     """Two-mass quarter car (passenger_car) on an ISO 8608 class-C road at 20 m/s.
 
     The road's height and slope are both connected, so the car sees the road as a
     first-order hold over each 1 ms step.
     """
     system = road_and_car({**SUSPENSION_ROAD, "seed": seed}, "passenger_car", {"fixed_body": False})
-    return BaseCase(system, start_time=0.0, stop_time=stop_time, step_size=0.001,
-                    algorithm="jacobi", name="suspension_design")
+    return Case(system, Experiment(start_time=0.0, stop_time=stop_time, step_size=0.001,
+                                   algorithm="jacobi"), name="suspension_design")
 
 
 def suspension_metrics(t1: float = SUSPENSION_T1) -> list[str]:

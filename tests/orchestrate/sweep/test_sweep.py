@@ -13,9 +13,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from orchestrate import System
+from orchestrate import Case, Experiment, System
 from orchestrate.results import Result
-from orchestrate.sweep import BaseCase, Sweep, SweepError, run_sweep
+from orchestrate.sweep import Sweep, SweepError, run_sweep
 from orchestrate.course.studies import suspension_design  # noqa: F401 (adds the rms_wk reducer)
 from orchestrate.course.studies.comfort import WK_TABLE, wk_filter, wk_gain
 from orchestrate.sweep import metrics
@@ -25,14 +25,14 @@ from orchestrate.sweep.params import ParameterError, parse_axis
 from orchestrate.sweep.pool import SlavePool
 
 
-def quarter_car_case(paths, stop_time=0.5) -> BaseCase:
+def quarter_car_case(paths, stop_time=0.5) -> Case:
     system = System()
     system.add("road_profile", paths["road_profile"], {"kind": "iso8608", "iso_class": "C",
                                                        "speed": 20.0, "seed": 1})
     system.add("quarter_car", paths["quarter_car"], parameter_set="passenger_car")
     system.connect("road_profile.y_S", "quarter_car.y_S")
     system.connect("road_profile.dy_S", "quarter_car.dy_S")
-    return BaseCase(system, stop_time=stop_time, step_size=0.001)
+    return Case(system, Experiment(stop_time=stop_time, step_size=0.001))
 
 
 METRICS = ["rms:quarter_car.a_A", "peak=peak:quarter_car.F_tyre", "rms_wk:quarter_car.a_A@0.2"]
@@ -258,9 +258,9 @@ def test_sweep_of_an_ssp_file_resumes_across_loads(fmu_paths, tmp_path):
     base = quarter_car_case(fmu_paths, stop_time=0.2)
     package = ssp.export_ssp(base.system, tmp_path / "car.ssp", stop_time=0.2, step_size=0.001)
     out = tmp_path / "out"
-    first = run_sweep(Sweep(BaseCase.from_ssp(package), ["quarter_car.d=800,1600"], METRICS), out,
+    first = run_sweep(Sweep(ssp.load_case(package), ["quarter_car.d=800,1600"], METRICS), out,
                       scheduler="serial", progress=False)
-    again = run_sweep(Sweep(BaseCase.from_ssp(package), ["quarter_car.d=800,1600"], METRICS), out,
+    again = run_sweep(Sweep(ssp.load_case(package), ["quarter_car.d=800,1600"], METRICS), out,
                       scheduler="serial", progress=False)
     assert (first.executed, again.executed, again.skipped) == (2, 0, 2)
     direct = run_sweep(Sweep(base, ["quarter_car.d=800,1600"], METRICS), scheduler="serial",

@@ -16,9 +16,9 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from orchestrate import System
+from orchestrate import Case, Experiment, System
 from orchestrate.course.studies import suspension_design  # noqa: F401 (adds the rms_wk reducer)
-from orchestrate.sweep import BaseCase, Sweep, SweepError, run_sweep
+from orchestrate.sweep import Sweep, SweepError, run_sweep
 
 pytestmark = pytest.mark.dask
 
@@ -73,7 +73,7 @@ def _sweep(paths, values="0,8000,16000,24000,32000,40000", stop_time=1.5) -> Swe
     system.add("quarter_car", paths["quarter_car"], parameter_set="passenger_car")
     system.connect("road_profile.y_S", "quarter_car.y_S")
     system.connect("road_profile.dy_S", "quarter_car.dy_S")
-    return Sweep(BaseCase(system, stop_time=stop_time, step_size=0.001),
+    return Sweep(Case(system, Experiment(stop_time=stop_time, step_size=0.001)),
                  [f"quarter_car.c_A={values}", "quarter_car.d=800,2000"],
                  ["rms:quarter_car.a_A@0.5", "rms_wk:quarter_car.a_A", "max:quarter_car.deflection",
                   "t_up=first_time:quarter_car.y_A>0.005"])
@@ -242,7 +242,7 @@ def test_ssp_sweep_on_a_worker_without_the_fmu_files(fmu_paths, isolated_address
     package = ssp.export_ssp(base.system, tmp_path / "car.ssp", stop_time=0.3, step_size=0.001)
 
     def sweep() -> Sweep:
-        return Sweep(BaseCase.from_ssp(package), ["quarter_car.d=800,1600,3200"],
+        return Sweep(ssp.load_case(package), ["quarter_car.d=800,1600,3200"],
                      ["rms:quarter_car.a_A", "max:quarter_car.deflection"])
 
     serial = run_sweep(sweep(), scheduler="serial", progress=False)

@@ -47,7 +47,7 @@ def test_lyapunov_equals_the_white_noise_frequency_integral():
 @pytest.fixture(scope="module")
 def suspension_table(fmu_paths):
     study = suspension_design_study()
-    study.base.experiment = replace(study.base.experiment, stop_time=T2)
+    study.base = study.base.replace(experiment=replace(study.base.experiment, stop_time=T2))
     designs = [{"quarter_car.c_A": 16000.0, "quarter_car.d": 1000.0},
                {"quarter_car.c_A": 30000.0, "quarter_car.d": 2500.0}]
     sweep = study.sweep(points=designs, metrics=[m.replace("@6", f"@{T1:g}") for m in study.metrics])
