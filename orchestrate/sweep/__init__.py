@@ -9,7 +9,8 @@
 >>> outcome.table                                                     # doctest: +SKIP
 
 See docs/sweeps.md.  :mod:`.params` (axes), :mod:`.metrics` (reducers),
-:mod:`.engine` (runs, executors), :mod:`.store` (output folder, resume),
+:mod:`.runs` (runs, jobs, what one run does), :mod:`.engine` (checking a
+sweep, executing its runs, resuming, the table), :mod:`.store` (output folder, resume),
 :mod:`.pool` (instance reuse), :mod:`.cluster` (Dask: scheduler, bounded batches),
 :mod:`.shipping` and :mod:`.payload` (the FMU files sent to the workers),
 :mod:`.worker_check` (worker environments), :mod:`.study` (named studies: default
@@ -21,12 +22,13 @@ from ..extras import require_extra
 
 require_extra("sweep", "orchestrate.sweep")
 
-from .engine import Run, Sweep, SweepError, SweepOutcome, execute_run, run_sweep
+from .engine import Sweep, SweepError, SweepOutcome, run_sweep
 from .metrics import Metric, MetricError, parse_metric
 from .params import Axis, ParameterError, parse_axis
 from .pool import SlavePool
+from .runs import Record, Run, execute_run
 from .study import Study
 
-__all__ = ["Axis", "Metric", "MetricError", "ParameterError", "Run", "SlavePool",
+__all__ = ["Axis", "Metric", "MetricError", "ParameterError", "Record", "Run", "SlavePool",
            "Study", "Sweep", "SweepError", "SweepOutcome", "execute_run", "parse_axis", "parse_metric",
            "run_sweep"]

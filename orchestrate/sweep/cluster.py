@@ -20,8 +20,10 @@ from contextlib import contextmanager
 from typing import TYPE_CHECKING
 
 from ..interrupts import Interrupts
-from .engine import Job, Run, lost_record, one_line
+from .pool import close_process_pool
+from .runs import Job, Record, Run, lost_record, one_line
 from .store import SweepError
+from .worker_check import check_workers
 
 if TYPE_CHECKING:
     from distributed import Client, LocalCluster
@@ -115,8 +117,6 @@ def dask_client(scheduler: str | Client | None, workers: int, timeout: float) ->
     started here are checked for what the runs need (:func:`.worker_check.check_workers`);
     a local cluster's workers free their FMU instances before it stops.
     """
-    from .worker_check import check_workers
-
     client, cluster, owned = open_client(scheduler, workers, timeout)
     try:
         if cluster is None:
@@ -133,8 +133,6 @@ def dask_client(scheduler: str | Client | None, workers: int, timeout: float) ->
 
 def free_worker_instances(client: Client) -> None:
     """Free the FMU instances on every worker of a cluster about to stop."""
-    from .pool import close_process_pool
-
     try:
         client.run(close_process_pool)
     except Exception:  # a worker that is gone has nothing left to free
@@ -183,7 +181,7 @@ class _Submissions:
 
     def submit_next(self) -> None:
         """Submit the next run of the queue, if any is left."""
-        from .payload import execute_shipped
+        from .payload import execute_shipped  # imports distributed: only once runs go to Dask
 
         run = next(self._queue, None)
         if run is not None:
@@ -213,7 +211,7 @@ class _Submissions:
 
 def _ship(job: Job, client):
     """Register the sweep's worker plugin (the job and its FMU files) on the cluster."""
-    from .payload import SweepPayload
+    from .payload import SweepPayload  # imports distributed: only once runs go to Dask
 
     payload = SweepPayload(job, f"orchestrate-sweep-{os.urandom(8).hex()}")
     try:
@@ -232,7 +230,7 @@ def _unship(payload, client) -> None:
 
 
 def execute_on_cluster(job: Job, runs: list[Run], client: Client, interrupts: Interrupts, worker_timeout: float,
-                       notes: list[str], in_flight: int | None = None) -> Iterator[dict]:
+                       notes: list[str], in_flight: int | None = None) -> Iterator[Record]:
     """Run on a Dask cluster, ``in_flight`` runs submitted at a time; yield records as runs end.
 
     Gives up when the cluster has had no worker for ``worker_timeout`` seconds: every
@@ -250,7 +248,7 @@ def execute_on_cluster(job: Job, runs: list[Run], client: Client, interrupts: In
                     break
                 time.sleep(0.02)
             for run, outcome in ended:
-                if isinstance(outcome, dict):
+                if isinstance(outcome, Record):
                     yield outcome
                 else:  # the task's exception (its worker died, or it was cancelled)
                     yield lost_record(run, job, f"{type(outcome).__name__}: {outcome}")

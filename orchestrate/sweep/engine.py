@@ -20,30 +20,28 @@ serial sweep and a Dask sweep give identical tables.  Runs go to Dask through
 from __future__ import annotations
 
 import copy
-import math
-import os
 import sys
 import time
+from collections.abc import Iterator
 from contextlib import nullcontext
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Callable
 
+from ..algorithms import make_algorithm
 from ..case import Case
 from ..errors import OrchestrateError
-from ..algorithms import make_algorithm
-from ..execution import Execution
 from ..fmu import FMUFile
 from ..inputs import bind_inputs, read_table
 from ..interrupts import Interrupts, defer_interrupts
 from ..parameter_sets import resolve_parameters
 from ..references import UnknownReferenceError, find_instance, find_variable, split_reference
-from ..structure import System
+from .cluster import dask_client, execute_on_cluster
 from .metrics import as_metric
 from .params import (Axis, ParameterError, as_axis, check_axes, check_size, grid, grid_size,
                      random_sample)
-from .pool import process_pool
-from .store import SweepError, SweepStore, clean_value
+from .runs import Job, Record, Run, clean_value, execute_run
+from .store import SweepError, SweepStore
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -85,14 +83,6 @@ def describe_case(case: Case) -> dict:
             "output_interval": experiment.output_interval,
             "algorithm_options": dict(experiment.algorithm_options),
             **({} if case.inputs is None else {"inputs": read_table(case.inputs).fingerprint()})}
-
-
-@dataclass(frozen=True)
-class Run:
-    """One run of a sweep: its index and the parameter values it sets."""
-
-    index: int
-    parameters: dict
 
 
 @dataclass
@@ -250,11 +240,11 @@ class Sweep:
                 "trajectories": self.trajectories,
                 "runs": [{k: clean_value(v) for k, v in r.parameters.items()} for r in self.runs]}
 
-    def job(self) -> "Job":
+    def job(self) -> Job:
         """What a worker needs to execute runs (small and picklable)."""
         return Job(self.base, self.metrics, self.recorded_variables(), bool(self.trajectories))
 
-    def remote_job(self) -> "Job":
+    def remote_job(self) -> Job:
         """The job for workers that see none of this machine's files or packages.
 
         Parameter sets are resolved here into explicit values (read from the FMUs'
@@ -269,79 +259,8 @@ class Sweep:
         return replace(self.job(), base=self.base.replace(system=system))
 
 
-@dataclass(frozen=True)
-class Job:
-    """The part of a sweep shipped to the workers."""
-
-    base: Case
-    metrics: list
-    variables: list | None
-    keep_trajectory: bool
-
-
-def one_line(text: str) -> str:
-    """``text`` on one line (its non-empty lines joined with ' | ')."""
-    return " | ".join(line.strip() for line in str(text).splitlines() if line.strip())
-
-
-def execute_run(job: Job, run: Run, fmu_paths: dict[str, Path] | None = None) -> dict:
-    """Execute one run where this is called (a worker process or here); never raises.
-
-    ``fmu_paths`` (instance name -> file) replaces the base system's FMU paths.
-    Returns ``{"row": {...}, "wall_time_s": float, "result": Result or None}``.
-    """
-    began = time.perf_counter()
-    row = _empty_row(job, run)
-    result = None
-    try:
-        system = copy.deepcopy(job.base.system)
-        for instance, path in (fmu_paths or {}).items():
-            system.instances[instance].path = path
-        for reference, value in run.parameters.items():
-            system.set(reference, value)
-        base = job.base
-        execution = Execution(system.check(), base.experiment, variables=job.variables,
-                              progress=False, slave_pool=process_pool(), inputs=base.inputs)
-        result = execution.run()
-        status, message = result.status, one_line(result.message)
-        errors = []
-        for metric in job.metrics:
-            try:
-                row[metric.column] = metric.evaluate(result)
-            except Exception as error:  # a metric that cannot be computed for this run
-                errors.append(f"{metric.column}: {error}")
-        if errors:
-            status, message = "failed", one_line("; ".join(errors))
-        end_time = float(result.info.get("end_time", result.time[-1] if len(result.time) else math.nan))
-    except Exception as error:  # recorded in the table; the sweep goes on
-        partial = getattr(error, "result", None)
-        status, message = "failed", one_line(f"{type(error).__name__}: {error}")
-        end_time = float(partial.time[-1]) if partial is not None and len(partial.time) else math.nan
-        result = partial
-    row.update(status=status, end_time=end_time, message=message)
-    return {"row": _clean_row(row), "wall_time_s": time.perf_counter() - began,
-            "pid": os.getpid(), "result": result if job.keep_trajectory else None}
-
-
-def _empty_row(job: Job, run: Run) -> dict:
-    """Run ``run``'s row before it is executed: its index, parameters and NaN metrics."""
-    return {"run": run.index, **run.parameters, **{m.column: math.nan for m in job.metrics}}
-
-
-def _clean_row(row: dict) -> dict:
-    """``row`` with JSON-able values (see :func:`.store.clean_value`)."""
-    return {k: clean_value(v) for k, v in row.items()}
-
-
-def lost_record(run: Run, job: Job, reason: str) -> dict:
-    """The record of a run whose worker died (or was cancelled): status ``lost``, retried on resume."""
-    row = {**_empty_row(job, run), "status": "lost", "end_time": math.nan,
-           "message": one_line(reason)}
-    return {"row": _clean_row(row), "wall_time_s": math.nan, "pid": None, "result": None}
-
-
 # -- executors ------------------------------------------------------------------------
-def _serial(job: Job, runs: list[Run], interrupts: Interrupts):
+def _serial(job: Job, runs: list[Run], interrupts: Interrupts) -> Iterator[Record]:
     for run in runs:
         interrupts.check()
         yield execute_run(job, run)
@@ -384,7 +303,7 @@ def assemble(sweep: Sweep, rows: dict[int, dict]) -> pd.DataFrame:
 
 def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, workers: int = 2,
               progress: bool | None = None, timeout: float = 5.0,
-              on_record: Callable[[dict], None] | None = None,
+              on_record: Callable[[Record], None] | None = None,
               worker_timeout: float = 60.0) -> SweepOutcome:
     """Run a sweep and return its table; with ``out_dir``, durably and resumably.
 
@@ -406,7 +325,7 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, w
     timeout : float
         Seconds to wait for a remote scheduler and its first worker.
     on_record : callable, optional
-        Called with each finished run's record (``{"row", "wall_time_s", ...}``).
+        Called with each finished run's :class:`~.runs.Record`.
     worker_timeout : float
         Seconds a Dask cluster may have no worker before the sweep gives up; the
         runs not done are then ``lost`` (redone on resume), see ``outcome.message``.
@@ -439,7 +358,7 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, w
         with _progress_bar(len(todo), progress) as bar:
             for record in records:
                 _keep(record, store, rows)
-                wall_times.append(record["wall_time_s"])
+                wall_times.append(record.wall_time_s)
                 bar.update(1)
                 if on_record is not None:
                     on_record(record)
@@ -454,30 +373,24 @@ def _executor(scheduler, workers: int, timeout: float):
     """
     if scheduler == "serial":
         return nullcontext(None)
-    from .cluster import dask_client
-
     return dask_client(scheduler, workers, timeout)
 
 
 def _records(sweep: Sweep, todo: list[Run], client, interrupts: Interrupts, worker_timeout: float,
-             notes: list[str]):
+             notes: list[str]) -> Iterator[Record]:
     """The records of the runs ``todo`` as they finish, here (``client`` None) or on Dask."""
     if client is None:
         return _serial(sweep.job(), todo, interrupts)
-    from .cluster import execute_on_cluster
-
     return execute_on_cluster(sweep.remote_job(), todo, client, interrupts, worker_timeout, notes)
 
 
-def _keep(record: dict, store: SweepStore | None, rows: dict[int, dict]) -> None:
+def _keep(record: Record, store: SweepStore | None, rows: dict[int, dict]) -> None:
     """Keep a finished run's row in ``rows``; with a store, write its record and trajectory."""
-    result = record.pop("result", None)
-    index = record["row"]["run"]
     if store is not None:
-        if result is not None and len(getattr(result, "time", ())):
-            store.write_trajectory(index, result)
+        if record.result is not None and len(record.result.time):
+            store.write_trajectory(record.index, record.result)
         store.write_run(record)
-    rows[index] = record["row"]
+    rows[record.index] = record.row
 
 
 def _outcome(sweep: Sweep, rows: dict[int, dict], store: SweepStore | None, skipped: int,

@@ -12,6 +12,7 @@ from pathlib import Path
 
 from distributed.diagnostics.plugin import WorkerPlugin
 
+from .runs import Job, Record, Run, execute_run
 from .shipping import FOLDER, read_fmus, store_fmus
 
 #: Payloads set up in this worker process, by name: (job, FMU path by instance).
@@ -30,7 +31,7 @@ class SweepPayload(WorkerPlugin):
         Unique name of this sweep's payload.
     """
 
-    def __init__(self, job, name: str) -> None:
+    def __init__(self, job: Job, name: str) -> None:
         self.job = job
         self.name = name
         self.shipped, self.blobs = read_fmus(job.base.system)
@@ -48,7 +49,7 @@ class SweepPayload(WorkerPlugin):
         _PAYLOADS.pop(self.name, None)
 
 
-def execute_shipped(name: str, run) -> dict:
+def execute_shipped(name: str, run: Run) -> Record:
     """Execute ``run`` of the sweep whose payload is ``name``, on this worker.
 
     Raises
@@ -57,8 +58,6 @@ def execute_shipped(name: str, run) -> dict:
         This worker has not set the payload up (the client then records the run
         as lost, to be redone on resume).
     """
-    from .engine import execute_run
-
     if name not in _PAYLOADS:
         raise LookupError(f"sweep payload {name} is not set up on this worker")
     job, paths = _PAYLOADS[name]

@@ -17,12 +17,12 @@ another definition is refused, so rows of two different sweeps never mix.
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from ..errors import OrchestrateError
 from ..files import atomic_path
+from .runs import Record
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -85,15 +85,16 @@ class SweepStore:
             with atomic_path(target) as tmp:
                 tmp.write_text(json.dumps(_canonical(definition), indent=1))
 
-    def finished(self) -> dict[int, dict]:
+    def finished(self) -> dict[int, Record]:
         """Records of the runs already finished, by index (unreadable files are ignored)."""
         done = {}
         if not self.runs_dir.is_dir():
             return done
         for path in self.runs_dir.glob("run_*.json"):
             try:
-                record = json.loads(path.read_text())
-                done[int(record["row"]["run"])] = record
+                stored = json.loads(path.read_text())
+                record = Record(stored["row"], stored["wall_time_s"], pid=stored["pid"])
+                done[int(record.index)] = record
             except (OSError, ValueError, KeyError, TypeError):
                 continue
         return done
@@ -106,18 +107,18 @@ class SweepStore:
         run_count : int
             Number of runs of the sweep; records of higher indices are ignored.
         """
-        return {index: record["row"] for index, record in self.finished().items()
-                if index < run_count and record["row"].get("status") != "lost"}
+        return {index: record.row for index, record in self.finished().items()
+                if index < run_count and record.row.get("status") != "lost"}
 
     def write_trajectory(self, index: int, result: Result) -> Path:
         """Write run ``index``'s trajectory (a :class:`~orchestrate.results.Result`) as CSV."""
         self.trajectories_dir.mkdir(parents=True, exist_ok=True)
         return result.to_csv(self.trajectories_dir / f"run_{index:06d}.csv")
 
-    def write_run(self, record: dict) -> None:
-        """Write one finished run durably (atomic rename)."""
-        with atomic_path(self.run_file(record["row"]["run"])) as tmp:
-            tmp.write_text(json.dumps(record, allow_nan=True))
+    def write_run(self, record: Record) -> None:
+        """Write one finished run durably (atomic rename): its row, wall time and process."""
+        with atomic_path(self.run_file(record.index)) as tmp:
+            tmp.write_text(json.dumps(record.stored(), allow_nan=True))
 
     def write_tables(self, frame: pd.DataFrame) -> tuple[Path, Path]:
         """Write the results table as CSV and Parquet, each atomically."""
@@ -127,12 +128,3 @@ class SweepStore:
         with atomic_path(csv_path) as tmp:
             frame.to_csv(tmp, index=False)
         return csv_path, parquet_path
-
-
-def clean_value(value: object) -> object:
-    """A JSON-able scalar (numpy scalars to Python; NaN kept)."""
-    if hasattr(value, "item"):
-        value = value.item()
-    if isinstance(value, float) and math.isnan(value):
-        return math.nan
-    return value

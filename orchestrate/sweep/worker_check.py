@@ -28,7 +28,7 @@ def worker_environment() -> dict:
         except importlib.metadata.PackageNotFoundError:
             versions[name] = None
     try:
-        importlib.import_module("orchestrate.sweep.engine")
+        importlib.import_module("orchestrate.sweep.payload")  # what a worker runs a run with
         missing = ""
     except Exception as error:  # whatever keeps the runs from starting
         missing = f"{type(error).__name__}: {error}"

@@ -185,7 +185,7 @@ def test_interrupted_sweep_resumes_without_redoing_runs(fmu_paths, tmp_path):
     out = tmp_path / "out"
 
     def interrupt(record):
-        if record["row"]["run"] == 1:
+        if record.index == 1:
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):

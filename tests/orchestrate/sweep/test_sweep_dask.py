@@ -112,7 +112,7 @@ def test_killed_worker_loses_no_row(fmu_paths, dask_address, serial_table, tmp_p
 
     def kill_one(record):
         if not killed:
-            victim = next(pid for pid in before.values() if pid != record["pid"])
+            victim = next(pid for pid in before.values() if pid != record.pid)
             os.kill(victim, signal.SIGKILL)  # that worker is in the middle of its next run
             killed.append(victim)
 
