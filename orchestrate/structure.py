@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -277,6 +278,56 @@ class CheckedSystem:
     fmus: dict[str, FMUFile]
     start_values: dict[str, dict[str, object]]
     connections: list[Connection]
+
+    def with_values(self, values: Mapping[str, object]) -> "CheckedSystem":
+        """This system with some start values set, checking only those values.
+
+        It is what :meth:`System.check` gives for a copy of the system with each
+        value set by :meth:`System.set`, and raises the same errors, but the FMUs,
+        the other start values and the connections are this check's: nothing
+        else is opened, resolved or checked again (e.g. for every run of a sweep).
+
+        Parameters
+        ----------
+        values : mapping of str to object
+            ``"instance.variable"`` -> start value.
+
+        Returns
+        -------
+        CheckedSystem
+            Its system is a copy with the values set; this one is not changed.
+
+        Raises
+        ------
+        ValidationError
+            An unknown instance, a variable that is not a settable parameter or
+            input, a value of the wrong type, or an input a connection feeds.
+        """
+        system = System()
+        system.instances = {name: dataclasses.replace(spec, parameters=dict(spec.parameters))
+                            for name, spec in self.system.instances.items()}
+        system.connections = list(self.system.connections)
+        changed: dict[str, dict[str, object]] = {}
+        for reference, value in values.items():
+            system.set(reference, value)
+            instance, variable = split_reference(reference)
+            changed.setdefault(instance, {})[variable] = value
+        start_values = dict(self.start_values)
+        problems: list[Problem] = []
+        for name in system.instances:  # in the order System.check lists the problems
+            if name not in changed:
+                continue
+            start_values[name] = {**self.start_values[name], **changed[name]}
+            for variable, value in start_values[name].items():
+                if variable in changed[name]:
+                    problems.extend(_check_start_value(self.fmus[name], name, variable, value))
+        fed: dict[str, Connection] = {}
+        for connection in system.connections:
+            fed.setdefault(connection.sink, connection)
+        problems.extend(_check_fed_start_values(system.instances, fed))
+        if problems:
+            raise ValidationError(problems)
+        return CheckedSystem(system, self.fmus, start_values, self.connections)
 
 
 def _check_start_value(fmu: FMUFile, instance: str, name: str, value: object) -> list[Problem]:

@@ -6,11 +6,12 @@
 
 A *base case* is an :class:`orchestrate.case.Case` (a System, its Experiment,
 its inputs); it comes from a scenario, an SSP file
-(:func:`orchestrate.ssp.load_case`) or code.  Each
-run sets its parameters on a copy of the base system, runs it with the
-process's :class:`~orchestrate.sweep.pool.SlavePool` (FMUs extracted once per
-process, instances reused with fmi2Reset) and reduces the trajectory to the
-metrics.  A run that fails is a row with ``status`` ``failed`` and its error in
+(:func:`orchestrate.ssp.load_case`) or code.  The
+base system is checked once per process; each run sets its parameters on a
+copy of it, checking only those values, runs it with the process's
+:class:`~orchestrate.sweep.pool.SlavePool` (FMUs extracted once per process,
+instances reused with fmi2Reset) and reduces the trajectory to the metrics
+(:mod:`.runs`).  A run that fails is a row with ``status`` ``failed`` and its error in
 ``message``; the sweep goes on.  Rows do not depend on where a run ran: a
 serial sweep and a Dask sweep give identical tables.  Runs go to Dask through
 :mod:`.cluster`; ``--serial`` runs them here, stopping between steps on Ctrl-C
@@ -30,17 +31,17 @@ from typing import TYPE_CHECKING, Callable
 
 from ..algorithms import make_algorithm
 from ..case import Case
-from ..errors import OrchestrateError
+from ..errors import OrchestrateError, ValidationError
 from ..fmu import FMUFile
 from ..inputs import bind_inputs, read_table
 from ..interrupts import Interrupts, defer_interrupts
-from ..parameter_sets import resolve_parameters
 from ..references import UnknownReferenceError, find_instance, find_variable, split_reference
+from ..structure import CheckedSystem
 from .cluster import dask_client, execute_on_cluster
 from .metrics import as_metric
 from .params import (Axis, ParameterError, as_axis, check_axes, check_size, grid, grid_size,
                      random_sample)
-from .runs import Job, Record, Run, clean_value, execute_run
+from .runs import Job, Record, Run, RunExecutor, clean_value
 from .store import SweepError, SweepStore
 
 if TYPE_CHECKING:
@@ -131,33 +132,36 @@ class Sweep:
         self.axes = [as_axis(a) for a in self.axes]
         self.metrics = [as_metric(m) for m in self.metrics]
         self._runs: list[Run] | None = None
+        self._checked: CheckedSystem | None = None
 
     # -- checking ----------------------------------------------------------------
     def check(self) -> list[Run]:
         """Check everything against the FMUs and return the runs; raise SweepError."""
         if self._runs is not None:
             return self._runs
-        self._check_base()
+        self._checked = self._check_base()
         self._check_experiment()
         points = self._points()
         self._check_outputs()
         self._runs = [Run(i, p) for i, p in enumerate(points)]
         return self._runs
 
-    def _check_base(self) -> None:
-        """Refuse a base system with problems, or inputs it cannot take."""
+    def _check_base(self) -> CheckedSystem:
+        """The base system checked once (for every run here); refuse problems, or inputs it cannot take."""
         system = self.base.system
         try:
-            problems = system.validate()
+            checked = system.check()
+        except ValidationError as error:
+            raise SweepError("the base case has problems: "
+                             + "; ".join(str(p) for p in error.problems)) from None
         except OrchestrateError as error:
             raise SweepError(str(error)) from None
-        if problems:
-            raise SweepError("the base case has problems: " + "; ".join(str(p) for p in problems))
         if self.base.inputs is not None:
             try:
-                bind_inputs(self.base.inputs, system, system.load())
+                bind_inputs(self.base.inputs, system, checked.fmus)
             except OrchestrateError as error:
                 raise SweepError(f"--input-file: {error}") from None
+        return checked
 
     def _points(self) -> list[dict]:
         """The parameter values of every run: the explicit points, a random sample or the grid."""
@@ -194,8 +198,7 @@ class Sweep:
         """Refuse a stop time, step size or algorithm no run could use (as Execution would)."""
         base = self.base
         try:
-            fmus = base.system.check().fmus
-            experiment = base.experiment.with_defaults(fmus)
+            experiment = base.experiment.with_defaults(self._checked.fmus)
             make_algorithm(experiment.algorithm, experiment.step_size,
                            **experiment.algorithm_options)
         except (OrchestrateError, TypeError) as error:
@@ -206,7 +209,7 @@ class Sweep:
         system = self.base.system
         try:
             find_instance(instance, system.instances)
-            info = find_variable(FMUFile.open(system.instances[instance].path), name, "output")
+            info = find_variable(self._checked.fmus[instance], name, "output")
         except UnknownReferenceError as error:
             raise SweepError(f"{what}: {error}") from None
         if info.type == "String":
@@ -215,6 +218,11 @@ class Sweep:
     @property
     def runs(self) -> list[Run]:
         return self.check()
+
+    def checked_base(self) -> CheckedSystem:
+        """The base system as :meth:`check` checked it (FMUs opened, start values resolved)."""
+        self.check()
+        return self._checked
 
     def columns(self) -> list[str]:
         """Columns of the results table, in order."""
@@ -241,29 +249,39 @@ class Sweep:
                 "runs": [{k: clean_value(v) for k, v in r.parameters.items()} for r in self.runs]}
 
     def job(self) -> Job:
-        """What a worker needs to execute runs (small and picklable)."""
-        return Job(self.base, self.metrics, self.recorded_variables(), bool(self.trajectories))
+        """What a worker needs to execute runs (small and picklable).
+
+        Its base case's inputs are read here, once, rather than by every run.
+        """
+        base = self.base
+        if base.inputs is not None:
+            base = base.replace(inputs=read_table(base.inputs))
+        return Job(base, self.metrics, self.recorded_variables(), bool(self.trajectories))
 
     def remote_job(self) -> Job:
         """The job for workers that see none of this machine's files or packages.
 
-        Parameter sets are resolved here into explicit values (read from the FMUs'
-        ``resources/<set>.ssv``), so a worker reads no parameter set files.
+        Parameter sets are resolved here into explicit values (those :meth:`check`
+        read from the FMUs' ``resources/<set>.ssv``), so a worker reads no parameter
+        set files.
         """
-        system = copy.deepcopy(self.base.system)
-        for spec in system.instances.values():
+        job = self.job()
+        start_values = self.checked_base().start_values
+        system = copy.deepcopy(job.base.system)
+        for name, spec in system.instances.items():
             if spec.parameter_set:
-                fmu = FMUFile.open(spec.path)
-                spec.parameters = resolve_parameters(fmu, spec.parameter_set, spec.parameters)
+                spec.parameters = dict(start_values[name])
                 spec.parameter_set = None
-        return replace(self.job(), base=self.base.replace(system=system))
+        return replace(job, base=job.base.replace(system=system))
 
 
 # -- executors ------------------------------------------------------------------------
-def _serial(job: Job, runs: list[Run], interrupts: Interrupts) -> Iterator[Record]:
+def _serial(sweep: Sweep, runs: list[Run], interrupts: Interrupts) -> Iterator[Record]:
+    """Execute ``runs`` here, one after the other, reusing the sweep's check of its base system."""
+    execute = RunExecutor(sweep.job(), sweep.checked_base())
     for run in runs:
         interrupts.check()
-        yield execute_run(job, run)
+        yield execute(run)
 
 
 @dataclass
@@ -380,7 +398,7 @@ def _records(sweep: Sweep, todo: list[Run], client, interrupts: Interrupts, work
              notes: list[str]) -> Iterator[Record]:
     """The records of the runs ``todo`` as they finish, here (``client`` None) or on Dask."""
     if client is None:
-        return _serial(sweep.job(), todo, interrupts)
+        return _serial(sweep, todo, interrupts)
     return execute_on_cluster(sweep.remote_job(), todo, client, interrupts, worker_timeout, notes)
 
 

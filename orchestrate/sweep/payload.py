@@ -12,11 +12,11 @@ from pathlib import Path
 
 from distributed.diagnostics.plugin import WorkerPlugin
 
-from .runs import Job, Record, Run, execute_run
+from .runs import Job, Record, Run, RunExecutor
 from .shipping import FOLDER, read_fmus, store_fmus
 
-#: Payloads set up in this worker process, by name: (job, FMU path by instance).
-_PAYLOADS: dict[str, tuple] = {}
+#: Payloads set up in this worker process, by name: the executor of their runs.
+_PAYLOADS: dict[str, RunExecutor] = {}
 
 
 class SweepPayload(WorkerPlugin):
@@ -43,7 +43,7 @@ class SweepPayload(WorkerPlugin):
 
     def setup(self, worker) -> None:
         paths = store_fmus(self.shipped, self.blobs, Path(worker.local_directory) / FOLDER)
-        _PAYLOADS[self.name] = (self.job, paths)
+        _PAYLOADS[self.name] = RunExecutor(self.job.with_fmu_paths(paths))
 
     def teardown(self, worker) -> None:
         _PAYLOADS.pop(self.name, None)
@@ -60,5 +60,4 @@ def execute_shipped(name: str, run: Run) -> Record:
     """
     if name not in _PAYLOADS:
         raise LookupError(f"sweep payload {name} is not set up on this worker")
-    job, paths = _PAYLOADS[name]
-    return execute_run(job, run, paths)
+    return _PAYLOADS[name](run)

@@ -2,8 +2,9 @@
 
 A :class:`Run` is an index and the parameter values it sets; a :class:`Job` is
 what every run of a sweep shares (the base case, the metrics, the variables to
-record), small and picklable.  :func:`execute_run` executes one run here, in
-the sweep's process, a pool or a Dask worker, and returns its :class:`Record`:
+record), small and picklable.  A :class:`RunExecutor` executes a job's runs
+where it is called, in the sweep's process or a Dask worker, the base system
+checked once, and returns each run's :class:`Record`:
 the row of the results table, the wall time and, when trajectories are kept,
 the run's :class:`~orchestrate.results.Result`.  A run never raises: a failure
 is a row with ``status`` ``failed`` and the error in ``message``.
@@ -15,12 +16,13 @@ import copy
 import math
 import os
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from ..case import Case
 from ..execution import Execution
 from ..results import Result
+from ..structure import CheckedSystem
 from .pool import process_pool
 
 
@@ -52,6 +54,13 @@ class Job:
     metrics: list
     variables: list | None
     keep_trajectory: bool
+
+    def with_fmu_paths(self, paths: dict[str, Path]) -> "Job":
+        """This job with the base system's FMU files at ``paths`` (instance name -> file)."""
+        system = copy.deepcopy(self.base.system)
+        for instance, path in paths.items():
+            system.instances[instance].path = path
+        return replace(self, base=self.base.replace(system=system))
 
 
 @dataclass
@@ -117,7 +126,62 @@ def lost_record(run: Run, job: Job, reason: str) -> Record:
     return Record(_clean_row(row), math.nan)
 
 
-def execute_run(job: Job, run: Run, fmu_paths: dict[str, Path] | None = None) -> Record:
+class RunExecutor:
+    """Executes the runs of one job in this process, its base system checked once.
+
+    Each run then checks only the start values it sets
+    (:meth:`orchestrate.structure.CheckedSystem.with_values`) and takes its FMU
+    instances from the process's :class:`~.pool.SlavePool`.
+
+    Parameters
+    ----------
+    job : Job
+        What the runs share.
+    base : CheckedSystem, optional
+        ``job.base.system`` checked in this process already; None: it is checked
+        at the first run (a base that has problems here fails every run, each
+        record saying why).
+    """
+
+    def __init__(self, job: Job, base: CheckedSystem | None = None) -> None:
+        self.job = job
+        self.base = base
+
+    def __call__(self, run: Run) -> Record:
+        """Execute ``run`` (never raises: a failure is a record of status ``failed``)."""
+        job = self.job
+        began = time.perf_counter()
+        row = empty_row(job, run)
+        result = None
+        try:
+            if self.base is None:
+                self.base = job.base.system.check()
+            execution = Execution(self.base.with_values(run.parameters), job.base.experiment,
+                                  variables=job.variables, progress=False,
+                                  slave_pool=process_pool(), inputs=job.base.inputs)
+            result = execution.run()
+            status, message = result.status, one_line(result.message)
+            errors = []
+            for metric in job.metrics:
+                try:
+                    row[metric.column] = metric.evaluate(result)
+                except Exception as error:  # a metric that cannot be computed for this run
+                    errors.append(f"{metric.column}: {error}")
+            if errors:
+                status, message = "failed", one_line("; ".join(errors))
+            end_time = float(result.info.get("end_time",
+                                             result.time[-1] if len(result.time) else math.nan))
+        except Exception as error:  # recorded in the table; the sweep goes on
+            partial = getattr(error, "result", None)
+            status, message = "failed", one_line(f"{type(error).__name__}: {error}")
+            end_time = float(partial.time[-1]) if partial is not None and len(partial.time) else math.nan
+            result = partial
+        row.update(status=status, end_time=end_time, message=message)
+        return Record(_clean_row(row), time.perf_counter() - began,
+                      result if job.keep_trajectory else None, os.getpid())
+
+
+def execute_run(job: Job, run: Run, base: CheckedSystem | None = None) -> Record:
     """Execute one run where this is called (a worker process or here); never raises.
 
     Parameters
@@ -126,42 +190,13 @@ def execute_run(job: Job, run: Run, fmu_paths: dict[str, Path] | None = None) ->
         What the sweep's runs share.
     run : Run
         The run to execute.
-    fmu_paths : dict of str to Path, optional
-        Instance name -> FMU file, replacing the base system's FMU paths.
+    base : CheckedSystem, optional
+        ``job.base.system`` checked already (None: checked for this run); to
+        execute many runs, keep one :class:`RunExecutor`.
 
     Returns
     -------
     Record
         The run's row (``status`` ``failed`` and the error in ``message`` if it failed).
     """
-    began = time.perf_counter()
-    row = empty_row(job, run)
-    result = None
-    try:
-        system = copy.deepcopy(job.base.system)
-        for instance, path in (fmu_paths or {}).items():
-            system.instances[instance].path = path
-        for reference, value in run.parameters.items():
-            system.set(reference, value)
-        base = job.base
-        execution = Execution(system.check(), base.experiment, variables=job.variables,
-                              progress=False, slave_pool=process_pool(), inputs=base.inputs)
-        result = execution.run()
-        status, message = result.status, one_line(result.message)
-        errors = []
-        for metric in job.metrics:
-            try:
-                row[metric.column] = metric.evaluate(result)
-            except Exception as error:  # a metric that cannot be computed for this run
-                errors.append(f"{metric.column}: {error}")
-        if errors:
-            status, message = "failed", one_line("; ".join(errors))
-        end_time = float(result.info.get("end_time", result.time[-1] if len(result.time) else math.nan))
-    except Exception as error:  # recorded in the table; the sweep goes on
-        partial = getattr(error, "result", None)
-        status, message = "failed", one_line(f"{type(error).__name__}: {error}")
-        end_time = float(partial.time[-1]) if partial is not None and len(partial.time) else math.nan
-        result = partial
-    row.update(status=status, end_time=end_time, message=message)
-    return Record(_clean_row(row), time.perf_counter() - began,
-                  result if job.keep_trajectory else None, os.getpid())
+    return RunExecutor(job, base)(run)

@@ -322,3 +322,37 @@ def test_a_refused_parameter_names_itself(fmu_paths):
     assert caught.value.call == "fmi2ExitInitializationMode"
     assert caught.value.instance == "quarter_car"
     assert any("m_R" in m.message for m in caught.value.messages)
+
+
+@pytest.mark.parametrize("values", [
+    {"quarter_car.c_A": 20000.0, "road_profile.speed": 10.0},          # one of the set's, one new
+    {"quarter_car.m_R": "heavy", "quarter_car.m_X": 1.0},               # wrong type, unknown name
+    {"quarter_car.y_S": 0.1, "road_profile.kind": "sine", "quarter_car.a_A": 1.0},  # fed, output
+    {"car.c_A": 1.0},                                                    # unknown instance
+])
+def test_with_values_checks_as_a_check_of_the_changed_copy(fmu_paths, values):
+    import copy
+
+    system = _car_on_road(fmu_path("quarter_car"), name="quarter_car")
+    system.set("road_profile.speed", 20.0)
+    checked = system.check()
+    before = copy.deepcopy(checked.start_values)
+    changed = copy.deepcopy(system)
+    try:
+        for reference, value in values.items():
+            changed.set(reference, value)
+        expected = changed.check()
+    except ValidationError as error:
+        with pytest.raises(ValidationError) as caught:
+            checked.with_values(values)
+        assert str(caught.value) == str(error) and caught.value.problems == error.problems
+    else:
+        again = checked.with_values(values)
+        assert again.start_values == expected.start_values
+        assert [list(v) for v in again.start_values.values()] == \
+            [list(v) for v in expected.start_values.values()]  # set in the same order
+        assert {n: s.parameters for n, s in again.system.instances.items()} == \
+            {n: s.parameters for n, s in expected.system.instances.items()}
+        assert again.connections == expected.connections and again.fmus is checked.fmus
+    assert checked.start_values == before  # the base is not changed
+    assert system.instances["quarter_car"].parameters == {}
