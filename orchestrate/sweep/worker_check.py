@@ -28,7 +28,7 @@ def worker_environment() -> dict:
         except importlib.metadata.PackageNotFoundError:
             versions[name] = None
     try:
-        importlib.import_module("orchestrate.sweep.payload")  # what a worker runs a run with
+        importlib.import_module("orchestrate.sweep.runs")  # what every run of a sweep needs
         missing = ""
     except Exception as error:  # whatever keeps the runs from starting
         missing = f"{type(error).__name__}: {error}"
