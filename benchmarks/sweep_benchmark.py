@@ -5,8 +5,8 @@
 Workload: the suspension-design case (ISO 8608 road -> two-mass quarter car,
 1 ms steps) over a grid of c_A, reduced to RMS body acceleration and RMS tyre load.
 Prints runs per second serially and with the workers, the speed-up, and the
-overhead per run of the sweep machinery (System copy, validation, Execution set-up,
-metrics, row) against the same runs written as a plain fmpy loop with reused
+overhead per run of the sweep machinery (the run's start values checked on the
+base system's check, Execution set-up, metrics, row) against the same runs written as a plain fmpy loop with reused
 instances.  Not a test: the numbers depend on the machine.
 """
 
