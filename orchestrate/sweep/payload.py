@@ -12,10 +12,11 @@ from pathlib import Path
 
 from distributed.diagnostics.plugin import WorkerPlugin
 
+from .runs import Job, Record, Run, RunExecutor
 from .shipping import FOLDER, read_fmus, store_fmus
 
-#: Payloads set up in this worker process, by name: (job, FMU path by instance).
-_PAYLOADS: dict[str, tuple] = {}
+#: Payloads set up in this worker process, by name: the executor of their runs.
+_PAYLOADS: dict[str, RunExecutor] = {}
 
 
 class SweepPayload(WorkerPlugin):
@@ -30,7 +31,7 @@ class SweepPayload(WorkerPlugin):
         Unique name of this sweep's payload.
     """
 
-    def __init__(self, job, name: str) -> None:
+    def __init__(self, job: Job, name: str) -> None:
         self.job = job
         self.name = name
         self.shipped, self.blobs = read_fmus(job.base.system)
@@ -42,13 +43,13 @@ class SweepPayload(WorkerPlugin):
 
     def setup(self, worker) -> None:
         paths = store_fmus(self.shipped, self.blobs, Path(worker.local_directory) / FOLDER)
-        _PAYLOADS[self.name] = (self.job, paths)
+        _PAYLOADS[self.name] = RunExecutor(self.job.with_fmu_paths(paths))
 
     def teardown(self, worker) -> None:
         _PAYLOADS.pop(self.name, None)
 
 
-def execute_shipped(name: str, run) -> dict:
+def execute_shipped(name: str, run: Run) -> Record:
     """Execute ``run`` of the sweep whose payload is ``name``, on this worker.
 
     Raises
@@ -57,9 +58,6 @@ def execute_shipped(name: str, run) -> dict:
         This worker has not set the payload up (the client then records the run
         as lost, to be redone on resume).
     """
-    from .engine import execute_run
-
     if name not in _PAYLOADS:
         raise LookupError(f"sweep payload {name} is not set up on this worker")
-    job, paths = _PAYLOADS[name]
-    return execute_run(job, run, paths)
+    return _PAYLOADS[name](run)
