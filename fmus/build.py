@@ -28,6 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from xml.etree import ElementTree
 
+import ssp_values
 from ssp_values import parameter_values_file
 
 from . import FMU_DIR, UNITS
@@ -58,13 +59,14 @@ class BuildResult:
 
 def source_hash(name: str, runtime_dir: Path = RUNTIME_DIR) -> str:
     """Hash of everything that goes into unit ``name``: runtime sources, entry-point
-    script and pythonfmu version."""
+    script, the writer of its parameter set files, the front end and pythonfmu's version."""
     import pythonfmu
 
     digest = hashlib.sha256(f"{name}\0{pythonfmu.__version__}\0{LAYOUT}\0".encode())
     digest.update(_entry_point(name, "PACKAGE").encode() + b"\0")
     for path in sorted(runtime_dir.glob("*.py")):
         digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    digest.update(Path(ssp_values.__file__).read_bytes() + b"\0")  # writes resources/<set>.ssv
     if frontend.available():  # the Linux front end is part of the FMU where it can be built
         digest.update(frontend.digest_input())
     return digest.hexdigest()[:12]

@@ -176,7 +176,7 @@ def build_model(args: argparse.Namespace, simulate_now: bool = True,
     step_size = args.step_size
     if live and step_size is None:
         setup = SETUPS["quarter_car" if "quarter_car" in case.system.instances else "predator_prey"]
-        step_size = max(case.step_size, setup.step_size)
+        step_size = max(case.experiment.step_size, setup.step_size)
     experiment = _with_times(case.experiment, args.stop_time, step_size)
     return ExplorerModel.from_case(case, experiment=experiment, simulate_now=simulate_now,
                                    **options)

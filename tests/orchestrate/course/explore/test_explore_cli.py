@@ -115,3 +115,14 @@ def test_animate_a_scenario_to_gif(capsys, tmp_path):
     assert f"{path}: 3 frames, 240x135 px" in out
     with Image.open(path) as image:
         assert image.n_frames == 3 and image.size == (240, 135)
+
+
+def test_the_live_explorer_runs_a_fine_scenario_case_at_its_own_coarser_step():
+    parser = argparse.ArgumentParser()
+    explore, _ = command.register(parser.add_subparsers(dest="command"))
+    args = parser.parse_args(["explore", "quarter_car_step"])
+    live = command.build_model(args, simulate_now=False, live=True)
+    kept = command.build_model(args, simulate_now=False, live=False)
+    assert kept.experiment.step_size == 1e-3  # the scenario's own, for animations
+    assert live.experiment.step_size == command.SETUPS["quarter_car"].step_size > 1e-3
+    assert live.experiment.stop_time == kept.experiment.stop_time
