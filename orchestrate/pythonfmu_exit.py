@@ -19,7 +19,7 @@ covers them too.  Linux only: elsewhere it does nothing.
 A pythonfmu binary is one that exports ``finalizePythonInterpreter``.  The guard
 is installed, once per process, when orchestrate first instantiates such an FMU
 (:func:`guard`, called by :class:`orchestrate.fmu.Slave`); an FMU behind the
-project's C front end (``fmus/shim``) exports only the FMI functions, and its
+project's C front end (``fmus/frontend``) exports only the FMI functions, and its
 front end releases the state itself.
 """
 

@@ -4,12 +4,14 @@
     outcome = run_sweep(sweep, "out/", scheduler="local")     # or "serial", "tcp://host:port"
     outcome.table                                             # pandas DataFrame, one row per run
 
-A *base case* is a System plus its experiment (start, stop, step, algorithm,
-output interval); it can come from a scenario case, an SSP file or code.  Each
-run sets its parameters on a copy of the base system, runs it with the
-process's :class:`~orchestrate.sweep.pool.SlavePool` (FMUs extracted once per
-process, instances reused with fmi2Reset) and reduces the trajectory to the
-metrics.  A run that fails is a row with ``status`` ``failed`` and its error in
+A *base case* is an :class:`orchestrate.case.Case` (a System, its Experiment,
+its inputs); it comes from a scenario, an SSP file
+(:func:`orchestrate.ssp.load_case`) or code.  The
+base system is checked once per process; each run sets its parameters on a
+copy of it, checking only those values, runs it with the process's
+:class:`~orchestrate.sweep.pool.SlavePool` (FMUs extracted once per process,
+instances reused with fmi2Reset) and reduces the trajectory to the metrics
+(:mod:`.runs`).  A run that fails is a row with ``status`` ``failed`` and its error in
 ``message``; the sweep goes on.  Rows do not depend on where a run ran: a
 serial sweep and a Dask sweep give identical tables.  Runs go to Dask through
 :mod:`.cluster`; ``--serial`` runs them here, stopping between steps on Ctrl-C
@@ -19,30 +21,28 @@ serial sweep and a Dask sweep give identical tables.  Runs go to Dask through
 from __future__ import annotations
 
 import copy
-import math
-import os
 import sys
 import time
+from collections.abc import Iterator
 from contextlib import nullcontext
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Callable
 
-from ..errors import OrchestrateError
 from ..algorithms import make_algorithm
-from ..execution import Execution
-from ..experiment import Experiment, HoldsExperiment
+from ..case import Case
+from ..errors import OrchestrateError, ValidationError
 from ..fmu import FMUFile
-from ..inputs import InputSource, bind_inputs, read_table
+from ..inputs import bind_inputs, read_table
 from ..interrupts import Interrupts, defer_interrupts
-from ..parameter_sets import resolve_parameters
 from ..references import UnknownReferenceError, find_instance, find_variable, split_reference
-from ..structure import System
+from ..structure import CheckedSystem
+from .cluster import dask_client, execute_on_cluster
 from .metrics import as_metric
 from .params import (Axis, ParameterError, as_axis, check_axes, check_size, grid, grid_size,
                      random_sample)
-from .pool import process_pool
-from .store import SweepError, SweepStore, clean_value
+from .runs import Job, Record, Run, RunExecutor, clean_value
+from .store import SweepError, SweepStore
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -51,79 +51,39 @@ if TYPE_CHECKING:
 STATUS_COLUMNS = ("status", "end_time", "message")
 
 
-@dataclass(init=False)
-class BaseCase(HoldsExperiment):
-    """A system and its experiment: what every run of a sweep starts from.
+def describe_case(case: Case) -> dict:
+    """The JSON-able description of a sweep's base case, stored in ``sweep.json``.
+
+    It fingerprints the FMU builds by GUID: a resumed sweep must match it.
 
     Parameters
     ----------
-    system : System
-        What every run simulates (each run sets its parameters on a copy).
-    stop_time, step_size, start_time, algorithm, output_interval, algorithm_options : optional
-        The experiment as keywords, a convenience that builds ``experiment``.
-    name : str
-        Name of the case.
-    inputs : optional
-        Inputs from a table for every run (see :mod:`orchestrate.inputs`), or None.
-    experiment : Experiment, optional
-        The experiment in one value (instead of the keywords).
+    case : Case
+        The base case.
+
+    Returns
+    -------
+    dict
+        Its name, each instance's FMU file name, GUID, parameter set and
+        parameters, the connections, the experiment's settings (times in the
+        models' time unit) and, with inputs, a digest of their table.
     """
-
-    system: System
-    experiment: Experiment
-    name: str
-    inputs: InputSource | None
-
-    def __init__(self, system: System, stop_time: float | None = None,
-                 step_size: float | None = None, start_time: float | None = None,
-                 algorithm: str = "jacobi", output_interval: float | None = None,
-                 algorithm_options: dict | None = None, name: str = "case",
-                 inputs: InputSource | None = None, experiment: Experiment | None = None) -> None:
-        self.system, self.name, self.inputs = system, name, inputs
-        self.experiment = experiment if experiment is not None else Experiment(
-            start_time, stop_time, step_size, algorithm, algorithm_options or {}, output_interval)
-
-    @classmethod
-    def from_case(cls, case) -> "BaseCase":
-        """A base case from a scenario case (or any object with ``system`` and ``experiment``)."""
-        return cls(case.system, name=case.name, inputs=case.inputs, experiment=case.experiment)
-
-    @classmethod
-    def from_ssp(cls, path: str | Path) -> "BaseCase":
-        """A base case from an SSP file (needs :mod:`orchestrate.ssp`)."""
-        try:
-            from ..ssp import load_ssp
-        except ImportError:
-            raise SweepError("SSP files need orchestrate.ssp, which this installation does "
-                             "not have yet") from None
-        system, info = load_ssp(path)
-        return cls(system, name=Path(path).stem, experiment=info.experiment)
-
-    def describe(self) -> dict:
-        """JSON-able description (also fingerprints the FMU builds by GUID)."""
-        instances = {}
-        for name, spec in self.system.instances.items():
-            fmu = FMUFile.open(spec.path)
-            # the file name and GUID, not the folder: an SSP file unpacks to a new temporary
-            # folder each time it is loaded, and a resumed sweep must still match
-            instances[name] = {"fmu": Path(spec.path).name, "guid": fmu.description.guid,
-                               "parameter_set": spec.parameter_set,
-                               "parameters": {k: clean_value(v) for k, v in spec.parameters.items()}}
-        return {"name": self.name, "instances": instances,
-                "connections": [[c.source, c.sink] for c in self.system.connections],
-                "start_time": self.start_time, "stop_time": self.stop_time,
-                "step_size": self.step_size, "algorithm": str(self.algorithm),
-                "output_interval": self.output_interval,
-                "algorithm_options": dict(self.algorithm_options),
-                **({} if self.inputs is None else {"inputs": read_table(self.inputs).fingerprint()})}
-
-
-@dataclass(frozen=True)
-class Run:
-    """One run of a sweep: its index and the parameter values it sets."""
-
-    index: int
-    parameters: dict
+    system, experiment = case.system, case.experiment
+    instances = {}
+    for name, spec in system.instances.items():
+        fmu = FMUFile.open(spec.path)
+        # the file name and GUID, not the folder: an SSP file unpacks to a new temporary
+        # folder each time it is loaded, and a resumed sweep must still match
+        instances[name] = {"fmu": Path(spec.path).name, "guid": fmu.description.guid,
+                           "parameter_set": spec.parameter_set,
+                           "parameters": {k: clean_value(v) for k, v in spec.parameters.items()}}
+    return {"name": case.name, "instances": instances,
+            "connections": [[c.source, c.sink] for c in system.connections],
+            "start_time": experiment.start_time, "stop_time": experiment.stop_time,
+            "step_size": experiment.step_size, "algorithm": str(experiment.algorithm),
+            "output_interval": experiment.output_interval,
+            "algorithm_options": dict(experiment.algorithm_options),
+            **({} if case.inputs is None else {"inputs": read_table(case.inputs).fingerprint()})}
 
 
 @dataclass
@@ -132,8 +92,9 @@ class Sweep:
 
     Parameters
     ----------
-    base : BaseCase
-        The case every run starts from.
+    base : Case
+        The case every run starts from (each run sets its parameters on a copy
+        of its system).
     axes : list of Axis or str
         Swept parameters (``"car.k=8000:40000:5"``, see :mod:`.params`).
     metrics : list of Metric or str
@@ -151,7 +112,7 @@ class Sweep:
         the same keys) instead of a grid or sample of ``axes``.
     """
 
-    base: BaseCase
+    base: Case
     axes: list = field(default_factory=list)
     metrics: list = field(default_factory=list)
     samples: int | None = None
@@ -171,33 +132,36 @@ class Sweep:
         self.axes = [as_axis(a) for a in self.axes]
         self.metrics = [as_metric(m) for m in self.metrics]
         self._runs: list[Run] | None = None
+        self._checked: CheckedSystem | None = None
 
     # -- checking ----------------------------------------------------------------
     def check(self) -> list[Run]:
         """Check everything against the FMUs and return the runs; raise SweepError."""
         if self._runs is not None:
             return self._runs
-        self._check_base()
+        self._checked = self._check_base()
         self._check_experiment()
         points = self._points()
         self._check_outputs()
         self._runs = [Run(i, p) for i, p in enumerate(points)]
         return self._runs
 
-    def _check_base(self) -> None:
-        """Refuse a base system with problems, or inputs it cannot take."""
+    def _check_base(self) -> CheckedSystem:
+        """The base system checked once (for every run here); refuse problems, or inputs it cannot take."""
         system = self.base.system
         try:
-            problems = system.validate()
+            checked = system.check()
+        except ValidationError as error:
+            raise SweepError("the base case has problems: "
+                             + "; ".join(str(p) for p in error.problems)) from None
         except OrchestrateError as error:
             raise SweepError(str(error)) from None
-        if problems:
-            raise SweepError("the base case has problems: " + "; ".join(str(p) for p in problems))
         if self.base.inputs is not None:
             try:
-                bind_inputs(self.base.inputs, system, system.load())
+                bind_inputs(self.base.inputs, system, checked.fmus)
             except OrchestrateError as error:
                 raise SweepError(f"--input-file: {error}") from None
+        return checked
 
     def _points(self) -> list[dict]:
         """The parameter values of every run: the explicit points, a random sample or the grid."""
@@ -234,8 +198,7 @@ class Sweep:
         """Refuse a stop time, step size or algorithm no run could use (as Execution would)."""
         base = self.base
         try:
-            fmus = base.system.check().fmus
-            experiment = base.experiment.with_defaults(fmus)
+            experiment = base.experiment.with_defaults(self._checked.fmus)
             make_algorithm(experiment.algorithm, experiment.step_size,
                            **experiment.algorithm_options)
         except (OrchestrateError, TypeError) as error:
@@ -246,7 +209,7 @@ class Sweep:
         system = self.base.system
         try:
             find_instance(instance, system.instances)
-            info = find_variable(FMUFile.open(system.instances[instance].path), name, "output")
+            info = find_variable(self._checked.fmus[instance], name, "output")
         except UnknownReferenceError as error:
             raise SweepError(f"{what}: {error}") from None
         if info.type == "String":
@@ -255,6 +218,11 @@ class Sweep:
     @property
     def runs(self) -> list[Run]:
         return self.check()
+
+    def checked_base(self) -> CheckedSystem:
+        """The base system as :meth:`check` checked it (FMUs opened, start values resolved)."""
+        self.check()
+        return self._checked
 
     def columns(self) -> list[str]:
         """Columns of the results table, in order."""
@@ -272,7 +240,7 @@ class Sweep:
 
     def definition(self) -> dict:
         """JSON-able definition, stored in ``sweep.json`` and compared on resume."""
-        return {"base": self.base.describe(), "axes": [a.describe() for a in self.axes],
+        return {"base": describe_case(self.base), "axes": [a.describe() for a in self.axes],
                 "metrics": [{"column": m.column, "metric": m.text} for m in self.metrics],
                 "samples": self.samples, "seed": self.seed if self.samples else None,
                 "sampling": ("points" if self.points is not None else
@@ -280,101 +248,40 @@ class Sweep:
                 "trajectories": self.trajectories,
                 "runs": [{k: clean_value(v) for k, v in r.parameters.items()} for r in self.runs]}
 
-    def job(self) -> "Job":
-        """What a worker needs to execute runs (small and picklable)."""
-        return Job(self.base, self.metrics, self.recorded_variables(), bool(self.trajectories))
+    def job(self) -> Job:
+        """What a worker needs to execute runs (small and picklable).
 
-    def remote_job(self) -> "Job":
+        Its base case's inputs are read here, once, rather than by every run.
+        """
+        base = self.base
+        if base.inputs is not None:
+            base = base.replace(inputs=read_table(base.inputs))
+        return Job(base, self.metrics, self.recorded_variables(), bool(self.trajectories))
+
+    def remote_job(self) -> Job:
         """The job for workers that see none of this machine's files or packages.
 
-        Parameter sets are resolved here into explicit values (read from the FMUs'
-        ``resources/<set>.ssv``), so a worker reads no parameter set files.
+        Parameter sets are resolved here into explicit values (those :meth:`check`
+        read from the FMUs' ``resources/<set>.ssv``), so a worker reads no parameter
+        set files.
         """
-        base = copy.deepcopy(self.base)
-        for spec in base.system.instances.values():
-            if spec.parameter_set:
-                fmu = FMUFile.open(spec.path)
-                spec.parameters = resolve_parameters(fmu, spec.parameter_set, spec.parameters)
-                spec.parameter_set = None
-        return replace(self.job(), base=base)
-
-
-@dataclass(frozen=True)
-class Job:
-    """The part of a sweep shipped to the workers."""
-
-    base: BaseCase
-    metrics: list
-    variables: list | None
-    keep_trajectory: bool
-
-
-def one_line(text: str) -> str:
-    """``text`` on one line (its non-empty lines joined with ' | ')."""
-    return " | ".join(line.strip() for line in str(text).splitlines() if line.strip())
-
-
-def execute_run(job: Job, run: Run, fmu_paths: dict[str, Path] | None = None) -> dict:
-    """Execute one run where this is called (a worker process or here); never raises.
-
-    ``fmu_paths`` (instance name -> file) replaces the base system's FMU paths.
-    Returns ``{"row": {...}, "wall_time_s": float, "result": Result or None}``.
-    """
-    began = time.perf_counter()
-    row = _empty_row(job, run)
-    result = None
-    try:
+        job = self.job()
+        start_values = self.checked_base().start_values
         system = copy.deepcopy(job.base.system)
-        for instance, path in (fmu_paths or {}).items():
-            system.instances[instance].path = path
-        for reference, value in run.parameters.items():
-            system.set(reference, value)
-        base = job.base
-        execution = Execution(system.check(), base.experiment, variables=job.variables,
-                              progress=False, slave_pool=process_pool(), inputs=base.inputs)
-        result = execution.run()
-        status, message = result.status, one_line(result.message)
-        errors = []
-        for metric in job.metrics:
-            try:
-                row[metric.column] = metric.evaluate(result)
-            except Exception as error:  # a metric that cannot be computed for this run
-                errors.append(f"{metric.column}: {error}")
-        if errors:
-            status, message = "failed", one_line("; ".join(errors))
-        end_time = float(result.info.get("end_time", result.time[-1] if len(result.time) else math.nan))
-    except Exception as error:  # recorded in the table; the sweep goes on
-        partial = getattr(error, "result", None)
-        status, message = "failed", one_line(f"{type(error).__name__}: {error}")
-        end_time = float(partial.time[-1]) if partial is not None and len(partial.time) else math.nan
-        result = partial
-    row.update(status=status, end_time=end_time, message=message)
-    return {"row": _clean_row(row), "wall_time_s": time.perf_counter() - began,
-            "pid": os.getpid(), "result": result if job.keep_trajectory else None}
-
-
-def _empty_row(job: Job, run: Run) -> dict:
-    """Run ``run``'s row before it is executed: its index, parameters and NaN metrics."""
-    return {"run": run.index, **run.parameters, **{m.column: math.nan for m in job.metrics}}
-
-
-def _clean_row(row: dict) -> dict:
-    """``row`` with JSON-able values (see :func:`.store.clean_value`)."""
-    return {k: clean_value(v) for k, v in row.items()}
-
-
-def lost_record(run: Run, job: Job, reason: str) -> dict:
-    """The record of a run whose worker died (or was cancelled): status ``lost``, retried on resume."""
-    row = {**_empty_row(job, run), "status": "lost", "end_time": math.nan,
-           "message": one_line(reason)}
-    return {"row": _clean_row(row), "wall_time_s": math.nan, "pid": None, "result": None}
+        for name, spec in system.instances.items():
+            if spec.parameter_set:
+                spec.parameters = dict(start_values[name])
+                spec.parameter_set = None
+        return replace(job, base=job.base.replace(system=system))
 
 
 # -- executors ------------------------------------------------------------------------
-def _serial(job: Job, runs: list[Run], interrupts: Interrupts):
+def _serial(sweep: Sweep, runs: list[Run], interrupts: Interrupts) -> Iterator[Record]:
+    """Execute ``runs`` here, one after the other, reusing the sweep's check of its base system."""
+    execute = RunExecutor(sweep.job(), sweep.checked_base())
     for run in runs:
         interrupts.check()
-        yield execute_run(job, run)
+        yield execute(run)
 
 
 @dataclass
@@ -414,7 +321,7 @@ def assemble(sweep: Sweep, rows: dict[int, dict]) -> pd.DataFrame:
 
 def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, workers: int = 2,
               progress: bool | None = None, timeout: float = 5.0,
-              on_record: Callable[[dict], None] | None = None,
+              on_record: Callable[[Record], None] | None = None,
               worker_timeout: float = 60.0) -> SweepOutcome:
     """Run a sweep and return its table; with ``out_dir``, durably and resumably.
 
@@ -436,7 +343,7 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, w
     timeout : float
         Seconds to wait for a remote scheduler and its first worker.
     on_record : callable, optional
-        Called with each finished run's record (``{"row", "wall_time_s", ...}``).
+        Called with each finished run's :class:`~.runs.Record`.
     worker_timeout : float
         Seconds a Dask cluster may have no worker before the sweep gives up; the
         runs not done are then ``lost`` (redone on resume), see ``outcome.message``.
@@ -469,7 +376,7 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, w
         with _progress_bar(len(todo), progress) as bar:
             for record in records:
                 _keep(record, store, rows)
-                wall_times.append(record["wall_time_s"])
+                wall_times.append(record.wall_time_s)
                 bar.update(1)
                 if on_record is not None:
                     on_record(record)
@@ -484,30 +391,24 @@ def _executor(scheduler, workers: int, timeout: float):
     """
     if scheduler == "serial":
         return nullcontext(None)
-    from .cluster import dask_client
-
     return dask_client(scheduler, workers, timeout)
 
 
 def _records(sweep: Sweep, todo: list[Run], client, interrupts: Interrupts, worker_timeout: float,
-             notes: list[str]):
+             notes: list[str]) -> Iterator[Record]:
     """The records of the runs ``todo`` as they finish, here (``client`` None) or on Dask."""
     if client is None:
-        return _serial(sweep.job(), todo, interrupts)
-    from .cluster import execute_on_cluster
-
+        return _serial(sweep, todo, interrupts)
     return execute_on_cluster(sweep.remote_job(), todo, client, interrupts, worker_timeout, notes)
 
 
-def _keep(record: dict, store: SweepStore | None, rows: dict[int, dict]) -> None:
+def _keep(record: Record, store: SweepStore | None, rows: dict[int, dict]) -> None:
     """Keep a finished run's row in ``rows``; with a store, write its record and trajectory."""
-    result = record.pop("result", None)
-    index = record["row"]["run"]
     if store is not None:
-        if result is not None and len(getattr(result, "time", ())):
-            store.write_trajectory(index, result)
+        if record.result is not None and len(record.result.time):
+            store.write_trajectory(record.index, record.result)
         store.write_run(record)
-    rows[index] = record["row"]
+    rows[record.index] = record.row
 
 
 def _outcome(sweep: Sweep, rows: dict[int, dict], store: SweepStore | None, skipped: int,
