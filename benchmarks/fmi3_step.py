@@ -32,7 +32,8 @@ VARIABLES = ["mass_1.x", "mass_1.v", "mass_2.x", "mass_2.v", "mass_2.F_out"]
 def seconds_per_step(path: Path) -> float:
     """CPU seconds of one run of the oscillator on the FMU at ``path``, per communication step."""
     began = time.process_time()
-    result = simulate(oscillator_system(path), STOP, STEP, progress=False, variables=VARIABLES)
+    result = simulate(oscillator_system(path), stop_time=STOP, step_size=STEP, progress=False,
+                      variables=VARIABLES)
     spent = time.process_time() - began
     assert result.status == "completed"
     return spent / (STOP / STEP)

@@ -258,15 +258,15 @@ class Slave3(Slave):
         raw = self._function("fmi3DoStep")
         self._event, self._terminate, self._early = fmi3Boolean(), fmi3Boolean(), fmi3Boolean()
         self._last = fmi3Float64()
-        outs = (ctypes.byref(self._event), ctypes.byref(self._terminate), ctypes.byref(self._early),
-                ctypes.byref(self._last))
+        event, ended, returned, last = (ctypes.byref(self._event), ctypes.byref(self._terminate),
+                                        ctypes.byref(self._early), ctypes.byref(self._last))
         # the master may set an earlier state (adaptive, rollback) only where the FMU can
         no_set_prior = fmi3Boolean(not self.fmu.can_get_set_state)
         early, terminate = self._early, self._terminate
         allowed = self.early_return
 
         def do_step(component, t: float, h: float, _flag=None) -> int:
-            status = raw(component, t, h, no_set_prior, *outs)
+            status = raw(component, t, h, no_set_prior, event, ended, returned, last)
             if status <= WARNING:
                 if terminate.value:
                     return DISCARD  # read as fmi2Discard + fmi2Terminated: see terminated()
