@@ -48,6 +48,7 @@ from .coupling import BREAKPOINT_VARIABLE, Port
 from .errors import FMUError, OrchestrateError, OrchestrateWarning
 from .exchange import Exchange
 from .fmu import DISCARD, WARNING, Clock
+from .timegrid import before, next_grid_time, tolerance
 
 
 class Terminated(Exception):
@@ -89,6 +90,8 @@ class MasterAlgorithm:
             raise OrchestrateError(f"algorithm {self.name!r} takes no options "
                                    f"{', '.join(options)}; see orchestrate.algorithms")
         self.step_size = float(step_size)
+        #: Times closer than this are the same instant (:mod:`orchestrate.timegrid`).
+        self.tolerance = tolerance(self.step_size)
         self.fmu_steps = 0
         self.rejected = 0
 
@@ -102,7 +105,6 @@ class MasterAlgorithm:
         self.clock = Clock(start_time)
         for port in ports:
             port.slave.clock = self.clock
-        self.n = 0
         self._breakpoint_ports = [p for p in ports if p.breakpoint_index is not None]
         #: Warn (once) when a fixed step passes over a published breakpoint.
         self._watch_breakpoints = bool(self._breakpoint_ports)
@@ -114,15 +116,8 @@ class MasterAlgorithm:
         raise NotImplementedError
 
     def _next_grid_time(self, t: float, t_limit: float) -> float:
-        """The next grid point after t (snapped to t_limit when within rounding of it)."""
-        n, h, t0 = self.n, self.step_size, self.start_time
-        while t0 + (n + 1) * h <= t + 1e-9 * h:
-            n += 1
-        self.n = n
-        t_next = t0 + (n + 1) * h
-        if t_next >= t_limit - 1e-9 * self.step_size:
-            return t_limit
-        return t_next
+        """The next grid point after t (t_limit if that is not before it)."""
+        return next_grid_time(t, t_limit, self.start_time, self.step_size)
 
     def next_breakpoint(self, t: float) -> float:
         """The earliest breakpoint published by any instance after t (inf if none)."""
@@ -135,10 +130,9 @@ class MasterAlgorithm:
 
     def warn_of_skipped_breakpoint(self, t: float, t_new: float) -> None:
         """Warn once if a breakpoint published at t lies strictly inside the step (t, t_new)."""
-        inside = t_new - 1e-9 * self.step_size
         for port in self._breakpoint_ports:
             b = port.next_breakpoint()
-            if t < b < inside:
+            if t < b and before(b, t_new, self.tolerance):
                 self._watch_breakpoints = False
                 warnings.warn(
                     f"{port.name} publishes a breakpoint at t = {b:g} inside the step from {t:g} "
@@ -230,7 +224,7 @@ class Breakpoints(MasterAlgorithm):
     def advance(self, t: float, t_limit: float) -> float:
         t_new = self._next_grid_time(t, t_limit)
         b = self.next_breakpoint(t)
-        if b < t_new - 1e-9 * self.step_size:
+        if before(b, t_new, self.tolerance):
             t_new = b
         self.jacobi_step(t, t_new - t)
         return t_new

@@ -35,6 +35,7 @@ from .parameter_sets import resolve_parameters
 from .results import Result
 from .references import UnknownReferenceError, lookup, split_reference
 from .structure import System
+from .timegrid import tolerance
 
 
 def _recorded_variables(system: System, fmus: dict[str, FMUFile],
@@ -213,7 +214,7 @@ class Execution:
             algorithm = self.algorithm
             # a variable step is limited by the recorder's sample times, so it lands on them
             limit_by_samples = algorithm.variable_step
-            end = stop - 1e-9 * self.step_size
+            end = stop - tolerance(self.step_size)  # t is before the stop time while t < end
             # an algorithm landing on breakpoints also lands on the rows of an input table
             rows = self.inputs if self.inputs is not None and algorithm.lands_on_breakpoints else None
             while t < end:

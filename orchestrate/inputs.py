@@ -18,8 +18,9 @@ row's segment applies, at and after it the later row.  Before the first row the
 first value holds, after the last row the last value.
 
 Values are set before each ``fmi2DoStep(t, h)`` at time ``t`` (and in
-initialization mode at the start time); at a time within ``1e-9 h`` of a row
-the row's own value is set, exactly.  The fixed-step algorithms (``jacobi``,
+initialization mode at the start time); at a time that is the same as a row's
+(within the master's tolerance, :mod:`orchestrate.timegrid`) the row's own
+value is set, exactly.  The fixed-step algorithms (``jacobi``,
 ``gauss_seidel``) keep their grid; ``breakpoints`` and ``adaptive`` also place
 communication points on the rows' times, so a step or a kink of the table is
 never stepped over.  A set value reaches the outputs that
@@ -43,6 +44,7 @@ from .errors import Problem, ValidationError
 from .fmu import WARNING, FMUFile, call_type
 from .references import split_reference, unknown_variable
 from .structure import System
+from .timegrid import before, first_after, tolerance
 from .values import not_settable, to_fmi
 
 #: Column suffix that holds a Real input between rows instead of interpolating it.
@@ -202,12 +204,14 @@ class InputSignal:
     values: list
 
     def value_at(self, t: float, tolerance: float = 0.0) -> object:
-        """The input's value at time ``t``; a row within ``tolerance`` of ``t`` gives its own value."""
+        """The input's value at time ``t`` [the models' time unit]; a row that is the same time
+        as ``t`` within ``tolerance`` (absolute, :func:`orchestrate.timegrid.same_time`) gives
+        its own value."""
         times = self.times
-        i = int(np.searchsorted(times, t + tolerance, side="right")) - 1
+        i = first_after(times, t, tolerance) - 1  # the last row not after t
         if i < 0:
             return self.values[0]
-        if not self.linear or times[i] >= t - tolerance or i + 1 == len(times):
+        if not self.linear or not before(times[i], t, tolerance) or i + 1 == len(times):
             return self.values[i]
         t0, t1 = times[i], times[i + 1]
         v0, v1 = self.values[i], self.values[i + 1]
@@ -315,17 +319,18 @@ class FileInputs:
     signals : list of InputSignal
         From :func:`bind_inputs`.
     step_size : float
-        Communication step h; a time within 1e-9 h of a row is taken as the row's.
+        Communication step h; a time that is the same as a row's within the tolerance of h
+        (:func:`orchestrate.timegrid.tolerance`) is taken as the row's.
     """
 
     def __init__(self, signals: list[InputSignal], step_size: float) -> None:
         self.signals = signals
-        self._tolerance = 1e-9 * step_size
+        self._tolerance = tolerance(step_size)
         self._row_times = np.unique(np.concatenate([s.times for s in signals])) if signals else np.zeros(0)
 
     def next_row_time(self, t: float) -> float:
-        """The first row time after ``t`` (beyond rounding), inf after the last row."""
-        i = int(np.searchsorted(self._row_times, t + self._tolerance, side="right"))
+        """The first row time after ``t`` (beyond the tolerance), inf after the last row."""
+        i = first_after(self._row_times, t, self._tolerance)
         return float(self._row_times[i]) if i < len(self._row_times) else math.inf
 
     def start_values(self, instance: str, t: float) -> dict[str, object]:

@@ -19,6 +19,7 @@ import numpy as np
 from .coupling import Ports
 from .errors import NonFiniteValueError, OrchestrateError
 from .memory import check_recording_fits
+from .timegrid import after, before, tolerance
 
 
 class Observer:
@@ -100,7 +101,7 @@ class Recorder(Observer):
         self._count = 0  # rows used in self._buffer
         self._start = start
         self._k = 0
-        self._tolerance = 1e-9 * min(spacing, step_size)
+        self._tolerance = tolerance(min(spacing, step_size))
         self._next = start
         self.step_complete(start)  # the first sample, through the sampling rule
 
@@ -144,9 +145,9 @@ class Recorder(Observer):
         """Called after every communication step; samples when a record time is reached."""
         if self.interval is None:
             self.record(t)
-        elif t >= self._next - self._tolerance:
+        elif not before(t, self._next, self._tolerance):
             self.record(t)
-            while self._next <= t + self._tolerance:
+            while not after(self._next, t, self._tolerance):
                 self._k += 1
                 self._next = self._start + self._k * self.interval
 
@@ -157,7 +158,7 @@ class Recorder(Observer):
     def simulation_finished(self, t: float) -> None:
         """Make sure the last time reached is recorded."""
         last = self._buffer[self._count - 1, 0] if self._count else -math.inf
-        if last < t - self._tolerance:
+        if before(last, t, self._tolerance):
             self.record(t)
 
     def data(self) -> tuple[np.ndarray, np.ndarray]:
