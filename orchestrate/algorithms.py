@@ -2,7 +2,9 @@
 
 Every algorithm advances all ports from a time ``t`` towards a limit and returns
 the time reached; fixed-step algorithms keep their grid as ``t0 + n h`` (never
-``t += h``, so the grid does not drift).
+``t += h``, so the grid does not drift; :mod:`orchestrate.timegrid`).  What an
+algorithm must do, and what the execution does for it, is the contract written
+in :class:`MasterAlgorithm`; each algorithm below states only what differs.
 
 =================  ==========================================================
 name               what it does
@@ -41,6 +43,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Callable
 
 from fmpy.fmi2 import fmi2True
 
@@ -65,12 +68,67 @@ class Terminated(Exception):
 
 
 class MasterAlgorithm:
-    """Base class: owns the step counts and the grid; subclasses implement :meth:`advance`.
+    """Base of the master algorithms, and their contract with the execution.
+
+    :class:`~orchestrate.execution.Execution` drives an algorithm as below (and
+    a test may do the same by hand); a subclass keeps to it.  Times are in the
+    models' time unit; "before", "after" and "the same" are those of
+    :mod:`orchestrate.timegrid` (within ``1e-9 h``).
+
+    1. **Declarations.**  A subclass states what differs from fixed-step Jacobi
+       in class attributes, which the base class and the execution read:
+       :attr:`name` (how :func:`make_algorithm` finds it); :attr:`step`, the
+       coupling step (:meth:`jacobi_step`, the default, or
+       :meth:`gauss_seidel_step`); :attr:`needs_state`, True if it saves and
+       restores FMU state (the execution then refuses, before instantiating,
+       every FMU without canGetAndSetFMUstate); :attr:`variable_step`, True if
+       it chooses its own step sizes; :attr:`lands_on_breakpoints`, True if its
+       communication points fall on the breakpoints the FMUs publish.
+    2. **Construction** ``cls(step_size, **options)``: the communication step h > 0
+       (the first step when it varies) and the options the subclass names; any
+       other option is refused with :class:`~orchestrate.errors.OrchestrateError`.
+    3. **setup(ports, start_time)** is called once, when every instance is in
+       initialization mode and before any value is exchanged: it keeps the
+       ports (in instance order), builds :attr:`exchange` (which the execution
+       uses to initialize) and starts the grid ``t0 + n h`` at ``start_time``.
+       A subclass that prepares more calls ``super().setup`` first.
+    4. **step_limit(stop, next_sample_time, next_row_time)** is asked once, before
+       the first step, for the limit of each step: the execution passes
+       ``limit(t)`` as ``t_limit`` to every :meth:`advance` (the stop time when
+       ``limit`` is None).  The limit is the stop time; for a ``variable_step``
+       algorithm also the recorder's next sample time (samples fall on
+       communication points, not between them); for one that
+       ``lands_on_breakpoints`` also the next row of an input table.  A
+       fixed-step algorithm stays on its grid, and the recorder takes the first
+       point at or after each sample time.
+    5. **advance(t, t_limit) -> t_new** may assume that every instance has
+       reached ``t`` (the start time, or what the previous call returned) with
+       the values exchanged there, and that ``t`` is before ``t_limit``.  It
+       must step every instance from ``t`` to one ``t_new`` with
+       ``t < t_new <= t_limit`` (``t_limit`` itself, exactly, when it ends
+       there), leave every output read and every input set at ``t_new``
+       (:mod:`orchestrate.exchange`), count each fmi2DoStep in :attr:`fmu_steps`
+       and each rejected step in :attr:`rejected`, and return ``t_new``.  The
+       base class does this on the grid: ``t_new`` is the next grid point
+       (:func:`~orchestrate.timegrid.next_grid_time`: ``t_limit`` if that is not
+       before it); an algorithm that ``lands_on_breakpoints`` ends the step
+       at :meth:`next_landing_time` instead if that is before it, any other is
+       warned once of a step that passes over a published breakpoint; then one
+       :attr:`step` from ``t`` over ``t_new - t``.  A subclass changes
+       :meth:`next_landing_time` to land on other times (an FMU asking for an
+       event at a time belongs there), or overrides :meth:`advance` when it
+       chooses the step itself (``adaptive``), keeping items 5 and 6.
+    6. **Ending the run.**  An FMU that ends the simulation (fmi2Discard with
+       fmi2Terminated) makes :meth:`advance` raise :class:`Terminated` at the
+       FMU's last successful time, with every output read there: the execution
+       keeps that point as the run's last and returns a result with status
+       ``terminated``.  Any other failure of an FMU raises
+       :class:`~orchestrate.errors.FMUError`, which ends the run as failed.
 
     Parameters
     ----------
     step_size : float
-        Communication step h (the initial step for ``adaptive``).
+        Communication step h [the models' time unit] (the initial step for ``adaptive``).
     """
 
     name = "base"
@@ -79,8 +137,8 @@ class MasterAlgorithm:
     #: Chooses its own step sizes: the execution limits each step to the recorder's next
     #: sample time, so samples fall on communication points.
     variable_step = False
-    #: Places communication points on breakpoints: the execution also limits each step to the
-    #: next row of an input table.
+    #: Places communication points on breakpoints: the base class lands on the published ones
+    #: (:meth:`next_landing_time`), the execution on the rows of an input table.
     lands_on_breakpoints = False
 
     def __init__(self, step_size: float, **options: float) -> None:
@@ -106,18 +164,90 @@ class MasterAlgorithm:
         for port in ports:
             port.slave.clock = self.clock
         self._breakpoint_ports = [p for p in ports if p.breakpoint_index is not None]
-        #: Warn (once) when a fixed step passes over a published breakpoint.
-        self._watch_breakpoints = bool(self._breakpoint_ports)
+        # The declaration read once, as an instance attribute: advance reads it at every step.
+        self._lands = bool(self.lands_on_breakpoints)
+        #: Warn (once) when a step passes over a published breakpoint it does not land on.
+        self._watch_breakpoints = bool(self._breakpoint_ports) and not self._lands
         # The raw fmi2DoStep of each port, prepared once for the stepping loop.
         self._steppers = [(p.slave.do_step_function, p.slave.component, p) for p in ports]
 
-    def advance(self, t: float, t_limit: float) -> float:
-        """Advance every instance from t, never beyond t_limit; return the time reached."""
-        raise NotImplementedError
+    def step_limit(self, stop: float, next_sample_time: Callable[[], float],
+                   next_row_time: Callable[[float], float] | None = None
+                   ) -> Callable[[float], float] | None:
+        """The limit of each step, as the execution passes it to :meth:`advance` (contract, item 4).
 
-    def _next_grid_time(self, t: float, t_limit: float) -> float:
-        """The next grid point after t (t_limit if that is not before it)."""
-        return next_grid_time(t, t_limit, self.start_time, self.step_size)
+        Parameters
+        ----------
+        stop : float
+            Stop time of the run [the models' time unit].
+        next_sample_time : callable
+            ``next_sample_time()``: the recorder's next sample time (inf when it
+            records every point) [the models' time unit].
+        next_row_time : callable, optional
+            ``next_row_time(t)``: the first row of the input table after ``t``
+            (None without a table) [the models' time unit].
+
+        Returns
+        -------
+        callable or None
+            ``limit(t)``: the ``t_limit`` of the step from ``t`` [the models' time unit];
+            None when it is the stop time at every step (the stepping loop then calls nothing).
+        """
+        samples = next_sample_time if self.variable_step else None
+        rows = next_row_time if self.lands_on_breakpoints else None
+        if samples is None and rows is None:
+            return None
+
+        def limit(t: float) -> float:
+            t_limit = stop if samples is None else min(stop, samples())
+            return t_limit if rows is None else min(t_limit, rows(t))
+        return limit
+
+    def advance(self, t: float, t_limit: float) -> float:
+        """Advance every instance from t, never beyond t_limit; return the time reached.
+
+        On the grid ``t0 + n h``, landing on :meth:`next_landing_time` (contract, item 5).
+
+        Parameters
+        ----------
+        t : float
+            The time every instance has reached [the models' time unit].
+        t_limit : float
+            The time not to step beyond, after ``t`` [the models' time unit].
+
+        Returns
+        -------
+        float
+            The communication point reached, ``t < t_new <= t_limit``.
+
+        Raises
+        ------
+        Terminated
+            An FMU ended the simulation (contract, item 6).
+        """
+        t_new = next_grid_time(t, t_limit, self.start_time, self.step_size)
+        if self._lands:
+            landing = self.next_landing_time(t)
+            if before(landing, t_new, self.tolerance):
+                t_new = landing
+        elif self._watch_breakpoints:
+            self.warn_of_skipped_breakpoint(t, t_new)
+        self.step(t, t_new - t)
+        return t_new
+
+    def next_landing_time(self, t: float) -> float:
+        """The next time after ``t`` a communication point must fall on (inf if none).
+
+        Asked by an algorithm that :attr:`lands_on_breakpoints`, at every step
+        (contract, item 5).  The base class: the earliest breakpoint an FMU
+        published.  Other times an FMU asks the master to stop at are added here.
+
+        Parameters
+        ----------
+        t : float
+            The time reached [the models' time unit].
+        """
+        return self.next_breakpoint(t)
 
     def next_breakpoint(self, t: float) -> float:
         """The earliest breakpoint published by any instance after t (inf if none)."""
@@ -188,46 +318,28 @@ class MasterAlgorithm:
             port.read()
         self.fmu_steps += len(self._steppers)
 
+    #: The coupling step of :meth:`advance`, ``step(t, h)``: Jacobi unless a subclass names another.
+    step = jacobi_step
+
 
 class Jacobi(MasterAlgorithm):
-    """Fixed-step Jacobi (parallel) coupling."""
+    """Fixed-step Jacobi (parallel) coupling: the base class's grid and step."""
 
     name = "jacobi"
-
-    def advance(self, t: float, t_limit: float) -> float:
-        t_new = self._next_grid_time(t, t_limit)
-        if self._watch_breakpoints:
-            self.warn_of_skipped_breakpoint(t, t_new)
-        self.jacobi_step(t, t_new - t)
-        return t_new
 
 
 class GaussSeidel(MasterAlgorithm):
     """Fixed-step Gauss-Seidel (sequential) coupling in connection order."""
 
     name = "gauss_seidel"
-
-    def advance(self, t: float, t_limit: float) -> float:
-        t_new = self._next_grid_time(t, t_limit)
-        if self._watch_breakpoints:
-            self.warn_of_skipped_breakpoint(t, t_new)
-        self.gauss_seidel_step(t, t_new - t)
-        return t_new
+    step = MasterAlgorithm.gauss_seidel_step
 
 
-class Breakpoints(MasterAlgorithm):
+class Breakpoints(Jacobi):
     """Fixed-step Jacobi whose communication points also land on published breakpoints."""
 
     name = "breakpoints"
     lands_on_breakpoints = True
-
-    def advance(self, t: float, t_limit: float) -> float:
-        t_new = self._next_grid_time(t, t_limit)
-        b = self.next_breakpoint(t)
-        if before(b, t_new, self.tolerance):
-            t_new = b
-        self.jacobi_step(t, t_new - t)
-        return t_new
 
 
 class Adaptive(MasterAlgorithm):
@@ -273,17 +385,17 @@ class Adaptive(MasterAlgorithm):
         return [float(a[i]) for a, idx in self._compared for i in idx]
 
     def advance(self, t: float, t_limit: float) -> float:
-        b = self.next_breakpoint(t)
+        b = self.next_landing_time(t)
         while True:
             h = min(self.h, t_limit - t, b - t)
             saved_values = [a.copy() for a in self._arrays]
             states = [p.slave.get_state() for p in self.ports]
             try:
-                self.jacobi_step(t, h)
+                self.step(t, h)
                 whole = self._values()
                 self._restore(states, saved_values, t)
-                self.jacobi_step(t, h / 2)
-                self.jacobi_step(t + h / 2, h / 2)
+                self.step(t, h / 2)
+                self.step(t + h / 2, h / 2)
                 halves = self._values()
                 error = max((abs(x - y) / (self.atol + self.rtol * max(abs(x), abs(y)))
                              for x, y in zip(whole, halves)), default=0.0)

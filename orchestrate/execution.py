@@ -1,7 +1,11 @@
 """One execution owns the simulation loop: initialize, step, observe, clean up.
 
-    algorithm.advance(t, t_limit) -> t_new;  hooks.communication_point(t_new);
-    observers.step_complete(t_new)
+    limit = algorithm.step_limit(stop, recorder.next_sample_time, inputs.next_row_time)
+    while t is before stop:
+        t_new = algorithm.advance(t, limit(t));  hooks.communication_point(t_new);
+        observers.step_complete(t_new)
+
+(the algorithms' contract: :class:`orchestrate.algorithms.MasterAlgorithm`).
 
 Hooks (:class:`CommunicationHook`, e.g. the file inputs) act on the simulation
 at each accepted communication point, before the observers, which only read it.
@@ -212,16 +216,12 @@ class Execution:
             self.initialize()
             stop, recorder, hooks, observers = self.stop_time, self.recorder, self.hooks, self.observers
             algorithm = self.algorithm
-            # a variable step is limited by the recorder's sample times, so it lands on them
-            limit_by_samples = algorithm.variable_step
-            end = stop - tolerance(self.step_size)  # t is before the stop time while t < end
-            # an algorithm landing on breakpoints also lands on the rows of an input table
-            rows = self.inputs if self.inputs is not None and algorithm.lands_on_breakpoints else None
+            # the algorithm says which of the stop time, the sample times and the rows bound a step
+            limit = algorithm.step_limit(stop, recorder.next_sample_time,
+                                         None if self.inputs is None else self.inputs.next_row_time)
+            end = stop - tolerance(self.step_size)  # timegrid.before(t, stop) is t < end
             while t < end:
-                t_limit = min(stop, recorder.next_sample_time()) if limit_by_samples else stop
-                if rows is not None:
-                    t_limit = min(t_limit, rows.next_row_time(t))
-                t = algorithm.advance(t, t_limit)
+                t = algorithm.advance(t, stop if limit is None else limit(t))
                 for hook in hooks:
                     hook.communication_point(t)
                 for observer in observers:

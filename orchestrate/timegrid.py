@@ -86,12 +86,7 @@ def before(a: float, b: float, tol: float) -> bool:
 def after(a: float, b: float, tol: float) -> bool:
     """True if ``a`` is after ``b`` by more than the tolerance: ``a > b + tol``.
 
-    Parameters
-    ----------
-    a, b : float
-        Times [the models' time unit]; ``b`` is the reference.
-    tol : float
-        Absolute tolerance, from :func:`tolerance` [the models' time unit].
+    Parameters as :func:`before`.
     """
     return a > b + tol
 
@@ -99,12 +94,7 @@ def after(a: float, b: float, tol: float) -> bool:
 def same_time(a: float, b: float, tol: float) -> bool:
     """True if ``a`` and ``b`` are the same instant: neither :func:`before` nor :func:`after`.
 
-    Parameters
-    ----------
-    a, b : float
-        Times [the models' time unit]; ``b`` is the reference.
-    tol : float
-        Absolute tolerance, from :func:`tolerance` [the models' time unit].
+    Parameters as :func:`before`.
     """
     return b - tol <= a <= b + tol
 

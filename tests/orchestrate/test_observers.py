@@ -3,17 +3,20 @@
 A user observer is told of the initialization, of every communication point and
 of the end; a user algorithm's ``variable_step`` and ``lands_on_breakpoints``
 make the execution place communication points on the recorder's sample times
-and on an input table's rows, whatever the algorithm is called.
+and on an input table's rows, whatever the algorithm is called, and its
+``next_landing_time`` places them on times of its own.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import pytest
 
 from fmus import fmu_path
 from orchestrate import Execution, System, simulate
-from orchestrate.algorithms import Jacobi
+from orchestrate.algorithms import Jacobi, make_algorithm
 from orchestrate.observers import Observer
 
 
@@ -110,3 +113,32 @@ def test_an_algorithm_landing_on_breakpoints_lands_on_the_input_rows(fmu_paths):
     assert landed == pytest.approx(sorted(grid + [0.035, 0.07]), abs=1e-12)
     # not limited by the sample times: that is variable_step's
     assert _points(LandingJacobi, output_interval=0.03) == pytest.approx(grid, abs=1e-12)
+
+
+class HalfwayJacobi(Jacobi):
+    """A user's algorithm landing on a time of its own, as on an FMU's request for an event."""
+
+    name = "halfway_jacobi"
+    lands_on_breakpoints = True
+
+    def next_landing_time(self, t: float) -> float:
+        return 0.05 if t < 0.05 else math.inf
+
+
+def test_an_algorithm_lands_on_the_times_its_landing_hook_names(fmu_paths):
+    grid = [0.02, 0.04, 0.06, 0.08, 0.1]
+    assert _points(HalfwayJacobi) == pytest.approx(sorted(grid + [0.05]), abs=1e-12)
+    assert _points(HalfwayJacobi)[2] == 0.05  # exactly the time asked for
+
+
+@pytest.mark.parametrize("algorithm, with_table, without_table", [
+    ("jacobi", None, None), ("gauss_seidel", None, None),
+    ("breakpoints", 0.7, None), ("adaptive", 0.5, 0.5),
+])
+def test_each_algorithm_says_which_times_limit_its_steps(algorithm, with_table, without_table):
+    """The limit of a step from 0 with the stop time 1, a sample due at 0.5 and a row at 0.7
+    (None: the stop time alone, nothing for the loop to call)."""
+    chosen = make_algorithm(algorithm, 0.1)
+    for rows, expected in ((lambda t: 0.7, with_table), (None, without_table)):
+        limit = chosen.step_limit(1.0, lambda: 0.5, rows)
+        assert (None if limit is None else limit(0.0)) == expected
