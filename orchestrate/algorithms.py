@@ -188,8 +188,8 @@ class MasterAlgorithm:
         self._lands = bool(self.lands_on_breakpoints)
         #: Warn (once) when a step passes over a published breakpoint it does not land on.
         self._watch_breakpoints = bool(self._breakpoint_ports) and not self._lands
-        # The raw fmi2DoStep of each port, prepared once for the stepping loop.
-        self._steppers = [(p.slave.do_step_function, p.slave.component, p) for p in ports]
+        # The raw step of each port, prepared once for the stepping loop (see _stepper).
+        self._steppers = [_stepper(p) for p in ports]
         #: The events of the Event-Mode instances (false when there are none).
         self.events = EventHandler(ports, self.exchange)
         self._landing = self.events.active
@@ -302,13 +302,17 @@ class MasterAlgorithm:
                 return
 
     def _stepped(self, port: Port, status: int, t: float, h: float) -> None:
-        """Handle a non-OK fmi2DoStep(t, h) of ``port``: warnings pass, discard may end the run.
+        """Handle a non-OK fmi2DoStep(t, h) of ``port`` (or an fmi3DoStep whose status or
+        out-arguments need it, read as an FMI 2 status): warnings pass, discard may end the run.
 
         An FMU that ends the run (fmi2Discard with fmi2Terminated) has its
         outputs, and every other instance's as they are, read at its last
         successful time, which :class:`Terminated` carries.
         """
-        if status == WARNING:
+        step_status = getattr(port.slave, "step_status", None)
+        if step_status is not None:  # FMI 3: its status and out-arguments as an FMI 2 status
+            status = step_status(status)
+        if status <= WARNING:
             return
         self.clock.time = t  # the step that failed started at t
         if status == DISCARD:
@@ -360,9 +364,9 @@ class MasterAlgorithm:
     # -- the two coupling schemes --------------------------------------------
     def jacobi_step(self, t: float, h: float) -> None:
         """All instances step on the inputs of time t, then exchange (:mod:`orchestrate.exchange`)."""
-        for do_step, component, port in self._steppers:
-            status = do_step(component, t, h, fmi2True)
-            if status:
+        for do_step, component, arguments, flags, port in self._steppers:
+            status = do_step(component, t, h, *arguments)
+            if status or flags and flags.value:
                 self._stepped(port, status, t, h)
         self.clock.time = t + h  # so that a failing get or set names the time it was made
         self.fmu_steps += len(self._steppers)
@@ -371,10 +375,10 @@ class MasterAlgorithm:
     def gauss_seidel_step(self, t: float, h: float) -> None:
         """Instances step one after another: each sets its inputs from its sources' newest
         outputs, steps, and reads its outputs."""
-        for k, (do_step, component, port) in enumerate(self._steppers):
+        for k, (do_step, component, arguments, flags, port) in enumerate(self._steppers):
             port.pull()
-            status = do_step(component, t, h, fmi2True)
-            if status:
+            status = do_step(component, t, h, *arguments)
+            if status or flags and flags.value:
                 self._stepped(port, status, t, h)
             if not k:  # from the first instance's step on, the values exchanged are of t + h
                 self.clock.time = t + h
@@ -383,6 +387,21 @@ class MasterAlgorithm:
 
     #: The coupling step of :meth:`advance`, ``step(t, h)``: Jacobi unless a subclass names another.
     step = jacobi_step
+
+
+def _stepper(port: Port) -> tuple:
+    """The raw step of ``port``'s instance: (function, component, arguments, flags, port).
+
+    The stepping loop calls ``function(component, t, h, *arguments)`` and handles
+    the step (:meth:`MasterAlgorithm._stepped`) if its status is not OK or ``flags``
+    (None for FMI 2) has a nonzero value: fmi2DoStep with ``fmi2True``, or fmi3DoStep
+    with its prepared out-arguments (:attr:`orchestrate.fmi3.Slave3.raw_step`).
+    """
+    raw = getattr(port.slave, "raw_step", None)
+    if raw is None:
+        return port.slave.do_step_function, port.slave.component, (fmi2True,), None, port
+    function, arguments, flags = raw
+    return function, port.slave.component, arguments, flags, port
 
 
 class Jacobi(MasterAlgorithm):

@@ -58,7 +58,7 @@ class Port:
         real = self.outputs.get("Real")
         if real is not None and BREAKPOINT_VARIABLE in real.names:
             self.breakpoint_index = real.names.index(BREAKPOINT_VARIABLE)
-        # The raw calls, prepared once: (function, component, vrs, n, values, channel).
+        # The raw calls, prepared once: (function, arguments, channel).
         self._reads = tuple(c.call for c in self.outputs.values() if c.size)
         self._writes = tuple(c.call for c in self.inputs.values() if c.size)
 
@@ -76,8 +76,8 @@ class Port:
             sink[i] = source[j]
         for sink, i, source, j, factor, offset in self.scaled_feeds:
             sink[i] = factor * source[j] + offset
-        for function, component, vrs, n, values, channel in self._writes:
-            status = function(component, vrs, n, values)
+        for function, arguments, channel in self._writes:
+            status = function(*arguments)
             if status > WARNING:
                 channel.failed(status)
 
@@ -100,8 +100,8 @@ class Port:
 
     def read(self) -> None:
         """Get all prepared outputs from the FMU."""
-        for function, component, vrs, n, values, channel in self._reads:
-            status = function(component, vrs, n, values)
+        for function, arguments, channel in self._reads:
+            status = function(*arguments)
             if status > WARNING:
                 channel.failed(status)
 

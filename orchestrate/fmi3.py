@@ -37,7 +37,7 @@ from fmpy.fmi3 import (FMU3Slave, fmi3Binary, fmi3Boolean, fmi3FMUState, fmi3Flo
 
 from .errors import FMUError
 from .fmi_types import FMI3_C_TYPES
-from .fmu import _INSTANCES, _KEYS, DISCARD, ERROR, WARNING, Clock, FMUFile, Slave, VariableInfo
+from .fmu import _INSTANCES, _KEYS, DISCARD, ERROR, WARNING, Channel, Clock, FMUFile, Slave, VariableInfo
 from .strings import copying_get
 from .values import BadValueError, to_fmi
 
@@ -133,6 +133,22 @@ def _log(environment, status, category, message) -> None:
 
 _LOGGER = fmi3LogMessageCallback(_log)
 _NO_INTERMEDIATE_UPDATE = fmi3IntermediateUpdateCallback()
+
+
+class _NValues:
+    """``f(component, vrs, n, values)`` over the FMI 3 get or set ``raw``, with ``nValues = n``.
+
+    A prepared channel of scalars calls ``raw`` itself with ``nValues`` among its
+    arguments (:meth:`Slave3.channel`); set-up by name goes through this.
+    """
+
+    __slots__ = ("raw",)
+
+    def __init__(self, raw) -> None:
+        self.raw = raw
+
+    def __call__(self, component, vrs, n, values) -> int:
+        return self.raw(component, vrs, n, values, n)
 
 
 class BinaryValues(list):
@@ -254,30 +270,46 @@ class Slave3(Slave):
         self._prepare_step()
 
     def _prepare_step(self) -> None:
-        """The raw step function and its out-arguments, made once."""
+        """The raw step function and its out-arguments, made once.
+
+        The out-arguments ``terminateSimulation``, ``earlyReturn`` and
+        ``eventHandlingNeeded`` are the first three bytes of one block, so that one
+        read of :attr:`step_flags` tells whether a step needs :meth:`step_status`.
+        """
         raw = self._function("fmi3DoStep")
-        self._event, self._terminate, self._early = fmi3Boolean(), fmi3Boolean(), fmi3Boolean()
+        self._flags = (ctypes.c_uint8 * 4)()
+        self._terminate, self._early, self._event = (fmi3Boolean.from_buffer(self._flags, k) for k in range(3))
         self._last = fmi3Float64()
-        event, ended, returned, last = (ctypes.byref(self._event), ctypes.byref(self._terminate),
-                                        ctypes.byref(self._early), ctypes.byref(self._last))
         # the master may set an earlier state (adaptive, rollback) only where the FMU can
         no_set_prior = fmi3Boolean(not self.fmu.can_get_set_state)
-        early, terminate = self._early, self._terminate
-        allowed = self.early_return
+        arguments = (no_set_prior, ctypes.byref(self._event), ctypes.byref(self._terminate),
+                     ctypes.byref(self._early), ctypes.byref(self._last))
+        #: The raw step, ``function(component, t, h, *arguments)``: (fmi3DoStep, arguments, flags);
+        #: its status, or a nonzero ``flags.value`` (terminateSimulation, or an earlyReturn
+        #: not allowed), needs :meth:`step_status`.
+        self.raw_step = (raw, arguments, self._terminate if self.early_return else
+                         ctypes.c_uint16.from_buffer(self._flags))
 
         def do_step(component, t: float, h: float, _flag=None) -> int:
-            status = raw(component, t, h, no_set_prior, event, ended, returned, last)
-            if status <= WARNING:
-                if terminate.value:
-                    return DISCARD  # read as fmi2Discard + fmi2Terminated: see terminated()
-                if early.value and not allowed:
-                    self.log(b"", ERROR, b"orchestrate", b"fmi3DoStep returned early although "
-                             b"earlyReturnAllowed was false")
-                    return ERROR
-            return status
+            return self.step_status(raw(component, t, h, *arguments))
 
         #: fmi3DoStep(component, t, h, ignored) -> status, called as fmi2DoStep is.
         self.do_step_function = do_step
+
+    def step_status(self, status: int) -> int:
+        """The FMI 2 status of an fmi3DoStep that returned ``status`` with its out-arguments.
+
+        ``terminateSimulation`` is fmi2Discard (with fmi2Terminated, see :meth:`terminated`);
+        an early return the instance did not allow is an error.
+        """
+        if status <= WARNING:
+            if self._terminate.value:
+                return DISCARD  # read as fmi2Discard + fmi2Terminated: see terminated()
+            if self._early.value and not self.early_return:
+                self.log(b"", ERROR, b"orchestrate", b"fmi3DoStep returned early although "
+                         b"earlyReturnAllowed was false")
+                return ERROR
+        return status
 
     # -- life cycle -----------------------------------------------------------
     def setup_experiment(self, start: float, stop: float | None = None,
@@ -409,12 +441,19 @@ class Slave3(Slave):
         if fmi_type == "Binary":
             return call, _binary_transfer(raw, direction, n), lambda: BinaryValues(n)
 
-        def function(component, vrs, k, values) -> int:
-            return raw(component, vrs, k, values, k)
-
+        function = _NValues(raw)
         if fmi_type == "String" and direction == "get":
             function = copying_get(function, n)
         return call, function, (FMI3_C_TYPES[fmi_type] * n)
+
+    def channel(self, names: list[str], type_name: str, direction: str,
+                values: ctypes.Array | None = None) -> Channel:
+        """A prepared :class:`~orchestrate.fmu.Channel` (see :meth:`orchestrate.fmu.Slave.channel`);
+        one of scalars calls its C function itself: (vrs, nValueReferences, values, nValues)."""
+        channel = Channel(self, names, type_name, direction, values)
+        if isinstance(channel._function, _NValues):
+            channel.call = (channel._function.raw, (*channel.arguments, channel.size), channel)
+        return channel
 
     # -- stepping ---------------------------------------------------------------
     def terminated(self) -> bool:

@@ -387,8 +387,11 @@ class Channel:
             self.array = StringValues(self.values)
         else:
             self.array = np.ctypeslib.as_array(self.values) if n else np.zeros(0)
-        #: The prepared raw call: (function, component, vrs, n, values, channel).
-        self.call = (self._function, slave.component, self.vrs, n, self.values, self)
+        #: The arguments of the raw call, ``function(*arguments)``: (component, vrs, n, values).
+        self.arguments = (slave.component, self.vrs, n, self.values)
+        #: The prepared raw call: (function, arguments, channel); a slave may put its C
+        #: function with its own arguments here (FMI 3: :meth:`orchestrate.fmi3.Slave3.channel`).
+        self.call = (self._function, self.arguments, self)
 
     def failed(self, status: int) -> None:
         """Raise the FMUError of this channel's call having returned ``status``."""

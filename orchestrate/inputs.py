@@ -377,8 +377,8 @@ class FileInputs:
                 continue
             for k, signal in enumerate(chosen):
                 channel.values[k] = signal.value_at(t, self._tolerance)
-            function, component, vrs, n, values, _ = channel.call
-            status = function(component, vrs, n, values)
+            function, arguments, _ = channel.call
+            status = function(*arguments)
             if status > WARNING:
                 channel.failed(status)
         for port in self._propagate:
