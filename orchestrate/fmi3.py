@@ -135,6 +135,22 @@ _LOGGER = fmi3LogMessageCallback(_log)
 _NO_INTERMEDIATE_UPDATE = fmi3IntermediateUpdateCallback()
 
 
+def _plain(slave: "Slave3", call: str, *argtypes):
+    """The C function ``call`` of ``slave``'s library declared with ``argtypes``, for the stepping loop.
+
+    The raw calls of channels and steps pass prepared pointers as ``c_void_p``
+    addresses: ctypes converts them with fewer checks than fmpy's typed pointers.
+    """
+    function = slave.dll._FuncPtr((call, slave.dll))
+    function.argtypes, function.restype = argtypes, ctypes.c_int
+    return function
+
+
+def _address(obj) -> ctypes.c_void_p:
+    """The address of ctypes object ``obj`` (kept alive by its owner), as an argument of :func:`_plain`."""
+    return ctypes.c_void_p(ctypes.addressof(obj))
+
+
 class _NValues:
     """``f(component, vrs, n, values)`` over the FMI 3 get or set ``raw``, with ``nValues = n``.
 
@@ -276,14 +292,16 @@ class Slave3(Slave):
         ``eventHandlingNeeded`` are the first three bytes of one block, so that one
         read of :attr:`step_flags` tells whether a step needs :meth:`step_status`.
         """
-        raw = self._function("fmi3DoStep")
+        self._function("fmi3DoStep")  # a MissingFunctionError if the binary lacks it
+        pointer = ctypes.c_void_p
+        raw = _plain(self, "fmi3DoStep", pointer, fmi3Float64, fmi3Float64, fmi3Boolean,
+                     pointer, pointer, pointer, pointer)
         self._flags = (ctypes.c_uint8 * 4)()
         self._terminate, self._early, self._event = (fmi3Boolean.from_buffer(self._flags, k) for k in range(3))
         self._last = fmi3Float64()
         # the master may set an earlier state (adaptive, rollback) only where the FMU can
         no_set_prior = fmi3Boolean(not self.fmu.can_get_set_state)
-        arguments = (no_set_prior, ctypes.byref(self._event), ctypes.byref(self._terminate),
-                     ctypes.byref(self._early), ctypes.byref(self._last))
+        arguments = (no_set_prior, *map(_address, (self._event, self._terminate, self._early, self._last)))
         #: The raw step, ``function(component, t, h, *arguments)``: (fmi3DoStep, arguments, flags);
         #: its status, or a nonzero ``flags.value`` (terminateSimulation, or an earlyReturn
         #: not allowed), needs :meth:`step_status`.
@@ -452,7 +470,10 @@ class Slave3(Slave):
         one of scalars calls its C function itself: (vrs, nValueReferences, values, nValues)."""
         channel = Channel(self, names, type_name, direction, values)
         if isinstance(channel._function, _NValues):
-            channel.call = (channel._function.raw, (*channel.arguments, channel.size), channel)
+            pointer, size = ctypes.c_void_p, ctypes.c_size_t
+            raw = _plain(self, channel._call, pointer, pointer, size, pointer, size)
+            channel.call = (raw, (self.component, _address(channel.vrs), channel.size,
+                                  _address(channel.values), channel.size), channel)
         return channel
 
     # -- stepping ---------------------------------------------------------------
