@@ -28,7 +28,13 @@ times of FMI 3 instances in Event Mode and meet them there
 (:mod:`orchestrate.events`); with the option ``early_return=True`` an FMI 3
 FMU that may return early does so, and the whole system is rolled back and
 stepped to the time it returned at (:meth:`MasterAlgorithm.step_to`: every
-instance must save and restore its state).
+instance must save and restore its state).  With the option ``event_mode=False``
+they run the FMI 3 instances **plain**, without Event Mode (default True): each
+FMU then handles its events inside fmi3DoStep, as under ``adaptive``, and the
+result has one row per communication point and no events (``info["events"]``
+is 0).  ``adaptive`` takes neither option (``event_mode=False`` is what it
+does anyway).  An unknown option, or one that is not True or False, raises
+:class:`~orchestrate.errors.OrchestrateError`.
 
 ``jacobi``, ``breakpoints`` and ``adaptive`` share one exchange after every step
 (:class:`orchestrate.exchange.Exchange`): every output is read, then every input
@@ -52,6 +58,7 @@ import math
 import warnings
 from collections.abc import Callable
 
+import numpy as np
 from fmpy.fmi2 import fmi2True
 
 from .coupling import BREAKPOINT_VARIABLE, Port
@@ -151,16 +158,26 @@ class MasterAlgorithm:
     #: Meets the FMI 3 instances that have Event Mode at their events (:mod:`orchestrate.events`).
     handles_events = True
 
-    def __init__(self, step_size: float, early_return: bool = False, **options: float) -> None:
+    def __init__(self, step_size: float, early_return: bool = False, event_mode: bool | None = None,
+                 **options: float) -> None:
         if not (isinstance(step_size, (int, float)) and math.isfinite(step_size) and step_size > 0):
             raise OrchestrateError(f"step size {step_size!r} must be a positive number")
         if options:
             raise OrchestrateError(f"algorithm {self.name!r} takes no options "
                                    f"{', '.join(options)}; see orchestrate.algorithms")
-        if early_return and not self.handles_events:
-            raise OrchestrateError(f"algorithm {self.name!r} takes no option early_return: its FMUs "
-                                   "handle their events inside their steps; choose jacobi, "
-                                   "gauss_seidel or breakpoints")
+        for option, value in (("early_return", early_return), ("event_mode", event_mode)):
+            if value is not None and not isinstance(value, (bool, np.bool_)):
+                raise OrchestrateError(f"algorithm {self.name!r}: {option} must be True or False, "
+                                       f"not {value!r}")
+        for option, value in (("early_return", early_return), ("event_mode", event_mode)):
+            if value and not self.handles_events:
+                raise OrchestrateError(f"algorithm {self.name!r} takes no option {option}: its FMUs "
+                                       "handle their events inside their steps; choose jacobi, "
+                                       "gauss_seidel or breakpoints")
+        #: Requests Event Mode for the FMI 3 instances that have it (option ``event_mode``,
+        #: default True where the algorithm handles events); False runs them "plain", each
+        #: handling its events inside fmi3DoStep.
+        self.handles_events = bool(self.handles_events and event_mode is not False)
         self.step_size = float(step_size)
         #: Allows early return (FMI 3 ``earlyReturnAllowed``) where an FMU may return early:
         #: the system is rolled back and stepped to the time it returned at (see :meth:`step_to`).
@@ -425,8 +442,8 @@ class Adaptive(MasterAlgorithm):
     lands_on_breakpoints = True
 
     def __init__(self, step_size: float, rtol: float = 1e-4, atol: float = 1e-6,
-                 min_step: float | None = None, max_step: float | None = None) -> None:
-        super().__init__(step_size)
+                 min_step: float | None = None, max_step: float | None = None, **options) -> None:
+        super().__init__(step_size, **options)
         self.rtol, self.atol = float(rtol), float(atol)
         self.min_step = float(min_step) if min_step is not None else self.step_size * 1e-4
         self.max_step = float(max_step) if max_step is not None else self.step_size * 1e3

@@ -97,7 +97,8 @@ class Experiment:
     algorithm : str, class or MasterAlgorithm
         Master algorithm (see :mod:`orchestrate.algorithms`).
     algorithm_options : mapping
-        Options of the algorithm (``rtol``, ``atol``, ``min_step``, ``max_step`` for adaptive).
+        Options of the algorithm (``rtol``, ``atol``, ``min_step``, ``max_step`` for adaptive;
+        ``early_return``, ``event_mode`` for jacobi, gauss_seidel and breakpoints).
     output_interval : float or None
         Recording interval [time unit]; None records every communication point.
     time_unit : str or None

@@ -287,6 +287,39 @@ def test_a_run_without_event_mode_instances_counts_no_events(fmi3_fmu):
         assert y == LEVELS[sum(1 for e in EVENT_TIMES if e <= t + 1e-9)]
 
 
+@pytest.mark.parametrize("algorithm", ["jacobi", "gauss_seidel", "breakpoints"])
+def test_plain_runs_fmi3_instances_without_event_mode(fmi3_fmu, algorithm):
+    # event_mode=False: the FMU handles its events inside fmi3DoStep; the points stay on the grid
+    system = (System().add("events", fmi3_fmu("time_events")).add("echo", fmi3_fmu("all_types"))
+              .connect("events.n", "echo.Int32_input"))
+    result = simulate(system, stop_time=2.5, step_size=0.25, algorithm=algorithm, progress=False,
+                      algorithm_options={"event_mode": False},
+                      variables=["events.y", "events.n", "echo.Int32_output"])
+    assert result.status == "completed" and result.info["events"] == 0
+    np.testing.assert_array_equal(np.round(result.time, 12), np.round(np.arange(11) * 0.25, 12))
+    expected = [sum(1 for e in EVENT_TIMES if e <= t + 1e-9) for t in result.time]
+    assert list(result["events.n"]) == expected
+    assert list(result["events.y"]) == [LEVELS[n] for n in expected]
+    assert list(result["echo.Int32_output"]) == expected
+
+
+@pytest.mark.parametrize("options, message", [
+    ({"event_mode": "off"}, "event_mode must be True or False, not 'off'"),
+    ({"event_modes": False}, "takes no options event_modes"),
+])
+def test_an_invalid_event_mode_option_is_a_one_line_error(fmi3_fmu, options, message):
+    with pytest.raises(OrchestrateError, match=message) as caught:
+        simulate(System().add("events", fmi3_fmu("time_events")), stop_time=1.0, step_size=0.25,
+                 progress=False, algorithm_options=options)
+    assert "\n" not in str(caught.value)
+
+
+def test_adaptive_takes_no_event_mode(fmi3_fmu):
+    with pytest.raises(OrchestrateError, match="'adaptive' takes no option event_mode"):
+        simulate(System().add("events", fmi3_fmu("time_events")), stop_time=1.0, step_size=0.25,
+                 algorithm="adaptive", progress=False, algorithm_options={"event_mode": True})
+
+
 # -- early return -----------------------------------------------------------------------------------
 IMPACTS = (1.0, 2.0, 2.5, 2.75)  # bouncing_ball: impact times [s], speeds 10, 5, 2.5, 1.25 m/s
 
