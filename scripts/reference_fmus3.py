@@ -441,11 +441,189 @@ def table(rows: list[Row]) -> str:
     return "\n".join(lines)
 
 
+# -- running the Reference-FMUs in orchestrate -----------------------------------------------------
+#: The modes of :func:`check_model_orchestrate`: label -> (jacobi's algorithm options, the
+#: capability flag the FMU must declare for the mode, or None, the fmpy options of the same mode).
+MODES = {
+    "plain": ({"event_mode": False}, None, {}),
+    "Event Mode": ({"event_mode": True}, "hasEventMode", {"event_mode": True}),
+    "Event Mode and early return": ({"event_mode": True, "early_return": True}, "mightReturnEarlyFromDoStep",
+                                    {"event_mode": True, "early_return": True}),
+}
+
+
+def run_orchestrate(path: Path, run: Experiment, outputs: list[str], options: dict,
+                    inputs: Path | None = None):
+    """One jacobi run of the FMU alone in orchestrate at the reference's output interval.
+
+    Returns the result, its times and one list per output the result records
+    (an array variable as one array per row, from its ``name[i]`` columns).
+    """
+    from orchestrate import System, simulate
+
+    instance = path.stem
+    result = simulate(System().add(instance, str(path)), start_time=run.start, stop_time=run.stop,
+                      step_size=run.interval, algorithm="jacobi", algorithm_options=options,
+                      inputs=str(inputs) if inputs else None, progress=False)
+    prefix = instance + "."
+    columns: dict[str, list] = {}
+    for name in outputs:
+        if prefix + name in result.columns:
+            columns[name] = list(result[prefix + name])
+        else:
+            elements = [c for c in result.columns if c.startswith(f"{prefix}{name}[")]
+            if elements:
+                columns[name] = list(np.column_stack([result[c] for c in elements]))
+    return result, np.asarray(result.time, dtype=float), columns
+
+
+def _cell(value) -> str:
+    """One value written as a reference CSV cell (so a result can serve as a reference)."""
+    if isinstance(value, (bool, np.bool_)):
+        return "true" if value else "false"
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    if isinstance(value, np.ndarray) or isinstance(value, (list, tuple)):
+        return " ".join(_cell(v) for v in np.ravel(value))
+    if isinstance(value, (bytes, bytearray)):
+        return value.hex()
+    if isinstance(value, str):
+        return value
+    return repr(float(value))
+
+
+def as_reference(times: Sequence[float], columns: Mapping[str, Sequence]) -> pd.DataFrame:
+    """A result in the reference format of :func:`read_result` (every cell a string)."""
+    frame = {"time": [repr(float(t)) for t in times]}
+    frame.update({name: [_cell(v) for v in values] for name, values in columns.items()})
+    return pd.DataFrame(frame)
+
+
+@dataclass
+class ModeRow:
+    """One line of the orchestrate table: one model in one mode."""
+
+    model: str
+    mode: str
+    errors: dict[str, float] | None = None
+    worst: str = ""
+    events: int | str = "-"
+    early_returns: int | str = "-"
+    status: str = "-"
+    fmpy_errors: dict[str, float] | None = None
+    versus_fmpy: dict[str, float] | None = None
+    not_compared: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+
+def _worst(found: Comparison) -> str:
+    if not found.errors or max(found.errors.values()) == 0:
+        return ""
+    name = max(found.errors, key=lambda n: found.errors[n])
+    return f"{name} at t = {found.worst[name]:g}"
+
+
+def _errors(found: Comparison, row: ModeRow, label: str) -> dict[str, float]:
+    if found.missing:
+        row.notes.append(f"{label}: {len(found.missing)} reference rows missing "
+                         f"(t = {', '.join(f'{t:g}' for t in found.missing[:3])})")
+        return {name: math.inf for name in found.errors}
+    return found.errors
+
+
+def check_model_orchestrate(path: Path, source: Path | None, fmpy: bool = True) -> list[ModeRow]:
+    """Run one FMU in orchestrate (jacobi) in every mode it offers, against its reference and fmpy.
+
+    The modes (:data:`MODES`): plain (``event_mode=False``), Event Mode where the FMU
+    declares ``hasEventMode``, Event Mode and early return where it declares
+    ``mightReturnEarlyFromDoStep``; a model with ``<Model>/<Model>_in.csv`` in
+    ``source`` runs again with that file as ``inputs=`` in each mode, against the
+    reference with each ``<T>_output`` the file's ``<T>_input``.  With ``fmpy``,
+    fmpy runs the same mode, and the orchestrate result is compared with fmpy's too.
+    """
+    from fmpy import read_model_description
+
+    model = path.stem
+    description = read_model_description(str(path))
+    if description.coSimulation is None:
+        return [ModeRow(model, "-", notes=["no co-simulation interface"])]
+    reference = reference_result(path)
+    if reference is None:
+        return [ModeRow(model, "-", notes=[f"no {REFERENCE_FOLDER}/{model}_out.csv in the FMU"])]
+    flags = capabilities(description)
+    run = experiment(description, reference)
+    outputs = _outputs(description, reference)
+    cases: list[tuple[str, pd.DataFrame, Path | None, np.ndarray | None]] = [(model, reference, None, None)]
+    inputs_csv = source / model / f"{model}_in.csv" if source else None
+    if inputs_csv is not None and inputs_csv.is_file():
+        signals = input_signals(inputs_csv, description)
+        cases.append((f"{model} with `{model}_in.csv`", _expected_with_inputs(reference, signals),
+                      inputs_csv, signals))
+    rows: list[ModeRow] = []
+    for name, expected, inputs, signals in cases:
+        for mode, (options, flag, fmpy_options) in MODES.items():
+            if flag is not None and not flags[flag]:
+                continue
+            if "early_return" in options and not flags["canGetAndSetFMUState"]:
+                rows.append(ModeRow(name, mode, notes=["early return needs FMU state, which the FMU lacks"]))
+                continue
+            row = ModeRow(name, mode)
+            rows.append(row)
+            try:
+                result, times, values = run_orchestrate(path, run, outputs, options, inputs)
+            except Exception as error:  # one failing mode must not hide the others
+                row.status = "failed"
+                row.notes.append(f"{type(error).__name__}: {str(error).splitlines()[0]}")
+                continue
+            row.status, row.events = result.status, result.info["events"]
+            row.early_returns = result.info["early_returns"]
+            found = compare(expected, times, values)
+            row.errors, row.worst, row.not_compared = _errors(found, row, "orchestrate"), _worst(found), \
+                found.not_compared
+            if found.unmatched:
+                row.notes.append("before-event rows unmatched at t = "
+                                 + ", ".join(f"{t:g}" for t in found.unmatched[:3]))
+            if fmpy:
+                try:
+                    fmpy_time, fmpy_values = run_fmpy(path, run, outputs, inputs=signals, **fmpy_options)
+                except Exception as error:
+                    row.notes.append(f"fmpy failed: {type(error).__name__}: {str(error).splitlines()[0]}")
+                    continue
+                row.fmpy_errors = _errors(compare(expected, fmpy_time, fmpy_values), row, "fmpy")
+                both = {n: v for n, v in values.items() if n in fmpy_values}
+                end = times[-1] + TIME_MATCH * max(1.0, abs(times[-1])) if len(times) else -math.inf
+                shared = fmpy_time <= end
+                if not shared.all():
+                    row.notes.append(f"fmpy goes on after orchestrate's last time ({times[-1]:g}), "
+                                     f"to {fmpy_time[-1]:g}: not compared there")
+                fmpy_rows = as_reference(fmpy_time[shared], {n: list(np.asarray(v, dtype=object)[shared])
+                                                              for n, v in fmpy_values.items()})
+                row.versus_fmpy = _errors(compare(fmpy_rows, times, both), row, "orchestrate vs fmpy")
+    return rows
+
+
+def orchestrate_table(rows: list[ModeRow]) -> str:
+    """The Markdown table of :func:`check_model_orchestrate`'s rows."""
+    lines = ["| model | mode | orchestrate vs reference | worst | events | early returns | status "
+             "| fmpy vs reference | orchestrate vs fmpy | not compared | notes |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for row in rows:
+        lines.append(f"| {row.model} | {row.mode} | {_summary(row.errors)} | {row.worst} | {row.events} "
+                     f"| {row.early_returns} | {row.status} | {_summary(row.fmpy_errors)} "
+                     f"| {_summary(row.versus_fmpy)} | {', '.join(row.not_compared)} | {'; '.join(row.notes)} |")
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("fmu_dir", type=Path, help="folder of the <Model>.fmu files built with -DFMI_VERSION=3")
     parser.add_argument("source_dir", type=Path, nargs="?",
                         help="Reference-FMUs source folder (for <Model>/<Model>_in.csv)")
+    parser.add_argument("--orchestrate", action="store_true",
+                        help="run every model in orchestrate (jacobi) plain, with Event Mode and with "
+                             "early return, against the reference and fmpy")
+    parser.add_argument("--no-fmpy", action="store_true",
+                        help="with --orchestrate: leave out the fmpy columns")
     args = parser.parse_args(argv)
     if not args.fmu_dir.is_dir():
         print(f"error: the FMU folder {args.fmu_dir} does not exist; see docs/conformance.md for how to "
@@ -456,6 +634,16 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: no .fmu files in {args.fmu_dir}; build them with cmake -DFMI_VERSION=3 "
               "(docs/conformance.md)", file=sys.stderr)
         return 2
+    if args.orchestrate:
+        mode_rows: list[ModeRow] = []
+        for path in fmus:
+            try:
+                mode_rows += check_model_orchestrate(path, args.source_dir, fmpy=not args.no_fmpy)
+            except Exception as error:  # one failing model must not hide the others
+                mode_rows.append(ModeRow(path.stem, "-", status="failed",
+                                         notes=[f"{type(error).__name__}: {str(error).splitlines()[0]}"]))
+        print(orchestrate_table(mode_rows))
+        return 0
     rows: list[Row] = []
     for path in fmus:
         try:
