@@ -71,7 +71,8 @@ def test_a_column_of_the_wrong_length_is_refused():
         reference_fmus3.compare(_frame("time,y\n0,1\n"), [0, 1], {"y": [1]})
 
 
-def test_table_of_a_test_fmu_with_a_shipped_reference(fmi3_fmu, tmp_path):
+def _fmu_with_reference(fmi3_fmu, tmp_path) -> Path:
+    """A folder with time_events.fmu carrying its analytic result as reference, y wrong by 0.25 at 1.2 s."""
     fmus = tmp_path / "fmus"
     fmus.mkdir()
     target = fmus / "time_events.fmu"
@@ -83,6 +84,11 @@ def test_table_of_a_test_fmu_with_a_shipped_reference(fmi3_fmu, tmp_path):
     csv = "time,y,n\n" + "".join(f"{t:.17g},{a:.17g},{b}\n" for t, a, b in zip(time, y, n))
     with zipfile.ZipFile(target, "a") as archive:
         archive.writestr("extra/org.fmi-standard.fmi-ls-ref/time_events_out.csv", csv)
+    return fmus
+
+
+def test_table_of_a_test_fmu_with_a_shipped_reference(fmi3_fmu, tmp_path):
+    fmus = _fmu_with_reference(fmi3_fmu, tmp_path)
     done = subprocess.run([sys.executable, str(SCRIPT), str(fmus), str(tmp_path / "no-sources")],
                           capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
@@ -93,6 +99,42 @@ def test_table_of_a_test_fmu_with_a_shipped_reference(fmi3_fmu, tmp_path):
     assert cells[3] == "y 0.25 (others 0)"          # fmpy with Event Mode: rows before/after matched
     assert cells[5:9] == ["yes", "yes", "yes", "yes"]
     assert "y worst at t = 1.2" in cells[9]
+
+
+def test_orchestrate_table_runs_every_mode_the_fmu_offers(fmi3_fmu, tmp_path):
+    fmus = _fmu_with_reference(fmi3_fmu, tmp_path)
+    done = subprocess.run([sys.executable, str(SCRIPT), str(fmus), "--orchestrate"],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    rows = {}
+    for line in done.stdout.splitlines()[2:]:
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        rows[(cells[0], cells[1])] = cells
+    assert list(rows) == [("time_events", "plain"), ("time_events", "Event Mode"),
+                          ("time_events", "Event Mode and early return")]
+    for (_, mode), cells in rows.items():
+        assert cells[2] == "y 0.25 (others 0)" and cells[3] == "y at t = 1.2", mode
+        assert cells[6] == "completed", mode
+        assert cells[7] == "y 0.25 (others 0)", mode     # fmpy in the same mode
+        assert cells[8] == "0", mode                     # orchestrate and fmpy agree
+        assert cells[9] == "", mode                      # every reference column compared
+    # plain: the FMU handles its events inside its steps; Event Mode meets all four;
+    # the event times lie on the 0.1 grid, so no step returns early
+    assert [rows[k][4] for k in rows] == ["0", "4", "4"]
+    assert [rows[k][5] for k in rows] == ["0", "0", "0"]
+
+
+def test_a_mode_that_fails_is_a_row_not_a_traceback(fmi3_fmu, tmp_path):
+    fmus = _fmu_with_reference(fmi3_fmu, tmp_path)
+    rows = reference_fmus3.check_model_orchestrate(fmus / "time_events.fmu", None, fmpy=False)
+    assert [r.fmpy_errors for r in rows] == [None, None, None]
+    original = reference_fmus3.MODES
+    try:
+        reference_fmus3.MODES = {"broken": ({"event_mode": "no"}, None, {})}
+        [row] = reference_fmus3.check_model_orchestrate(fmus / "time_events.fmu", None, fmpy=False)
+    finally:
+        reference_fmus3.MODES = original
+    assert row.status == "failed" and "event_mode must be True or False" in row.notes[0]
 
 
 def test_missing_folder_is_a_clear_error(tmp_path):
