@@ -3,6 +3,7 @@
 ::
 
     python scripts/reference_fmus3.py FMU_DIR SOURCE_DIR
+    python scripts/reference_fmus3.py FMU_DIR SOURCE_DIR --orchestrate [--no-fmpy]
 
 ``FMU_DIR`` holds the ``<Model>.fmu`` files built with ``cmake -DFMI_VERSION=3``
 (``<build>/fmus``), ``SOURCE_DIR`` the Reference-FMUs sources (for
@@ -17,6 +18,17 @@ per variable against the reference (also with early return allowed where it
 declares ``mightReturnEarlyFromDoStep``) and the capability flags it declares.
 Feedthrough also runs with ``Feedthrough_in.csv``, against the reference with
 each ``<T>_output`` replaced by the file's ``<T>_input``.
+
+With ``--orchestrate`` each model runs through orchestrate instead
+(:func:`check_model_orchestrate`): alone, with ``jacobi`` at the reference's
+output interval, plain (``event_mode=False``), with Event Mode where it declares
+``hasEventMode`` and with Event Mode and early return where it declares
+``mightReturnEarlyFromDoStep`` (Feedthrough also with its input file as
+``inputs=``); the table gives per model and mode the largest error against the
+reference and its variable, the events met, the early returns, the status,
+fmpy's error in the same mode and the largest difference from fmpy's result
+(``--no-fmpy`` leaves fmpy out), and the reference columns the result cannot
+carry (String, Binary), which are not compared.
 
 For a master's own result, :func:`max_errors` (or :func:`compare` for the
 details) takes the reference and the result's times and columns::
