@@ -189,16 +189,23 @@ class Execution:
         #: The algebraic loops of the system (known after initialization).
         self.algebraic_loops: list[str] = []
 
+    def _instance_options(self, fmu: FMUFile) -> dict[str, bool]:
+        """How an instance of ``fmu`` is made for this run's algorithm: an FMI 3 instance
+        uses Event Mode where the FMU has it and the algorithm handles events, and may
+        return early where the algorithm asks for it (see :mod:`orchestrate.events`)."""
+        if fmu.fmi_version < 3:
+            return {}
+        return {"event_mode": self.algorithm.handles_events,
+                "early_return": self.algorithm.early_return}
+
     def _instantiate(self) -> None:
         for name in self.system.instances:
             fmu = self.fmus[name]
+            options = self._instance_options(fmu)
             if self.slave_pool is not None:
-                slave = self.slave_pool.acquire(fmu, name)
-            elif fmu.fmi_version >= 3:  # Event Mode where the FMU has it and the algorithm handles events
-                slave = Slave(fmu, name, event_mode=self.algorithm.handles_events,
-                              early_return=self.algorithm.early_return)
+                slave = self.slave_pool.acquire(fmu, name, **options)
             else:
-                slave = Slave(fmu, name)
+                slave = Slave(fmu, name, **options)
             self.slaves[name] = slave
             slave.setup_experiment(self.start_time, self.stop_time)
             slave.set(self.checked.start_values[name])

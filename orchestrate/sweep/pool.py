@@ -38,20 +38,24 @@ class SlavePool:
         self.reused = 0
         self.dropped = 0
 
-    @staticmethod
-    def _key(fmu: FMUFile, name: str) -> tuple:
-        return (str(fmu.path), fmu.description.guid, name)
+    def acquire(self, fmu: FMUFile, name: str, **options: bool) -> Slave:
+        """An instance of ``fmu`` called ``name``, in the state right after instantiation.
 
-    def acquire(self, fmu: FMUFile, name: str) -> Slave:
-        """An instance of ``fmu`` called ``name``, in the state right after instantiation."""
+        ``options`` are those of the instantiation (an FMI 3 instance's ``event_mode``
+        and ``early_return``): an idle instance is reused only by a run that asks for
+        the same ones.
+        """
+        key = (str(fmu.path), fmu.description.guid, name, tuple(sorted(options.items())))
         with self._lock:
-            idle = self._idle.get(self._key(fmu, name))
+            idle = self._idle.get(key)
             slave = idle.pop() if idle else None
             if slave is not None:
                 self.reused += 1
                 return slave
             self.instantiated += 1
-        return Slave(fmu, name)
+        slave = Slave(fmu, name, **options)
+        slave.pool_key = key
+        return slave
 
     def release(self, slave: Slave) -> None:
         """Take back an instance after a run: fmi2Terminate, fmi2Reset, keep it for the next."""
@@ -67,7 +71,7 @@ class SlavePool:
                 self.dropped += 1
             return
         with self._lock:
-            self._idle.setdefault(self._key(slave.fmu, slave.name), []).append(slave)
+            self._idle.setdefault(slave.pool_key, []).append(slave)
 
     def close(self) -> None:
         """Free every idle instance."""

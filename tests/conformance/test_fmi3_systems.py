@@ -437,3 +437,27 @@ def test_orchestrate_run_exits_2_naming_a_value_that_does_not_fit(fmi3_fmu, tmp_
     lines = run.stderr.strip().splitlines()
     assert len(lines) == 1 and "a.Int64_output -> b.Int32_input" in lines[0] and "-1099511627776" in lines[0]
     assert "t = 0.25" in lines[0]
+
+
+def test_pooled_instances_of_a_sweep_keep_event_mode_as_a_single_run_does(fmi3_fmu):
+    from orchestrate.execution import Execution
+    from orchestrate.experiment import Experiment
+    from orchestrate.sweep.pool import SlavePool
+
+    system = (System().add("events", fmi3_fmu("time_events")).add("echo", fmi3_fmu("all_types"))
+              .connect("events.n", "echo.Int32_input").connect("events.y", "echo.Float64_input"))
+    experiment = Experiment(stop_time=2.5, step_size=0.25, algorithm="jacobi")
+    single = simulate(system, experiment, progress=False)
+    pool = SlavePool()
+    plain = Execution(system.check(), Experiment(stop_time=2.5, step_size=0.25,
+                                                 algorithm_options={"event_mode": False}),
+                      slave_pool=pool, progress=False).run()
+    pooled = [Execution(system.check(), experiment, slave_pool=pool, progress=False).run()
+              for _ in range(2)]
+    # the instances made without Event Mode are not lent to runs that use it
+    assert plain.info["events"] == 0 and pool.instantiated == 4 and pool.reused == 2
+    for result in pooled:
+        assert result.info["events"] == single.info["events"] == 4
+        np.testing.assert_array_equal(result.time, single.time)
+        np.testing.assert_array_equal(result.values, single.values)
+    pool.close()
