@@ -9,16 +9,34 @@
 >>> result.to_pandas().plot()                                           # doctest: +SKIP
 """
 
-from .algorithms import ALGORITHMS, MasterAlgorithm
-from .case import Case
-from .errors import FMUError, FMULoadError, OrchestrateError, Problem, ValidationError
-from .execution import Execution, simulate
-from .experiment import Experiment
-from .results import Result
-from .structure import CheckedSystem, Connection, InstanceSpec, System
+import importlib
 
-__all__ = [
-    "ALGORITHMS", "Case", "CheckedSystem", "Connection", "Execution", "Experiment", "FMUError", "FMULoadError", "InstanceSpec",
-    "MasterAlgorithm", "OrchestrateError", "Problem", "Result", "System", "ValidationError",
-    "simulate",
-]
+#: Where each name of the package's interface lives; each is imported when first used,
+#: so ``import orchestrate`` (and the command line's ``--help``) loads neither numpy
+#: nor fmpy nor scipy.
+_EXPORTS = {
+    "ALGORITHMS": "algorithms", "MasterAlgorithm": "algorithms",
+    "Case": "case",
+    "FMUError": "errors", "FMULoadError": "errors", "OrchestrateError": "errors",
+    "Problem": "errors", "ValidationError": "errors",
+    "Execution": "execution", "simulate": "execution",
+    "Experiment": "experiment",
+    "Result": "results",
+    "CheckedSystem": "structure", "Connection": "structure", "InstanceSpec": "structure",
+    "System": "structure",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'orchestrate' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_EXPORTS))

@@ -21,14 +21,18 @@ import time
 import warnings
 from pathlib import Path
 
-from .algorithms import ALGORITHMS
-from .experiment import ExperimentOverrides
+# Only light modules here: ``--help`` and ``list`` must not wait for numpy, fmpy, scipy,
+# python-control, matplotlib, pandas or Dask; each command imports what it needs when it runs.
 from .errors import AlgebraicLoopWarning, FMUError, OrchestrateError, ValidationError
 from .extras import MissingExtraError
 from .files import output_path
 from .references import UnknownReferenceError, find_instance, is_reference, split_reference
 
 PROGRAM = "orchestrate"
+
+#: The names of :data:`orchestrate.algorithms.ALGORITHMS` (``--algorithm``), known without
+#: importing the algorithms (a test keeps the two the same).
+ALGORITHM_NAMES = ("jacobi", "gauss_seidel", "breakpoints", "adaptive")
 
 
 def _assignment(text: str) -> tuple[str, str]:
@@ -61,8 +65,10 @@ def _note_algebraic_loops(systems: list) -> None:
     warnings.simplefilter("ignore", AlgebraicLoopWarning)
 
 
-def _overrides(args: argparse.Namespace) -> ExperimentOverrides:
+def _overrides(args: argparse.Namespace):
     """The experiment settings given on the command line (they win over a scenario's or SSP's)."""
+    from .experiment import ExperimentOverrides
+
     return ExperimentOverrides(stop_time=args.stop, step_size=args.step, algorithm=args.algorithm,
                                output_interval=args.output_interval)
 
@@ -139,7 +145,7 @@ def _list(args: argparse.Namespace) -> int:
     for scenario in scenarios().values():
         figures = f"  [report figures {scenario.report_figures}]" if scenario.report_figures else ""
         print(f"  {scenario.id:22s} {scenario.title}{figures}")
-    print("algorithms (--algorithm): " + ", ".join(ALGORITHMS))
+    print("algorithms (--algorithm): " + ", ".join(ALGORITHM_NAMES))
     return 0
 
 
@@ -152,10 +158,31 @@ REGISTERED_COMMANDS = {
     "orchestrate.course.explore.command": ("explore", ("explore", "animate")),
 }
 
+#: The one-line help of each registered subcommand, shown by ``orchestrate --help`` without
+#: importing its module (a test keeps these the same as the modules' own).
+COMMAND_HELP = {
+    "analyze": "linear-system analysis of quarter_car or predator_prey",
+    "export-ssp": "export a scenario's system as an SSP 1.0 package",
+    "host-env": "print the environment a non-Python FMI tool needs for pythonfmu FMUs",
+    "sweep": "parameter study: grid or random sample of runs, on Dask",
+    "explore": "interactive window: sliders, input switch, animated drawing, live plots",
+    "animate": "render the explorer's drawing of a scenario to a GIF or MP4 file",
+}
 
-def _register_commands(sub) -> None:
-    """Add every registered module's subcommands; one whose extra is missing says so when used."""
+
+def _register_commands(sub, command: str | None = None) -> None:
+    """Add every registered module's subcommands; one whose extra is missing says so when used.
+
+    With ``command`` (the subcommand about to run), only the module that adds it is
+    imported; the others get a stand-in parser with their one-line help, which is all
+    ``orchestrate --help`` shows of them.
+    """
     for module_name, (extra, commands) in REGISTERED_COMMANDS.items():
+        if command is not None and command not in commands:
+            for name in commands:
+                stand_in = sub.add_parser(name, help=COMMAND_HELP[name], add_help=False)
+                stand_in.set_defaults(func=_not_loaded)
+            continue
         try:
             module = importlib.import_module(module_name)
         except MissingExtraError as missing:
@@ -167,6 +194,10 @@ def _register_commands(sub) -> None:
         module.register(sub)
 
 
+def _not_loaded(args: argparse.Namespace) -> int:  # pragma: no cover - never chosen
+    raise OrchestrateError(f"{args.command} was not loaded")
+
+
 def _unavailable(missing: MissingExtraError):
     """The ``func`` of a subcommand whose extra is missing: it raises the error saying so."""
     def run(args: argparse.Namespace) -> int:
@@ -174,8 +205,12 @@ def _unavailable(missing: MissingExtraError):
     return run
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of the ``orchestrate`` command."""
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser of the ``orchestrate`` command.
+
+    With ``command``, only that subcommand's module is imported (see
+    :func:`_register_commands`); without it every subcommand is complete.
+    """
     parser = argparse.ArgumentParser(prog=PROGRAM, description=__doc__.split("\n\n")[0],
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
@@ -186,7 +221,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help="output folder (default: results)")
     run.add_argument("--set", type=_assignment, action="append", default=[],
                      metavar="INSTANCE.VAR=VALUE", help="override a parameter (repeatable)")
-    run.add_argument("--algorithm", choices=list(ALGORITHMS), help="master algorithm")
+    run.add_argument("--algorithm", choices=list(ALGORITHM_NAMES), help="master algorithm")
     run.add_argument("--step", type=float, help="communication step size")
     run.add_argument("--stop", type=float, help="stop time")
     run.add_argument("--output-interval", type=float, metavar="INTERVAL",
@@ -200,17 +235,32 @@ def build_parser() -> argparse.ArgumentParser:
     run.set_defaults(func=_run)
     listing = sub.add_parser("list", help="list the scenarios and algorithms")
     listing.set_defaults(func=_list)
-    _register_commands(sub)
+    _register_commands(sub, command)
     return parser
 
 
+def _command(argv: list[str]) -> str:
+    """The subcommand ``argv`` asks for (its first word that is not an option), or ``""``."""
+    return next((word for word in argv if not word.startswith("-")), "")
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``orchestrate`` console script; returns the exit status."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    with warnings.catch_warnings():  # restores Python's own display when main returns
-        warnings.showwarning = _show_warning
-        return _dispatch(args)
+    """Entry point of the ``orchestrate`` console script; returns the exit status.
+
+    Ctrl-C at any time, also while a command still imports its modules, ends it
+    with one line and status 130.
+    """
+    argv = sys.argv[1:] if argv is None else list(argv)
+    command = _command(argv)
+    try:
+        parser = build_parser(command)
+        args = parser.parse_args(argv)
+        with warnings.catch_warnings():  # restores Python's own display when main returns
+            warnings.showwarning = _show_warning
+            return _dispatch(args)
+    except KeyboardInterrupt:
+        print(f"{PROGRAM}{' ' + command if command else ''}: error: interrupted", file=sys.stderr)
+        return 130
 
 
 def _dispatch(args: argparse.Namespace) -> int:

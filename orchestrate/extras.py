@@ -8,6 +8,8 @@ its extra are installed, and otherwise says which extra to install.
 from __future__ import annotations
 
 import importlib
+import importlib.util
+import sys
 
 from .errors import OrchestrateError
 
@@ -21,12 +23,22 @@ EXTRA_MODULES: dict[str, tuple[str, ...]] = {
 }
 
 
+def _installed(module: str) -> bool:
+    """Whether ``module`` can be imported, found without importing it (imports stay lazy)."""
+    if module in sys.modules:
+        return sys.modules[module] is not None
+    try:
+        return importlib.util.find_spec(module) is not None
+    except (ImportError, ValueError):
+        return False
+
+
 class MissingExtraError(OrchestrateError, ImportError):
     """A part of orchestrate was used without the extra that installs what it needs."""
 
 
 def require_extra(extra: str, part: str) -> None:
-    """Raise :class:`MissingExtraError` unless every module of ``extra`` imports.
+    """Raise :class:`MissingExtraError` unless every module of ``extra`` is installed.
 
     Parameters
     ----------
@@ -40,12 +52,7 @@ def require_extra(extra: str, part: str) -> None:
     MissingExtraError
         Naming the missing modules and the command that installs them.
     """
-    missing = []
-    for module in EXTRA_MODULES[extra]:
-        try:
-            importlib.import_module(module)
-        except ImportError:
-            missing.append(module)
+    missing = [module for module in EXTRA_MODULES[extra] if not _installed(module)]
     if missing:
         raise MissingExtraError(
             f"{part} needs {', '.join(missing)}, which {'is' if len(missing) == 1 else 'are'} not "

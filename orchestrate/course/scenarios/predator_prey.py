@@ -3,20 +3,39 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-from matplotlib.figure import Figure
-from matplotlib.ticker import LogFormatter
 
 from fmus import fmu_path
 from fmus.runtime import predator_prey as pp
 
-from ...plotting import legend_outside, new_figure, save_figure
 from ...results import Result
 from ..studies.colors import COLORS
 from ...structure import System
 from ...case import Case
 from . import Scenario, start_value, study_case
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+
+def new_figure(*args, **kwargs):  # matplotlib is imported when a figure is drawn, not by `list`
+    from ...plotting import new_figure
+
+    return new_figure(*args, **kwargs)
+
+
+def legend_outside(*args, **kwargs):
+    from ...plotting import legend_outside
+
+    return legend_outside(*args, **kwargs)
+
+
+def save_figure(*args, **kwargs):
+    from ...plotting import save_figure
+
+    return save_figure(*args, **kwargs)
 
 #: The report's four fishing cases (v1, v2) [thousand/month].
 FISHING_RATES = ((0.01, 0.01), (0.1, 0.1), (0.1, 0.0), (0.0, 0.1))
@@ -187,6 +206,8 @@ def grid_figure(results: dict[str, Result], title: str,
         _populations(ax, result, f"v1 = {v1:g}, v2 = {v2:g} thousand/month")
         x = np.stack([result["predator_prey.x1"], result["predator_prey.x2"]])
         ax.set_yscale("log")
+        from matplotlib.ticker import LogFormatter
+
         ax.yaxis.set_major_formatter(LogFormatter())
         ax.yaxis.set_minor_formatter(LogFormatter(labelOnlyBase=False, minor_thresholds=(2, 0.5)))
         ax.set_ylim(max(LOG_FLOOR, 0.5 * float(x.min())), 2.0 * float(x.max()))
