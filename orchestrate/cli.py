@@ -73,6 +73,16 @@ def _overrides(args: argparse.Namespace):
                                output_interval=args.output_interval)
 
 
+def _check_sets(assignments: list[tuple[str, str]]) -> None:
+    """Refuse a parameter given twice with ``--set`` (which of them is meant is not said)."""
+    seen: dict[str, str] = {}
+    for reference, value in assignments:
+        if reference in seen:
+            raise OrchestrateError(f"--set {reference}={seen[reference]} and --set {reference}={value}: "
+                                  "the parameter is set twice; give it once")
+        seen[reference] = value
+
+
 def _run_ssp(args: argparse.Namespace) -> int:
     from .ssp import load_case
 
@@ -110,6 +120,7 @@ def _print_case(stem: str, result) -> None:
 def _run(args: argparse.Namespace) -> int:
     from .course.scenarios import get_scenario, run_scenario, scenarios
 
+    _check_sets(args.set)
     if args.target.endswith((".ssp", ".ssd")) or (Path(args.target) / "SystemStructure.ssd").is_file():
         return _run_ssp(args)  # an archive, its SSD, or an unpacked package folder
     ids = list(scenarios()) if args.target == "all" else [args.target]
@@ -220,7 +231,8 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     run.add_argument("-o", "--output", default="results", type=output_path,
                      help="output folder (default: results)")
     run.add_argument("--set", type=_assignment, action="append", default=[],
-                     metavar="INSTANCE.VAR=VALUE", help="override a parameter (repeatable)")
+                     metavar="INSTANCE.VAR=VALUE",
+                     help="override a parameter (repeatable, once per parameter)")
     run.add_argument("--algorithm", choices=list(ALGORITHM_NAMES), help="master algorithm")
     run.add_argument("--step", type=float, help="communication step size")
     run.add_argument("--stop", type=float, help="stop time")

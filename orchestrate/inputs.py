@@ -153,6 +153,14 @@ def _read_csv(path: Path) -> InputTable:
     return _table(str(path), names, data, [f"line {line}" for line, _ in body])
 
 
+def _python_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
 def _table(source: str, names: list[str], data: dict[str, list[object]], rows: list[str]) -> InputTable:
     if not names or names[0].lower() != TIME_COLUMN:
         raise _error(source, f"its first column is {names[0] if names else 'missing'!r}, not "
@@ -161,6 +169,11 @@ def _table(source: str, names: list[str], data: dict[str, list[object]], rows: l
         raise _error(source, "has no rows: write one row per time")
     if len(names) < 2:
         raise _error(source, "names no input: add columns 'instance.variable'")
+    for name in names:  # Python's float() reads 1_0 as 10; a CSV file does not mean 10 by it
+        for k, cell in enumerate(data[name]):
+            if isinstance(cell, str) and "_" in cell and _python_number(cell):
+                raise _error(f"{source} {rows[k]}", f"{name} {cell!r} is not a number as a CSV file "
+                                                    "writes one (no '_' between digits)")
     times = np.empty(len(rows))
     for k, cell in enumerate(data[names[0]]):
         try:

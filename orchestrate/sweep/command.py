@@ -158,6 +158,9 @@ def build(args) -> tuple[Sweep, object]:
         base = base.replace(experiment=replace(base.experiment, stop_time=stop))
     if step is not None:
         base = base.replace(experiment=replace(base.experiment, step_size=step))
+    if args.lhs and samples is None:
+        raise UsageError("--lhs chooses how --random draws its sample: give --random N with it "
+                         "(a grid has no sampling)")
     if samples is not None:
         for axis in axes:
             if axis.count is not None and axis.count > 1:

@@ -104,6 +104,9 @@ def _text(value) -> str:
 
 
 def _number(text: str, where: str) -> float:
+    if "_" in text:  # float() and int() read 1_0 as 10
+        raise ParameterError(f"malformed --param {where!r}: {text!r} is not a number (no '_' "
+                             "between digits)")
     try:
         value = float(text)
     except ValueError:
@@ -134,6 +137,8 @@ def parse_axis(text: str) -> Axis:
         count = None
         if len(parts) == 3:
             try:
+                if "_" in parts[2]:
+                    raise ValueError(parts[2])
                 count = int(parts[2])
             except ValueError:
                 raise ParameterError(f"malformed --param {text!r}: N = {parts[2]!r} must be a "
@@ -143,6 +148,10 @@ def parse_axis(text: str) -> Axis:
         if log and not (start > 0 and stop > 0):
             raise ParameterError(f"malformed --param {text!r}: log spacing needs START and "
                                  "STOP greater than 0")
+        if count == 1 and stop != start:
+            raise ParameterError(f"malformed --param {text!r}: N = 1 is the single point START, "
+                                 f"so STOP would be ignored; write {reference}={parts[0]} for one "
+                                 "value, or N of 2 or more for a grid")
         if count != 1 and not stop > start:
             raise ParameterError(f"malformed --param {text!r}: STOP must be greater than START")
         return Axis(reference, start, stop, count, log)
