@@ -75,6 +75,8 @@ def read_set(fmu: "FMUFile", set_name: str) -> dict[str, object]:
         if info is None:
             raise FMULoadError(f"{where} sets {parameter.name!r}, which the FMU does not have: "
                                "remove it from the file, or use the FMU it was written for")
+        if parameter.name in values:
+            raise FMULoadError(f"{where} sets {parameter.name!r} twice: keep one of its values")
         if parameter.type == "Binary":
             raise FMULoadError(f"{where}: {parameter.name!r} has a binary value, which an FMI 2.0 "
                                f"variable cannot take: give it as ssv:{info.type}")

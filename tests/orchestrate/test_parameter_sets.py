@@ -164,6 +164,10 @@ def test_an_fmu_without_sets_says_so_and_names_the_fix(fmu_paths, tmp_path):
      ["resources/broken.ssv", "not a valid SSP 1.0"]),
     (_ssv("broken", '<ssv:Parameter name="fixed_body"><ssv:String value="maybe"/></ssv:Parameter>'),
      ["resources/broken.ssv", "fixed_body (Boolean)", "true or false"]),
+    # a parameter given twice: which value is meant is not said
+    (_ssv("broken", '<ssv:Parameter name="m_A"><ssv:Real value="200"/></ssv:Parameter>'
+                    '<ssv:Parameter name="m_A"><ssv:Real value="300"/></ssv:Parameter>'),
+     ["resources/broken.ssv", "sets 'm_A' twice"]),
     # an external entity is not expanded (lxml), so no file's content becomes a value
     (_ssv("broken", '<ssv:Parameter name="m_A"><ssv:String value="&e;"/></ssv:Parameter>').replace(
         "?>\n", '?>\n<!DOCTYPE x [<!ENTITY e SYSTEM "file:///etc/hostname">]>\n', 1),
