@@ -11,8 +11,6 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 
 from .fmu import VariableInfo
 
@@ -49,6 +47,11 @@ def cycles(nodes: list[str], edges: list[tuple[str, str]]) -> list[list[str]]:
     """
     if not nodes or not edges:
         return []
+    # scipy.sparse costs a quarter of a second to import: paid by the runs that need it,
+    # not by every command that imports the engine (orchestrate list, --help)
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
     index = {n: k for k, n in enumerate(nodes)}
     rows = [index[a] for a, _ in edges]
     columns = [index[b] for _, b in edges]

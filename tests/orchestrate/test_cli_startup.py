@@ -22,7 +22,7 @@ import pytest
 from orchestrate import cli
 
 ROOT = Path(__file__).resolve().parents[2]
-HEAVY = ("control", "scipy.signal", "matplotlib", "dask", "distributed", "pandas", "pyarrow")
+HEAVY = ("control", "scipy", "matplotlib", "dask", "distributed", "pandas", "pyarrow")
 
 PROBE = """\
 import sys
