@@ -287,6 +287,39 @@ def test_a_run_without_event_mode_instances_counts_no_events(fmi3_fmu):
         assert y == LEVELS[sum(1 for e in EVENT_TIMES if e <= t + 1e-9)]
 
 
+@pytest.mark.parametrize("algorithm", ["jacobi", "gauss_seidel", "breakpoints"])
+def test_plain_runs_fmi3_instances_without_event_mode(fmi3_fmu, algorithm):
+    # event_mode=False: the FMU handles its events inside fmi3DoStep; the points stay on the grid
+    system = (System().add("events", fmi3_fmu("time_events")).add("echo", fmi3_fmu("all_types"))
+              .connect("events.n", "echo.Int32_input"))
+    result = simulate(system, stop_time=2.5, step_size=0.25, algorithm=algorithm, progress=False,
+                      algorithm_options={"event_mode": False},
+                      variables=["events.y", "events.n", "echo.Int32_output"])
+    assert result.status == "completed" and result.info["events"] == 0
+    np.testing.assert_array_equal(np.round(result.time, 12), np.round(np.arange(11) * 0.25, 12))
+    expected = [sum(1 for e in EVENT_TIMES if e <= t + 1e-9) for t in result.time]
+    assert list(result["events.n"]) == expected
+    assert list(result["events.y"]) == [LEVELS[n] for n in expected]
+    assert list(result["echo.Int32_output"]) == expected
+
+
+@pytest.mark.parametrize("options, message", [
+    ({"event_mode": "off"}, "event_mode must be True or False, not 'off'"),
+    ({"event_modes": False}, "takes no options event_modes"),
+])
+def test_an_invalid_event_mode_option_is_a_one_line_error(fmi3_fmu, options, message):
+    with pytest.raises(OrchestrateError, match=message) as caught:
+        simulate(System().add("events", fmi3_fmu("time_events")), stop_time=1.0, step_size=0.25,
+                 progress=False, algorithm_options=options)
+    assert "\n" not in str(caught.value)
+
+
+def test_adaptive_takes_no_event_mode(fmi3_fmu):
+    with pytest.raises(OrchestrateError, match="'adaptive' takes no option event_mode"):
+        simulate(System().add("events", fmi3_fmu("time_events")), stop_time=1.0, step_size=0.25,
+                 algorithm="adaptive", progress=False, algorithm_options={"event_mode": True})
+
+
 # -- early return -----------------------------------------------------------------------------------
 IMPACTS = (1.0, 2.0, 2.5, 2.75)  # bouncing_ball: impact times [s], speeds 10, 5, 2.5, 1.25 m/s
 
@@ -404,3 +437,27 @@ def test_orchestrate_run_exits_2_naming_a_value_that_does_not_fit(fmi3_fmu, tmp_
     lines = run.stderr.strip().splitlines()
     assert len(lines) == 1 and "a.Int64_output -> b.Int32_input" in lines[0] and "-1099511627776" in lines[0]
     assert "t = 0.25" in lines[0]
+
+
+def test_pooled_instances_of_a_sweep_keep_event_mode_as_a_single_run_does(fmi3_fmu):
+    from orchestrate.execution import Execution
+    from orchestrate.experiment import Experiment
+    from orchestrate.sweep.pool import SlavePool
+
+    system = (System().add("events", fmi3_fmu("time_events")).add("echo", fmi3_fmu("all_types"))
+              .connect("events.n", "echo.Int32_input").connect("events.y", "echo.Float64_input"))
+    experiment = Experiment(stop_time=2.5, step_size=0.25, algorithm="jacobi")
+    single = simulate(system, experiment, progress=False)
+    pool = SlavePool()
+    plain = Execution(system.check(), Experiment(stop_time=2.5, step_size=0.25,
+                                                 algorithm_options={"event_mode": False}),
+                      slave_pool=pool, progress=False).run()
+    pooled = [Execution(system.check(), experiment, slave_pool=pool, progress=False).run()
+              for _ in range(2)]
+    # the instances made without Event Mode are not lent to runs that use it
+    assert plain.info["events"] == 0 and pool.instantiated == 4 and pool.reused == 2
+    for result in pooled:
+        assert result.info["events"] == single.info["events"] == 4
+        np.testing.assert_array_equal(result.time, single.time)
+        np.testing.assert_array_equal(result.values, single.values)
+    pool.close()
