@@ -66,7 +66,7 @@ class Lifecycle:
 
     def do_step(self, t: float, h: float) -> str | None:
         """fmi2DoStep from t [time unit] over h: allowed after initialization, from the unit's time."""
-        if t == self.time and 0.0 <= h < math.inf and self.state == STEP_COMPLETE:
+        if t == self.time and 0.0 <= h and t + h < math.inf and self.state == STEP_COMPLETE:
             return None  # the usual step, decided in three comparisons
         if self.state != STEP_COMPLETE:
             return self._refused("fmi2DoStep", "after fmi2ExitInitializationMode and before "
@@ -74,6 +74,9 @@ class Lifecycle:
         if not (h >= 0.0 and math.isfinite(h)):
             return (f"fmi2DoStep: communicationStepSize = {h!r} must be a finite number >= 0: "
                     "time cannot go backwards (restore an earlier FMU state instead)")
+        if not math.isfinite(t + h):
+            return (f"fmi2DoStep: the step from {t!r} over {h!r} ends at {t + h!r}, "
+                    "not a finite time")
         if not abs(t - self.time) <= TIME_TOLERANCE * max(abs(t), abs(self.time), abs(h), 1.0):
             return (f"fmi2DoStep: currentCommunicationPoint = {t!r} differs from the time "
                     f"{self.time!r} the instance has reached: step from {self.time!r} "

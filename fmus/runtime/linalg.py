@@ -8,9 +8,13 @@ units of machine precision for the small, well-scaled matrices used here).
 
 from __future__ import annotations
 
+import math
 import operator
 
 Matrix = list[list[float]]
+
+#: More halvings than any finite norm needs to fall below 1/2 (2**1024 > the largest float).
+MAX_SQUARINGS = 1100
 
 
 def identity(n: int) -> Matrix:
@@ -49,12 +53,17 @@ def expm(a: Matrix) -> Matrix:
 
     Scaling and squaring: ``a`` is divided by 2**s until its norm is below 1/2,
     the exponential of the scaled matrix is summed as a Taylor series until the
-    terms no longer change the sum, and the result is squared s times.
+    terms no longer change the sum, and the result is squared s times.  A matrix that
+    is not finite (an ``a`` that overflowed) raises FloatingPointError.
     """
     n = len(a)
     norm = norm_inf(a)
+    if not math.isfinite(norm):
+        raise FloatingPointError(f"the matrix exponential of a matrix of norm {norm} is not finite")
     squarings = 0
-    while norm > 0.5:
+    for _ in range(MAX_SQUARINGS):  # a finite norm (below 2**1024) needs 1025 halvings at most
+        if not norm > 0.5:
+            break
         norm /= 2.0
         squarings += 1
     scaled = scale(a, 0.5**squarings)

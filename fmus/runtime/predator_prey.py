@@ -216,7 +216,7 @@ class PredatorPreyModel(UnitModel):
         t_end = t + h
         advance, extinction = self._solver.advance, self._extinction
         try:
-            while True:
+            for _ in range(len(self.x) + 1):  # each pass ends the step or one species' life
                 t, self.x, index, self.h_next = advance(
                     self._rates(), t, self.x, t_end, self.h_next, extinction)
                 if index is None:
@@ -224,6 +224,8 @@ class PredatorPreyModel(UnitModel):
                 self.x = [0.0 if i == index else v for i, v in enumerate(self.x)]
                 self.alive = [False if i == index else a for i, a in enumerate(self.alive)]
                 self.t_extinct = [t if i == index else v for i, v in enumerate(self.t_extinct)]
+            else:
+                raise StepFailure(f"more extinctions than species before t = {t_end:.17g}")
         except TooManySteps as failure:
             self.message = (
                 f"the step from t = {t_end - h:g} to {t_end:g} month is too long: {failure}, "

@@ -196,11 +196,25 @@ def hold_matrices(p: dict[str, object], h: float) -> tuple[list[list[float]], li
     m = [row + [b[i][0], 0.0] for i, row in enumerate(a)]
     m.append([0.0] * n + [0.0, 1.0])
     m.append([0.0] * (n + 2))
-    phi_aug = expm([[v * h for v in row] for row in m])
+    try:
+        phi_aug = expm([[v * h for v in row] for row in m])
+    except FloatingPointError:
+        phi_aug = [[math.inf]]
+    if not math.isfinite(sum(abs(v) for row in phi_aug for v in row)):
+        raise StepTooLong(h)
     phi = [row[:n] for row in phi_aug[:n]]
     gamma0 = [row[n] for row in phi_aug[:n]]
     gamma1 = [row[n + 1] for row in phi_aug[:n]]
     return phi, gamma0, gamma1
+
+
+class StepTooLong(FloatingPointError):
+    """A step whose exact discretization exp(M h) is not finite (M h overflows)."""
+
+    def __init__(self, h: float) -> None:
+        super().__init__(
+            f"the step of h = {h!r} s is too long: its discretization exp(A h) is not finite; "
+            "take shorter communication steps")
 
 
 class QuarterCarModel(UnitModel):

@@ -1,0 +1,112 @@
+"""Hostile input: every call returns, and a step or call the unit cannot make is fmi2Error
+with a message naming it, not a hang, a crash or fmi2Fatal.
+
+A call that could hang or crash runs in a subprocess with a timeout.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+TIMEOUT = 120  # s; a call that does not return fails the test instead of hanging it
+
+#: A script run in a subprocess: instantiates ``unit`` (first argument: the FMU), logs every
+#: message as ``LOG <status> <text>``; the test's code follows it, with ``s``, ``dll``, ``c``
+#: and ``vr`` (value references by name) defined.
+PRELUDE = """
+import ctypes, sys
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2FMUstate)
+path = sys.argv[1]
+d = read_model_description(path)
+vr = {v.name: v.valueReference for v in d.modelVariables}
+def log(env, name, status, category, message):
+    print("LOG", status, message.decode(), flush=True)
+libc = ctypes.CDLL(None)
+libc.calloc.restype = ctypes.c_void_p
+libc.calloc.argtypes = [ctypes.c_size_t, ctypes.c_size_t]
+libc.free.argtypes = [ctypes.c_void_p]
+callbacks = fmi2CallbackFunctions()
+callbacks.logger = fmi2CallbackLoggerTYPE(log)
+callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(libc.calloc)
+callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(libc.free)
+s = FMU2Slave(guid=d.guid, unzipDirectory=extract(path), modelIdentifier=d.coSimulation.modelIdentifier)
+s.instantiate(callbacks=callbacks, loggingOn=True)
+dll, c = s.dll, s.component
+def real(name):
+    value = ctypes.c_double()
+    dll.fmi2GetReal(c, (ctypes.c_uint * 1)(vr[name]), 1, ctypes.byref(value))
+    return value.value
+def set_real(name, value):
+    return dll.fmi2SetReal(c, (ctypes.c_uint * 1)(vr[name]), 1, (ctypes.c_double * 1)(value))
+"""
+
+
+def run_unit(fmu, code: str) -> tuple[list[str], list[tuple[int, str]]]:
+    """Run PRELUDE + ``code`` on ``fmu`` in a subprocess: its printed lines (without the
+    log) and the logged messages as (status, text); fails if it hangs or crashes."""
+    completed = subprocess.run([sys.executable, "-c", PRELUDE + code, str(fmu)],
+                               capture_output=True, text=True, timeout=TIMEOUT)
+    assert completed.returncode == 0, (completed.returncode, completed.stdout[-2000:],
+                                       completed.stderr[-2000:])
+    lines = completed.stdout.splitlines()
+    logged = [(int(line.split(" ", 2)[1]), line.split(" ", 2)[2]) for line in lines
+              if line.startswith("LOG ")]
+    return [line for line in lines if not line.startswith("LOG ")], logged
+
+
+# -- a unit that never returns -------------------------------------------------------------
+def test_expm_of_a_matrix_that_is_not_finite_raises_instead_of_looping():
+    code = """
+from fmus.runtime.linalg import expm
+try:
+    expm([[float("inf"), 0.0], [0.0, 1.0]])
+except FloatingPointError as error:
+    print(error)
+print(len(expm([[1.7e308, 0.0], [0.0, 0.0]])))  # the largest finite norm ends too
+"""
+    completed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                               timeout=TIMEOUT, cwd=ROOT)
+    assert completed.stdout.splitlines() == [
+        "the matrix exponential of a matrix of norm inf is not finite", "2"]
+
+
+@pytest.mark.parametrize("h, parameters", [
+    (1.7e308, {}),
+    (1e304, {"m_R": 1.0, "c_R": 1e7, "c_A": 1e7}),
+    (1e304, {"m_R": 1.0, "c_R": 1e7, "c_A": 1e7, "fixed_body": False}),
+])
+def test_a_quarter_car_step_too_long_to_discretize_is_fmi2error_naming_it(fmu_paths, h, parameters):
+    code = f"""
+dll.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0)
+dll.fmi2EnterInitializationMode(c)
+for name, value in {parameters!r}.items():
+    if name == "fixed_body":
+        dll.fmi2SetBoolean(c, (ctypes.c_uint * 1)(vr[name]), 1, (ctypes.c_int * 1)(value))
+    else:
+        set_real(name, value)
+print("init", dll.fmi2ExitInitializationMode(c))
+print("long", dll.fmi2DoStep(c, 0.0, {h!r}, 1))
+print("short", dll.fmi2DoStep(c, 0.0, 0.001, 1), real("y_R"))
+"""
+    printed, logged = run_unit(fmu_paths["quarter_car"], code)
+    assert printed[:2] == ["init 0", "long 3"]  # fmi2Error
+    assert printed[2].startswith("short 0 ")  # the instance is left at t = 0, usable
+    errors = [text for status, text in logged if status == 3]
+    assert errors == [f"step from t = 0.0 failed: StepTooLong: the step of h = {h!r} s is too long: "
+                      "its discretization exp(A h) is not finite; take shorter communication steps"]
+
+
+def test_a_step_whose_end_is_not_a_finite_time_is_refused(open_unit):
+    unit = open_unit("fishing_input")
+    assert unit.initialize(start_time=1e308) == 0
+    assert unit.step(1e308, 1.7e308) == 3
+    assert unit.messages_with("error") == [
+        "fmi2DoStep: the step from 1e+308 over 1.7e+308 ends at inf, not a finite time"]
