@@ -17,6 +17,7 @@ usable: it can be reset, re-parameterized or freed.
 
 from __future__ import annotations
 
+import math
 import uuid
 from functools import partial
 from xml.etree.ElementTree import Element, SubElement
@@ -183,6 +184,8 @@ class UnitSlave(Fmi2Slave):
         # What can be set, by state (see lifecycle.py): swapping the tables costs
         # the stepping loop nothing; a refused set falls to _unknown_set.
         inputs = {vr for vr, v in enumerate(spec.variables) if v.causality == "input"}
+        self._real_inputs = tuple(spec.variables[vr].name for vr in sorted(inputs)
+                                  if spec.variables[vr].type == REAL)
         self._setters_by_phase = {
             "parameters": self._setters,
             "inputs": {t: {vr: f for vr, f in table.items() if vr in inputs}
@@ -269,6 +272,13 @@ class UnitSlave(Fmi2Slave):
             self.log(f"cannot step, initialization was refused: "
                      f"{self.refusal}", Fmi2Status.error)
             return False
+        model = self.model
+        for name in self._real_inputs:
+            if not math.isfinite(getattr(model, name)):
+                self.log(f"fmi2DoStep: input {name} = {getattr(model, name)!r} is not a finite "
+                         f"number: the step from t = {current_time!r} is refused",
+                         Fmi2Status.error)
+                return False
         try:
             ok = self.model.step(current_time, step_size)
         except Exception as error:

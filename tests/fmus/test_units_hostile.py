@@ -6,6 +6,7 @@ A call that could hang or crash runs in a subprocess with a timeout.
 
 from __future__ import annotations
 
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -110,3 +111,20 @@ def test_a_step_whose_end_is_not_a_finite_time_is_refused(open_unit):
     assert unit.step(1e308, 1.7e308) == 3
     assert unit.messages_with("error") == [
         "fmi2DoStep: the step from 1e+308 over 1.7e+308 ends at inf, not a finite time"]
+
+
+# -- a non-finite input ---------------------------------------------------------------------
+@pytest.mark.parametrize("unit_name, name", [("predator_prey", "u"), ("quarter_car", "y_S"),
+                                             ("quarter_car", "dy_S")])
+@pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf])
+def test_a_non_finite_input_is_fmi2error_naming_it(open_unit, unit_name, name, value):
+    unit = open_unit(unit_name)
+    assert unit.initialize() == 0
+    assert unit.step(0.0, 0.01) == 0
+    unit.set(**{name: value})
+    assert unit.step(0.01, 0.01) == 3  # fmi2Error
+    assert unit.messages_with("error") == [
+        f"fmi2DoStep: input {name} = {value!r} is not a finite number: the step from t = 0.01 "
+        "is refused"]
+    unit.set(**{name: 0.0})
+    assert unit.step(0.01, 0.01) == 0  # the instance is still at t = 0.01, and steps
