@@ -145,6 +145,16 @@ static int remove_live(Wrapper *w) /* 1 if w was live */
     return found;
 }
 
+/* 1 if w is a live instance (not freed): any call on a freed one is refused without touching it. */
+static int is_live(const Wrapper *w)
+{
+    const Wrapper *p;
+    lock_live();
+    for (p = live; p && p != w; p = p->next) {}
+    unlock_live();
+    return p != NULL;
+}
+
 /* -- the core library ------------------------------------------------------------- */
 static void *core = NULL;
 
@@ -229,7 +239,7 @@ static fmi2Status checked(Wrapper *w, fmi2Status status)
     return status;
 }
 
-#define BEGIN(c) Wrapper *w = (Wrapper *)(c); if (!w) return fmi2Error; \
+#define BEGIN(c) Wrapper *w = (Wrapper *)(c); if (!w || !is_live(w)) return fmi2Error; \
     if (w->fatal) return fmi2Fatal; /* the core has no Python objects left to call */ \
     w->worst = fmi2OK
 #define MISSING(name) do { host_log(w, fmi2Error, "pythonfmu core has no " #name); return fmi2Error; } while (0)
@@ -583,12 +593,60 @@ FORWARD_MODE(fmi2SetupExperiment, (fmi2Component c, fmi2Boolean td, fmi2Real tol
 FORWARD_MODE(fmi2EnterInitializationMode, (fmi2Component c), (INNER))
 FORWARD(fmi2GetString, (fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String v[]), (INNER, vr, n, v))
 FORWARD(fmi2SetString, (fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String v[]), (INNER, vr, n, v))
-FORWARD(fmi2GetFMUstate, (fmi2Component c, fmi2FMUstate *s), (INNER, s))
-FORWARD(fmi2SetFMUstate, (fmi2Component c, fmi2FMUstate s), (INNER, s))
-FORWARD(fmi2FreeFMUstate, (fmi2Component c, fmi2FMUstate *s), (INNER, s))
-FORWARD(fmi2SerializedFMUstateSize, (fmi2Component c, fmi2FMUstate s, size_t *size), (INNER, s, size))
-FORWARD(fmi2SerializeFMUstate, (fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t size), (INNER, s, b, size))
-FORWARD(fmi2DeSerializeFMUstate, (fmi2Component c, const fmi2Byte b[], size_t size, fmi2FMUstate *s), (INNER, b, size, s))
+/* The FMU state calls: a NULL state or pointer is refused here (pythonfmu would pass NULL to
+ * Python: fmi2Fatal, and the instance lost), freeing a NULL state does nothing. */
+#define REFUSE(cond, text) if (cond) { host_log(w, fmi2Error, text); return fmi2Error; }
+#define STATE_CALL(name, params, args, check) FORWARD_AFTER(name, params, args, check; \
+    fmi2Status handed = flush_inputs(w); if (handed >= fmi2Error) return handed)
+STATE_CALL(fmi2GetFMUstate, (fmi2Component c, fmi2FMUstate *s), (INNER, s),
+    REFUSE(!s, "fmi2GetFMUstate: the FMUstate pointer is NULL"))
+STATE_CALL(fmi2SetFMUstate, (fmi2Component c, fmi2FMUstate s), (INNER, s),
+    REFUSE(!s, "fmi2SetFMUstate: the FMUstate is NULL: pass one from fmi2GetFMUstate or "
+               "fmi2DeSerializeFMUstate"))
+STATE_CALL(fmi2FreeFMUstate, (fmi2Component c, fmi2FMUstate *s), (INNER, s),
+    if (!s || !*s) return fmi2OK)
+STATE_CALL(fmi2SerializedFMUstateSize, (fmi2Component c, fmi2FMUstate s, size_t *size), (INNER, s, size),
+    REFUSE(!s || !size, "fmi2SerializedFMUstateSize: the FMUstate or the size pointer is NULL"))
+STATE_CALL(fmi2SerializeFMUstate, (fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t size), (INNER, s, b, size),
+    REFUSE(!s || (!b && size), "fmi2SerializeFMUstate: the FMUstate or the buffer is NULL"))
+
+/* A buffer that is not a state this unit serialized: the unit's ``_fmu_state_from_bytes``
+ * returns {REFUSED_STATE: message} instead of raising (fmi2Fatal); refused here with it. */
+#define REFUSED_STATE "fmu_course_refused_state"
+static int refused_state(Wrapper *w, fmi2FMUstate state)
+{
+    const CPython *api = cpython();
+    static void *(*item)(void *, const char *) = NULL;
+    if (!api || !state) return 0;
+    if (!item) item = (void *(*)(void *, const char *))dlsym(RTLD_DEFAULT, "PyDict_GetItemString");
+    if (!item) return 0;
+    PyLockState lock = api->ensure();
+    void *message = item(state, REFUSED_STATE); /* borrowed; NULL if absent or not a dict */
+    if (message) {
+        const char *text = api->utf8(message);
+        host_log(w, fmi2Error, text ? text : "fmi2DeSerializeFMUstate: not an FMU state of this unit");
+        if (api->occurred()) api->clear();
+        api->decref(state);
+    }
+    api->release(lock);
+    return message != NULL;
+}
+
+EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t size, fmi2FMUstate *s)
+{
+    typedef fmi2Status (*F)(fmi2Component, const fmi2Byte[], size_t, fmi2FMUstate *);
+    BEGIN(c); CORE(fmi2DeSerializeFMUstate, F);
+    if (!core_fmi2DeSerializeFMUstate) MISSING(fmi2DeSerializeFMUstate);
+    REFUSE(!s || (!b && size), "fmi2DeSerializeFMUstate: the buffer or the FMUstate pointer is NULL");
+    fmi2Status handed = flush_inputs(w);
+    if (handed >= fmi2Error) return handed;
+    w->python_entries++;
+    fmi2FMUstate state = NULL;
+    fmi2Status status = checked(w, core_fmi2DeSerializeFMUstate(INNER, b ? b : (const fmi2Byte *)"", size, &state));
+    if (status < fmi2Error && refused_state(w, state)) return fmi2Error;
+    *s = state;
+    return status;
+}
 FORWARD(fmi2GetDirectionalDerivative, (fmi2Component c, const fmi2ValueReference u[], size_t nu, const fmi2ValueReference z[], size_t nz, const fmi2Real dz[], fmi2Real du[]),
         (INNER, u, nu, z, nz, dz, du))
 FORWARD(fmi2SetRealInputDerivatives, (fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer order[], const fmi2Real v[]),

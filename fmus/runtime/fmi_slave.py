@@ -17,6 +17,7 @@ usable: it can be reset, re-parameterized or freed.
 
 from __future__ import annotations
 
+import json
 import math
 import uuid
 from functools import partial
@@ -39,6 +40,9 @@ _VARIABLE_CLASSES = {REAL: Real, INTEGER: Integer, BOOLEAN: Boolean, STRING: Str
 BUILD_ID = __name__.split(".")[0]
 
 VERSION = "0.1.0"
+
+#: The key of a deserialized FMU state that was refused (the front end looks it up by this name).
+REFUSED_STATE = "fmu_course_refused_state"
 
 
 def build_guid(build_id: str) -> str:
@@ -376,8 +380,36 @@ class UnitSlave(Fmi2Slave):
                 "lifecycle": self.lifecycle.snapshot()}
 
     def _set_fmu_state(self, state: dict[str, object]) -> None:
+        if not isinstance(state, dict) or REFUSED_STATE in state:  # the binary did not refuse it
+            self.log(state.get(REFUSED_STATE) if isinstance(state, dict) else
+                     "fmi2SetFMUstate: not an FMU state of this unit", Fmi2Status.error)
+            return
+        before = self._get_fmu_state()
+        try:
+            self._restore(state)
+        except Exception as error:  # a state that is not this unit's: keep the instance as it was
+            self._restore(before)
+            self.log(f"fmi2SetFMUstate: not an FMU state of this unit "
+                     f"({type(error).__name__}: {error})", Fmi2Status.error)
+
+    def _restore(self, state: dict[str, object]) -> None:
         self.model.restore(state["model"])
         self.refusal = state["refusal"]
         self.lifecycle.restore(state["lifecycle"])
         self._follow_lifecycle()
         self._republish()
+
+    @staticmethod
+    def _fmu_state_from_bytes(state: bytes) -> dict[str, object]:
+        """The state serialized in ``state``, or ``{REFUSED_STATE: message}`` (never raises:
+        pythonfmu would make an exception fmi2Fatal and lose the instance)."""
+        try:
+            value = json.loads(state.decode("utf-8"))
+            if not (isinstance(value, dict) and {"model", "refusal", "lifecycle"} <= set(value)):
+                raise ValueError("not a JSON object with the unit's model, refusal and lifecycle")
+        except Exception as error:
+            what = "the buffer is empty" if not state else f"the {len(state)} bytes are not"
+            return {REFUSED_STATE: f"fmi2DeSerializeFMUstate: {what}"
+                                   f"{'' if not state else ' an FMU state serialized by this unit'} "
+                                   f"({type(error).__name__}: {error})"}
+        return value

@@ -128,3 +128,91 @@ def test_a_non_finite_input_is_fmi2error_naming_it(open_unit, unit_name, name, v
         "is refused"]
     unit.set(**{name: 0.0})
     assert unit.step(0.01, 0.01) == 0  # the instance is still at t = 0.01, and steps
+
+
+# -- the units after misuse ------------------------------------------------------------------
+UNITS = ("quarter_car", "predator_prey", "road_profile", "fishing_input")
+
+
+@pytest.mark.parametrize("unit_name", UNITS)
+def test_every_call_after_fmi2freeinstance_is_fmi2error_and_logs_nothing(fmu_paths, unit_name):
+    code = """
+dll.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0)
+dll.fmi2EnterInitializationMode(c)
+dll.fmi2ExitInitializationMode(c)
+print("step", dll.fmi2DoStep(c, 0.0, 0.01, 1))
+dll.fmi2FreeInstance(c)
+print("freed")
+vrs, n = (ctypes.c_uint * 1)(0), 1
+real, integer, state = ctypes.c_double(), ctypes.c_int(), fmi2FMUstate()
+calls = {
+    "fmi2SetupExperiment": lambda: dll.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0),
+    "fmi2EnterInitializationMode": lambda: dll.fmi2EnterInitializationMode(c),
+    "fmi2ExitInitializationMode": lambda: dll.fmi2ExitInitializationMode(c),
+    "fmi2DoStep": lambda: dll.fmi2DoStep(c, 0.01, 0.01, 1),
+    "fmi2GetReal": lambda: dll.fmi2GetReal(c, vrs, n, ctypes.byref(real)),
+    "fmi2SetReal": lambda: dll.fmi2SetReal(c, vrs, n, (ctypes.c_double * 1)(1.0)),
+    "fmi2GetInteger": lambda: dll.fmi2GetInteger(c, vrs, n, ctypes.byref(integer)),
+    "fmi2GetBoolean": lambda: dll.fmi2GetBoolean(c, vrs, n, ctypes.byref(integer)),
+    "fmi2GetFMUstate": lambda: dll.fmi2GetFMUstate(c, ctypes.byref(state)),
+    "fmi2SetDebugLogging": lambda: dll.fmi2SetDebugLogging(c, 1, 0, None),
+    "fmi2GetBooleanStatus": lambda: dll.fmi2GetBooleanStatus(c, 2, ctypes.byref(integer)),
+    "fmi2GetRealStatus": lambda: dll.fmi2GetRealStatus(c, 2, ctypes.byref(real)),
+    "fmi2Terminate": lambda: dll.fmi2Terminate(c),
+    "fmi2Reset": lambda: dll.fmi2Reset(c),
+}
+for name, call in calls.items():
+    print(name, call(), flush=True)
+dll.fmi2FreeInstance(c)
+print("freed again")
+"""
+    printed, logged = run_unit(fmu_paths[unit_name], code)
+    assert printed[:2] == ["step 0", "freed"] and printed[-1] == "freed again"
+    assert all(line.endswith(" 3") for line in printed[2:-1]), printed  # fmi2Error
+    assert len(printed) == 17
+    assert logged == []  # nothing to the callback of a freed instance
+
+
+STATE_MISUSE = {
+    "null": ("print('misuse', dll.fmi2SetFMUstate(c, None))",
+             "fmi2SetFMUstate: the FMUstate is NULL: pass one from fmi2GetFMUstate or "
+             "fmi2DeSerializeFMUstate"),
+    "garbage": ("print('misuse', dll.fmi2DeSerializeFMUstate(c, bytes([0, 255, 97, 98, 123]), 5, "
+                "ctypes.byref(fmi2FMUstate())))",
+                "fmi2DeSerializeFMUstate: the 5 bytes are not an FMU state serialized by this unit "
+                "(UnicodeDecodeError: 'utf-8' codec can't decode byte 0xff in position 1: invalid "
+                "start byte)"),
+    "json": ("print('misuse', dll.fmi2DeSerializeFMUstate(c, b'[1, 2]', 6, "
+             "ctypes.byref(fmi2FMUstate())))",
+             "fmi2DeSerializeFMUstate: the 6 bytes are not an FMU state serialized by this unit "
+             "(ValueError: not a JSON object with the unit's model, refusal and lifecycle)"),
+    "empty": ("print('misuse', dll.fmi2DeSerializeFMUstate(c, b'', 0, ctypes.byref(fmi2FMUstate())))",
+              "fmi2DeSerializeFMUstate: the buffer is empty (JSONDecodeError: Expecting value: "
+              "line 1 column 1 (char 0))"),
+}
+
+
+@pytest.mark.parametrize("unit_name", UNITS)
+@pytest.mark.parametrize("misuse", sorted(STATE_MISUSE))
+def test_a_bad_fmu_state_is_fmi2error_naming_the_call_and_the_instance_stays_usable(
+        fmu_paths, unit_name, misuse):
+    call, message = STATE_MISUSE[misuse]
+    code = f"""
+dll.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0)
+dll.fmi2EnterInitializationMode(c)
+dll.fmi2ExitInitializationMode(c)
+{call}
+state = fmi2FMUstate()
+print("get", dll.fmi2GetFMUstate(c, ctypes.byref(state)))
+print("step", dll.fmi2DoStep(c, 0.0, 0.01, 1))
+print("set", dll.fmi2SetFMUstate(c, state))
+print("step again", dll.fmi2DoStep(c, 0.0, 0.01, 1))
+print("get again", dll.fmi2GetFMUstate(c, ctypes.byref(state)))
+print("free state", dll.fmi2FreeFMUstate(c, ctypes.byref(state)))
+dll.fmi2Terminate(c)
+dll.fmi2FreeInstance(c)
+"""
+    printed, logged = run_unit(fmu_paths[unit_name], code)
+    assert printed == ["misuse 3", "get 0", "step 0", "set 0", "step again 0", "get again 0",
+                       "free state 0"]
+    assert [text for status, text in logged if status >= 3] == [message]
