@@ -7,6 +7,7 @@ A call that could hang or crash runs in a subprocess with a timeout.
 from __future__ import annotations
 
 import math
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -50,11 +51,13 @@ def set_real(name, value):
 """
 
 
-def run_unit(fmu, code: str) -> tuple[list[str], list[tuple[int, str]]]:
-    """Run PRELUDE + ``code`` on ``fmu`` in a subprocess: its printed lines (without the
-    log) and the logged messages as (status, text); fails if it hangs or crashes."""
+def run_unit(fmu, code: str, pure: bool = False) -> tuple[list[str], list[tuple[int, str]]]:
+    """Run PRELUDE + ``code`` on ``fmu`` in a subprocess (``pure``: without the front end's C
+    paths): its printed lines (without the log) and the logged messages as (status, text);
+    fails if it hangs or crashes."""
+    env = {**os.environ, "FMU_COURSE_PURE_PYTHONFMU": "1" if pure else "0"}
     completed = subprocess.run([sys.executable, "-c", PRELUDE + code, str(fmu)],
-                               capture_output=True, text=True, timeout=TIMEOUT)
+                               capture_output=True, text=True, timeout=TIMEOUT, env=env)
     assert completed.returncode == 0, (completed.returncode, completed.stdout[-2000:],
                                        completed.stderr[-2000:])
     lines = completed.stdout.splitlines()
@@ -83,8 +86,11 @@ print(len(expm([[1.7e308, 0.0], [0.0, 0.0]])))  # the largest finite norm ends t
     (1.7e308, {}),
     (1e304, {"m_R": 1.0, "c_R": 1e7, "c_A": 1e7}),
     (1e304, {"m_R": 1.0, "c_R": 1e7, "c_A": 1e7, "fixed_body": False}),
+    (1e290, {"m_R": 1.0, "c_R": 1.0, "c_A": 1.0, "d": 0.0}),  # a step the C path would make
 ])
-def test_a_quarter_car_step_too_long_to_discretize_is_fmi2error_naming_it(fmu_paths, h, parameters):
+@pytest.mark.parametrize("pure", [False, True])
+def test_a_quarter_car_step_too_long_to_discretize_is_fmi2error_naming_it(fmu_paths, h, parameters,
+                                                                         pure):
     code = f"""
 dll.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0)
 dll.fmi2EnterInitializationMode(c)
@@ -97,7 +103,7 @@ print("init", dll.fmi2ExitInitializationMode(c))
 print("long", dll.fmi2DoStep(c, 0.0, {h!r}, 1))
 print("short", dll.fmi2DoStep(c, 0.0, 0.001, 1), real("y_R"))
 """
-    printed, logged = run_unit(fmu_paths["quarter_car"], code)
+    printed, logged = run_unit(fmu_paths["quarter_car"], code, pure)
     assert printed[:2] == ["init 0", "long 3"]  # fmi2Error
     assert printed[2].startswith("short 0 ")  # the instance is left at t = 0, usable
     errors = [text for status, text in logged if status == 3]
