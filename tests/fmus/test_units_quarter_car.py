@@ -212,7 +212,7 @@ def test_fmpy_simulate_defaults_is_meaningful(fmu_paths, tmp_path):
 
 
 def test_nan_road_input_is_an_error_naming_what_is_not_finite(open_unit):
-    """A NaN input: doStep returns fmi2Error naming the variables, and keeps the last good state."""
+    """A NaN input: doStep returns fmi2Error naming the input, and keeps the last good state."""
     car = open_unit("quarter_car")
     car.initialize()
     car.set(y_S=0.05)
@@ -220,7 +220,8 @@ def test_nan_road_input_is_an_error_naming_what_is_not_finite(open_unit):
     good = car.outputs()
     car.set(y_S=float("nan"))
     assert car.step(0.01, 0.01) == 3  # fmi2Error
-    assert any("y_R = nan" in m and "y_S = nan" in m for m in car.messages_with("error"))
+    assert car.messages_with("error") == [
+        "fmi2DoStep: input y_S = nan is not a finite number: the step from t = 0.01 is refused"]
     kept = car.get("y_R", "v_R")
     assert kept == {"y_R": good["y_R"], "v_R": good["v_R"]}
     assert all(math.isfinite(v) for v in kept.values())
