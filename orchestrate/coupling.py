@@ -20,6 +20,7 @@ from fmpy.fmi2 import fmi2Real
 
 from .fmi_types import ValueRangeError, rule
 from .fmu import WARNING, Channel, Slave
+from .variables import element_names
 
 #: Name of the output by which an FMU publishes its next breakpoint.
 BREAKPOINT_VARIABLE = "t_next"
@@ -156,8 +157,6 @@ def _elementwise(slaves: dict[str, Slave], connection: tuple) -> list[tuple]:
     source = slaves[src].fmu.variables[src_var]
     if not source.shape:
         return [connection]
-    from .fmi3 import element_names
-
     return [(src, a, dst, b, factor, offset) for a, b in zip(element_names(src_var, source.shape),
                                                              element_names(dst_var, source.shape))]
 

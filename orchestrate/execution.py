@@ -35,6 +35,7 @@ from .exchange import loop_note
 from .feedthrough import describe
 from .fmi_types import NOT_NUMBERS
 from .fmu import FMUFile, Slave
+from .instances import new_instance
 from .inputs import FileInputs, InputSource, bind_inputs
 from .interrupts import defer_interrupts
 from .observers import FiniteCheck, Observer, ProgressBar, Recorder
@@ -205,7 +206,7 @@ class Execution:
             if self.slave_pool is not None:
                 slave = self.slave_pool.acquire(fmu, name, **options)
             else:
-                slave = Slave(fmu, name, **options)
+                slave = new_instance(fmu, name, **options)
             self.slaves[name] = slave
             slave.setup_experiment(self.start_time, self.stop_time)
             slave.set(self.checked.start_values[name])

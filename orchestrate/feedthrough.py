@@ -12,7 +12,7 @@ from collections.abc import Iterable, Mapping
 
 import numpy as np
 
-from .fmu import VariableInfo
+from .variables import VariableInfo
 
 
 def direct_inputs(output: VariableInfo, inputs: Iterable[str]) -> list[str]:

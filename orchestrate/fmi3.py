@@ -1,6 +1,6 @@
 """FMI 3.0 Co-Simulation instances, behind the one choke point of :class:`orchestrate.fmu.Slave`.
 
-:class:`Slave3` is what ``Slave(fmu, name)`` makes of an FMI 3 FMU: the same
+:class:`Slave3` is what :func:`orchestrate.instances.new_instance` makes of an FMI 3 FMU: the same
 interface as an FMI 2 instance (set-up by name, prepared channels, a raw step
 function, state), on the library that fmpy's :class:`fmpy.fmi3.FMU3Slave`
 loads.  Every call goes through :meth:`Slave._call
@@ -28,8 +28,6 @@ ends the run does), and an early return the instance did not allow is an error.
 from __future__ import annotations
 
 import ctypes
-import dataclasses
-import itertools
 import math
 
 from fmpy.fmi3 import (FMU3Slave, fmi3Binary, fmi3Boolean, fmi3FMUState, fmi3Float64,
@@ -37,9 +35,10 @@ from fmpy.fmi3 import (FMU3Slave, fmi3Binary, fmi3Boolean, fmi3FMUState, fmi3Flo
 
 from .errors import FMUError
 from .fmi_types import FMI3_C_TYPES
-from .fmu import _INSTANCES, _KEYS, DISCARD, ERROR, WARNING, Channel, Clock, FMUFile, Slave, VariableInfo
+from .fmu import _INSTANCES, _KEYS, DISCARD, ERROR, WARNING, Channel, Clock, FMUFile, Slave
 from .strings import copying_get
 from .values import BadValueError, to_fmi
+from .variables import VariableInfo, element_names
 
 #: FMI 3 type of the get/set calls of each variable type (``Real`` is how ports name a Float64).
 _CALL_TYPES = {"Real": "Float64", "Enumeration": "Int64"}
@@ -48,41 +47,6 @@ _CALL_TYPES = {"Real": "Float64", "Enumeration": "Int64"}
 def call_type(type_name: str) -> str:
     """The FMI 3 type whose get/set calls serve variables of ``type_name`` (an Enumeration is an Int64)."""
     return _CALL_TYPES.get(type_name, type_name)
-
-
-def element_names(name: str, shape: tuple[int, ...]) -> list[str]:
-    """The references of the elements of array ``name`` of ``shape``, row-major: ``x[1,1]``, ``x[1,2]``, ..."""
-    return [f"{name}[{','.join(str(i + 1) for i in index)}]" for index in itertools.product(*map(range, shape))]
-
-
-def with_elements(variables: dict[str, VariableInfo]) -> dict[str, VariableInfo]:
-    """``variables`` with, after each array, one variable per element (``x[2,1]``, see
-    :func:`element_names`); every dependency on an array also names its elements.
-
-    An element is a scalar of the array's type, causality and unit; its start value is
-    the array's start value at its place (FMI 3 writes them separated by spaces).
-    """
-    arrays = {name: info for name, info in variables.items() if info.shape and all(info.shape)}
-    if not arrays:
-        return variables
-    expanded = {name: element_names(name, info.shape) for name, info in arrays.items()}
-
-    def dependencies(info: VariableInfo) -> tuple[str, ...] | None:
-        if info.dependencies is None:
-            return None
-        return tuple(d for name in info.dependencies for d in (name, *expanded.get(name, ())))
-
-    result: dict[str, VariableInfo] = {}
-    for name, info in variables.items():
-        info = dataclasses.replace(info, dependencies=dependencies(info))
-        result[name] = info
-        if name in expanded:
-            starts = str(info.start).split() if info.start is not None else []
-            for k, element in enumerate(expanded[name]):
-                result[element] = dataclasses.replace(
-                    info, name=element, shape=(), array=name, element=k,
-                    start=starts[k] if k < len(starts) else (starts[0] if len(starts) == 1 else None))
-    return result
 
 
 class _Absent:
@@ -251,6 +215,7 @@ class Slave3(Slave):
         ``mightReturnEarlyFromDoStep``.
     """
 
+    FMI_VERSION = 3
     PREFIX = "fmi3"
     DO_STEP = "fmi3DoStep"
     STATE_TYPE, STATE = fmi3FMUState, "FMUState"

@@ -2,7 +2,7 @@
 
 Two layers, as in fmpy itself: :class:`FMUFile` reads and checks an FMU once
 (model description, extraction); :class:`Slave` is one instance of it (of an
-FMI 3 FMU: :class:`orchestrate.fmi3.Slave3`, chosen by ``Slave(fmu, name)``), with
+FMI 3 FMU: :class:`orchestrate.fmi3.Slave3`, made by :func:`orchestrate.instances.new_instance`), with
 Pythonic set/get by name for set-up and prepared :class:`Channel` objects
 (value-reference and value arrays built once) for the stepping loop, which call
 the FMI functions of the shared library directly.
@@ -18,7 +18,6 @@ import weakref
 import shutil
 import tempfile
 import zipfile
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -46,6 +45,7 @@ from .strings import StringValues, copying_get
 from .units import Unit, fmu_units
 from .unpacking import oversized
 from .values import BadValueError, to_fmi
+from .variables import VariableInfo, array_shape, with_elements
 
 STATUS_NAMES = ("ok", "warning", "discard", "error", "fatal", "pending")
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)
@@ -71,47 +71,6 @@ def _from_c(fmi_type: str, c_value) -> object:
     if fmi_type == "String":
         return (c_value.value or b"").decode("utf-8")
     return c_value.value
-
-
-@dataclass(frozen=True)
-class VariableInfo:
-    """What a master needs to know of one FMU variable.
-
-    ``dependencies`` lists the inputs an output depends on directly, or is None
-    when the FMU does not say (then it may depend on every input).
-    """
-
-    name: str
-    value_reference: int
-    type: str
-    causality: str
-    variability: str
-    unit: str | None
-    start: object
-    description: str
-    dependencies: tuple[str, ...] | None = None
-    #: FMI version of its FMU: 2 or 3.
-    fmi_version: int = 2
-    #: Its array shape (FMI 3 ``<Dimension>``, from a fixed size or a structural parameter's
-    #: start value); ``()`` for a scalar.
-    shape: tuple[int, ...] = ()
-    #: For one element of an array (``x[2,1]``): the array's name and the element's
-    #: index in its values (row-major, from 0); None for a variable of its own.
-    array: str | None = None
-    element: int | None = None
-
-
-def _shape(variable, starts: dict[int, object]) -> tuple[int, ...]:
-    """The array shape of an fmpy model variable: each Dimension's ``start``, or the start value
-    of the structural parameter it names (``()`` for a scalar)."""
-    shape = []
-    for dimension in getattr(variable, "dimensions", None) or []:
-        size = dimension.start if dimension.start is not None else starts.get(dimension.valueReference)
-        try:
-            shape.append(int(size))
-        except (TypeError, ValueError):
-            shape.append(0)  # unknown: refused where the variable is used
-    return tuple(shape)
 
 
 class FMUFile:
@@ -181,11 +140,9 @@ class FMUFile:
                 v.name, v.valueReference, v.type, v.causality, v.variability,
                 v.unit or (v.declaredType.unit if v.declaredType is not None else None),
                 v.start, v.description or "", dependencies, self.fmi_version,
-                _shape(v, starts),
+                array_shape(v, starts),
             )
         if self.fmi_version >= 3:
-            from .fmi3 import with_elements
-
             self.variables = with_elements(self.variables)
         experiment = description.defaultExperiment
         self.default_start = float(experiment.startTime) if experiment and experiment.startTime else 0.0
@@ -412,7 +369,7 @@ class Clock:
 
 
 class Slave:
-    """One instance of an FMU (``Slave(fmu, name)`` of an FMI 3 FMU is an :class:`orchestrate.fmi3.Slave3`).
+    """One instance of an FMI 2.0 FMU (:func:`orchestrate.instances.new_instance` makes one of any FMU).
 
     Parameters
     ----------
@@ -427,14 +384,14 @@ class Slave:
     #: Name of its step function, in messages.
     DO_STEP = "fmi2DoStep"
 
-    def __new__(cls, fmu: FMUFile, name: str, **options: bool):
-        if cls is Slave and fmu.fmi_version >= 3:
-            from .fmi3 import Slave3
-
-            cls = Slave3
-        return super().__new__(cls)
+    #: The FMI version of the FMUs it instantiates.
+    FMI_VERSION = 2
 
     def __init__(self, fmu: FMUFile, name: str) -> None:
+        if fmu.fmi_version != self.FMI_VERSION:
+            raise FMULoadError(f"{fmu.path.name} is an FMI {fmu.fmi_version} FMU, which "
+                               f"{type(self).__name__} cannot instantiate: make its instances with "
+                               "orchestrate.instances.new_instance(fmu, name)")
         self.fmu = fmu
         self.name = name
         self.messages: list[LogMessage] = []

@@ -17,7 +17,8 @@ from typing import TYPE_CHECKING
 from .errors import OrchestrateError
 
 if TYPE_CHECKING:
-    from .fmu import FMUFile, VariableInfo
+    from .fmu import FMUFile
+    from .variables import VariableInfo
 
 
 class UnknownReferenceError(OrchestrateError, KeyError):

@@ -20,6 +20,7 @@ import atexit
 import threading
 
 from ..fmu import FMUFile, Slave
+from ..instances import new_instance
 
 
 class SlavePool:
@@ -53,7 +54,7 @@ class SlavePool:
                 self.reused += 1
                 return slave
             self.instantiated += 1
-        slave = Slave(fmu, name, **options)
+        slave = new_instance(fmu, name, **options)
         slave.pool_key = key
         return slave
 

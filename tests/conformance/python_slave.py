@@ -15,7 +15,8 @@ from types import SimpleNamespace
 
 from orchestrate.coupling import Ports, build_ports
 from orchestrate.errors import FMUError
-from orchestrate.fmu import DISCARD, OK, Channel, VariableInfo
+from orchestrate.fmu import DISCARD, OK, Channel
+from orchestrate.variables import VariableInfo
 
 #: step(values, t, h) -> status or None (OK); it updates ``values`` in place.
 StepFunction = Callable[[dict, float, float], "int | None"]

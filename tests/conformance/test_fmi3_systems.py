@@ -461,3 +461,18 @@ def test_pooled_instances_of_a_sweep_keep_event_mode_as_a_single_run_does(fmi3_f
         np.testing.assert_array_equal(result.time, single.time)
         np.testing.assert_array_equal(result.values, single.values)
     pool.close()
+
+
+def test_new_instance_makes_the_instance_of_each_fmi_version_and_slave_refuses_fmi3(fmi3_fmu):
+    from orchestrate.errors import FMULoadError
+    from orchestrate.fmi3 import Slave3
+    from orchestrate.fmu import Slave
+    from orchestrate.instances import new_instance
+
+    three, two = FMUFile(fmi3_fmu("oscillator_mass3")), FMUFile(fmi3_fmu("oscillator_mass2"))
+    for fmu, cls in ((three, Slave3), (two, Slave)):
+        slave = new_instance(fmu, "m")
+        assert type(slave) is cls
+        slave.free()
+    with pytest.raises(FMULoadError, match="FMI 3 FMU.*new_instance"):
+        Slave(three, "m")

@@ -1,0 +1,44 @@
+"""The one way the master makes an instance of an FMU, whatever its FMI version.
+
+>>> from orchestrate.instances import new_instance
+>>> slave = new_instance(FMUFile.open("fmus/quarter_car.fmu"), "car")     # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+from .fmi3 import Slave3
+from .fmu import FMUFile, Slave
+
+#: The instance class of each FMI version the master runs.
+SLAVE_CLASSES: dict[int, type[Slave]] = {Slave.FMI_VERSION: Slave, Slave3.FMI_VERSION: Slave3}
+
+
+def new_instance(fmu: FMUFile, name: str, **options: bool) -> Slave:
+    """Instantiate ``fmu`` as ``name``: a :class:`~orchestrate.fmu.Slave` of an FMI 2.0 FMU, a
+    :class:`~orchestrate.fmi3.Slave3` of an FMI 3.0 one.
+
+    Parameters
+    ----------
+    fmu : FMUFile
+        The FMU.
+    name : str
+        Instance name (in messages and results).
+    **options : bool
+        Of an FMI 3 instance: ``event_mode``, ``early_return`` (see :mod:`orchestrate.events`);
+        an FMI 2 instance takes none.
+
+    Raises
+    ------
+    FMULoadError
+        The FMU's FMI version is one the master does not run.
+    FMUError
+        fmi2Instantiate / fmi3InstantiateCoSimulation failed (the FMU's messages).
+    """
+    try:
+        cls = SLAVE_CLASSES[fmu.fmi_version]
+    except KeyError:
+        from .errors import FMULoadError
+
+        raise FMULoadError(f"{fmu.path.name} is an FMI {fmu.fmi_version} FMU: orchestrate runs "
+                           "FMI 2.0 and 3.0 Co-Simulation FMUs") from None
+    return cls(fmu, name, **options)
