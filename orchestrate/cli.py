@@ -15,6 +15,7 @@ algebraic loops of what it runs before running (``note: algebraic loop ...``).
 from __future__ import annotations
 
 import argparse
+import errno
 import importlib
 import sys
 import time
@@ -25,7 +26,7 @@ from .algorithms import ALGORITHMS
 from .experiment import ExperimentOverrides
 from .errors import AlgebraicLoopWarning, FMUError, OrchestrateError, ValidationError
 from .extras import MissingExtraError
-from .files import output_path
+from .files import check_target, output_path
 from .references import UnknownReferenceError, find_instance, is_reference, split_reference
 
 PROGRAM = "orchestrate"
@@ -67,8 +68,19 @@ def _overrides(args: argparse.Namespace) -> ExperimentOverrides:
                                output_interval=args.output_interval)
 
 
+def _check_outputs(folder: Path, stems: list[str]) -> None:
+    """Refuse, before anything runs, result files (``stem.csv`` and ``.json``) that cannot be replaced."""
+    if folder.exists() and not folder.is_dir():
+        raise NotADirectoryError(errno.ENOTDIR, "it is not a folder: give a folder with -o", str(folder))
+    for stem in stems:
+        for suffix in (".csv", ".json"):
+            check_target(folder / f"{stem}{suffix}")
+
+
 def _run_ssp(args: argparse.Namespace) -> int:
     from .ssp import load_case
+
+    _check_outputs(Path(args.output), [Path(args.target).stem])
 
     case = load_case(args.target)
     for reference, value in args.set:
@@ -117,6 +129,11 @@ def _run(args: argparse.Namespace) -> int:
         except UnknownReferenceError as error:
             return _fail("run", f"--set {reference}: {args.target} has {error}")
     cases = [case for scenario_id in ids for case in get_scenario(scenario_id).cases()]
+    stems = []
+    for scenario_id in ids:
+        own = get_scenario(scenario_id).cases()
+        stems += [scenario_id] if len(own) == 1 else [f"{scenario_id}_{c.name}" for c in own]
+    _check_outputs(Path(args.output), stems)
     inputs = None
     if args.input_file is not None:  # every case must take the file before the first one runs
         inputs = _input_table(args, [case.system for case in cases])

@@ -15,6 +15,7 @@ import errno
 import os
 import re
 import secrets
+import stat
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -35,6 +36,39 @@ def output_path(text: str) -> Path:
         raise argparse.ArgumentTypeError(
             "the output path is empty: give a folder or file name (e.g. -o results)")
     return Path(text)
+
+
+#: What a file that is not a regular file is, by the test of :mod:`stat` that finds it.
+_KINDS = (("a directory", stat.S_ISDIR), ("a character device", stat.S_ISCHR),
+          ("a block device", stat.S_ISBLK), ("a FIFO (named pipe)", stat.S_ISFIFO),
+          ("a socket", stat.S_ISSOCK))
+
+
+class NotARegularFileError(OSError):
+    """The target of a write exists and is not a regular file (a device, a FIFO, a folder...)."""
+
+
+def check_target(path: str | Path) -> Path:
+    """``path`` if a write may replace it: it is missing or a regular file (through symbolic links).
+
+    Raises
+    ------
+    NotARegularFileError
+        ``path`` is a device, a FIFO, a socket or a folder, naming it and what it is.
+    """
+    path = Path(path)
+    try:
+        mode = os.stat(path).st_mode
+    except FileNotFoundError:
+        return path
+    except OSError:  # cannot be looked at (a dangling link's folder, permissions): the write says why
+        return path
+    if stat.S_ISREG(mode):
+        return path
+    kind = next((name for name, test in _KINDS if test(mode)), "not a regular file")
+    raise NotARegularFileError(
+        errno.EEXIST, f"it is {kind}, not a regular file, and orchestrate replaces only regular "
+        "files: remove it or write elsewhere (-o)", str(path))
 
 
 def _pid_alive(pid: int) -> bool:
@@ -120,14 +154,16 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
 
     At the first write into a folder, this process removes the stale temporary
     files there (see :func:`remove_stale_partials`).  An OSError raised while writing that names no file (a full
-    disk, a file-size limit) is raised again naming ``path``.
+    disk, a file-size limit) is raised again naming ``path``.  Only a regular file is
+    replaced: a ``path`` that is a device, a FIFO, a socket or a folder is refused
+    before anything is written, and again before the move (:func:`check_target`).
 
     Examples
     --------
     >>> with atomic_path("out.csv") as tmp:        # doctest: +SKIP
     ...     tmp.write_text("time\\n0\\n")
     """
-    path = Path(path)
+    path = check_target(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     _clean_once(path.parent)
     tmp = _create_partial(path)
@@ -142,6 +178,7 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
             hint = (": free space on that disk or write elsewhere with -o"
                     if code in (errno.ENOSPC, errno.EDQUOT, errno.EFBIG) else "")
             raise OSError(code, f"{reason}{hint}", str(path)) from error
+        check_target(path)  # it may have become one while the file was written
         os.replace(tmp, path)
     finally:
         if tmp.exists():
