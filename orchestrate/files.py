@@ -20,7 +20,7 @@ import time
 from collections.abc import Iterator
 from pathlib import Path
 
-#: Age after which a temporary file whose writer cannot be identified is stale [s].
+#: Age after which a temporary file is stale, even if a process of its writer's id runs [s].
 STALE_AFTER = 24 * 3600.0
 
 
@@ -95,9 +95,11 @@ def remove_stale_partials(folder: str | Path, now: float | None = None) -> list[
     """Remove the temporary files in ``folder`` left by writers that no longer run.
 
     A temporary file names its writer's process id; it is stale when that
-    process is gone.  One whose name holds no process id (an older version's)
-    is stale after :data:`STALE_AFTER` seconds.  Files of running writers, and
-    files not named as this module names them, are kept.
+    process is gone, or when it was last written more than :data:`STALE_AFTER`
+    seconds ago (a process id is reused: a writer killed long ago may name a
+    process that runs now).  One whose name holds no process id (an older
+    version's) is stale after :data:`STALE_AFTER` seconds.  Recent files of
+    running writers, and files not named as this module names them, are kept.
 
     Returns
     -------
@@ -117,10 +119,10 @@ def remove_stale_partials(folder: str | Path, now: float | None = None) -> list[
         try:
             if not entry.is_file(follow_symlinks=False):
                 continue
-            if match["pid"] is not None:
+            # a process id is reused: a file older than STALE_AFTER is stale whoever runs now
+            stale = now - entry.stat(follow_symlinks=False).st_mtime > STALE_AFTER
+            if not stale and match["pid"] is not None:
                 stale = not _pid_alive(int(match["pid"]))
-            else:
-                stale = now - entry.stat(follow_symlinks=False).st_mtime > STALE_AFTER
             if stale:
                 os.unlink(entry.path)
                 removed.append(Path(entry.path))

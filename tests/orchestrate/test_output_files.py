@@ -111,3 +111,16 @@ def test_an_empty_output_path_is_refused_before_anything_runs(fmu_paths, tmp_pat
     assert stop.value.code == 2
     assert "output path is empty" in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_an_old_temporary_file_whose_process_id_runs_again_is_removed(tmp_path):
+    # process ids are reused: pid 1 always runs, the file was left a day and more ago
+    reused = tmp_path / ".r.csv.1.0123abcd.partial.csv"
+    recent = tmp_path / f".r.csv.{os.getpid()}.4567abcd.partial.csv"
+    for path in (reused, recent):
+        path.write_text("x")
+    long_ago = time.time() - 2 * STALE_AFTER
+    os.utime(reused, (long_ago, long_ago))
+    with atomic_path(tmp_path / "r.csv") as tmp:
+        tmp.write_text("done")
+    assert _partials(tmp_path) == [recent.name]
