@@ -454,6 +454,7 @@ class Adaptive(MasterAlgorithm):
             raise OrchestrateError("adaptive: rtol and atol must be >= 0, not both 0")
         self.h = self.step_size
         self.accepted = 0
+        self._warned_min_step = False  # a step at min_step that misses the tolerance is told once
 
     def setup(self, ports: list[Port], start_time: float) -> None:
         super().setup(ports, start_time)
@@ -480,6 +481,14 @@ class Adaptive(MasterAlgorithm):
                 error = max((abs(x - y) / (self.atol + self.rtol * max(abs(x), abs(y)))
                              for x, y in zip(whole, halves)), default=0.0)
                 if error <= 1.0 or h <= self.min_step * (1 + 1e-12):
+                    if error > 1.0 and not self._warned_min_step:
+                        self._warned_min_step = True
+                        warnings.warn(
+                            f"adaptive: the step reached min_step ({self.min_step:g}) at t = {t:g} "
+                            f"with an error {error:.3g} times the tolerance (rtol {self.rtol:g}, "
+                            f"atol {self.atol:g}): steps of min_step are accepted without meeting "
+                            "it. Loosen rtol and atol, or lower min_step", OrchestrateWarning,
+                            stacklevel=3)
                     self.accepted += 1
                     factor = 2.0 if error == 0 else min(2.0, max(0.2, 0.9 / math.sqrt(error)))
                     if h == self.h or factor < 1:

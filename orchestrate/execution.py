@@ -41,7 +41,7 @@ from .observers import FiniteCheck, Observer, ProgressBar, Recorder
 from .results import Result
 from .references import UnknownReferenceError, lookup, split_reference
 from .structure import CheckedSystem, System
-from .timegrid import tolerance
+from .timegrid import check_grid, tolerance
 
 
 def _recordable(info) -> str | None:
@@ -166,6 +166,7 @@ class Execution:
                 raise OrchestrateError(f"algorithm {self.algorithm.name!r} saves and restores FMU "
                                        f"state, which {', '.join(lacking)} cannot do: choose "
                                        "jacobi, gauss_seidel or breakpoints")
+        check_grid(self.start_time, self.stop_time, self.step_size)
         self.recorded = _recorded_variables(self.system, self.fmus, variables)
         self.requested = _with_elements(variables, self.fmus) if variables else None
         if self.step_size > self.stop_time - self.start_time:

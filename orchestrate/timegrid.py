@@ -36,6 +36,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .errors import OrchestrateError
+
 #: Two times closer than ``TOLERANCE * h`` are the same instant (h: the communication step).
 #:
 #: The differences to forgive are those of one instant computed two ways (the
@@ -51,6 +53,42 @@ import numpy as np
 #: step) an instant computed two ways can count as two, and the run may take an
 #: extra step a few units in the last place long.
 TOLERANCE = 1e-9
+
+
+#: The most communication points a run may take (a step that would need more is refused up front).
+MAX_POINTS = 1e9
+
+
+def check_grid(start: float, stop: float, step: float) -> None:
+    """Refuse a grid from ``start`` to ``stop`` with step ``step`` that the master cannot run.
+
+    Parameters
+    ----------
+    start, stop : float
+        Span of the run, ``start < stop`` [the models' time unit].
+    step : float
+        Communication step h > 0 [the models' time unit].
+
+    Raises
+    ------
+    OrchestrateError
+        The run would take more than :data:`MAX_POINTS` communication points
+        (the message gives the count and the smallest step that fits).
+    """
+    span = stop - start
+    points = span / step
+    if not points <= MAX_POINTS:  # also inf
+        raise OrchestrateError(
+            f"step size {step:g} would take {points:.3g} communication points from {start:g} to "
+            f"{stop:g}, more than the {MAX_POINTS:.0e} a run may take: choose a step size of at "
+            f"least {_round_up(span / MAX_POINTS):g}")
+
+
+def _round_up(value: float) -> float:
+    """``value`` rounded up to two significant digits (a step to suggest)."""
+    mantissa, exponent = f"{value:.1e}".split("e")
+    rounded = float(f"{mantissa}e{exponent}")
+    return rounded if rounded >= value else float(f"{float(mantissa) + 0.1:.1f}e{exponent}")
 
 
 def tolerance(step: float) -> float:
