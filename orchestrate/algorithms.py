@@ -64,7 +64,7 @@ from fmpy.fmi2 import fmi2True
 from .coupling import BREAKPOINT_VARIABLE, Port
 from .errors import FMUError, OrchestrateError, OrchestrateWarning
 from .events import EventHandler
-from .exchange import Exchange
+from .exchange import Exchange, finite_checks
 from .fmu import DISCARD, WARNING, Clock
 from .timegrid import before, next_grid_time, tolerance
 
@@ -193,11 +193,16 @@ class MasterAlgorithm:
     def setup(self, ports: list[Port], start_time: float) -> None:
         """Attach the ports (in instance order) and the start of the grid; prepare the exchange."""
         self.ports = ports
-        self.exchange = Exchange(ports)
         self.start_time = start_time
         #: The time of the values being exchanged, which a failing get or set names:
         #: shared by every slave, moved once per step.
         self.clock = Clock(start_time)
+        #: The exchange, which checks the Real values it hands on finite.
+        self.exchange = Exchange(ports, self.clock)
+        #: The steps check every Real value exchanged finite before an instance steps on it
+        #: (the two coupling steps of this class do; a subclass's own ``step`` may not).
+        self.checks_finite = type(self).step in (MasterAlgorithm.jacobi_step,
+                                                 MasterAlgorithm.gauss_seidel_step)
         for port in ports:
             port.slave.clock = self.clock
         self._breakpoint_ports = [p for p in ports if p.breakpoint_index is not None]
@@ -207,6 +212,9 @@ class MasterAlgorithm:
         self._watch_breakpoints = bool(self._breakpoint_ports) and not self._lands
         # The raw fmi2DoStep of each port, prepared once for the stepping loop.
         self._steppers = [(p.slave.do_step_function, p.slave.component, p) for p in ports]
+        #: What each port hands on to the next instance within a sequential step, checked
+        #: finite (see :func:`~orchestrate.exchange.finite_checks`): (inputs, outputs) checks.
+        self._sequential_checks = [finite_checks(p, self.clock) for p in ports]
         #: The events of the Event-Mode instances (false when there are none).
         self.events = EventHandler(ports, self.exchange)
         self._landing = self.events.active
@@ -388,14 +396,19 @@ class MasterAlgorithm:
     def gauss_seidel_step(self, t: float, h: float) -> None:
         """Instances step one after another: each sets its inputs from its sources' newest
         outputs, steps, and reads its outputs."""
-        for k, (do_step, component, port) in enumerate(self._steppers):
+        for k, ((do_step, component, port), (inputs, outputs)) in enumerate(
+                zip(self._steppers, self._sequential_checks)):
             port.pull()
+            if inputs is not None:  # a transformed input, before the FMU steps on it
+                inputs()
             status = do_step(component, t, h, fmi2True)
             if status:
                 self._stepped(port, status, t, h)
             if not k:  # from the first instance's step on, the values exchanged are of t + h
                 self.clock.time = t + h
             port.read()
+            if outputs is not None:  # before the next instance takes them
+                outputs()
         self.fmu_steps += len(self._steppers)
 
     #: The coupling step of :meth:`advance`, ``step(t, h)``: Jacobi unless a subclass names another.

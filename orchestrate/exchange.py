@@ -32,10 +32,13 @@ one, with the same one-step delay.
 
 from __future__ import annotations
 
+import warnings
+from collections.abc import Callable
+
 import numpy as np
 
 from .coupling import Port, instance_order
-from .errors import OrchestrateError
+from .errors import NonFiniteValueError, OrchestrateError
 from .feedthrough import algebraic_loops, describe, direct_inputs
 
 #: Fixed-point iteration of algebraic loops at initialization stops when no input
@@ -43,6 +46,51 @@ from .feedthrough import algebraic_loops, describe, direct_inputs
 LOOP_TOLERANCE = 1e-12
 #: ... and gives up after this many passes.
 LOOP_ITERATIONS = 1000
+
+
+# check_finite multiplies by zero on purpose: inf * 0 is NaN is how it finds an inf.
+warnings.filterwarnings("ignore", "invalid value encountered in dot", RuntimeWarning, __name__)
+
+
+def check_finite(array: np.ndarray, zeros: np.ndarray, names: list[tuple[Port, str]], t: float) -> None:
+    """Raise NonFiniteValueError naming the first NaN or infinite value of the Real ``array``.
+
+    Parameters
+    ----------
+    array : numpy.ndarray
+        Real values exchanged (outputs read, or inputs set through a transformed connection).
+    zeros : numpy.ndarray
+        Zeros of the size of ``array``: ``array . 0`` is 0 when every value is finite,
+        NaN otherwise (one cheap call).
+    names : list of (Port, str)
+        The port and variable of each value.
+    t : float
+        The time of the values [the models' time unit].
+    """
+    if array.dot(zeros) != 0.0:
+        bad = int(np.flatnonzero(~np.isfinite(array))[0])
+        port, variable = names[bad]
+        raise NonFiniteValueError(port.name, variable, t, float(array[bad]), port.slave.messages[-20:])
+
+
+def finite_checks(port: Port, clock) -> tuple[Callable[[], None] | None, Callable[[], None] | None]:
+    """The checks of what ``port`` hands on, for a master that steps instances one after another.
+
+    Returns
+    -------
+    (inputs, outputs) : callables or None
+        ``inputs()`` checks the Real inputs set through a transformed connection
+        (None if there are none), ``outputs()`` the Real outputs read (None if
+        there are none); each raises :class:`~orchestrate.errors.NonFiniteValueError`
+        at ``clock.time``.
+    """
+    def check(channel) -> Callable[[], None] | None:
+        if channel is None or not channel.array.size:
+            return None
+        array, zeros, names = channel.array, np.zeros(channel.array.size), [(port, n) for n in channel.names]
+        return lambda: check_finite(array, zeros, names, clock.time)
+    return (check(port.inputs.get("Real")) if port.scaled_feeds else None,
+            check(port.outputs.get("Real")))
 
 
 def loop_note(loop: str) -> str:
@@ -80,8 +128,22 @@ class Exchange:
         The algebraic loops, each a closed path of ``instance.variable``.
     """
 
-    def __init__(self, ports: list[Port]) -> None:
+    def __init__(self, ports: list[Port], clock=None) -> None:
         self.ports = ports
+        #: The time of the values exchanged (``clock.time``), which a non-finite value names;
+        #: None: :meth:`__call__` does not check them.
+        self.clock = clock
+        # (array, zeros, [(port, variable)]) of the Real values checked finite after each exchange:
+        # transformed inputs first, as the cause of the outputs' values, then every output (one
+        # array over all of them when the ports are a coupling.Ports)
+        checked = [(p.inputs["Real"].array, [(p, n) for n in p.inputs["Real"].names])
+                   for p in ports if p.scaled_feeds and "Real" in p.inputs]
+        if hasattr(ports, "real_outputs"):
+            checked.append((ports.real_outputs, ports.real_output_names))
+        else:
+            checked += [(p.outputs["Real"].array, [(p, n) for n in p.outputs["Real"].names])
+                        for p in ports if "Real" in p.outputs]
+        self._checked = tuple((a, np.zeros(a.size), names) for a, names in checked if a.size)
         direct = {p.name: _direct_outputs(p) for p in ports}
         names = [p.name for p in ports]
         edges = [(src, p.name) for p in ports for src, src_var, _ in p.sources if src_var in direct[src]]
@@ -110,10 +172,26 @@ class Exchange:
                                       for p in ports for src, src_var, dst_var in p.sources])
 
     def __call__(self) -> None:
-        """Exchange after a step: read the outputs, then set the inputs in feedthrough order."""
+        """Exchange after a step: read the outputs, then set the inputs in feedthrough order.
+
+        Then every Real output and every Real input set through a transformed
+        connection is checked finite, before any instance steps on them.
+
+        Raises
+        ------
+        NonFiniteValueError
+            A value is NaN or infinite (naming it and ``clock.time``).
+        """
         for read in self._first:
             read()
         self._pass()
+        if self.clock is not None:
+            self.check(self.clock.time)
+
+    def check(self, time: float) -> None:
+        """Raise NonFiniteValueError naming the first NaN or infinite value exchanged (at ``time``)."""
+        for array, zeros, names in self._checked:
+            check_finite(array, zeros, names, time)
 
     def initialize(self, time: float) -> None:
         """Exchange at an initialization point; iterate algebraic loops to a fixed point.

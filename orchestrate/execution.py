@@ -220,6 +220,8 @@ class Execution:
         connections = [(*c.split(), c.factor, c.offset) for c in self.checked.connections]
         self.ports = build_ports(self.slaves, connections, self.recorded)
         self.algorithm.setup(self.ports, self.start_time)
+        # the algorithm's exchange checks every step's values before an instance steps on them
+        self.finite_check.every_step = not self.algorithm.checks_finite
         exchange = self.algorithm.exchange
         self.algebraic_loops = [describe(loop) for loop in exchange.loops]
         for loop in self.algebraic_loops:
@@ -270,7 +272,7 @@ class Execution:
                 self._interrupts.check()
         except Terminated as ended:  # its last point is kept, at its last successful time
             try:  # the values read there are checked as every step's are
-                self.finite_check.step_complete(ended.time)
+                self.finite_check.check(ended.time)
             except NonFiniteValueError as error:  # the points before it are kept
                 error.result = self._result(t, "failed", str(error), began)
                 raise error from None

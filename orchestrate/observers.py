@@ -15,13 +15,13 @@ from __future__ import annotations
 import math
 import os
 import sys
-import warnings
 from pathlib import Path
 
 import numpy as np
 
 from .coupling import Ports
-from .errors import NonFiniteValueError, OrchestrateError
+from .errors import OrchestrateError
+from .exchange import check_finite
 from .timegrid import after, before, tolerance
 
 
@@ -180,10 +180,6 @@ class Recorder(Observer):
         return table[:, 0].copy(), table[:, 1:]
 
 
-# FiniteCheck multiplies by zero on purpose: inf * 0 is NaN is how it finds an inf.
-warnings.filterwarnings("ignore", "invalid value encountered in dot", RuntimeWarning, __name__)
-
-
 class FiniteCheck(Observer):
     """Stops the run with :class:`~orchestrate.errors.NonFiniteValueError` at the first NaN or inf.
 
@@ -202,21 +198,26 @@ class FiniteCheck(Observer):
                          for p in ports if p.scaled_feeds]
         self._checked.append((ports.real_outputs, ports.real_output_names))
         self._checked = [(a, np.zeros(a.size), names) for a, names in self._checked if a.size]
-        self.step_complete(start)
+        self.check(start)
+
+    #: Check after every step; False when the algorithm's steps check already (the execution
+    #: says so), leaving the start values, the values after an event and at the end of a
+    #: terminated run to :meth:`check`.
+    every_step = True
 
     def step_complete(self, t: float) -> None:
+        """After a step: :meth:`check`, unless the algorithm checked the values already."""
+        if self.every_step:
+            self.check(t)
+
+    def check(self, t: float) -> None:
         """Raise NonFiniteValueError naming the first NaN or infinite value checked."""
-        # x . 0 is 0 for finite x and NaN when any x is NaN or infinite: one cheap call
         for array, zeros, names in self._checked:
-            if array.dot(zeros) != 0.0:
-                bad = int(np.flatnonzero(~np.isfinite(array))[0])
-                port, variable = names[bad]
-                raise NonFiniteValueError(port.name, variable, t, float(array[bad]),
-                                          port.slave.messages[-20:])
+            check_finite(array, zeros, names, t)
 
     def event_handled(self, t: float) -> None:
         """Check the values after an event as every step's."""
-        self.step_complete(t)
+        self.check(t)
 
 
 class ProgressBar(Observer):
