@@ -30,6 +30,50 @@ class UnknownReferenceError(OrchestrateError, KeyError):
         return str(self.args[0]) if self.args else ""
 
 
+#: Separator of the parts of a nested instance name (``chassis/wheel``: the component ``wheel``
+#: of the subsystem ``chassis``); ``.`` separates an instance from its variable.
+SEPARATOR = "/"
+
+
+def element_name_problem(name: object) -> str | None:
+    """What makes ``name`` unusable as the name of one component or subsystem (None if nothing).
+
+    A name is a non-empty text without ``.`` (which separates an instance from its
+    variable), without :data:`SEPARATOR` (which joins nested names) and without
+    control characters (line breaks, tabs: they break the columns of a CSV file).
+    """
+    if not isinstance(name, str):
+        return f"a name is text, not {type(name).__name__} {name!r}"
+    if not name.strip():
+        return "the name is empty: give it a name of letters, digits or '_'"
+    for char, why in ((".", "which separates an instance from its variable (instance.variable)"),
+                      (SEPARATOR, "which joins the names of nested subsystems")):
+        if char in name:
+            return f"the name {name!r} contains '{char}', {why}: choose a name without it"
+    if any(not char.isprintable() for char in name):
+        return f"the name {name!r} contains a control character: choose a name without it"
+    return None
+
+
+def instance_name_problem(name: object) -> str | None:
+    """What makes ``name`` unusable as an instance name (None if nothing).
+
+    An instance name is one element name, or several joined by :data:`SEPARATOR`
+    (``chassis/wheel``, as an SSP import flattens nested systems); each is
+    checked by :func:`element_name_problem`.
+    """
+    if not isinstance(name, str):
+        return element_name_problem(name)
+    for part in name.split(SEPARATOR) if name.strip() else [name]:
+        problem = element_name_problem(part)
+        if problem is not None:
+            if not part.strip() and name.strip():
+                return (f"the name {name!r} has an empty part between '{SEPARATOR}' (which "
+                        "joins the names of nested subsystems): choose a name without it")
+            return problem.replace(f"the name {part!r}", f"the name {name!r}")
+    return None
+
+
 def split_reference(reference: str) -> tuple[str, str]:
     """``(instance, variable)`` of ``"instance.variable"``.
 

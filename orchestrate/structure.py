@@ -19,8 +19,8 @@ from .errors import FMULoadError, Problem, ValidationError
 from .feedthrough import algebraic_loops, describe
 from .fmi_types import FLOATS, describe_refusal, rule, storage
 from .fmu import FMUFile
-from .references import (UnknownReferenceError, find_instance, find_variable, split_reference,
-                         unknown_instance)
+from .references import (UnknownReferenceError, find_instance, find_variable, instance_name_problem,
+                         split_reference, unknown_instance)
 from .units import UnitError, UnitWarning, conversion
 from .values import article, not_settable, settable_names, to_fmi
 
@@ -102,7 +102,18 @@ class System:
 
     def add(self, name: str, path: str | Path, parameters: dict[str, object] | None = None,
             parameter_set: str | None = None) -> "System":
-        """Add an FMU instance (returns the system, so calls can be chained)."""
+        """Add an FMU instance (returns the system, so calls can be chained).
+
+        Raises
+        ------
+        ValidationError
+            The name is taken, or not a usable instance name
+            (:func:`~orchestrate.references.instance_name_problem`: empty, with
+            ``.``, an empty part between ``/``, or a control character).
+        """
+        problem = instance_name_problem(name)
+        if problem is not None:
+            raise ValidationError([Problem(repr(name), problem)])
         if name in self.instances:
             raise ValidationError([Problem(name, "an instance of this name exists already: "
                                                  "choose a unique instance name")])
@@ -157,6 +168,10 @@ class System:
         """Open every FMU; raise ValidationError listing every file that cannot be used."""
         fmus, problems = {}, []
         for spec in self.instances.values():
+            problem = instance_name_problem(spec.name)
+            if problem is not None:  # an instance put in the table without System.add
+                problems.append(Problem(repr(spec.name), problem))
+                continue
             try:
                 fmus[spec.name] = FMUFile.open(spec.path)
             except FMULoadError as error:
@@ -187,6 +202,10 @@ class System:
         if not self.instances:
             problems.append(Problem("system", "has no instances: add FMUs with System.add"))
         for spec in self.instances.values():
+            problem = instance_name_problem(spec.name)
+            if problem is not None:  # an instance put in the table without System.add
+                problems.append(Problem(repr(spec.name), problem))
+                continue
             try:
                 fmus[spec.name] = FMUFile.open(spec.path)
             except FMULoadError as error:

@@ -46,7 +46,7 @@ from ..errors import FMULoadError, OrchestrateError
 from ..experiment import Experiment
 from ..fmi_types import ssp_type
 from ..fmu import FMUFile
-from ..references import split_reference
+from ..references import SEPARATOR, element_name_problem, split_reference
 from ..structure import System
 from ..values import to_fmi
 from .archive import SSD_NAME, extract_package, resolve_reference
@@ -56,8 +56,6 @@ from .exporter import ANNOTATION_TYPE, OSP_ANNOTATION_TYPE
 from .units import Unit, conversion, fmu_units, read_ssc_units
 from .xmlutil import boolean, child, children, parse_xml, pretty, q, real
 
-#: Separator of flattened instance names (``subsystem/component``); '.' separates the variable.
-SEPARATOR = "/"
 #: Deepest nesting of ssd:System elements read (the top-level system is depth 0).
 MAX_SYSTEM_DEPTH = 100
 #: Annotation types that change what a simulation does and that orchestrate cannot honour.
@@ -319,9 +317,9 @@ class _DocumentReader:
             raise SSPError(f"{where}: {owner}: unexpected element {pretty(item.tag)} in ssd:Elements")
         if not item_name:
             raise SSPError(f"{where}: {owner}: an {pretty(item.tag)} has no name")
-        if "." in item_name or SEPARATOR in item_name:
-            raise SSPError(f"{where}: {owner}: element name {item_name!r} contains '.' or "
-                           f"'{SEPARATOR}', which orchestrate uses in hierarchical names")
+        problem = element_name_problem(item_name)  # the one rule of instance names
+        if problem is not None:
+            raise SSPError(f"{where}: {owner}: element name {item_name!r}: {problem}")
         if item_name in system.elements:
             raise SSPError(f"{where}: {owner}: two elements are named {item_name!r}")
         return item_name
