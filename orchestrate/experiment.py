@@ -19,12 +19,55 @@ from typing import TYPE_CHECKING
 
 from .errors import OrchestrateError
 from .fmu import FMUFile
+from .units import BASE_UNITS, Unit
+from .values import is_number
 
 if TYPE_CHECKING:
     from .algorithms import MasterAlgorithm
 
 #: Time unit of FMUs that declare no independent variable with a unit.
 DEFAULT_TIME_UNIT = "s"
+
+#: The time units an experiment accepts, with their length in seconds (a month is a twelfth
+#: of a Julian year); any other unit is accepted only where the FMUs define it as a time
+#: (UnitDefinitions with the exponents of ``s``).
+TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "µs": 1e-6, "ns": 1e-9, "min": 60.0, "h": 3600.0,
+              "d": 86400.0, "day": 86400.0, "week": 604800.0, "month": 2629800.0,
+              "year": 31557600.0, "yr": 31557600.0, "a": 31557600.0}
+_SECOND = Unit("s", tuple(int(b == "s") for b in BASE_UNITS))
+
+
+def _defined_times(fmus: Mapping[str, FMUFile]) -> set[str]:
+    """The units the FMUs define as times (UnitDefinitions that :mod:`orchestrate.units` converts to s)."""
+    return {name for fmu in fmus.values() for name, unit in fmu.units.items()
+            if unit.exponents == _SECOND.exponents}
+
+
+def check_time_unit(unit: object, fmus: Mapping[str, FMUFile] | None = None) -> None:
+    """Refuse a time unit that is not a time.
+
+    Parameters
+    ----------
+    unit : object
+        The experiment's ``time_unit`` (None: from the FMUs, not checked here).
+    fmus : mapping of str to FMUFile, optional
+        The FMUs, whose UnitDefinitions may define more time units.
+
+    Raises
+    ------
+    OrchestrateError
+        ``unit`` is not text, or neither in :data:`TIME_UNITS` nor a time the FMUs define
+        (the message lists what is accepted).
+    """
+    if unit is None or (isinstance(unit, str) and unit in TIME_UNITS):
+        return
+    defined = _defined_times(fmus or {})
+    if isinstance(unit, str) and unit in defined:
+        return
+    more = f", or a time unit the FMUs define ({', '.join(sorted(defined))})" if defined else (
+        ", or a time unit the FMUs define in their UnitDefinitions")
+    raise OrchestrateError(f"time unit {unit!r} is not a unit of time: use one of "
+                           f"{', '.join(TIME_UNITS)}{more}")
 
 
 def _from_fmus(fmus: Mapping[str, FMUFile], attribute: str, pick, what: str) -> float:
@@ -150,20 +193,26 @@ class Experiment:
             step = _from_fmus(fmus, "default_step", min, "step size")
         unit = self.time_unit if self.time_unit is not None else time_unit_of(fmus)
         resolved = replace(self, start_time=start, stop_time=stop, step_size=step, time_unit=unit)
-        resolved.validate()  # before converting: a text is refused, not read as a number
+        resolved.validate(fmus)  # before converting: a text is refused, not read as a number
         return replace(resolved, start_time=float(start), stop_time=float(stop),
                        step_size=float(step))
 
-    def validate(self) -> None:
+    def validate(self, fmus: Mapping[str, FMUFile] | None = None) -> None:
         """Check the values that are set (unset ones are checked once filled in).
+
+        Parameters
+        ----------
+        fmus : mapping of str to FMUFile, optional
+            The FMUs, whose UnitDefinitions may define more time units (see :func:`check_time_unit`).
 
         Raises
         ------
         OrchestrateError
             The stop time is not a number greater than the start time, the
-            start time is not a finite number, or the step size or output
-            interval is not a positive number.
+            start time is not a finite number, the step size or output
+            interval is not a positive number, or the time unit is not a time.
         """
+        check_time_unit(self.time_unit, fmus)
         start = 0.0 if self.start_time is None else self.start_time
         if self.stop_time is not None and not (
                 _is_finite(start) and _is_finite(self.stop_time) and self.stop_time > start):
@@ -177,8 +226,8 @@ class Experiment:
 
 
 def _is_finite(value: object) -> bool:
-    """Whether ``value`` is a finite real number (not a bool, not a text)."""
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    """Whether ``value`` is a finite real number, Python's or numpy's (not a bool, not a text)."""
+    return is_number(value) and math.isfinite(value)
 
 @dataclass(frozen=True)
 class ExperimentOverrides:

@@ -57,6 +57,9 @@ TOLERANCE = 1e-9
 
 #: The most communication points a run may take (a step that would need more is refused up front).
 MAX_POINTS = 1e9
+#: The coarsest spacing of doubles a run's times may have, relative to the step: beyond, a
+#: grid point ``t0 + n h`` would be off by more than a millionth of a step.
+GRID_RESOLUTION = 1e-6
 
 
 def check_grid(start: float, stop: float, step: float) -> None:
@@ -73,7 +76,11 @@ def check_grid(start: float, stop: float, step: float) -> None:
     ------
     OrchestrateError
         The run would take more than :data:`MAX_POINTS` communication points
-        (the message gives the count and the smallest step that fits).
+        (the message gives the count and the smallest step that fits); or the
+        doubles cannot hold the step: ``start + step == start``, or the doubles
+        near the start or stop time are more than :data:`GRID_RESOLUTION` of a
+        step apart, so that the steps taken would not be the step asked for
+        (the message says which, and the smallest step that fits).
     """
     span = stop - start
     points = span / step
@@ -82,6 +89,19 @@ def check_grid(start: float, stop: float, step: float) -> None:
             f"step size {step:g} would take {points:.3g} communication points from {start:g} to "
             f"{stop:g}, more than the {MAX_POINTS:.0e} a run may take: choose a step size of at "
             f"least {_round_up(span / MAX_POINTS):g}")
+    far = max(abs(start), abs(stop))
+    spacing = float(np.spacing(far))
+    fits = _round_up(spacing / GRID_RESOLUTION)
+    if start + step == start:
+        raise OrchestrateError(
+            f"step size {step:g} is lost at the start time {start:g}: {start:g} + {step:g} == "
+            f"{start:g} in floating point (doubles there are {float(np.spacing(start)):g} apart): "
+            f"choose a step size of at least {fits:g}, or start nearer 0")
+    if spacing > GRID_RESOLUTION * step:
+        raise OrchestrateError(
+            f"step size {step:g} cannot be kept near t = {far:g}: doubles there are {spacing:g} "
+            f"apart, more than {GRID_RESOLUTION:g} of the step, so the steps taken would not be "
+            f"{step:g}: choose a step size of at least {fits:g}, or start nearer 0")
 
 
 def _round_up(value: float) -> float:

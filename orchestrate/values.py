@@ -8,7 +8,7 @@ shares:
 ===============  ==============================================================
 type             accepted
 ===============  ==============================================================
-``Real``         an int or float, or its text; finite (no NaN, no infinity)
+``Real``         an int or float (Python's or numpy's), or its text; finite (no NaN, no infinity)
 ``Integer``      a whole int or float (``3``, ``3.0``, ``"3"``) that fits a C
                  ``int`` (:data:`INTEGER_MIN` .. :data:`INTEGER_MAX`)
 ``Enumeration``  as Integer (an item's value)
@@ -29,9 +29,12 @@ number, got 'heavy'``).
 from __future__ import annotations
 
 import math
+import numbers
 import re
 from collections.abc import Iterable
 from typing import Protocol
+
+import numpy as np
 
 from ssp_values import value_text
 
@@ -76,16 +79,26 @@ def integer_in_range(value: int) -> int:
     return value
 
 
+def is_number(value: object) -> bool:
+    """Whether ``value`` is a real number, Python's or numpy's (``np.float32(60)``), not a bool."""
+    return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
+
+
 def _number(value: object, needs: str) -> int | float:
-    """``value`` (or its text) as an int or float; ValueError saying what is ``needs``."""
+    """``value`` (or its text) as an int or float; ValueError saying what is ``needs``.
+
+    A numpy number is a number (an integer type gives an int, a float type a float).
+    """
     if isinstance(value, str):
         try:
             return float(value)
         except ValueError:
             raise BadValueError(f"needs {needs}, got {value!r}") from None
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
+    if not is_number(value):
         raise BadValueError(f"needs {needs}, got {value!r}")
-    return value
+    if isinstance(value, numbers.Integral):
+        return int(value)
+    return float(value)
 
 
 def to_real(value: object) -> float:
@@ -115,7 +128,7 @@ def to_boolean(value: object) -> bool:
     if isinstance(value, str):
         if value.strip().lower() in TRUE_TEXTS + FALSE_TEXTS:
             return value.strip().lower() in TRUE_TEXTS
-    elif isinstance(value, bool) or (isinstance(value, (int, float)) and value in (0, 1)):
+    elif isinstance(value, (bool, np.bool_)) or (is_number(value) and value in (0, 1)):
         return bool(value)
     raise BadValueError(f"needs true or false, got {value!r}")
 

@@ -22,11 +22,12 @@ from tests.helpers.cli import orchestrate
 def test_a_recording_larger_than_memory_is_refused_before_anything_runs(fmu_paths, tmp_path):
     out = tmp_path / "out"
     began = time.perf_counter()
-    # 1e12 samples of 11 values: 160 TB, more than any machine has
-    run = orchestrate("run", "quarter_car_step", "--stop", "1e9", "-o", str(out), "--no-figures")
+    # 1e9 samples (the most a run may take) of 11 values: 96 GB, more than this machine has
+    run = orchestrate("run", "quarter_car_step", "--stop", "1e5", "--step", "1e-4", "-o", str(out),
+                      "--no-figures")
     assert time.perf_counter() - began < 60
     assert run.returncode == 2 and "Traceback" not in run.stderr
-    for words in ("1e+12 samples", "GiB", "memory available", "--output-interval", "variables="):
+    for words in ("1e+09 samples", "GiB", "memory available", "--output-interval", "variables="):
         assert words in run.stderr, run.stderr
     assert not out.exists() or list(out.iterdir()) == []
 
