@@ -97,7 +97,6 @@ def _run_ssp(args: argparse.Namespace) -> int:
     from .ssp import load_case
 
     _check_outputs(Path(args.output), [Path(args.target).stem])
-
     case = load_case(args.target)
     for reference, value in args.set:
         case.system.set(reference, value)
