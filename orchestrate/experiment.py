@@ -61,7 +61,7 @@ def check_time_unit(unit: object, fmus: Mapping[str, FMUFile] | None = None) -> 
     """
     if unit is None or (isinstance(unit, str) and unit in TIME_UNITS):
         return
-    defined = _defined_times(fmus or {})
+    defined = _defined_times(fmus or {}) - set(TIME_UNITS)
     if isinstance(unit, str) and unit in defined:
         return
     more = f", or a time unit the FMUs define ({', '.join(sorted(defined))})" if defined else (
