@@ -42,7 +42,7 @@ from .observers import FiniteCheck, Observer, ProgressBar, Recorder
 from .results import Result
 from .references import UnknownReferenceError, lookup, split_reference
 from .structure import CheckedSystem, System
-from .timegrid import tolerance
+from .timegrid import check_grid, tolerance
 
 
 def _recordable(info) -> str | None:
@@ -167,6 +167,7 @@ class Execution:
                 raise OrchestrateError(f"algorithm {self.algorithm.name!r} saves and restores FMU "
                                        f"state, which {', '.join(lacking)} cannot do: choose "
                                        "jacobi, gauss_seidel or breakpoints")
+        check_grid(self.start_time, self.stop_time, self.step_size)
         self.recorded = _recorded_variables(self.system, self.fmus, variables)
         self.requested = _with_elements(variables, self.fmus) if variables else None
         if self.step_size > self.stop_time - self.start_time:
@@ -220,6 +221,8 @@ class Execution:
         connections = [(*c.split(), c.factor, c.offset) for c in self.checked.connections]
         self.ports = build_ports(self.slaves, connections, self.recorded)
         self.algorithm.setup(self.ports, self.start_time)
+        # the algorithm's exchange checks every step's values before an instance steps on them
+        self.finite_check.every_step = not self.algorithm.checks_finite
         exchange = self.algorithm.exchange
         self.algebraic_loops = [describe(loop) for loop in exchange.loops]
         for loop in self.algebraic_loops:
@@ -270,7 +273,7 @@ class Execution:
                 self._interrupts.check()
         except Terminated as ended:  # its last point is kept, at its last successful time
             try:  # the values read there are checked as every step's are
-                self.finite_check.step_complete(ended.time)
+                self.finite_check.check(ended.time)
             except NonFiniteValueError as error:  # the points before it are kept
                 error.result = self._result(t, "failed", str(error), began)
                 raise error from None

@@ -15,11 +15,12 @@ import errno
 import os
 import re
 import secrets
+import stat
 import time
 from collections.abc import Iterator
 from pathlib import Path
 
-#: Age after which a temporary file whose writer cannot be identified is stale [s].
+#: Age after which a temporary file is stale, even if a process of its writer's id runs [s].
 STALE_AFTER = 24 * 3600.0
 
 
@@ -35,6 +36,39 @@ def output_path(text: str) -> Path:
         raise argparse.ArgumentTypeError(
             "the output path is empty: give a folder or file name (e.g. -o results)")
     return Path(text)
+
+
+#: What a file that is not a regular file is, by the test of :mod:`stat` that finds it.
+_KINDS = (("a directory", stat.S_ISDIR), ("a character device", stat.S_ISCHR),
+          ("a block device", stat.S_ISBLK), ("a FIFO (named pipe)", stat.S_ISFIFO),
+          ("a socket", stat.S_ISSOCK))
+
+
+class NotARegularFileError(OSError):
+    """The target of a write exists and is not a regular file (a device, a FIFO, a folder...)."""
+
+
+def check_target(path: str | Path) -> Path:
+    """``path`` if a write may replace it: it is missing or a regular file (through symbolic links).
+
+    Raises
+    ------
+    NotARegularFileError
+        ``path`` is a device, a FIFO, a socket or a folder, naming it and what it is.
+    """
+    path = Path(path)
+    try:
+        mode = os.stat(path).st_mode
+    except FileNotFoundError:
+        return path
+    except OSError:  # cannot be looked at (a dangling link's folder, permissions): the write says why
+        return path
+    if stat.S_ISREG(mode):
+        return path
+    kind = next((name for name, test in _KINDS if test(mode)), "not a regular file")
+    raise NotARegularFileError(
+        errno.EEXIST, f"it is {kind}, not a regular file, and orchestrate replaces only regular "
+        "files: remove it or write elsewhere (-o)", str(path))
 
 
 def _pid_alive(pid: int) -> bool:
@@ -61,9 +95,11 @@ def remove_stale_partials(folder: str | Path, now: float | None = None) -> list[
     """Remove the temporary files in ``folder`` left by writers that no longer run.
 
     A temporary file names its writer's process id; it is stale when that
-    process is gone.  One whose name holds no process id (an older version's)
-    is stale after :data:`STALE_AFTER` seconds.  Files of running writers, and
-    files not named as this module names them, are kept.
+    process is gone, or when it was last written more than :data:`STALE_AFTER`
+    seconds ago (a process id is reused: a writer killed long ago may name a
+    process that runs now).  One whose name holds no process id (an older
+    version's) is stale after :data:`STALE_AFTER` seconds.  Recent files of
+    running writers, and files not named as this module names them, are kept.
 
     Returns
     -------
@@ -83,10 +119,10 @@ def remove_stale_partials(folder: str | Path, now: float | None = None) -> list[
         try:
             if not entry.is_file(follow_symlinks=False):
                 continue
-            if match["pid"] is not None:
+            # a process id is reused: a file older than STALE_AFTER is stale whoever runs now
+            stale = now - entry.stat(follow_symlinks=False).st_mtime > STALE_AFTER
+            if not stale and match["pid"] is not None:
                 stale = not _pid_alive(int(match["pid"]))
-            else:
-                stale = now - entry.stat(follow_symlinks=False).st_mtime > STALE_AFTER
             if stale:
                 os.unlink(entry.path)
                 removed.append(Path(entry.path))
@@ -120,14 +156,16 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
 
     At the first write into a folder, this process removes the stale temporary
     files there (see :func:`remove_stale_partials`).  An OSError raised while writing that names no file (a full
-    disk, a file-size limit) is raised again naming ``path``.
+    disk, a file-size limit) is raised again naming ``path``.  Only a regular file is
+    replaced: a ``path`` that is a device, a FIFO, a socket or a folder is refused
+    before anything is written, and again before the move (:func:`check_target`).
 
     Examples
     --------
     >>> with atomic_path("out.csv") as tmp:        # doctest: +SKIP
     ...     tmp.write_text("time\\n0\\n")
     """
-    path = Path(path)
+    path = check_target(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     _clean_once(path.parent)
     tmp = _create_partial(path)
@@ -142,6 +180,7 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
             hint = (": free space on that disk or write elsewhere with -o"
                     if code in (errno.ENOSPC, errno.EDQUOT, errno.EFBIG) else "")
             raise OSError(code, f"{reason}{hint}", str(path)) from error
+        check_target(path)  # it may have become one while the file was written
         os.replace(tmp, path)
     finally:
         if tmp.exists():
