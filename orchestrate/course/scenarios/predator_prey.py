@@ -15,27 +15,10 @@ from ..studies.colors import COLORS
 from ...structure import System
 from ...case import Case
 from . import Scenario, start_value, study_case
+from .drawing import legend_outside, new_figure, save_figure
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
-
-
-def new_figure(*args, **kwargs):  # matplotlib is imported when a figure is drawn, not by `list`
-    from ...plotting import new_figure
-
-    return new_figure(*args, **kwargs)
-
-
-def legend_outside(*args, **kwargs):
-    from ...plotting import legend_outside
-
-    return legend_outside(*args, **kwargs)
-
-
-def save_figure(*args, **kwargs):
-    from ...plotting import save_figure
-
-    return save_figure(*args, **kwargs)
 
 #: The report's four fishing cases (v1, v2) [thousand/month].
 FISHING_RATES = ((0.01, 0.01), (0.1, 0.1), (0.1, 0.0), (0.0, 0.1))
