@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from fmus import fmu_path
-from orchestrate import System, simulate
+from orchestrate import OrchestrateError, System, simulate
 from tests.helpers.analytic import REPORT_CAR, REPORT_SYSTEM, REPORT_TEXT, lv_reference
 from tests.helpers.systems import car_system, step_road
 
@@ -243,3 +243,12 @@ def test_initial_fishing_effort_reaches_the_rates_at_t0(fmu_paths):
     dx2 = p["b2"] * x1 * x2 - p["c2"] * x2 - p["v2"] * u
     assert result["predator_prey.dx1"][0] == pytest.approx(dx1, abs=1e-14)
     assert result["predator_prey.dx2"][0] == pytest.approx(dx2, abs=1e-14)
+
+
+@pytest.mark.parametrize("algorithm", ["jacobi", "adaptive"])
+def test_an_unknown_algorithm_option_is_a_one_line_error_naming_it(algorithm):
+    from orchestrate.algorithms import make_algorithm
+
+    with pytest.raises(OrchestrateError, match="bogus") as error:
+        make_algorithm(algorithm, 0.1, bogus=1)
+    assert "\n" not in str(error.value)
