@@ -203,6 +203,11 @@ class Sweep:
                            **experiment.algorithm_options)
         except (OrchestrateError, TypeError) as error:
             raise SweepError(f"experiment of {base.name}: {error}") from None
+        for metric in self.metrics:
+            if metric.outside(experiment.start_time, experiment.stop_time):
+                raise SweepError(f"metric {metric.text!r}: the window {metric.window_text()} lies "
+                                 f"outside the run from {experiment.start_time:g} to "
+                                 f"{experiment.stop_time:g}: choose FROM and TO within the run")
 
     def _check_variable(self, ref: str, what: str) -> None:
         instance, name = split_reference(ref)
@@ -286,7 +291,8 @@ def _serial(sweep: Sweep, runs: list[Run], interrupts: Interrupts) -> Iterator[R
 
 @dataclass
 class SweepOutcome:
-    """What :func:`run_sweep` did."""
+    """What :func:`run_sweep` did: runs ``executed`` here (lost ones not counted), ``skipped``
+    (already in the store), and of all of them those ``failed`` and ``lost``."""
 
     table: object
     executed: int
@@ -376,7 +382,8 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, w
         with _progress_bar(len(todo), progress) as bar:
             for record in records:
                 _keep(record, store, rows)
-                wall_times.append(record.wall_time_s)
+                if record.row.get("status") != "lost":  # a lost run was not executed
+                    wall_times.append(record.wall_time_s)
                 bar.update(1)
                 if on_record is not None:
                     on_record(record)

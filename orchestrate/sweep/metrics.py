@@ -166,7 +166,14 @@ class Metric:
         return split_reference(self.variable)[0]
 
     def evaluate(self, result: Result) -> float:
-        """The metric's value for one run (NaN when the window holds no sample)."""
+        """The metric's value for one run.
+
+        Raises
+        ------
+        MetricError
+            The window holds no sample of the run (the message names the window and
+            the run's span), or a weighted metric's samples are not evenly spaced.
+        """
         t = np.asarray(result.time, dtype=float)
         x = np.asarray(result[self.variable], dtype=float)
         if self.weighting is not None:
@@ -184,10 +191,26 @@ class Metric:
             keep &= t >= self.start - tolerance
         if self.stop is not None:
             keep &= t <= self.stop + tolerance
+        if len(t) and not keep.any():
+            raise MetricError(f"metric {self.text!r}: the window {self.window_text()} holds no "
+                              f"sample of the run from {t[0]:g} to {t[-1]:g}: choose FROM and TO "
+                              "within the run")
         t, x = t[keep], x[keep]
         if len(t) == 0:
             return math.nan
         return float(_reduce(self, t, x))
+
+    def window_text(self) -> str:
+        """The window as written: ``@FROM``, ``@FROM:TO``, or ``the whole run``."""
+        if self.start is None:
+            return "the whole run"
+        return f"@{self.start:g}" + (f":{self.stop:g}" if self.stop is not None else "")
+
+    def outside(self, start_time: float, stop_time: float) -> bool:
+        """Whether the window misses the run from ``start_time`` to ``stop_time`` altogether."""
+        tolerance = 1e-9 * max(1.0, abs(stop_time))
+        return ((self.start is not None and self.start > stop_time + tolerance)
+                or (self.stop is not None and self.stop < start_time - tolerance))
 
 
 def _time_average(t: np.ndarray, y: np.ndarray) -> float:

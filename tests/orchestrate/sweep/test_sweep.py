@@ -311,3 +311,17 @@ def test_worker_environment_mismatches_are_each_named():
         "cannot import orchestrate (ModuleNotFoundError: No module named 'orchestrate')",
         f"runs Python 3.9, the client {mine['python']}",
         "has fmu-course 0.0.9, the client 0.1.0"]
+
+
+def test_a_metric_window_outside_the_run_is_refused_up_front_and_an_empty_one_names_the_run(fmu_paths):
+    base = quarter_car_case(fmu_paths, stop_time=0.5)
+    with pytest.raises(SweepError, match=r"'rms:quarter_car.a_A@5': the window @5 lies outside the "
+                                         r"run from 0 to 0\.5: choose FROM and TO within the run"):
+        Sweep(base, ["quarter_car.d=1000"], ["rms:quarter_car.a_A@5"]).check()
+    with pytest.raises(SweepError, match=r"window @-2:-1 lies outside the run from 0 to 0\.5"):
+        Sweep(base, ["quarter_car.d=1000"], ["rms:quarter_car.a_A@-2:-1"]).check()
+    # a window between two samples of a run holds none: the run is told so, not given NaN
+    samples = Result(np.array([0.0, 1.0, 2.0]), ["m.x"], np.array([[0.0], [1.0], [2.0]]))
+    with pytest.raises(MetricError, match=r"window @1.2:1.8 holds no sample of the run from 0 to 2"):
+        parse_metric("max:m.x@1.2:1.8").evaluate(samples)
+    assert parse_metric("max:m.x@1:1.8").evaluate(samples) == 1.0

@@ -204,6 +204,7 @@ def test_sweep_whose_workers_are_all_gone_gives_up_and_resumes(fmu_paths, serial
         lost = outcome.lost
         assert 1 <= lost <= 11 and (outcome.table["status"] == "lost").sum() == lost
         assert len(outcome.table) == 12
+        assert outcome.executed == 12 - lost  # the lost runs are not counted as executed
         cluster.worker("replacement", cwd=REPO)
         cluster.wait_for_workers(1)
         resumed = run_sweep(_sweep(fmu_paths), tmp_path / "out", scheduler=cluster.address,
