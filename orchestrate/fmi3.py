@@ -222,12 +222,7 @@ class Slave3(Slave):
 
     def __init__(self, fmu: FMUFile, name: str, event_mode: bool = False,
                  early_return: bool = False) -> None:
-        self.fmu = fmu
-        self.name = name
-        self.messages = []
-        self.clock = Clock()
-        self.fatal = False
-        self.component = None
+        self._begin(fmu, name)
         #: Event Mode granted (``eventModeUsed``) and early return allowed (``earlyReturnAllowed``).
         self.event_mode = bool(event_mode and fmu.has_event_mode)
         self.early_return = bool(early_return and fmu.might_return_early)

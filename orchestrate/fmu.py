@@ -387,7 +387,8 @@ class Slave:
     #: The FMI version of the FMUs it instantiates.
     FMI_VERSION = 2
 
-    def __init__(self, fmu: FMUFile, name: str) -> None:
+    def _begin(self, fmu: FMUFile, name: str) -> None:
+        """What an instance of any FMI version holds before its library is loaded."""
         if fmu.fmi_version != self.FMI_VERSION:
             raise FMULoadError(f"{fmu.path.name} is an FMI {fmu.fmi_version} FMU, which "
                                f"{type(self).__name__} cannot instantiate: make its instances with "
@@ -397,6 +398,10 @@ class Slave:
         self.messages: list[LogMessage] = []
         self.clock = Clock()
         self.fatal = False
+        self.component = None
+
+    def __init__(self, fmu: FMUFile, name: str) -> None:
+        self._begin(fmu, name)
         self._fmu2 = self._load(FMU2Slave)
         self.dll = self._fmu2.dll
         pythonfmu_exit.guard(self.dll)
