@@ -369,11 +369,11 @@ def run_sweep(sweep: Sweep, out_dir: str | Path | None = None, scheduler=None, w
     definition = sweep.definition() if store is not None else None
     if store is not None:
         store.check(definition)
-    rows = store.kept_rows(len(runs)) if store is not None else {}
+    rows, notes = (store.kept_rows(runs, [m.column for m in sweep.metrics]) if store is not None
+                   else ({}, []))
     skipped = len(rows)
     todo = [r for r in runs if r.index not in rows]
     wall_times: list = []
-    notes: list[str] = []
     with defer_interrupts() as interrupts, _executor(scheduler if todo else "serial", workers,
                                                     timeout) as client:
         if store is not None:

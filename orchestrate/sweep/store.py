@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING
 
 from ..errors import OrchestrateError
 from ..files import atomic_path
-from .runs import Record
+from .runs import Record, Run
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -45,6 +45,33 @@ class SweepDirectoryError(SweepError):
 
 def _canonical(data) -> object:
     return json.loads(json.dumps(data, default=str))
+
+
+def row_misfit(row: dict, run: Run, metric_columns: list[str]) -> str:
+    """What makes a stored row unfit to be run ``run``'s row ("" when it fits).
+
+    Parameters
+    ----------
+    row : dict
+        The row read back from a run file.
+    run : Run
+        The run it claims to be.
+    metric_columns : list of str
+        Columns that must hold a number (or NaN).
+    """
+    for name, value in run.parameters.items():
+        if name not in row:
+            return f"has no value of {name}"
+        if row[name] != value:
+            return f"has {name} = {row[name]!r} where the sweep sets {value!r}"
+    for column in (*metric_columns, "end_time"):
+        value = row.get(column)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            return f"has {column} = {value!r}, not a number"
+    for column in ("status", "message"):
+        if not isinstance(row.get(column), str):
+            return f"has no text in {column}"
+    return ""
 
 
 class SweepStore:
@@ -99,16 +126,32 @@ class SweepStore:
                 continue
         return done
 
-    def kept_rows(self, run_count: int) -> dict[int, dict]:
-        """Rows of the finished runs a resumed sweep keeps, by index (lost runs are redone).
+    def kept_rows(self, runs: list[Run], metric_columns: list[str]) -> tuple[dict[int, dict], list[str]]:
+        """Rows of the finished runs a resumed sweep keeps, by index, and why others are redone.
+
+        A lost run is redone; so is a run whose file does not fit the sweep (edited
+        or written by another version: other parameters, a metric that is not a
+        number, columns missing), each such file named in the notes returned.
 
         Parameters
         ----------
-        run_count : int
-            Number of runs of the sweep; records of higher indices are ignored.
+        runs : list of Run
+            The runs of the sweep; records of other indices are ignored.
+        metric_columns : list of str
+            Columns whose values must be numbers (NaN allowed).
         """
-        return {index: record.row for index, record in self.finished().items()
-                if index < run_count and record.row.get("status") != "lost"}
+        by_index = {run.index: run for run in runs}
+        kept, notes = {}, []
+        for index, record in sorted(self.finished().items()):
+            run = by_index.get(index)
+            if run is None or record.row.get("status") == "lost":
+                continue
+            problem = row_misfit(record.row, run, metric_columns)
+            if problem:
+                notes.append(f"{self.run_file(index)} {problem}: run {index} is done again")
+                continue
+            kept[index] = record.row
+        return kept, notes
 
     def write_trajectory(self, index: int, result: Result) -> Path:
         """Write run ``index``'s trajectory (a :class:`~orchestrate.results.Result`) as CSV."""

@@ -51,25 +51,39 @@ def environment_problems(mine: dict, theirs: dict) -> list[str]:
 
 
 def check_workers(client) -> None:
-    """Raise SweepError naming every worker whose environment cannot run the sweep."""
+    """Raise SweepError naming every worker whose environment cannot run the sweep.
+
+    A worker that ends (or fails) while it is asked is named too, with what to do.
+    """
     import cloudpickle
 
     from .store import SweepError
 
+    workers = client.scheduler_info().get("workers", {})
     cloudpickle.register_pickle_by_value(sys.modules[__name__])
     try:
-        answers = client.run(worker_environment)
+        answers = client.run(worker_environment, on_error="return")
+    except Exception as error:  # the scheduler itself, not one worker
+        raise SweepError(f"the Dask scheduler failed while asking its workers what they have "
+                         f"installed ({type(error).__name__}: {error}): check that it is running "
+                         "and start the sweep again") from None
     finally:
         cloudpickle.unregister_pickle_by_value(sys.modules[__name__])
     mine = worker_environment()
-    workers = client.scheduler_info().get("workers", {})
-    lacking = []
+    lacking, ended = [], []
     for address, theirs in sorted(answers.items()):
+        name = workers.get(address, {}).get("name", address)
+        if isinstance(theirs, BaseException):
+            ended.append(f"worker {name} ({address}) ended while it was asked what it has installed "
+                         f"({type(theirs).__name__}: {theirs})")
+            continue
         problems = environment_problems(mine, theirs)
         if problems:
-            name = workers.get(address, {}).get("name", address)
             lacking.append(f"worker {name} ({address}, {theirs['executable']}): "
                            + ", ".join(problems))
+    if ended:
+        raise SweepError("; ".join(ended) + ": restart it (or take it out of the cluster) and start "
+                         "the sweep again")
     if lacking:
         raise SweepError("Dask workers cannot run this sweep: " + "; ".join(lacking)
                          + ". Install the same version of this project in each worker's Python "

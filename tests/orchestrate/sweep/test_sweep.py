@@ -204,6 +204,27 @@ def test_interrupted_sweep_resumes_without_redoing_runs(fmu_paths, tmp_path):
     assert json.loads((out / "sweep.json").read_text())["axes"] == ["quarter_car.d=600.0:2400.0:4"]
 
 
+@pytest.mark.parametrize("edit, problem", [
+    (lambda row: row.update(peak="1871.9"), "has peak = '1871.9', not a number"),
+    (lambda row: row.update({"quarter_car.d": 100.0}), "has quarter_car.d = 100.0 where the sweep sets 2400.0"),
+    (lambda row: row.pop("rms:quarter_car.a_A"), "has rms:quarter_car.a_A = None, not a number"),
+])
+def test_a_run_file_that_does_not_fit_the_sweep_is_run_again(fmu_paths, tmp_path, edit, problem):
+    sweep = Sweep(quarter_car_case(fmu_paths, 0.2), ["quarter_car.d=600:2400:2"], METRICS)
+    out = tmp_path / "out"
+    first = run_sweep(sweep, out, scheduler="serial", progress=False)
+    stored = out / "runs" / "run_000001.json"
+    content = json.loads(stored.read_text())
+    edit(content["row"])
+    stored.write_text(json.dumps(content))
+    resumed = run_sweep(sweep, out, scheduler="serial", progress=False)
+    assert (resumed.executed, resumed.skipped) == (1, 1)
+    assert f"{stored} {problem}: run 1 is done again" in resumed.message
+    pd.testing.assert_frame_equal(resumed.table, first.table)
+    pd.testing.assert_frame_equal(pd.read_parquet(out / "results.parquet"), first.table)
+    assert json.loads(stored.read_text())["row"] == json.loads(json.dumps(first.table.iloc[1].to_dict()))
+
+
 # -- command line --------------------------------------------------------------------------
 def _cli(argv):
     parser = argparse.ArgumentParser(prog="orchestrate")

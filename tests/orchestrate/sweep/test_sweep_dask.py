@@ -9,6 +9,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 import signal
 import time
 from pathlib import Path
@@ -180,6 +181,33 @@ def test_worker_lacking_orchestrate_is_named_before_any_run(fmu_paths, tmp_path)
         with pytest.raises(SweepError, match=r"worker no-orchestrate \(tcp://127\.0\.0\.1:\d+, "
                                              r".*\): cannot import orchestrate"):
             run_sweep(_sweep(fmu_paths), tmp_path / "out", scheduler=cluster.address, progress=False)
+        assert not (tmp_path / "out").exists()
+    finally:
+        cluster.stop()
+
+
+def test_worker_dying_during_the_check_is_named_with_what_to_do(fmu_paths, tmp_path, monkeypatch):
+    from orchestrate.sweep import worker_check
+
+    client_pid = os.getpid()
+    answer = worker_check.worker_environment
+
+    def dies_on_the_worker():
+        if os.getpid() != client_pid:
+            os._exit(3)
+        return answer()
+
+    monkeypatch.setattr(worker_check, "worker_environment", dies_on_the_worker)
+    cluster = DaskProcesses(tmp_path)
+    try:
+        cluster.worker("fragile", nanny=False, cwd=REPO)
+        cluster.wait_for_workers(1)
+        with pytest.raises(SweepError) as raised:
+            run_sweep(_sweep(fmu_paths), tmp_path / "out", scheduler=cluster.address, progress=False)
+        message = str(raised.value)
+        assert re.search(r"worker fragile \(tcp://127\.0\.0\.1:\d+\) ended while it was asked "
+                         r"what it has installed", message), message
+        assert "restart it" in message and "\n" not in message
         assert not (tmp_path / "out").exists()
     finally:
         cluster.stop()
