@@ -102,7 +102,13 @@ def extract_package(archive: Path, target: Path) -> Path:
     return target
 
 
-def resolve_reference(root: Path, base: Path, reference: str, where: str) -> Path:
+def member_label(path: Path, root: Path) -> str:
+    """How messages name ``path``: its member name in the package ``root`` (``resources/a.fmu``),
+    or, for a file beside an unpacked folder, the path itself."""
+    return path.relative_to(root).as_posix() if path.is_relative_to(root) else str(path)
+
+
+def resolve_reference(root: Path, base: Path, reference: str, where: str, confined: bool = True) -> Path:
     """The file a relative URI ``reference`` in the SSD names, inside the package ``root``.
 
     Parameters
@@ -115,11 +121,14 @@ def resolve_reference(root: Path, base: Path, reference: str, where: str) -> Pat
         The ``source`` attribute.
     where : str
         What refers to it, for messages.
+    confined : bool
+        Refuse references outside ``root`` (``..``): True for an archive; a folder the
+        user names may refer to files beside it (libcosim's test SSDs do).
 
     Raises
     ------
     SSPError
-        The reference escapes the package or the file does not exist.
+        The reference escapes a confined package, or the file does not exist.
     UnsupportedSSPError
         The reference is an absolute URI (``http:``, ``file:``).
     """
@@ -129,12 +138,15 @@ def resolve_reference(root: Path, base: Path, reference: str, where: str) -> Pat
                                   "runs SSPs whose files are inside the package (relative URIs)")
     path_text = unquote(parts.path)
     reason = _unsafe_entry(path_text)
-    if reason:
+    if reason and (confined or path_text.startswith("/") or re.match(r"^[A-Za-z]:", path_text)):
         raise SSPError(f"{where}: refused: source {reference!r} {reason}; it must name a file "
-                       "inside the SSP package")
+                       "inside the SSP package (unpack it and run the folder if the reference is meant)"
+                       if confined else f"{where}: refused: source {reference!r} {reason}")
     path = (base / path_text).resolve()
-    if not path.is_relative_to(root.resolve()):
+    if confined and not path.is_relative_to(root.resolve()):
         raise SSPError(f"{where}: refused: source {reference!r} points outside the SSP package")
     if not path.is_file():
-        raise SSPError(f"{where}: source {reference!r} is missing from the SSP package")
+        raise SSPError(f"{where}: source {reference!r} is missing from the SSP package"
+                       if path.is_relative_to(root.resolve()) else f"{where}: source {reference!r}: "
+                       f"{path} does not exist")
     return path

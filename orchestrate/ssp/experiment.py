@@ -31,6 +31,11 @@ class DefaultExperimentInfo:
         Name of the ssv:ParameterSet of the bindings (tools such as Ecos select by it).
     ignored : list of str
         What the import ignored (unknown annotations, unmatched parameters).
+    versions : tuple of str
+        The SSP version of each SSD read (the package's first, then nested ones).
+    metadata : tuple of Element
+        The SSD's ``ssc:MetaData`` and ``ssc:Signature`` elements, as read
+        (:func:`orchestrate.ssp.export_ssp` writes them back with ``metadata=``).
     """
 
     name: str = ""
@@ -41,6 +46,8 @@ class DefaultExperimentInfo:
     output_interval: float | None = None
     parameter_set: str | None = None
     ignored: tuple[str, ...] = field(default_factory=tuple)
+    versions: tuple[str, ...] = ("1.0",)
+    metadata: tuple = field(default_factory=tuple)
 
     @property
     def experiment(self) -> Experiment:

@@ -1,15 +1,24 @@
-"""Import an SSP 1.0 package as a :class:`~orchestrate.structure.System`.
+"""Import an SSP 1.0 or 2.0 package as a :class:`~orchestrate.structure.System`.
 
 What is read
-    ``ssd:Component`` (FMI 2.0 Co-Simulation FMUs inside the package), nested
+    Files of SSP 1.0 and 2.0, mixed in one package (:mod:`orchestrate.ssp.versions`);
+    ``ssd:Component`` (FMI 2.0 and 3.0 Co-Simulation FMUs inside the package, or
+    another ``.ssd`` of it: ``application/x-ssp-definition``, read as a subsystem), nested
     ``ssd:System`` elements (flattened: the instance ``wheel`` of the subsystem
     ``axle`` becomes ``axle/wheel``), ``ssd:Connection`` chains through system
     connectors (written in either direction: as SSP 1.0 says, start and end carry
     no direction, the connectors' kinds or their FMU variables' causalities
     decide), ``ssd:ParameterBinding`` (external ``.ssv`` files and inline
-    ``ssv:ParameterSet``, with ``prefix``; later bindings win over earlier ones
-    and system bindings over those of their elements), ``ssd:Units`` and
-    ``ssv:Units``, ``ssd:DefaultExperiment``.
+    ``ssv:ParameterSet``, with ``prefix`` and parameter mappings, ``.ssm`` or inline, see
+    :mod:`orchestrate.ssp.mapping`; later bindings win over earlier ones and system
+    bindings over those of their elements), connections from a system's parameter
+    connector into parameters (the value bound to the connector sets them before
+    initialization, over their own bindings), ``ssd:Units`` and ``ssv:Units``,
+    ``ssd:DefaultExperiment``; SSP 2.0's FMI 3 types, connector kinds
+    (``structuralParameter``, ``constant``, ``local``), arrays (``ssc:Dimension``,
+    ``startIndices``/``endIndices`` of component connectors, counted from 1 as FMI 3
+    element names are, and array values) and ``ssc:MetaData``/``ssc:Signature`` (kept
+    in the experiment info, see :mod:`orchestrate.ssp.metadata`).
 
 How conversions are applied
     Along each connection chain the value is converted from the unit of each
@@ -22,9 +31,11 @@ How conversions are applied
     is converted to the unit of the variable it sets.
 
 What is refused (UnsupportedSSPError naming the element)
-    signal dictionaries, parameter mappings, mapping transformations
-    (Boolean/Integer/Enumeration), components that are not FMUs (nested SSPs
-    or SSDs, Model Exchange), binary values, connections into parameters, and
+    signal dictionaries, mapping transformations (Boolean/Integer/Enumeration) on
+    connections between FMUs, components that are not FMUs or SSDs of the package
+    (nested SSPs, Model Exchange, Scheduled Execution), clocks, binary values,
+    parameters fed by an FMU's output, components without ``source`` (read by
+    :func:`orchestrate.ssp.structure.read_structure`, refused for running), and
     annotations whose meaning orchestrate cannot honour (an Ecos scenario).
     Other annotations are ignored with an :class:`SSPWarning` (``strict=True``
     turns that into an error).
@@ -33,6 +44,7 @@ What is refused (UnsupportedSSPError naming the element)
 from __future__ import annotations
 
 import atexit
+import os
 import shutil
 import tempfile
 import warnings
@@ -44,29 +56,40 @@ from xml.etree.ElementTree import Element
 from ..case import Case
 from ..errors import FMULoadError, OrchestrateError
 from ..experiment import Experiment
-from ..fmi_types import ssp_type
+from ..fmi_types import FLOATS, ssp_type, storage
 from ..fmu import FMUFile
 from ..references import SEPARATOR, element_name_problem, split_reference
 from ..structure import System
 from ..values import to_fmi
-from .archive import SSD_NAME, extract_package, resolve_reference
+from ..variables import element_names
+from .archive import SSD_NAME, extract_package, member_label, resolve_reference
+from .bindings import BindingReader, BoundValue
 from .errors import SSPError, SSPWarning, UnsupportedSSPError
 from .experiment import DefaultExperimentInfo
 from .exporter import ANNOTATION_TYPE, OSP_ANNOTATION_TYPE
+from .metadata import read_metadata
+from .transformations import LinearTransformation, read_transformation
 from .units import Unit, conversion, fmu_units, read_ssc_units
+from .versions import check_version
 from .xmlutil import boolean, child, children, parse_xml, pretty, q, real
 
 #: Deepest nesting of ssd:System elements read (the top-level system is depth 0).
 MAX_SYSTEM_DEPTH = 100
 #: Annotation types that change what a simulation does and that orchestrate cannot honour.
 UNHONOURED_ANNOTATIONS = {"com.github.ecos-platform.scenario": "an Ecos scenario (timed actions)"}
-_TYPES = ("Real", "Integer", "Boolean", "String", "Enumeration", "Binary")
-#: Data-flow role of a connector kind seen from outside its element (SSP 1.0, ssd:Connection) ...
-_OUTSIDE_ROLE = {"output": "source", "calculatedParameter": "source", "input": "sink", "parameter": "sink"}
+#: The ssc connector types of SSP 1.0 and 2.0 (ssc:GTypeChoice; Clock is refused).
+_TYPES = ("Real", "Float64", "Float32", "Integer", "Int8", "UInt8", "Int16", "UInt16", "Int32",
+          "UInt32", "Int64", "UInt64", "Boolean", "String", "Enumeration", "Binary", "Clock")
+#: Data-flow role of a connector kind seen from outside its element (ssd:Connection) ...
+_OUTSIDE_ROLE = {"output": "source", "calculatedParameter": "source", "constant": "source",
+                 "local": "source", "input": "sink", "parameter": "sink", "structuralParameter": "sink"}
 #: ... and of a system's own connector seen from inside the system.
-_INSIDE_ROLE = {"input": "source", "parameter": "source", "output": "sink", "calculatedParameter": "sink"}
-_TRANSFORMATIONS = ("BooleanMappingTransformation", "IntegerMappingTransformation",
-                    "EnumerationMappingTransformation")
+_INSIDE_ROLE = {"input": "source", "parameter": "source", "structuralParameter": "source",
+                "output": "sink", "calculatedParameter": "sink"}
+#: Connector kinds (and FMU causalities) set before initialization, never during the run.
+_PARAMETER_KINDS = ("parameter", "structuralParameter", "calculatedParameter")
+#: ssd:Component types read: an FMU, or another SSD of the package (a subsystem).
+_FMU_TYPE, _SSD_TYPE = "application/x-fmu-sharedlibrary", "application/x-ssp-definition"
 
 
 @dataclass
@@ -77,8 +100,6 @@ class _Connector:
     unit: str | None
 
 
-#: A bound value read from an ssv:ParameterSet: (name, value, unit or None, SSV type name).
-_BoundValue = tuple[str, object, "str | None", str]
 #: A connection end in the flattened tree: (path of its node, connector name).
 _End = tuple[tuple[str, ...], str]
 
@@ -90,16 +111,18 @@ class _Node:
     name: str
     path: tuple[str, ...]
     connectors: dict[str, _Connector]
-    bindings: list[tuple[str, list[_BoundValue]]] = field(default_factory=list)
+    bindings: list[list[BoundValue]] = field(default_factory=list)
     # component only
     fmu: FMUFile | None = None
+    #: A component without ``source`` (SSP 2.0 allows it: a placeholder); it cannot run.
+    placeholder: bool = False
     # system only
     elements: dict[str, "_Node"] = field(default_factory=dict)
     connections: list[Element] = field(default_factory=list)
 
     @property
     def is_system(self) -> bool:
-        return self.fmu is None
+        return self.fmu is None and not self.placeholder
 
     @property
     def label(self) -> str:
@@ -113,8 +136,8 @@ class _Node:
 
     def unit_of(self, connector: str) -> str | None:
         """The connector's declared unit; for a component, else its FMU variable's unit."""
-        declared = self.connectors[connector].unit
-        if declared or self.is_system:
+        declared = self.connectors[_array_name(connector)].unit
+        if declared or self.fmu is None:
             return declared
         return self.fmu.variables[connector].unit
 
@@ -174,10 +197,19 @@ class _Package:
 
     root: Path
     ssd: Path
+    #: References must stay inside ``root`` (an archive); a folder the user names may
+    #: refer to files beside it with ``..``.
+    confined: bool = True
+    #: How messages name the package's folder (the archive's name, not where it was unpacked).
+    shown_as: str = ""
 
-    def resolve(self, source: str, where: str) -> Path:
-        """The file a reference of the SSD names, checked to lie inside the package."""
-        return resolve_reference(self.root, self.ssd.parent, source, where)
+    def resolve(self, source: str, where: str, base: Path | None = None) -> Path:
+        """The file a reference names (relative to ``base``, default the SSD's folder), checked."""
+        return resolve_reference(self.root, base or self.ssd.parent, source, where, self.confined)
+
+    def label(self, path: Path) -> str:
+        """The member name of a file of the package (``resources/a.ssv``), for messages."""
+        return member_label(path, self.root)
 
 
 class _DocumentReader:
@@ -195,7 +227,14 @@ class _DocumentReader:
         self.package, self.report = package, report
         #: Units of the SSD's ssd:Units, by name.
         self.ssd_units: dict[str, Unit] = {}
-        self.parameter_sets = _ParameterSetReader(package, report)
+        #: Folder the references of the SSD being read are relative to (a nested SSD's own).
+        self.base = package.ssd.parent
+        self.parameter_sets = BindingReader(lambda source, where: package.resolve(source, where, self.base),
+                                            package.label, report.where, report.ignore)
+        #: The ssc:MetaData and ssc:Signature elements of the SSD (kept for a round trip).
+        self.metadata: tuple[Element, ...] = ()
+        #: Versions of the SSD files read ("1.0", "2.0").
+        self.versions: list[str] = []
 
     @property
     def units(self) -> dict[str, Unit]:
@@ -205,21 +244,29 @@ class _DocumentReader:
     def read(self) -> tuple[_Node, DefaultExperimentInfo]:
         """The top-level system and the default experiment of the SSD."""
         where = self.report.where
-        document = parse_xml(self.package.ssd.read_bytes(), where)
+        document = self._document(self.package.ssd, where)
+        self.metadata = read_metadata(document)
+        system = self.read_system(self._system_element(document, where), ())
+        self.report.check_annotations(document, "ssd:SystemStructureDescription")
+        return system, self.read_experiment(document)
+
+    def _document(self, file: Path, where: str) -> Element:
+        """The root of an SSD file, checked (its version recorded) and its units added."""
+        document = parse_xml(file.read_bytes(), where)
         if document.tag != q("ssd", "SystemStructureDescription"):
             raise SSPError(f"{where}: the root element is {pretty(document.tag)}, not "
-                           "ssd:SystemStructureDescription (SSP 1.0)")
-        version = document.get("version")
-        if version != "1.0":
-            raise UnsupportedSSPError(f"{where}: SSP version {version!r}: orchestrate reads SSP 1.0")
-        self.ssd_units = read_ssc_units(child(document, "ssd", "Units"), where)
+                           "ssd:SystemStructureDescription")
+        self.versions.append(check_version(document, where))
         # ssd:Enumerations are not read: their names are only needed for ssc:Enumeration connectors
+        self.ssd_units = {**read_ssc_units(child(document, "ssd", "Units"), where), **self.ssd_units}
+        return document
+
+    @staticmethod
+    def _system_element(document: Element, where: str) -> Element:
         system_element = child(document, "ssd", "System")
         if system_element is None:
             raise SSPError(f"{where}: has no ssd:System")
-        system = self.read_system(system_element, ())
-        self.report.check_annotations(document, "ssd:SystemStructureDescription")
-        return system, self.read_experiment(document)
+        return system_element
 
     def read_experiment(self, document: Element) -> DefaultExperimentInfo:
         """``ssd:DefaultExperiment`` with the step, algorithm and interval of its annotations."""
@@ -276,6 +323,10 @@ class _DocumentReader:
                 type_element = child(connector, "ssc", candidate)
                 if type_element is not None:
                     type_name, unit = candidate, type_element.get("unit")  # Binary: FMI 3
+            if type_name == "Clock" or child(connector, "ssd", "Clock") is not None:
+                raise UnsupportedSSPError(f"{self.report.where}: {owner} connector {name!r}: clocks "
+                                          "(ssc:Clock, ssd:Clock) are not supported by orchestrate: it "
+                                          "runs systems without clocked partitions")
             self.report.check_annotations(connector, f"{owner} connector {name!r}")
             result[name] = _Connector(name, connector.get("kind", ""), type_name, unit)
         return result
@@ -300,6 +351,8 @@ class _DocumentReader:
             item_name = self._element_name(item, owner, node)
             if item.tag == q("ssd", "System"):
                 node.elements[item_name] = self.read_system(item, path + (item_name,))
+            elif item.get("type", _FMU_TYPE) == _SSD_TYPE:
+                node.elements[item_name] = self.read_nested_ssd(item, path + (item_name,))
             else:
                 node.elements[item_name] = self.read_component(item, path + (item_name,))
         connections = child(element, "ssd", "Connections")
@@ -329,17 +382,20 @@ class _DocumentReader:
         where = self.report.where
         name = element.get("name", "")
         owner = f"component {'.'.join(path)!r}"
-        kind = element.get("type", "application/x-fmu-sharedlibrary")
-        if kind != "application/x-fmu-sharedlibrary":
-            self.report.unsupported(element, owner, f"type {kind!r}: only FMUs "
-                                    "(application/x-fmu-sharedlibrary) can be components")
-        if element.get("implementation", "any") == "ModelExchange":
-            self.report.unsupported(element, owner, "implementation='ModelExchange': orchestrate "
+        kind = element.get("type", _FMU_TYPE)
+        if kind != _FMU_TYPE:
+            self.report.unsupported(element, owner, f"type {kind!r}: only FMUs ({_FMU_TYPE}) and SSDs "
+                                    f"of the package ({_SSD_TYPE}) can be components")
+        implementation = element.get("implementation", "any")
+        if implementation in ("ModelExchange", "ScheduledExecution"):
+            self.report.unsupported(element, owner, f"implementation={implementation!r}: orchestrate "
                                     "runs Co-Simulation FMUs")
         source = element.get("source")
-        if not source:
-            raise SSPError(f"{where}: {owner} has no source")
-        fmu_path = self.package.resolve(source, f"{where}: {owner}")
+        if not source:  # SSP 2.0: a component still to be supplied
+            node = _Node(name, path, self.read_connectors(element, owner), placeholder=True)
+            node.bindings = self.parameter_sets.read_bindings(element, owner)
+            return node
+        fmu_path = self.package.resolve(source, f"{where}: {owner}", self.base)
         try:
             fmu = FMUFile.open(fmu_path)
         except FMULoadError as error:
@@ -349,94 +405,50 @@ class _DocumentReader:
             variable = fmu.variables.get(connector.name)
             if variable is None:
                 raise SSPError(f"{where}: {owner}: connector {connector.name!r} is not a variable "
-                               f"of {fmu_path.name}; its variables are {', '.join(fmu.variables)}")
-            declared = ssp_type(variable.type)  # an Enumeration's value is an Integer
-            if connector.type and connector.type not in (variable.type, declared):
+                               f"of {self.package.label(fmu_path)}; its variables are {', '.join(fmu.variables)}")
+            if connector.type and not _same_type(connector.type, variable.type, fmu.fmi_version):
                 raise SSPError(f"{where}: {owner}: connector {connector.name!r} is declared "
                                f"{connector.type} but the FMU variable is {variable.type}")
         self.report.check_annotations(element, owner)
         node.bindings = self.parameter_sets.read_bindings(element, owner)
         return node
 
+    def read_nested_ssd(self, element: Element, path: tuple[str, ...]) -> _Node:
+        """A component that is another SSD of the package: its system, as a subsystem here.
 
-class _ParameterSetReader:
-    """Reads the ``ssd:ParameterBindings`` of an element: ssv:ParameterSets, in files or inline.
+        The nested SSD may be of either SSP version; its references are relative to its
+        own folder; the component's connectors and bindings apply to its system.
+        """
+        owner = f"component {'.'.join(path)!r}"
+        file = self.package.resolve(element.get("source") or "", f"{self.report.where}: {owner}", self.base)
+        label = self.package.label(file)
+        if len(path) > MAX_SYSTEM_DEPTH:
+            raise UnsupportedSSPError(f"{self.report.where}: {owner}: SSDs are nested more than "
+                                      f"{MAX_SYSTEM_DEPTH} deep (at {label})")
+        document = self._document(file, label)
+        outer_base, self.base = self.base, file.parent
+        try:
+            node = self.read_system(self._system_element(document, label), path)
+        finally:
+            self.base = outer_base
+        node.name = element.get("name", "")
+        node.connectors.update(self.read_connectors(element, owner))
+        node.bindings = node.bindings + self.parameter_sets.read_bindings(element, owner)
+        self.report.check_annotations(element, owner)
+        return node
 
-    Parameters
-    ----------
-    package : _Package
-        The SSD (references are relative to its folder) and its package.
-    report : _ImportReport
-        Where refusals go.
-    """
 
-    def __init__(self, package: _Package, report: _ImportReport) -> None:
-        self.package, self.report = package, report
-        #: Units of the parameter sets, by name (the first definition read wins).
-        self.units: dict[str, Unit] = {}
-        #: Names of the ssv:ParameterSets read, in order.
-        self.parameter_set_names: list[str] = []
+def _same_type(connector_type: str, variable_type: str, fmi_version: int) -> bool:
+    """True if an ssc connector type names an FMU variable's type: itself, its SSP 1.0 name
+    (an FMI 3 Int16 is an Integer), or the same storage (an FMI 2 Real is a Float64)."""
+    if connector_type in (variable_type, ssp_type(variable_type)):
+        return True
+    return storage(connector_type, fmi_version) == storage(variable_type, fmi_version)
 
-    def read_bindings(self, element: Element, owner: str) -> list[tuple[str, list[_BoundValue]]]:
-        """(prefix, values) of each binding of ``element``, in document order."""
-        bindings = child(element, "ssd", "ParameterBindings")
-        result = []
-        for binding in children(bindings, "ssd", "ParameterBinding") if bindings is not None else []:
-            where = f"{self.report.where}: {owner} ssd:ParameterBinding"
-            kind = binding.get("type", "application/x-ssp-parameter-set")
-            if kind != "application/x-ssp-parameter-set":
-                self.report.unsupported(binding, owner, f"type {kind!r}: only ssv parameter sets are read")
-            mapping = child(binding, "ssd", "ParameterMapping")
-            if mapping is not None:
-                self.report.unsupported(mapping, owner, "parameter mappings")
-            if binding.get("sourceBase", "SSD") != "SSD":
-                self.report.unsupported(binding, owner, "sourceBase='component'")
-            self.report.check_annotations(binding, f"{owner} ssd:ParameterBinding")
-            source = binding.get("source")
-            inline = child(binding, "ssd", "ParameterValues")
-            if source:
-                file = self.package.resolve(source, where)
-                parameter_set = parse_xml(file.read_bytes(), str(file.relative_to(self.package.root)))
-                file_label = str(file.relative_to(self.package.root))
-            elif inline is not None:
-                parameter_set = child(inline, "ssv", "ParameterSet")
-                file_label = f"{self.report.where} (inline in {owner})"
-                if parameter_set is None:
-                    raise SSPError(f"{where}: ssd:ParameterValues holds no ssv:ParameterSet")
-            else:
-                raise SSPError(f"{where}: has neither a source nor inline ssd:ParameterValues")
-            result.append((binding.get("prefix", ""), self.read_parameter_set(parameter_set, file_label)))
-        return result
 
-    def read_parameter_set(self, element: Element, where: str) -> list[tuple[str, object, str | None, str]]:
-        """The values of an ssv:ParameterSet: (name, value, unit, type) each."""
-        if element.tag != q("ssv", "ParameterSet"):
-            raise SSPError(f"{where}: the root element is {pretty(element.tag)}, not ssv:ParameterSet")
-        self.parameter_set_names.append(element.get("name", ""))
-        units = read_ssc_units(child(element, "ssv", "Units"), where)
-        self.units = {**units, **self.units}
-        values = []
-        parameters = child(element, "ssv", "Parameters")
-        for parameter in children(parameters, "ssv", "Parameter") if parameters is not None else []:
-            name = parameter.get("name", "")
-            for type_name in _TYPES:
-                typed = child(parameter, "ssv", type_name)
-                if typed is not None:
-                    break
-            else:
-                raise SSPError(f"{where}: ssv:Parameter {name!r} has no value element (ssv:Real, ...)")
-            if type_name == "Binary":
-                self.report.unsupported(typed, f"parameter {name!r}", "binary values")
-            text = typed.get("value")
-            if text is None:
-                raise SSPError(f"{where}: ssv:Parameter {name!r}: {pretty(typed.tag)} has no value")
-            try:  # an Enumeration is written as the name of its item
-                value = text if type_name == "Enumeration" else to_fmi(type_name, text)
-            except ValueError as error:
-                raise SSPError(f"{where}: ssv:Parameter {name!r}: {text!r} is not a valid "
-                               f"{type_name}: {error}") from None
-            values.append((name, value, typed.get("unit"), type_name))
-        return values
+def _array_name(connector: str) -> str:
+    """The connector an array element end ``x[2,1]`` belongs to (``x``); a scalar's own name."""
+    return connector.partition("[")[0]
 
 
 class _ConnectionGraph:
@@ -510,8 +522,19 @@ class _SystemBuilder:
         self.start_values: dict[str, dict[str, object]] = {}
 
     def build(self, root: _Node) -> System:
-        """The System of the top-level system ``root``."""
+        """The System of the top-level system ``root``.
+
+        Raises
+        ------
+        UnsupportedSSPError
+            A component has no ``source``: it can be read, not run.
+        """
         nodes = list(root.walk())
+        for node in nodes:
+            if node.placeholder:
+                raise UnsupportedSSPError(
+                    f"{self.report.where}: component {node.label!r} has no source: orchestrate reads "
+                    "such a system but cannot run it; give the component an FMU (source=\"...fmu\")")
         graph = _ConnectionGraph()
         for system in nodes:
             for connection in system.connections:
@@ -524,65 +547,98 @@ class _SystemBuilder:
             system.add(name, component.fmu.path, self.start_values.get(name, {}))
         for component in components:
             for connector in component.connectors.values():
-                self._connect_input(system, graph, component, connector)
+                for key in [key for key in graph.incoming
+                            if key[0] == component.path and _array_name(key[1]) == connector.name]:
+                    self._connect_input(system, graph, component, connector, key)
         _drop_start_values_of_connected_inputs(system)
         return system
 
     # -- parameters -------------------------------------------------------------------
     def _collect_parameters(self, node: _Node) -> None:
-        """Bottom-up: elements first, then this node's bindings (which take precedence)."""
+        """Bottom-up: elements first, then this node's bindings (which take precedence).
+
+        Values bound to a system's own parameter connectors come last: a connection from
+        such a connector into a parameter sets it over the parameter's own binding.
+        """
         if node.is_system:
             for element in node.elements.values():
                 self._collect_parameters(element)
         else:
             self.start_values.setdefault(SEPARATOR.join(node.path), {})
-        for prefix, values in node.bindings:
-            for name, value, unit, type_name in values:
-                if not self._apply(node, prefix + name, value, unit, type_name):
-                    self.report.ignore(f"parameter {prefix + name!r} bound to {node.label!r} matches "
-                                       "no variable and was ignored")
+        bound = [value for values in node.bindings for value in values]
+        last = {id(v) for v in bound if node.is_system and v.name in node.connectors}
+        for value in [v for v in bound if id(v) not in last] + [v for v in bound if id(v) in last]:
+            if not self._apply(node, value.name, value):
+                self.report.ignore(f"parameter {value.name!r} bound to {node.label!r} ({value.describe()}) "
+                                   "matches no variable and was ignored")
 
-    def _apply(self, node: _Node, name: str, value: object, unit: str | None, type_name: str) -> bool:
+    def _apply(self, node: _Node, name: str, value: BoundValue) -> bool:
         """Apply a hierarchical parameter ``name`` at ``node``; False if nothing matches."""
         if not node.is_system:
-            return self._apply_to_component(node, name, value, unit, type_name)
+            return self._apply_to_component(node, name, value)
         head, dot, rest = name.partition(".")
         if dot and head in node.elements:
-            return self._apply(node.elements[head], rest, value, unit, type_name)
+            return self._apply(node.elements[head], rest, value)
         if name in node.connectors:  # a system connector: parameterize what it feeds inside
+            if _INSIDE_ROLE.get(node.connectors[name].kind) == "sink":
+                return False
             applied = False
             for connection in node.connections:
-                if not connection.get("startElement") and connection.get("startConnector") == name:
-                    target = node.elements.get(connection.get("endElement", ""))
-                    if target is not None:
-                        applied |= self._apply(target, connection.get("endConnector", ""), value,
-                                               unit, type_name)
+                inner = _inner_end(node, connection, name)
+                if inner is not None:
+                    applied |= self._apply(inner[0], inner[1], self._through(node, connection, name, value))
             return applied
         return False
 
-    def _apply_to_component(self, node: _Node, name: str, value: object, unit: str | None,
-                            type_name: str) -> bool:
-        """Store a value of the component's variable ``name``, in its unit; False if none."""
+    def _through(self, system: _Node, connection: Element, connector: str, value: BoundValue) -> BoundValue:
+        """``value`` of ``system``'s connector as the connection delivers it to its inner end."""
+        where = (f"ssd:Connection {connection.get('startElement', '')}.{connection.get('startConnector', '')} "
+                 f"-> {connection.get('endElement', '')}.{connection.get('endConnector', '')} of system "
+                 f"{system.label!r}")
+        if value.unit is None and system.connectors[connector].unit:
+            value = replace(value, unit=system.connectors[connector].unit)
+        if boolean(connection.get("suppressUnitConversion")):
+            value = replace(value, unit=None)
+        return value.then(read_transformation(connection, f"{self.report.where}: {where}"), f"through the {where}")
+
+    def _apply_to_component(self, node: _Node, name: str, value: BoundValue) -> bool:
+        """Store a value of the component's variable ``name`` (each element of an array); False if none."""
         variable = node.fmu.variables.get(name)
         if variable is None:
             return False
-        where = self.report.where
-        if type_name == "Enumeration":
-            value = _enumeration_value(node.fmu, name, value, where)
-        if unit and ssp_type(variable.type) == "Real" and variable.unit and unit != variable.unit:
-            factor, offset = conversion(unit, variable.unit, self.units, fmu_units(node.fmu.description),
-                                        where=f"{where}: parameter {name!r}")
-            value = factor * value + offset
-        self.start_values[SEPARATOR.join(node.path)][name] = value
+        items = value.value if isinstance(value.value, tuple) else (value.value,)
+        names = element_names(name, variable.shape) if variable.shape else [name]
+        if len(items) != len(names):
+            shape = f"the array of shape {variable.shape}" if variable.shape else "the scalar"
+            raise SSPError(f"{self.report.where}: {value.describe()}: {len(items)} values for {shape} "
+                           f"{node.label}.{name}: give {len(names)}")
+        for element, item in zip(names, items):
+            self._apply_scalar(node, element, replace(value, value=item))
         return True
+
+    def _apply_scalar(self, node: _Node, name: str, bound: BoundValue) -> None:
+        """Store the value of one scalar (or array element) ``name``: unit converted, transformed, typed."""
+        variable = node.fmu.variables[name]
+        where = f"{self.report.where}: {bound.describe()}"
+        value = bound.value
+        try:
+            if bound.type_name == "Enumeration":
+                value = _enumeration_value(node.fmu, name, bound.transform(value) if bound.transform else value)
+            else:
+                if bound.unit and storage(variable.type) in FLOATS and variable.unit and bound.unit != variable.unit:
+                    factor, offset = conversion(bound.unit, variable.unit, self.units,
+                                                fmu_units(node.fmu.description), where=f"{where} -> {name!r}")
+                    value = factor * value + offset
+                if bound.transform is not None:
+                    value = bound.transform(value)
+            value = to_fmi(variable.type, value)
+        except ValueError as error:
+            raise SSPError(f"{where}: cannot set {node.label}.{name} ({variable.type}): {error}") from None
+        self.start_values[SEPARATOR.join(node.path)][name] = value
 
     # -- connections ------------------------------------------------------------------
     def _add_connection(self, graph: _ConnectionGraph, system: _Node, connection: Element) -> None:
         """Check one ssd:Connection of ``system`` and add it to ``graph``, source end first."""
-        for tag in _TRANSFORMATIONS:
-            found = child(connection, "ssc", tag)
-            if found is not None:
-                self.report.unsupported(found, f"system {system.label!r}", "mapping transformations")
         start, where = self._endpoint(system, connection, "start")
         end, _ = self._endpoint(system, connection, "end")
         if _flows_backwards(system, start, end, where):
@@ -591,7 +647,11 @@ class _SystemBuilder:
         graph.add(start, end, connection, where)
 
     def _endpoint(self, system: _Node, connection: Element, end: str) -> tuple[tuple[_Node, str], str]:
-        """((node, connector), where) of one end (``"start"``, ``"end"``) of a connection in ``system``."""
+        """((node, connector), where) of one end (``"start"``, ``"end"``) of a connection in ``system``.
+
+        An end with ``startIndices``/``endIndices`` is the element of a component's array
+        connector that the indices name (``x[2,1]``).
+        """
         element_name = connection.get(f"{end}Element") or ""
         connector_name = connection.get(f"{end}Connector") or ""
         where = (f"{self.report.where}: system {system.label!r}: ssd:Connection "
@@ -607,36 +667,46 @@ class _SystemBuilder:
         if connector_name not in target.connectors:
             raise SSPError(f"{where}: {target.label!r} has no connector {connector_name!r}; its "
                            f"connectors are {', '.join(target.connectors) or 'none'}")
+        indices = (connection.get(f"{end}Indices") or "").split()
+        if indices:
+            connector_name = _element_of(target, connector_name, indices, f"{where}: {end}Indices")
         return (target, connector_name), where
 
     def _connect_input(self, system: System, graph: _ConnectionGraph, component: _Node,
-                       connector: _Connector) -> None:
-        """Connect the component's connector to the output at the start of its chain, if any."""
-        key = (component.path, connector.name)
-        if key not in graph.incoming:
-            return
-        if connector.kind in ("parameter", "calculatedParameter"):
-            raise UnsupportedSSPError(
-                f"{graph.incoming[key][0][2]}: feeds the {connector.kind} {connector.name!r}; "
-                "connections into parameters are not supported (bind its value with a "
-                "ParameterBinding)")
+                       connector: _Connector, key: _End) -> None:
+        """Connect the component's connector (or one of its elements: ``key``) to the output at the
+        start of its chain, if any; a parameter fed by a system connector was set from its value."""
+        kind = connector.kind if connector.kind in _OUTSIDE_ROLE else component.fmu.variables[key[1]].causality
         chain = graph.trace(key)
         if chain is None:
-            return  # fed only by an unconnected system connector: keeps its start value
+            return  # fed only by a system connector: its bound value (if any) was applied
         source_key = chain[0][0]
         source_node = graph.nodes[source_key]
+        source = f"{'.'.join(source_node.path)}.{source_key[1]}"
+        if kind in _PARAMETER_KINDS:
+            raise UnsupportedSSPError(
+                f"{graph.incoming[key][0][2]}: feeds the {kind} {key[1]!r} from the FMU variable {source}: "
+                "orchestrate sets parameters from bound values before initialization, not from another "
+                "FMU; bind its value (ssd:ParameterBinding) or feed it from a system parameter connector")
         variable = source_node.fmu.variables[source_key[1]]
         if variable.causality != "output":
-            raise SSPError(f"{chain[0][2]}: its source {'.'.join(source_node.path)}.{source_key[1]} is an "
+            raise SSPError(f"{chain[0][2]}: its source {source} is an "
                            f"{variable.causality} of the FMU, not an output")
         factor, offset = self._chain_transform(chain, graph.nodes)
         system.connect(f"{SEPARATOR.join(source_node.path)}.{source_key[1]}",
-                       f"{SEPARATOR.join(component.path)}.{connector.name}", factor, offset,
+                       f"{SEPARATOR.join(component.path)}.{key[1]}", factor, offset,
                        convert_units=False)  # the chain's conversion is in factor/offset
 
     def _chain_transform(self, chain: list[tuple[_End, Element, str, _End]],
                          nodes: dict[_End, _Node]) -> tuple[float, float]:
-        """The affine map of a connection chain: unit conversions and LinearTransformations composed."""
+        """The affine map of a connection chain: unit conversions and LinearTransformations composed.
+
+        Raises
+        ------
+        UnsupportedSSPError
+            A mapping transformation (Boolean, Integer, Enumeration) on the way: orchestrate
+            applies those to parameter values only.
+        """
         factor, offset = 1.0, 0.0
         first = chain[0][0]
         current_unit = nodes[first].unit_of(first[1])
@@ -649,23 +719,69 @@ class _SystemBuilder:
                 tables = [self.units] + [fmu_units(n.fmu.description) for n in
                                          (nodes[start_key], end_node) if not n.is_system]
                 a, b = conversion(current_unit, target_unit, *tables, where=where)
-            linear = child(connection, "ssc", "LinearTransformation")
-            if linear is not None:
-                lf = real(linear, "factor", where, 1.0)
-                lo = real(linear, "offset", where, 0.0)
-                a, b = lf * a, lf * b + lo
+            transformation = read_transformation(connection, where)
+            if transformation is not None and not isinstance(transformation, LinearTransformation):
+                raise UnsupportedSSPError(
+                    f"{where}: {transformation.kind} (a mapping transformation) on a connection between "
+                    "FMUs is not supported by orchestrate: it applies mapping transformations to "
+                    "parameter values (ssm:MappingEntry, connections into parameters)")
+            if transformation is not None:
+                a, b = transformation.factor * a, transformation.factor * b + transformation.offset
             factor, offset = a * factor, a * offset + b
             current_unit = target_unit
         return factor, offset
 
 
-def _enumeration_value(fmu: FMUFile, name: str, value: object, where: str) -> int:
-    variable = next(v for v in fmu.description.modelVariables if v.name == name)
+def _inner_end(system: _Node, connection: Element, connector: str) -> tuple[_Node, str] | None:
+    """(element, connector) at the other end of a connection from ``system``'s own ``connector``
+    to one of its elements (written in either direction), or None."""
+    ends = [(connection.get("startElement") or "", connection.get("startConnector") or ""),
+            (connection.get("endElement") or "", connection.get("endConnector") or "")]
+    for (outer, outer_connector), (inner, inner_connector) in (ends, ends[::-1]):
+        if not outer and outer_connector == connector and inner in system.elements:
+            return system.elements[inner], inner_connector
+    return None
+
+
+def _element_of(node: _Node, connector: str, indices: list[str], where: str) -> str:
+    """The name (``x[2,1]``) of the element of array connector ``connector`` that ``indices`` name.
+
+    Raises
+    ------
+    UnsupportedSSPError
+        Indices on a system connector (orchestrate connects elements of components only).
+    SSPError
+        The connector is no array, or the indices do not fit its shape.
+    """
+    if node.fmu is None:
+        raise UnsupportedSSPError(f"{where}: indices on the system connector {connector!r} are not "
+                                  "supported by orchestrate: give them at the component's end")
+    shape = node.fmu.variables[connector].shape
+    try:
+        numbers = [int(index) for index in indices]
+    except ValueError:
+        numbers = []
+    if not shape or len(numbers) != len(shape) or not all(1 <= n <= s for n, s in zip(numbers, shape)):
+        raise SSPError(f"{where}={' '.join(indices)!r} do not name an element of {node.label}.{connector} "
+                       f"(shape {shape or 'scalar'}; indices count from 1, one per dimension)")
+    return f"{connector}[{','.join(map(str, numbers))}]"
+
+
+def _enumeration_value(fmu: FMUFile, name: str, value: object) -> int:
+    """The value of the item ``value`` (a name) of the enumeration of variable ``name``.
+
+    Raises
+    ------
+    ValueError
+        ``value`` names no item of the enumeration (the message lists them).
+    """
+    variable = next(v for v in fmu.description.modelVariables if v.name == _array_name(name))
     items = getattr(variable.declaredType, "items", None) or []
     for item in items:
         if item.name == value:
             return int(item.value)
-    raise SSPError(f"{where}: parameter {name!r}: {value!r} is not an item of its enumeration")
+    raise ValueError(f"{value!r} is not an item of its enumeration (its items are "
+                     f"{', '.join(item.name for item in items)})")
 
 
 def _role(system: _Node, node: _Node, connector: str) -> str | None:
@@ -676,7 +792,7 @@ def _role(system: _Node, node: _Node, connector: str) -> str | None:
     ``system`` itself is seen from inside (its inputs are sources), one of a
     subsystem from outside (its outputs are sources).
     """
-    kind = node.connectors[connector].kind
+    kind = node.connectors[_array_name(connector)].kind
     if not node.is_system and kind not in _OUTSIDE_ROLE:
         kind = node.fmu.variables[connector].causality
     if node is system:
@@ -722,12 +838,13 @@ def _drop_start_values_of_connected_inputs(system: System) -> None:
 
 def load_ssp(path: str | Path, workdir: str | Path | None = None,
              strict: bool = False) -> tuple[System, DefaultExperimentInfo]:
-    """Read an SSP 1.0 package into a System and its default experiment.
+    """Read an SSP 1.0 or 2.0 package into a System and its default experiment.
 
     Parameters
     ----------
     path : str or Path
-        An ``.ssp`` archive, an unpacked package folder, or its ``.ssd`` file.
+        An ``.ssp`` archive, an unpacked package folder, or its ``.ssd`` file (the SSD of
+        a folder may refer to files beside the folder with ``..``; an archive's may not).
     workdir : str or Path, optional
         Folder to unpack the archive into (default: a temporary folder removed
         at exit; the System's FMU paths point into it).
@@ -753,14 +870,22 @@ def load_ssp(path: str | Path, workdir: str | Path | None = None,
     >>> system, info = load_ssp("quarter_car_step.ssp")       # doctest: +SKIP
     >>> result = simulate(system, info.experiment)             # doctest: +SKIP
     """
-    root, ssd = _find_ssd(Path(path), workdir)
+    path = Path(path)
+    root, ssd = _find_ssd(path, workdir)
+    archive = not (path.is_dir() or path.suffix.lower() == ".ssd")
+    package = _Package(root.resolve(), ssd.resolve(), confined=archive,
+                       shown_as=path.name if archive else str(root))
     report = _ImportReport(ssd.resolve().name, strict, str(path))
-    reader = _DocumentReader(_Package(root.resolve(), ssd.resolve()), report)
-    tree, experiment = reader.read()
-    system = _SystemBuilder(report, reader.units).build(tree)
+    reader = _DocumentReader(package, report)
+    try:
+        tree, experiment = reader.read()
+        system = _SystemBuilder(report, reader.units).build(tree)
+    except SSPError as error:  # name the package's members, not where it was unpacked
+        raise type(error)(str(error).replace(f"{package.root}{os.sep}", f"{package.shown_as}/")) from None
     if not system.instances:
         raise SSPError(f"{ssd.name}: the system has no components")
-    return system, replace(experiment, ignored=tuple(report.ignored))
+    return system, replace(experiment, ignored=tuple(report.ignored), versions=tuple(reader.versions),
+                           metadata=reader.metadata)
 
 
 def _find_ssd(path: Path, workdir: str | Path | None) -> tuple[Path, Path]:
@@ -789,7 +914,7 @@ def _find_ssd(path: Path, workdir: str | Path | None) -> tuple[Path, Path]:
 
 
 def load_case(path: str | Path, workdir: str | Path | None = None, strict: bool = False) -> Case:
-    """Read an SSP 1.0 package into a :class:`~orchestrate.case.Case` named after the file.
+    """Read an SSP 1.0 or 2.0 package into a :class:`~orchestrate.case.Case` named after the file.
 
     Parameters are those of :func:`load_ssp`; the case's experiment is the one
     the SSP states (unstated values come from the FMUs when it runs).

@@ -53,3 +53,38 @@ def pack_fixture(name: str, target: Path, fmus: dict[str, str] | None = None,
 def schema_dir() -> Path | None:
     """The official schemas of the shared folder if present (else the validator's default)."""
     return SHARED_SCHEMAS if SHARED_SCHEMAS.is_dir() else None
+
+
+#: The namespace declarations of an SSP file's root element (SSP 1.0 and 2.0 share them).
+XMLNS = ('xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" '
+         'xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" '
+         'xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" '
+         'xmlns:ssm="http://ssp-standard.org/SSP1/SystemStructureParameterMapping"')
+
+
+def ssd_text(system: str, version: str = "1.0", extra: str = "", name: str = "t") -> str:
+    """An SSD of the ``ssd:System`` element ``system`` (XML text), ``extra`` after it."""
+    return (f'<?xml version="1.0" encoding="UTF-8"?>\n<ssd:SystemStructureDescription {XMLNS} '
+            f'name="{name}" version="{version}">{system}{extra}</ssd:SystemStructureDescription>')
+
+
+def ssv_text(parameters: str, version: str = "1.0", name: str = "values") -> str:
+    """An .ssv file of the ``ssv:Parameter`` elements ``parameters`` (XML text)."""
+    return (f'<?xml version="1.0" encoding="UTF-8"?>\n<ssv:ParameterSet {XMLNS} version="{version}" '
+            f'name="{name}"><ssv:Parameters>{parameters}</ssv:Parameters></ssv:ParameterSet>')
+
+
+def ssm_text(entries: str, version: str = "1.0") -> str:
+    """An .ssm file of the ``ssm:MappingEntry`` elements ``entries`` (XML text)."""
+    return (f'<?xml version="1.0" encoding="UTF-8"?>\n<ssm:ParameterMapping {XMLNS} '
+            f'version="{version}">{entries}</ssm:ParameterMapping>')
+
+
+def pack(target: Path, files: dict[str, str | bytes], fmus: dict[str, "str | Path"] | None = None) -> Path:
+    """Zip ``files`` (archive name -> text) and ``fmus`` (archive name -> unit name or FMU path)."""
+    with zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as archive:
+        for name, data in files.items():
+            archive.writestr(name, data)
+        for entry, fmu in (fmus or {}).items():
+            archive.write(fmu if isinstance(fmu, Path) else fmu_path(fmu), entry)
+    return target

@@ -12,7 +12,7 @@ from fmus import fmu_path
 from orchestrate import System, simulate
 from orchestrate.ssp import SSPError, SSPWarning, UnsupportedSSPError, load_ssp
 from orchestrate.ssp.units import Unit, conversion
-from tests.helpers.ssp import DATA, pack_fixture
+from tests.helpers.ssp import DATA, pack, pack_fixture
 
 
 def _load(path, **kwargs):
@@ -129,12 +129,7 @@ def test_unit_conversion_with_offset():
 
 # -- bad input --------------------------------------------------------------------------
 def _package(path, files: dict[str, bytes | str], fmus: dict[str, str] | None = None):
-    with zipfile.ZipFile(path, "w") as archive:
-        for name, data in files.items():
-            archive.writestr(name, data)
-        for entry, unit in (fmus or {}).items():
-            archive.write(fmu_path(unit), entry)
-    return path
+    return pack(path, files, fmus)
 
 
 SSD_HEAD = ('<?xml version="1.0" encoding="UTF-8"?>\n'
@@ -193,7 +188,7 @@ def test_unknown_connectors(fmu_paths, tmp_path, connection, message):
 def test_connector_that_is_not_an_fmu_variable(fmu_paths, tmp_path):
     fish = FISH.replace("name='u'", "name='effort'")
     path = _package(tmp_path / "x.ssp", {"SystemStructure.ssd": _ssd(fish)}, BOTH)
-    with pytest.raises(SSPError, match="connector 'effort' is not a variable of fishing_input.fmu"):
+    with pytest.raises(SSPError, match="connector 'effort' is not a variable of resources/fishing_input.fmu"):
         load_ssp(path)
 
 
@@ -278,8 +273,6 @@ def test_component_sources_cannot_escape(tmp_path, source, message):
      "ssd:SignalDictionaries"),
     ("<ssd:Annotations><ssc:Annotation type='com.github.ecos-platform.scenario'/></ssd:Annotations>",
      "experiment", "com.github.ecos-platform.scenario"),
-    ("<ssd:ParameterBindings><ssd:ParameterBinding source='m.ssv'><ssd:ParameterMapping source='m.ssm'/>"
-     "</ssd:ParameterBinding></ssd:ParameterBindings>", "component", "ssd:ParameterMapping"),
 ])
 def test_unsupported_elements_are_named(fmu_paths, tmp_path, fragment, where, message):
     connection = "<ssd:Connection startElement='f' startConnector='u' endElement='p' endConnector='u'>{}</ssd:Connection>"
