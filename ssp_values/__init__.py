@@ -1,4 +1,4 @@
-"""SSP 1.0 parameter value files (``.ssv``), written with the Python standard library.
+"""SSP parameter value files (``.ssv``, SSP 1.0 and 2.0), written with the Python standard library.
 
 The one writer of the project's SSP parameter values: the unit build
 (:mod:`fmus.build`, each FMU's ``resources/<set>.ssv``) and orchestrate's SSP
@@ -27,6 +27,10 @@ SSM = "http://ssp-standard.org/SSP1/SystemStructureParameterMapping"
 SSB = "http://ssp-standard.org/SSP1/SystemStructureSignalDictionary"
 #: The SSP 1.0 namespaces by the prefix the standard writes them with.
 NAMESPACES = {"ssd": SSD, "ssc": SSC, "ssv": SSV, "ssm": SSM, "ssb": SSB}
+#: SSV value types holding floats and integers (SSP 1.0's Real and Integer, SSP 2.0's FMI 3 types).
+FLOAT_TYPES = ("Real", "Float64", "Float32")
+INTEGER_TYPES = ("Integer", "Enumeration", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32",
+                 "Int64", "UInt64")
 #: The XML declaration every file starts with.
 DECLARATION = b'<?xml version="1.0" encoding="UTF-8"?>\n'
 
@@ -40,18 +44,19 @@ def value_text(type_name: str, value: bool | int | float | str) -> str:
     Parameters
     ----------
     type_name : str
-        ``Real``, ``Integer``, ``Enumeration``, ``Boolean`` or ``String``.
+        ``Real``, ``Integer``, ``Enumeration``, ``Boolean`` or ``String``, or an FMI 3 number
+        type of SSP 2.0 (``Float32``, ``Float64``, ``Int8`` .. ``UInt64``).
     value : bool, int, float or str
         A value the type holds (a Real may be given as an int: ``300`` is ``300.0``).
 
     Raises
     ------
     ValueError
-        ``type_name`` is not an FMI 2.0 scalar type.
+        ``type_name`` is not a scalar type of SSV.
     """
-    if type_name == "Real":
+    if type_name in FLOAT_TYPES:
         return repr(float(value))
-    if type_name in ("Integer", "Enumeration"):
+    if type_name in INTEGER_TYPES:
         return str(int(value))
     if type_name == "Boolean":
         return "true" if value else "false"
@@ -62,26 +67,29 @@ def value_text(type_name: str, value: bool | int | float | str) -> str:
 
 
 def parameter_set_element(name: str,
-                          parameters: Iterable[tuple[str, str, bool | int | float | str, str | None]]
-                          ) -> Element:
-    """An ``ssv:ParameterSet`` (SSP 1.0 SystemStructureParameterValues).
+                          parameters: Iterable[tuple[str, str, bool | int | float | str, str | None]],
+                          version: str = "1.0") -> Element:
+    """An ``ssv:ParameterSet`` (SystemStructureParameterValues of SSP ``version``).
 
     Parameters
     ----------
     name : str
         The set's ``name`` attribute.
     parameters : iterable of (str, str, object, str or None)
-        Variable name, FMI type (``Real``, ``Integer``, ``Enumeration``, ``Boolean``,
-        ``String``), value (see :func:`value_text`) and unit (written for Reals only;
-        None for the unit of the variable itself).
+        Variable name, type (``Real``, ``Integer``, ``Enumeration``, ``Boolean``,
+        ``String``; for SSP 2.0 also ``Float32``, ``Float64``, ``Int8`` .. ``UInt64``),
+        value (see :func:`value_text`) and unit (written for floats only; None for the
+        unit of the variable itself).
+    version : {"1.0", "2.0"}
+        The file's SSP version.
     """
-    root = Element(f"{{{SSV}}}ParameterSet", version="1.0", name=name)
+    root = Element(f"{{{SSV}}}ParameterSet", version=version, name=name)
     elements = SubElement(root, f"{{{SSV}}}Parameters")
     for variable, type_name, value, unit in parameters:
         parameter = SubElement(elements, f"{{{SSV}}}Parameter", name=variable)
         ssv_type = "Integer" if type_name == "Enumeration" else type_name  # an item's value
         element = SubElement(parameter, f"{{{SSV}}}{ssv_type}", value=value_text(type_name, value))
-        if unit and type_name == "Real":
+        if unit and type_name in FLOAT_TYPES:
             element.set("unit", unit)
     return root
 

@@ -1,4 +1,12 @@
-"""Export a :class:`~orchestrate.structure.System` as an SSP 1.0 package.
+"""Export a :class:`~orchestrate.structure.System` as an SSP 1.0 or 2.0 package.
+
+A package is SSP 2.0 when the system needs it (an FMI 3 component, whose types and arrays
+SSP 1.0 cannot state, or metadata to carry over), SSP 1.0 otherwise, so that the tools
+that read only SSP 1.0 (fmpy, Ecos, libcosim) read it.  SSP 2.0 connectors carry the FMI 3
+types (``ssc:Float32``, ``ssc:Int8``, ...) and arrays (``ssc:Dimension``; a connection of
+one element names it with ``startIndices``/``endIndices``, counted from 1).  Both carry
+the provenance of :mod:`orchestrate.ssp.provenance` (tool, FMUs' SHA-256, the parameter
+set behind each value).
 
 The package holds::
 
@@ -34,7 +42,10 @@ from ..structure import Connection, InstanceSpec, System
 from ..values import to_fmi
 from .archive import SSD_NAME
 from .errors import SSPError
+from .metadata import insert_metadata
+from .provenance import PROVENANCE_TYPE, Provenance
 from .units import BASE_UNITS, fmu_units
+from .versions import VERSIONS
 from .xmlutil import NAMESPACES, q
 
 #: Name of the ssv:ParameterSet of every exported binding (``ecos simulate --parameterSet``).
@@ -52,13 +63,21 @@ def _number(value: float) -> str:
     return repr(float(value))
 
 
-def _parameter_set(fmu: FMUFile, values: dict[str, object]) -> Element:
+def _parameter_set(fmu: FMUFile, values: dict[str, object], version: str) -> Element:
     """The ``ssv:ParameterSet`` of one instance's start values, each checked against its type
-    and written as its SSP 1.0 type (an FMI 3 Float32 as a Real, an Int64 as an Integer)."""
+    and written as its type in SSP ``version`` (in 1.0 an FMI 3 Float32 is a Real, an Int64
+    an Integer; in 2.0 they keep their types; an Enumeration is its item's value)."""
     variables = [fmu.variables[name] for name in values]
     return parameter_set_element(PARAMETER_SET_NAME, (
-        (variable.name, ssp_type(variable.type), to_fmi(variable.type, value), variable.unit)
-        for variable, value in zip(variables, values.values())))
+        (variable.name, _type_name(variable.type, version), to_fmi(variable.type, value), variable.unit)
+        for variable, value in zip(variables, values.values())), version=version)
+
+
+def _type_name(fmi_type: str, version: str) -> str:
+    """The ssc/ssv type element of FMI type ``fmi_type`` in SSP ``version``."""
+    if version == "1.0" or fmi_type in ("Real", "Integer"):
+        return ssp_type(fmi_type)
+    return fmi_type
 
 
 def _resource_names(system: System) -> dict[Path, str]:
@@ -86,8 +105,9 @@ def export_ssp(system: System, path: str | Path, start_time: float = 0.0,
                stop_time: float | None = None, step_size: float | None = None,
                parameter_values: str = "ssv", algorithm: str | None = None,
                output_interval: float | None = None, name: str | None = None,
-               experiment: Experiment | None = None) -> Path:
-    """Write ``system`` and its experiment as an SSP 1.0 package; return its path.
+               experiment: Experiment | None = None, version: str | None = None,
+               metadata: tuple = ()) -> Path:
+    """Write ``system`` and its experiment as an SSP 1.0 or 2.0 package; return its path.
 
     Parameters
     ----------
@@ -111,16 +131,28 @@ def export_ssp(system: System, path: str | Path, start_time: float = 0.0,
         Name of the SSD and its system (default: the file's stem).
     experiment : Experiment, optional
         The experiment in one value, instead of the five keywords above.
+    version : {"1.0", "2.0"}, optional
+        The SSP version (default: 2.0 if an FMU is FMI 3 or ``metadata`` is given, else
+        1.0; an FMI 3 system written as 1.0 loses its FMI 3 types and array connectors).
+    metadata : tuple of Element
+        ``ssc:MetaData`` and ``ssc:Signature`` elements to write into the SSD (those an
+        import kept: ``info.metadata`` of :func:`~orchestrate.ssp.load_ssp`); SSP 2.0 only.
 
     Raises
     ------
     ValidationError
         The system has problems.
     SSPError
-        Bad experiment values or an unknown ``parameter_values`` mode.
+        Bad experiment values, an unknown ``parameter_values`` mode or version, or
+        metadata for an SSP 1.0 package.
     """
     if parameter_values not in ("ssv", "inline"):
         raise SSPError(f"parameter_values must be 'ssv' or 'inline', not {parameter_values!r}")
+    if version is not None and version not in VERSIONS:
+        raise SSPError(f"version must be one of {', '.join(VERSIONS)}, not {version!r}")
+    if version == "1.0" and metadata:
+        raise SSPError("SSP 1.0 has no ssc:MetaData or ssc:Signature: export with version='2.0' "
+                       "to keep the metadata")
     if experiment is not None:
         start_time = 0.0 if experiment.start_time is None else experiment.start_time
         stop_time, step_size = experiment.stop_time, experiment.step_size
@@ -131,7 +163,10 @@ def export_ssp(system: System, path: str | Path, start_time: float = 0.0,
         stop_time = _latest_default_stop(fmus)
     settings = _PackageExperiment(start_time, stop_time, step_size, algorithm, output_interval)
     settings.validate()
-    files = _SystemStructureWriter(system, fmus, parameter_values).files(name or path.stem, settings)
+    if version is None:
+        version = "2.0" if metadata or any(f.fmi_version >= 3 for f in fmus.values()) else "1.0"
+    writer = _SystemStructureWriter(system, fmus, parameter_values, version)
+    files = writer.files(name or path.stem, settings, tuple(metadata))
     _write_archive(path, files)
     return path
 
@@ -207,35 +242,49 @@ class _SystemStructureWriter:
         Instance name -> its opened FMU (from :meth:`System.check`).
     parameter_values : {"ssv", "inline"}
         Where the start values go (see :func:`export_ssp`).
+    version : {"1.0", "2.0"}
+        The SSP version written.
     """
 
-    def __init__(self, system: System, fmus: dict[str, FMUFile], parameter_values: str) -> None:
+    def __init__(self, system: System, fmus: dict[str, FMUFile], parameter_values: str,
+                 version: str = "1.0") -> None:
         self.system, self.fmus, self.parameter_values = system, fmus, parameter_values
+        self.version = version
+        self.provenance = Provenance()
         self.resources = _resource_names(system)
         #: Archive name -> content: bytes, or the Path of a file to copy (an FMU).
         self.package: dict[str, bytes | Path] = {}
         #: Unit name -> its definition in the FMU that first uses it (None: it has none).
         self.units_used: dict[str, object] = {}
 
-    def files(self, name: str, experiment: _PackageExperiment) -> dict[str, bytes | Path]:
+    def files(self, name: str, experiment: _PackageExperiment,
+              metadata: tuple[Element, ...] = ()) -> dict[str, bytes | Path]:
         """Every file of the package, the SSD first: archive name -> bytes or a file to copy."""
-        root = Element(q("ssd", "SystemStructureDescription"), version="1.0", name=name,
+        root = Element(q("ssd", "SystemStructureDescription"), version=self.version, name=name,
                        generationTool="orchestrate (fmu-course)")
         ssd_system = SubElement(root, q("ssd", "System"), name=name)
         elements = SubElement(ssd_system, q("ssd", "Elements"))
         for spec in self.system.instances.values():
             self._component(elements, spec)
         if self.system.connections:
-            _write_connections(SubElement(ssd_system, q("ssd", "Connections")), self.system.connections)
+            _write_connections(SubElement(ssd_system, q("ssd", "Connections")), self.system.connections,
+                               self.fmus if self.version == "2.0" else None)
         if self.units_used:
             _write_units(SubElement(root, q("ssd", "Units")), self.units_used)
         experiment.write(root)
+        if self.version == "2.0":
+            kept = [item for item in metadata if item.get("type") != PROVENANCE_TYPE]  # replaced
+            insert_metadata(root, (self.provenance.metadata(), *kept))
+        else:
+            SubElement(root, q("ssd", "Annotations")).append(self.provenance.annotation())
         return {SSD_NAME: xml_bytes(root), **self.package}
 
     def _component(self, elements: Element, spec: InstanceSpec) -> None:
         """``ssd:Component`` of one instance: its FMU, connectors and parameter bindings."""
         fmu = self.fmus[spec.name]
         source = self.resources[Path(spec.path).resolve()]
+        if source not in self.package:
+            self.provenance.resource(source, Path(spec.path))
         self.package[source] = Path(spec.path)
         component = SubElement(elements, q("ssd", "Component"), name=spec.name, source=source,
                                type="application/x-fmu-sharedlibrary",
@@ -243,6 +292,9 @@ class _SystemStructureWriter:
         definitions = fmu_units(fmu.description)
         self._connectors(SubElement(component, q("ssd", "Connectors")), fmu, definitions)
         values = resolve_parameters(fmu, spec.parameter_set, spec.parameters)
+        from_set = set(resolve_parameters(fmu, spec.parameter_set, {})) - set(spec.parameters)
+        values_source = f"resources/{_safe_name(spec.name)}.ssv" if values and self.parameter_values == "ssv" else None
+        self.provenance.instance(spec.name, values_source, spec.parameter_set, from_set, list(values))
         if values:
             self._bindings(SubElement(component, q("ssd", "ParameterBindings")), spec, fmu, values)
             for value_name in values:
@@ -251,23 +303,34 @@ class _SystemStructureWriter:
                     self.units_used.setdefault(variable.unit, definitions.get(variable.unit))
 
     def _connectors(self, connectors: Element, fmu: FMUFile, definitions: dict[str, object]) -> None:
-        """One typed ``ssd:Connector`` per input, output and parameter of ``fmu``."""
+        """One typed ``ssd:Connector`` per input, output and parameter of ``fmu``.
+
+        SSP 1.0 has no arrays: an FMI 3 array's elements are its connectors there; SSP 2.0
+        writes the array as one connector with its ``ssc:Dimension``s (and structural
+        parameters as connectors of that kind).
+        """
+        kinds = ("input", "output", "parameter") + (("structuralParameter",) if self.version == "2.0" else ())
         for variable in fmu.variables.values():
-            if variable.causality not in ("input", "output", "parameter") or variable.shape:
-                continue  # an FMI 3 array: its elements are connectors
+            if variable.causality not in kinds or (variable.array if self.version == "2.0" else variable.shape):
+                continue
             connector = SubElement(connectors, q("ssd", "Connector"), name=variable.name,
                                    kind=variable.causality)
             if variable.description:
                 connector.set("description", variable.description)
-            type_element = SubElement(connector, q("ssc", ssp_type(variable.type)))
+            type_name = _type_name(variable.type, self.version)
+            type_element = SubElement(connector, q("ssc", type_name))
+            if type_name == "Enumeration":
+                type_element.set("name", _enumeration_type(fmu, variable.name))
             if ssp_type(variable.type) == "Real" and variable.unit:
                 type_element.set("unit", variable.unit)
                 self.units_used.setdefault(variable.unit, definitions.get(variable.unit))
+            for size in variable.shape:
+                SubElement(connector, q("ssc", "Dimension"), size=str(size))
 
     def _bindings(self, bindings: Element, spec: InstanceSpec, fmu: FMUFile,
                   values: dict[str, object]) -> None:
         """The instance's start values: a ``.ssv`` file it refers to, or inline."""
-        parameter_set = _parameter_set(fmu, values)
+        parameter_set = _parameter_set(fmu, values, self.version)
         if self.parameter_values == "ssv":
             ssv_name = f"resources/{_safe_name(spec.name)}.ssv"
             self.package[ssv_name] = xml_bytes(parameter_set)
@@ -277,12 +340,35 @@ class _SystemStructureWriter:
             SubElement(binding, q("ssd", "ParameterValues")).append(parameter_set)
 
 
-def _write_connections(connections: Element, system_connections: list[Connection]) -> None:
-    """One ``ssd:Connection`` each, with its LinearTransformation if it scales or shifts."""
+def _enumeration_type(fmu: FMUFile, name: str) -> str:
+    """The name of the enumeration type of variable ``name`` (its declaredType)."""
+    variable = next(v for v in fmu.description.modelVariables if v.name == name)
+    return getattr(variable.declaredType, "name", "") or name
+
+
+def _write_connections(connections: Element, system_connections: list[Connection],
+                       fmus: dict[str, FMUFile] | None = None) -> None:
+    """One ``ssd:Connection`` each, with its LinearTransformation if it scales or shifts.
+
+    With ``fmus`` (SSP 2.0), an end that is an array element (``x[2]``) is written as its
+    array connector and the element's indices (``startIndices``/``endIndices``).
+    """
     for connection in system_connections:
         src, src_var, dst, dst_var = connection.split()
+        ends = {}
+        for end, instance, variable in (("start", src, src_var), ("end", dst, dst_var)):
+            info = fmus[instance].variables[variable] if fmus else None
+            if info is not None and info.array:
+                ends[f"{end}Connector"] = info.array
+                ends[f"{end}Indices"] = variable[len(info.array) + 1:-1].replace(",", " ")
+            else:
+                ends[f"{end}Connector"] = variable
         element = SubElement(connections, q("ssd", "Connection"), startElement=src,
-                             startConnector=src_var, endElement=dst, endConnector=dst_var)
+                             startConnector=ends["startConnector"], endElement=dst,
+                             endConnector=ends["endConnector"])
+        for key in ("startIndices", "endIndices"):
+            if key in ends:
+                element.set(key, ends[key])
         if connection.transformed or not connection.convert_units:
             # the factor states the whole conversion: no unit conversion on top of it
             element.set("suppressUnitConversion", "true")

@@ -68,6 +68,7 @@ from .errors import SSPError, SSPWarning, UnsupportedSSPError
 from .experiment import DefaultExperimentInfo
 from .exporter import ANNOTATION_TYPE, OSP_ANNOTATION_TYPE
 from .metadata import read_metadata
+from .provenance import PROVENANCE_TYPE
 from .transformations import LinearTransformation, read_transformation
 from .units import Unit, conversion, fmu_units, read_ssc_units
 from .versions import check_version
@@ -174,7 +175,8 @@ class _ImportReport:
         if annotations is None:
             return
         for annotation in children(annotations, "ssc", "Annotation"):
-            self.unknown_annotation(annotation, owner)
+            if annotation.get("type") != PROVENANCE_TYPE:  # orchestrate's record of an export
+                self.unknown_annotation(annotation, owner)
 
     def unknown_annotation(self, annotation: Element, owner: str) -> None:
         """An annotation nothing reads: refused if it changes the simulation, else ignored."""

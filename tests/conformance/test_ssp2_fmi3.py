@@ -10,9 +10,11 @@ import zipfile
 
 import numpy as np
 import pytest
+from defusedxml import ElementTree
 
 from orchestrate import simulate
-from orchestrate.ssp import SSPError, UnsupportedSSPError, load_ssp, validate_ssp
+from orchestrate.ssp import SSPError, UnsupportedSSPError, export_ssp, load_ssp, validate_ssp
+from orchestrate.ssp.provenance import PROVENANCE_TYPE
 from tests.helpers.ssp import pack, ssd_text, ssm_text, ssv_text
 
 TYPES = ("Float32", "Int8", "UInt64", "Float64", "Enumeration")
@@ -47,8 +49,8 @@ CONNECTIONS = ("<ssd:Connections>" + "".join(
     "<ssd:Connection startElement='a' startConnector='fixed_output' startIndices='3' endElement='b' "
     "endConnector='Float64_input'/></ssd:Connections>")
 METADATA = ("<ssc:MetaData kind='general' type='application/x-example'><ssc:Content><note>kept</note>"
-            "</ssc:Content></ssc:MetaData><ssc:Signature role='authenticity' type='application/x-example-sig'"
-            " source='resources/sig.bin'/>")
+            "</ssc:Content></ssc:MetaData><ssc:Signature role='authenticity' type='application/x-example-sig'>"
+            "<ssc:Content>c2lnbmVk</ssc:Content></ssc:Signature>")
 
 
 def _components(binding: str = "", extra_connectors: str = "", source: str = "source='resources/all_types.fmu'"
@@ -73,7 +75,7 @@ BINDING = ("<ssd:ParameterBinding source='resources/a.ssv'><ssd:ParameterMapping
 @pytest.fixture(scope="module")
 def ssp2(fmi3_fmu, tmp_path_factory):
     path = _package(tmp_path_factory.mktemp("ssp2") / "types.ssp", fmi3_fmu("all_types"), _components(BINDING),
-                    files={"resources/a.ssv": SSV2, "resources/a.ssm": MAPPING, "resources/sig.bin": b"\0"},
+                    files={"resources/a.ssv": SSV2, "resources/a.ssm": MAPPING},
                     extra=METADATA)
     assert validate_ssp(path, version="2.0") == []
     return path
@@ -148,3 +150,21 @@ def test_refusals_are_one_line(fmi3_fmu, tmp_path, change, error, message):
     with pytest.raises(error) as caught:
         load_ssp(path)
     assert message in str(caught.value) and "\n" not in str(caught.value)
+
+
+def test_metadata_and_signatures_survive_an_export(ssp2, tmp_path):
+    system, info = load_ssp(ssp2)
+    exported = export_ssp(system, tmp_path / "again.ssp", 0.0, 0.3, 0.1, metadata=info.metadata)
+    assert validate_ssp(exported, version="2.0") == []
+    with zipfile.ZipFile(exported) as archive:
+        root = ElementTree.fromstring(archive.read("SystemStructure.ssd"))
+    kinds = [(item.tag.rpartition("}")[2], item.get("type")) for item in root
+             if item.tag.endswith(("}MetaData", "}Signature"))]
+    assert kinds == [("MetaData", PROVENANCE_TYPE), ("MetaData", "application/x-example"),
+                     ("Signature", "application/x-example-sig")]
+    again, info_again = load_ssp(exported)
+    assert [item.get("type") for item in info_again.metadata][1:] == ["application/x-example",
+                                                                      "application/x-example-sig"]
+    # a second export replaces orchestrate's provenance instead of adding one
+    twice = export_ssp(again, tmp_path / "twice.ssp", 0.0, 0.3, 0.1, metadata=info_again.metadata)
+    assert [item.get("type") for item in load_ssp(twice)[1].metadata].count(PROVENANCE_TYPE) == 1
