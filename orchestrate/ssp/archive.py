@@ -17,9 +17,11 @@ import stat
 import zipfile
 from pathlib import Path, PurePosixPath
 from urllib.parse import unquote, urlsplit
+from xml.etree.ElementTree import Element
 
 from ..unpacking import oversized
 from .errors import SSPError, UnsupportedSSPError
+from .xmlutil import pretty
 
 #: Name of the system structure description at the root of an SSP.
 SSD_NAME = "SystemStructure.ssd"
@@ -100,6 +102,24 @@ def extract_package(archive: Path, target: Path) -> Path:
     except (zipfile.BadZipFile, zipfile.LargeZipFile, NotImplementedError, OSError) as error:
         raise SSPError(f"{archive}: cannot unpack the SSP archive: {error}") from None
     return target
+
+
+def check_reference_kind(element: Element, mime_type: str, where: str) -> None:
+    """Refuse a reference element (ParameterBinding, ParameterMapping) of another ``type``
+    than ``mime_type`` or with ``sourceBase='component'`` (files inside an FMU).
+
+    Raises
+    ------
+    UnsupportedSSPError
+        Naming the element, its type and what orchestrate reads.
+    """
+    kind = element.get("type", mime_type)
+    if kind != mime_type:
+        raise UnsupportedSSPError(f"{where}: {pretty(element.tag)} type {kind!r} is not supported by "
+                                  f"orchestrate: it reads {mime_type}")
+    if element.get("sourceBase", "SSD") != "SSD":
+        raise UnsupportedSSPError(f"{where}: {pretty(element.tag)} sourceBase='component' is not "
+                                  "supported by orchestrate: put the file into the package")
 
 
 def member_label(path: Path, root: Path) -> str:

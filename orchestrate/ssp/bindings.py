@@ -15,6 +15,7 @@ from dataclasses import dataclass, replace
 from xml.etree.ElementTree import Element
 
 from ..values import to_fmi
+from .archive import check_reference_kind
 from .errors import SSPError, UnsupportedSSPError
 from .mapping import ParameterMapping, read_mapping
 from .versions import check_version
@@ -110,13 +111,7 @@ class BindingReader:
         result = []
         for binding in children(bindings, "ssd", "ParameterBinding") if bindings is not None else []:
             where = f"{self.where}: {owner} ssd:ParameterBinding"
-            kind = binding.get("type", "application/x-ssp-parameter-set")
-            if kind != "application/x-ssp-parameter-set":
-                raise UnsupportedSSPError(f"{where}: type {kind!r} is not supported by orchestrate: "
-                                          "only ssv parameter sets (application/x-ssp-parameter-set) are read")
-            if binding.get("sourceBase", "SSD") != "SSD":
-                raise UnsupportedSSPError(f"{where}: sourceBase='component' is not supported by "
-                                          "orchestrate: put the parameter file into the package")
+            check_reference_kind(binding, "application/x-ssp-parameter-set", where)
             values = self._parameter_set_values(binding, where)
             prefix = binding.get("prefix", "")
             mapping_element = child(binding, "ssd", "ParameterMapping")

@@ -17,7 +17,8 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 from xml.etree.ElementTree import Element
 
-from .errors import SSPError, UnsupportedSSPError
+from .archive import check_reference_kind
+from .errors import SSPError
 from .transformations import read_transformation
 from .versions import check_version
 from .xmlutil import boolean, child, children, parse_xml, pretty, q
@@ -88,13 +89,7 @@ def read_mapping(element: Element, resolve: Callable, label: Callable, where: st
     SSPError
         No mapping, a malformed file, an entry without source or target.
     """
-    kind = element.get("type", "application/x-ssp-parameter-mapping")
-    if kind != "application/x-ssp-parameter-mapping":
-        raise UnsupportedSSPError(f"{where}: ssd:ParameterMapping type {kind!r} is not supported by "
-                                  "orchestrate: it reads ssm mappings (application/x-ssp-parameter-mapping)")
-    if element.get("sourceBase", "SSD") != "SSD":
-        raise UnsupportedSSPError(f"{where}: ssd:ParameterMapping sourceBase='component' is not "
-                                  "supported by orchestrate: put the .ssm file into the package")
+    check_reference_kind(element, "application/x-ssp-parameter-mapping", where)
     source = element.get("source")
     if source:
         file = resolve(source, where)

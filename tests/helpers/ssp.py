@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 import zipfile
 from pathlib import Path
 
@@ -78,6 +79,16 @@ def ssm_text(entries: str, version: str = "1.0") -> str:
     """An .ssm file of the ``ssm:MappingEntry`` elements ``entries`` (XML text)."""
     return (f'<?xml version="1.0" encoding="UTF-8"?>\n<ssm:ParameterMapping {XMLNS} '
             f'version="{version}">{entries}</ssm:ParameterMapping>')
+
+
+def load_with_warnings(path, **kwargs):
+    """``(system, info, messages)`` of :func:`orchestrate.ssp.load_ssp`, with the SSPWarnings it gave."""
+    from orchestrate.ssp import SSPWarning, load_ssp
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        system, info = load_ssp(path, **kwargs)
+    return system, info, [str(w.message) for w in caught if issubclass(w.category, SSPWarning)]
 
 
 def pack(target: Path, files: dict[str, str | bytes], fmus: dict[str, "str | Path"] | None = None) -> Path:

@@ -7,15 +7,13 @@ them with a run of the same system built directly with those values.
 
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
 import pytest
 
 from fmus import fmu_path
 from orchestrate import System, simulate
-from orchestrate.ssp import SSPError, SSPWarning, load_ssp, validate_ssp
-from tests.helpers.ssp import pack, schema_dir, ssd_text, ssm_text, ssv_text
+from orchestrate.ssp import SSPError, load_ssp, validate_ssp
+from tests.helpers.ssp import load_with_warnings, pack, schema_dir, ssd_text, ssm_text, ssv_text
 
 ROAD = "resources/road_profile.fmu"
 CAR = "resources/quarter_car.fmu"
@@ -69,11 +67,7 @@ def _checked(path, version="1.0"):
     return path
 
 
-def _load(path, **kwargs):
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        system, info = load_ssp(path, **kwargs)
-    return system, info, [str(w.message) for w in caught if issubclass(w.category, SSPWarning)]
+_load = load_with_warnings
 
 
 @pytest.fixture(scope="module")
@@ -144,12 +138,17 @@ def test_one_source_feeds_several_targets_and_an_integer_mapping(fmu_paths, tmp_
     assert system.instances["road"].parameters["seed"] == -7
 
 
-def _refusal(tmp_path, ssv: str, entries: str) -> str:
+def _road_mapped(path, ssv: str, entries: str):
+    """A package whose road is bound to ``resources/p.ssv`` through ``resources/p.ssm``."""
     binding = ("<ssd:ParameterBinding source='resources/p.ssv'>"
                "<ssd:ParameterMapping source='resources/p.ssm'/></ssd:ParameterBinding>")
     files = {"SystemStructure.ssd": ssd_text(_system(_road_component(binding) + _car_component(""))),
              "resources/p.ssv": ssv, "resources/p.ssm": ssm_text(entries)}
-    path = _checked(pack(tmp_path / "bad.ssp", files, FMUS))
+    return pack(path, files, FMUS)
+
+
+def _refusal(tmp_path, ssv: str, entries: str) -> str:
+    path = _checked(_road_mapped(tmp_path / "bad.ssp", ssv, entries))
     with pytest.raises(SSPError) as caught:
         load_ssp(path)
     message = str(caught.value)
@@ -176,27 +175,20 @@ def test_a_linear_transformation_of_a_string_is_refused(fmu_paths, tmp_path):
 
 
 def test_a_mapping_entry_that_matches_nothing_warns(fmu_paths, tmp_path):
-    binding = ("<ssd:ParameterBinding source='resources/p.ssv'>"
-               "<ssd:ParameterMapping source='resources/p.ssm'/></ssd:ParameterBinding>")
-    files = {"SystemStructure.ssd": ssd_text(_system(_road_component(binding) + _car_component(""))),
-             "resources/p.ssv": ssv_text("<ssv:Parameter name='amp'><ssv:Real value='0.2'/></ssv:Parameter>"),
-             "resources/p.ssm": ssm_text("<ssm:MappingEntry source='amp' target='amplitude'/>"
-                                         "<ssm:MappingEntry source='gone' target='seed'/>")}
-    system, _, ignored = _load(_checked(pack(tmp_path / "warn.ssp", files, FMUS)))
+    path = _road_mapped(tmp_path / "warn.ssp",
+                        ssv_text("<ssv:Parameter name='amp'><ssv:Real value='0.2'/></ssv:Parameter>"),
+                        "<ssm:MappingEntry source='amp' target='amplitude'/>"
+                        "<ssm:MappingEntry source='gone' target='seed'/>")
+    system, _, ignored = _load(_checked(path))
     assert system.instances["road"].parameters["amplitude"] == 0.2
     assert any("mapping entry 'gone' -> 'seed' of resources/p.ssm" in m and "no parameter 'gone'" in m
                for m in ignored)
 
 
 def test_a_malformed_mapping_is_named(fmu_paths, tmp_path):
-    binding = ("<ssd:ParameterBinding source='resources/p.ssv'>"
-               "<ssd:ParameterMapping source='resources/p.ssm'/></ssd:ParameterBinding>")
-    files = {"SystemStructure.ssd": ssd_text(_system(_road_component(binding) + _car_component(""))),
-             "resources/p.ssv": ssv_text(""),
-             "resources/p.ssm": ssm_text("<ssm:MappingEntry source='a' target='seed'>"
-                                         "<ssc:IntegerMappingTransformation><ssc:MapEntry source='x' "
-                                         "target='1'/></ssc:IntegerMappingTransformation></ssm:MappingEntry>")}
-    path = pack(tmp_path / "malformed.ssp", files, FMUS)
+    path = _road_mapped(tmp_path / "malformed.ssp", ssv_text(""),
+                        "<ssm:MappingEntry source='a' target='seed'><ssc:IntegerMappingTransformation>"
+                        "<ssc:MapEntry source='x' target='1'/></ssc:IntegerMappingTransformation></ssm:MappingEntry>")
     assert validate_ssp(path, schema_dir())  # the schema refuses it too
     with pytest.raises(SSPError, match=r"resources/p.ssm: mapping entry 'a' -> 'seed'.*'x'"):
         load_ssp(path)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import warnings
 import zipfile
 
 import numpy as np
@@ -10,16 +9,12 @@ import pytest
 
 from fmus import fmu_path
 from orchestrate import System, simulate
-from orchestrate.ssp import SSPError, SSPWarning, UnsupportedSSPError, load_ssp
+from orchestrate.ssp import SSPError, UnsupportedSSPError, load_ssp
 from orchestrate.ssp.units import Unit, conversion
-from tests.helpers.ssp import DATA, pack, pack_fixture
+from tests.helpers.ssp import DATA, load_with_warnings, pack, pack_fixture
 
 
-def _load(path, **kwargs):
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        system, experiment = load_ssp(path, **kwargs)
-    return system, experiment, [str(w.message) for w in caught if issubclass(w.category, SSPWarning)]
+_load = load_with_warnings
 
 
 # -- nested system, bindings on three levels, unit conversion, linear transformation --------
