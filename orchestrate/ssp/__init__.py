@@ -1,4 +1,4 @@
-"""SSP 1.0 (System Structure and Parameterization) export and import.
+"""SSP 1.0 and 2.0 (System Structure and Parameterization) export and import.
 
 >>> from orchestrate.ssp import export_ssp, load_ssp
 >>> export_ssp(system, "system.ssp", 0.0, 8.0, 1e-3)                # doctest: +SKIP
@@ -19,7 +19,8 @@ from .errors import SSPError, SSPWarning, UnsupportedSSPError
 from .experiment import DefaultExperimentInfo
 from .exporter import PARAMETER_SET_NAME, export_ssp
 from .importer import load_case, load_ssp
+from .outline import SSPOutline, read_outline
 from .schema import validate_ssp
 
-__all__ = ["DefaultExperimentInfo", "PARAMETER_SET_NAME", "SSPError", "SSPWarning",
-           "UnsupportedSSPError", "export_ssp", "load_case", "load_ssp", "validate_ssp"]
+__all__ = ["DefaultExperimentInfo", "PARAMETER_SET_NAME", "SSPError", "SSPOutline", "SSPWarning",
+           "UnsupportedSSPError", "export_ssp", "load_case", "load_ssp", "read_outline", "validate_ssp"]

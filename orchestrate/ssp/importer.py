@@ -35,7 +35,7 @@ What is refused (UnsupportedSSPError naming the element)
     connections between FMUs, components that are not FMUs or SSDs of the package
     (nested SSPs, Model Exchange, Scheduled Execution), clocks, binary values,
     parameters fed by an FMU's output, components without ``source`` (read by
-    :func:`orchestrate.ssp.structure.read_structure`, refused for running), and
+    :func:`read_outline`, refused for running), and
     annotations whose meaning orchestrate cannot honour (an Ecos scenario).
     Other annotations are ignored with an :class:`SSPWarning` (``strict=True``
     turns that into an error).
@@ -43,10 +43,6 @@ What is refused (UnsupportedSSPError naming the element)
 
 from __future__ import annotations
 
-import atexit
-import os
-import shutil
-import tempfile
 import warnings
 from collections.abc import Iterator
 from dataclasses import dataclass, field, replace
@@ -62,13 +58,13 @@ from ..references import SEPARATOR, element_name_problem, split_reference
 from ..structure import System
 from ..values import to_fmi
 from ..variables import element_names
-from .archive import SSD_NAME, extract_package, member_label, resolve_reference
+from .package import Package, find_ssd, member_names
+from .report import ImportReport
 from .bindings import BindingReader, BoundValue
 from .errors import SSPError, SSPWarning, UnsupportedSSPError
 from .experiment import DefaultExperimentInfo
 from .exporter import ANNOTATION_TYPE, OSP_ANNOTATION_TYPE
 from .metadata import read_metadata
-from .provenance import PROVENANCE_TYPE
 from .transformations import LinearTransformation, read_transformation
 from .units import Unit, conversion, fmu_units, read_ssc_units
 from .versions import check_version
@@ -76,8 +72,6 @@ from .xmlutil import boolean, child, children, parse_xml, pretty, q, real
 
 #: Deepest nesting of ssd:System elements read (the top-level system is depth 0).
 MAX_SYSTEM_DEPTH = 100
-#: Annotation types that change what a simulation does and that orchestrate cannot honour.
-UNHONOURED_ANNOTATIONS = {"com.github.ecos-platform.scenario": "an Ecos scenario (timed actions)"}
 #: The ssc connector types of SSP 1.0 and 2.0 (ssc:GTypeChoice; Clock is refused).
 _TYPES = ("Real", "Float64", "Float32", "Integer", "Int8", "UInt8", "Int16", "UInt16", "Int32",
           "UInt32", "Int64", "UInt64", "Boolean", "String", "Enumeration", "Binary", "Clock")
@@ -143,89 +137,18 @@ class _Node:
         return self.fmu.variables[connector].unit
 
 
-class _ImportReport:
-    """What an import says about its SSP: what it ignored (warnings) and what it refuses.
-
-    Parameters
-    ----------
-    where : str
-        Name of the SSD, the start of every message.
-    strict : bool
-        Refuse what would be ignored.
-    origin : str
-        The file the warnings are attributed to (the package the user named).
-    """
-
-    def __init__(self, where: str, strict: bool, origin: str) -> None:
-        self.where, self.strict, self.origin = where, strict, origin
-        #: The messages of everything ignored, in order.
-        self.ignored: list[str] = []
-
-    def ignore(self, message: str) -> None:
-        """Warn that something was ignored (UnsupportedSSPError instead if strict)."""
-        if self.strict:
-            raise UnsupportedSSPError(f"{self.where}: {message} (strict import)")
-        self.ignored.append(message)
-        # attributed to the SSP file, not to this module (no source line is shown)
-        warnings.warn_explicit(f"{self.where}: {message}", SSPWarning, self.origin, 0)
-
-    def check_annotations(self, element: Element, owner: str) -> None:
-        """Refuse the unhonoured annotations of ``element`` and ignore the others."""
-        annotations = child(element, "ssd", "Annotations")
-        if annotations is None:
-            return
-        for annotation in children(annotations, "ssc", "Annotation"):
-            if annotation.get("type") != PROVENANCE_TYPE:  # orchestrate's record of an export
-                self.unknown_annotation(annotation, owner)
-
-    def unknown_annotation(self, annotation: Element, owner: str) -> None:
-        """An annotation nothing reads: refused if it changes the simulation, else ignored."""
-        kind = annotation.get("type", "")
-        if kind in UNHONOURED_ANNOTATIONS:
-            raise UnsupportedSSPError(
-                f"{self.where}: {owner}: ssc:Annotation type={kind!r} ({UNHONOURED_ANNOTATIONS[kind]}) "
-                "cannot be honoured by orchestrate; remove it or run the SSP in its own tool")
-        self.ignore(f"{owner}: ssc:Annotation type={kind!r} is not understood and was ignored")
-
-    def unsupported(self, element: Element, owner: str, what: str) -> None:
-        """Refuse ``element``: UnsupportedSSPError naming it, its owner and why."""
-        raise UnsupportedSSPError(f"{self.where}: {owner}: {pretty(element.tag)} ({what}) is not "
-                                  "supported by orchestrate")
-
-
-@dataclass(frozen=True)
-class _Package:
-    """Where an SSD lies: the root folder of its (unpacked) package and the SSD file."""
-
-    root: Path
-    ssd: Path
-    #: References must stay inside ``root`` (an archive); a folder the user names may
-    #: refer to files beside it with ``..``.
-    confined: bool = True
-    #: How messages name the package's folder (the archive's name, not where it was unpacked).
-    shown_as: str = ""
-
-    def resolve(self, source: str, where: str, base: Path | None = None) -> Path:
-        """The file a reference names (relative to ``base``, default the SSD's folder), checked."""
-        return resolve_reference(self.root, base or self.ssd.parent, source, where, self.confined)
-
-    def label(self, path: Path) -> str:
-        """The member name of a file of the package (``resources/a.ssv``), for messages."""
-        return member_label(path, self.root)
-
-
 class _DocumentReader:
     """Reads an SSD into a tree of :class:`_Node` and its default experiment.
 
     Parameters
     ----------
-    package : _Package
+    package : Package
         The SSD and its package.
-    report : _ImportReport
+    report : ImportReport
         Where warnings and refusals go.
     """
 
-    def __init__(self, package: _Package, report: _ImportReport) -> None:
+    def __init__(self, package: Package, report: ImportReport) -> None:
         self.package, self.report = package, report
         #: Units of the SSD's ssd:Units, by name.
         self.ssd_units: dict[str, Unit] = {}
@@ -512,13 +435,13 @@ class _SystemBuilder:
 
     Parameters
     ----------
-    report : _ImportReport
+    report : ImportReport
         Where warnings and refusals go.
     units : dict of str to Unit
         Units of the SSD and its parameter sets.
     """
 
-    def __init__(self, report: _ImportReport, units: dict[str, Unit]) -> None:
+    def __init__(self, report: ImportReport, units: dict[str, Unit]) -> None:
         self.report, self.units = report, units
         #: Instance name -> start values bound to it.
         self.start_values: dict[str, dict[str, object]] = {}
@@ -872,47 +795,24 @@ def load_ssp(path: str | Path, workdir: str | Path | None = None,
     >>> system, info = load_ssp("quarter_car_step.ssp")       # doctest: +SKIP
     >>> result = simulate(system, info.experiment)             # doctest: +SKIP
     """
-    path = Path(path)
-    root, ssd = _find_ssd(path, workdir)
-    archive = not (path.is_dir() or path.suffix.lower() == ".ssd")
-    package = _Package(root.resolve(), ssd.resolve(), confined=archive,
-                       shown_as=path.name if archive else str(root))
-    report = _ImportReport(ssd.resolve().name, strict, str(path))
-    reader = _DocumentReader(package, report)
-    try:
+    package, report, reader = open_reader(Path(path), workdir, strict)
+    with member_names(package):
         tree, experiment = reader.read()
         system = _SystemBuilder(report, reader.units).build(tree)
-    except SSPError as error:  # name the package's members, not where it was unpacked
-        raise type(error)(str(error).replace(f"{package.root}{os.sep}", f"{package.shown_as}/")) from None
     if not system.instances:
-        raise SSPError(f"{ssd.name}: the system has no components")
+        raise SSPError(f"{report.where}: the system has no components")
     return system, replace(experiment, ignored=tuple(report.ignored), versions=tuple(reader.versions),
                            metadata=reader.metadata)
 
 
-def _find_ssd(path: Path, workdir: str | Path | None) -> tuple[Path, Path]:
-    """(package root folder, its SSD) of an archive (unpacked first), a folder or an SSD.
-
-    Raises
-    ------
-    SSPError
-        The package has no SystemStructure.ssd at its root (the message lists what it holds).
-    """
-    if path.is_dir():
-        root, ssd = path, path / SSD_NAME
-    elif path.suffix.lower() == ".ssd":
-        root, ssd = path.parent, path
-    else:
-        if workdir is None:
-            workdir = tempfile.mkdtemp(prefix=f"orchestrate_ssp_{path.stem}_")
-            atexit.register(shutil.rmtree, workdir, True)
-        root = extract_package(path, Path(workdir))
-        ssd = root / SSD_NAME
-    if not ssd.is_file():
-        listing = sorted(str(p.relative_to(root)) for p in root.rglob("*") if p.is_file())[:10]
-        raise SSPError(f"{path}: has no {SSD_NAME} at its root (it holds: "
-                       f"{', '.join(listing) or 'nothing'})")
-    return root, ssd
+def open_reader(path: Path, workdir: str | Path | None, strict: bool) -> tuple[Package, ImportReport, _DocumentReader]:
+    """The package at ``path`` (an archive unpacked first), its report and its SSD's reader."""
+    root, ssd = find_ssd(path, workdir)
+    archive = not (path.is_dir() or path.suffix.lower() == ".ssd")
+    package = Package(root.resolve(), ssd.resolve(), confined=archive,
+                       shown_as=path.name if archive else str(root))
+    report = ImportReport(ssd.resolve().name, strict, str(path))
+    return package, report, _DocumentReader(package, report)
 
 
 def load_case(path: str | Path, workdir: str | Path | None = None, strict: bool = False) -> Case:

@@ -13,7 +13,7 @@ import pytest
 from defusedxml import ElementTree
 
 from orchestrate import simulate
-from orchestrate.ssp import SSPError, UnsupportedSSPError, export_ssp, load_ssp, validate_ssp
+from orchestrate.ssp import SSPError, UnsupportedSSPError, export_ssp, load_ssp, read_outline, validate_ssp
 from orchestrate.ssp.provenance import PROVENANCE_TYPE
 from tests.helpers.ssp import pack, ssd_text, ssm_text, ssv_text
 
@@ -168,3 +168,15 @@ def test_metadata_and_signatures_survive_an_export(ssp2, tmp_path):
     # a second export replaces orchestrate's provenance instead of adding one
     twice = export_ssp(again, tmp_path / "twice.ssp", 0.0, 0.3, 0.1, metadata=info_again.metadata)
     assert [item.get("type") for item in load_ssp(twice)[1].metadata].count(PROVENANCE_TYPE) == 1
+
+
+def test_a_component_without_source_is_read_but_not_run(fmi3_fmu, tmp_path):
+    components = _components(source="").replace("<ssd:Component name='a' >", "<ssd:Component name='a'>")
+    path = _package(tmp_path / "placeholder.ssp", fmi3_fmu("all_types"), components, extra=METADATA)
+    assert validate_ssp(path, version="2.0") == []
+    outline = read_outline(path)
+    assert [(c.path, c.source) for c in outline.components] == [("a", None), ("b", "resources/all_types.fmu")]
+    assert outline.components[0].connectors["n"] == "structuralParameter" and not outline.runnable
+    assert outline.versions == ("2.0",) and len(outline.metadata) == 2
+    with pytest.raises(UnsupportedSSPError, match="component 'a' has no source"):
+        load_ssp(path)
