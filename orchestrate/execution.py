@@ -311,6 +311,7 @@ class Execution:
             "algebraic_loops": self.algebraic_loops,
             "wall_time_s": wallclock.perf_counter() - began,
             "instances": {n: str(Path(s.path)) for n, s in self.system.instances.items()},
+            "interfaces": {n: fmu.interface for n, fmu in self.fmus.items()},
         }
         return Result(times, columns, values, units, status, message, info)
 

@@ -35,6 +35,7 @@ from fmpy.fmi3 import (FMU3Slave, fmi3Binary, fmi3Boolean, fmi3FMUState, fmi3Flo
 
 from .errors import FMUError
 from .fmi_types import FMI3_C_TYPES
+from .interfaces import MODEL_EXCHANGE
 from .fmu import _INSTANCES, _KEYS, DISCARD, ERROR, WARNING, Channel, Clock, FMUFile, Slave
 from .strings import copying_get
 from .values import BadValueError, to_fmi
@@ -233,16 +234,18 @@ class Slave3(Slave):
         self.dll = self._fmu3.dll
         self._key = next(_KEYS)
         _INSTANCES[self._key] = self
-        instantiate = self._function("fmi3InstantiateCoSimulation")
+        # the same instantiation for either interface, with the Co-Simulation flags only for that one
+        call = "fmi3InstantiateModelExchange" if fmu.interface == MODEL_EXCHANGE else "fmi3InstantiateCoSimulation"
         resources = (fmu.unzip_dir.rstrip("/\\") + "/resources/").encode("utf-8")
-        self.component = instantiate(
-            name.encode("utf-8"), fmu.description.guid.encode("utf-8"), resources,
-            fmi3Boolean(False), fmi3Boolean(True), fmi3Boolean(self.event_mode),
-            fmi3Boolean(self.early_return), (fmi3ValueReference * 0)(), 0,
-            ctypes.c_void_p(self._key), _LOGGER, _NO_INTERMEDIATE_UPDATE)
+        head = (name.encode("utf-8"), fmu.description.guid.encode("utf-8"), resources,
+                fmi3Boolean(False), fmi3Boolean(True))
+        tail = (ctypes.c_void_p(self._key), _LOGGER)
+        self.component = self._function(call)(*head, *tail) if fmu.interface == MODEL_EXCHANGE else \
+            self._function(call)(*head, fmi3Boolean(self.event_mode), fmi3Boolean(self.early_return),
+                                 (fmi3ValueReference * 0)(), 0, *tail, _NO_INTERMEDIATE_UPDATE)
         if not self.component:
             self.component = None
-            raise FMUError(name, "fmi3InstantiateCoSimulation", 0.0, "failed", self.messages)
+            raise FMUError(name, call, 0.0, "failed", self.messages)
         self._prepare_step()
 
     def _prepare_step(self) -> None:

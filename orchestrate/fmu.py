@@ -40,6 +40,7 @@ from fmpy.fmi2 import defaultCallbacks
 
 from . import parameter_sets, pythonfmu_exit
 from .errors import FMUError, FMULoadError, LogMessage, MissingFunctionError
+from .interfaces import CO_SIMULATION, choose_interface
 from .references import find_variable
 from .strings import StringValues, copying_get
 from .units import Unit, fmu_units
@@ -80,17 +81,20 @@ class FMUFile:
     ----------
     path : str or Path
         The ``.fmu`` file.
+    interface : str, optional
+        ``"co_simulation"`` or ``"model_exchange"`` (see :mod:`orchestrate.interfaces`);
+        None: Co-Simulation where the FMU has it, else Model Exchange.
 
     Raises
     ------
     FMULoadError
-        If the file is missing, is not an FMU, is neither FMI 2.0 nor 3.0, or has no
-        Co-Simulation interface.
+        If the file is missing, is not an FMU, is neither FMI 2.0 nor 3.0, or lacks
+        the interface asked for (or has neither).
     """
 
     _cache: dict[tuple, "FMUFile"] = {}
 
-    def __init__(self, path: str | Path) -> None:
+    def __init__(self, path: str | Path, interface: str | None = None) -> None:
         self.path = Path(path).resolve()
         if not self.path.is_file():
             raise FMULoadError(f"FMU file {path} does not exist: check the path, or build "
@@ -111,23 +115,19 @@ class FMUFile:
         if description.fmiVersion not in ("2.0", "3.0"):
             raise FMULoadError(f"{path} is an FMI {description.fmiVersion} FMU: orchestrate "
                                f"runs FMI 2.0 and FMI 3.0 Co-Simulation FMUs only")
-        if description.coSimulation is None:
-            kinds = [kind for kind, interface in (
-                ("Model Exchange", description.modelExchange),
-                ("Scheduled Execution", getattr(description, "scheduledExecution", None))) if interface]
-            raise FMULoadError(f"{path} has no Co-Simulation interface ({' and '.join(kinds) or 'none'} "
-                               f"only): orchestrate runs Co-Simulation FMUs; export it as an FMI "
-                               f"{description.fmiVersion} Co-Simulation FMU")
+        #: The interface its instances run through (:mod:`orchestrate.interfaces`).
+        self.interface = choose_interface(description, interface, path)
         self.description = description
         #: The FMI version: 2 or 3.
         self.fmi_version = int(description.fmiVersion[0])
         self.model_name = description.modelName
-        cs = description.coSimulation
-        self.model_identifier = cs.modelIdentifier
-        self.can_get_set_state = bool(cs.canGetAndSetFMUstate)
-        #: FMI 3 capability flags (all False for FMI 2).
-        self.has_event_mode = bool(getattr(cs, "hasEventMode", False)) and self.fmi_version >= 3
-        self.might_return_early = bool(getattr(cs, "mightReturnEarlyFromDoStep", False)) and \
+        implementation = description.coSimulation if self.interface == CO_SIMULATION else \
+            description.modelExchange
+        self.model_identifier = implementation.modelIdentifier
+        self.can_get_set_state = bool(implementation.canGetAndSetFMUstate)
+        #: FMI 3 Co-Simulation capability flags (all False for FMI 2 and for Model Exchange).
+        self.has_event_mode = bool(getattr(implementation, "hasEventMode", False)) and self.fmi_version >= 3
+        self.might_return_early = bool(getattr(implementation, "mightReturnEarlyFromDoStep", False)) and \
             self.fmi_version >= 3
         self.variables: dict[str, VariableInfo] = {}
         outputs = {u.variable.name: u for u in description.outputs}
@@ -155,17 +155,17 @@ class FMUFile:
         self._set_values: dict[str, dict[str, object]] = {}
 
     @classmethod
-    def open(cls, path: str | Path) -> "FMUFile":
-        """Return the cached FMUFile of ``path`` (re-read if the file changed)."""
+    def open(cls, path: str | Path, interface: str | None = None) -> "FMUFile":
+        """Return the cached FMUFile of ``path`` through ``interface`` (re-read if the file changed)."""
         resolved = Path(path).resolve()
         try:
             stat = resolved.stat()
-            key = (str(resolved), stat.st_mtime_ns, stat.st_size)
+            key = (str(resolved), stat.st_mtime_ns, stat.st_size, interface)
         except OSError:
             key = None
         if key is not None and key in cls._cache:
             return cls._cache[key]
-        fmu = cls(path)
+        fmu = cls(path, interface)
         cls._cache[key] = fmu
         return fmu
 
@@ -386,6 +386,10 @@ class Slave:
 
     #: The FMI version of the FMUs it instantiates.
     FMI_VERSION = 2
+    #: The interface it runs an FMU through (:mod:`orchestrate.interfaces`).
+    INTERFACE = CO_SIMULATION
+    #: fmpy's class that loads its library and instantiates it.
+    LIBRARY = FMU2Slave
 
     def _begin(self, fmu: FMUFile, name: str) -> None:
         """What an instance of any FMI version holds before its library is loaded."""
@@ -402,7 +406,7 @@ class Slave:
 
     def __init__(self, fmu: FMUFile, name: str) -> None:
         self._begin(fmu, name)
-        self._fmu2 = self._load(FMU2Slave)
+        self._fmu2 = self._load(self.LIBRARY)
         self.dll = self._fmu2.dll
         pythonfmu_exit.guard(self.dll)
         callbacks = fmi2CallbackFunctions()
@@ -421,6 +425,10 @@ class Slave:
         finally:
             _drop_repeated_path_entries()
         self.component = self._fmu2.component
+        self._prepare_step()
+
+    def _prepare_step(self) -> None:
+        """The step function, made once."""
         #: The raw fmi2DoStep(component, t, h, noSetFMUStatePriorToCurrentPoint).
         self.do_step_function = self.dll.fmi2DoStep
         self._terminated = fmi2Boolean()

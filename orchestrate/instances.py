@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from .fmi3 import Slave3
 from .fmu import FMUFile, Slave
+from .interfaces import MODEL_EXCHANGE
 
 #: The instance class of each FMI version the master runs.
 SLAVE_CLASSES: dict[int, type[Slave]] = {Slave.FMI_VERSION: Slave, Slave3.FMI_VERSION: Slave3}
@@ -15,7 +16,9 @@ SLAVE_CLASSES: dict[int, type[Slave]] = {Slave.FMI_VERSION: Slave, Slave3.FMI_VE
 
 def new_instance(fmu: FMUFile, name: str, **options: bool) -> Slave:
     """Instantiate ``fmu`` as ``name``: a :class:`~orchestrate.fmu.Slave` of an FMI 2.0 FMU, a
-    :class:`~orchestrate.fmi3.Slave3` of an FMI 3.0 one.
+    :class:`~orchestrate.fmi3.Slave3` of an FMI 3.0 one; of an FMU opened for Model Exchange
+    (``fmu.interface``), a :class:`~orchestrate.model_exchange.ModelExchangeSlave` or
+    :class:`~orchestrate.model_exchange.ModelExchangeSlave3`.
 
     Parameters
     ----------
@@ -24,8 +27,9 @@ def new_instance(fmu: FMUFile, name: str, **options: bool) -> Slave:
     name : str
         Instance name (in messages and results).
     **options : bool
-        Of an FMI 3 instance: ``event_mode``, ``early_return`` (see :mod:`orchestrate.events`);
-        an FMI 2 instance takes none.
+        Of an FMI 3 Co-Simulation instance: ``event_mode``, ``early_return`` (see
+        :mod:`orchestrate.events`); an FMI 2 instance takes none, and a Model Exchange
+        instance ignores them (it handles its events within its steps).
 
     Raises
     ------
@@ -41,4 +45,8 @@ def new_instance(fmu: FMUFile, name: str, **options: bool) -> Slave:
 
         raise FMULoadError(f"{fmu.path.name} is an FMI {fmu.fmi_version} FMU: orchestrate runs "
                            "FMI 2.0 and 3.0 Co-Simulation FMUs") from None
+    if fmu.interface == MODEL_EXCHANGE:
+        from .model_exchange import MODEL_EXCHANGE_CLASSES
+
+        return MODEL_EXCHANGE_CLASSES[fmu.fmi_version](fmu, name)
     return cls(fmu, name, **options)

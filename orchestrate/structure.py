@@ -19,6 +19,7 @@ from .errors import FMULoadError, Problem, ValidationError
 from .feedthrough import algebraic_loops, describe
 from .fmi_types import FLOATS, describe_refusal, rule, storage
 from .fmu import FMUFile
+from .interfaces import MODEL_EXCHANGE, unknown_interface
 from .references import (UnknownReferenceError, find_instance, find_variable, instance_name_problem,
                          split_reference, unknown_instance)
 from .units import UnitError, UnitWarning, conversion
@@ -40,12 +41,16 @@ class InstanceSpec:
     parameter_set : str, optional
         A named parameter set of the unit (see :func:`orchestrate.parameter_sets.lookup`),
         applied before ``parameters``.
+    interface : str, optional
+        ``"co_simulation"`` or ``"model_exchange"`` (see :mod:`orchestrate.interfaces`);
+        None: Co-Simulation where the FMU has it, else Model Exchange.
     """
 
     name: str
     path: Path
     parameters: dict[str, object] = field(default_factory=dict)
     parameter_set: str | None = None
+    interface: str | None = None
 
 
 @dataclass(frozen=True)
@@ -101,15 +106,20 @@ class System:
         self.connections: list[Connection] = []
 
     def add(self, name: str, path: str | Path, parameters: dict[str, object] | None = None,
-            parameter_set: str | None = None) -> "System":
+            parameter_set: str | None = None, interface: str | None = None) -> "System":
         """Add an FMU instance (returns the system, so calls can be chained).
+
+        ``interface="model_exchange"`` runs an FMU that has both interfaces through Model
+        Exchange, integrated by orchestrate (:mod:`orchestrate.model_exchange`); by default an
+        instance runs through Co-Simulation where its FMU has it, else through Model Exchange.
 
         Raises
         ------
         ValidationError
             The name is taken, or not a usable instance name
             (:func:`~orchestrate.references.instance_name_problem`: empty, with
-            ``.``, an empty part between ``/``, or a control character).
+            ``.``, an empty part between ``/``, or a control character), or
+            ``interface`` names no interface.
         """
         problem = instance_name_problem(name)
         if problem is not None:
@@ -117,7 +127,10 @@ class System:
         if name in self.instances:
             raise ValidationError([Problem(name, "an instance of this name exists already: "
                                                  "choose a unique instance name")])
-        self.instances[name] = InstanceSpec(name, Path(path), dict(parameters or {}), parameter_set)
+        problem = unknown_interface(interface)
+        if problem is not None:
+            raise ValidationError([Problem(name, problem)])
+        self.instances[name] = InstanceSpec(name, Path(path), dict(parameters or {}), parameter_set, interface)
         return self
 
     def connect(self, source: str, sink: str, factor: float = 1.0, offset: float = 0.0,
@@ -173,7 +186,7 @@ class System:
                 problems.append(Problem(repr(spec.name), problem))
                 continue
             try:
-                fmus[spec.name] = FMUFile.open(spec.path)
+                fmus[spec.name] = FMUFile.open(spec.path, spec.interface)
             except FMULoadError as error:
                 problems.append(Problem(spec.name, str(error)))
         if problems:
@@ -207,13 +220,17 @@ class System:
                 problems.append(Problem(repr(spec.name), problem))
                 continue
             try:
-                fmus[spec.name] = FMUFile.open(spec.path)
+                fmus[spec.name] = FMUFile.open(spec.path, spec.interface)
             except FMULoadError as error:
                 problems.append(Problem(spec.name, str(error)))
                 continue
             fmu = fmus[spec.name]
             problems.extend(Problem(spec.name, f"{fmu.path.name}: {text}") for text in cannot_run(fmu))
             unusable = fmu.binary_problem() if binaries else None
+            if binaries and not unusable and fmu.interface == MODEL_EXCHANGE:
+                from .model_exchange import missing_functions
+
+                unusable = missing_functions(fmu)
             if unusable:
                 problems.append(Problem(spec.name, unusable))
             try:
@@ -355,8 +372,8 @@ def cannot_run(fmu: FMUFile) -> list[str]:
     """What keeps orchestrate from running ``fmu``, one line each (empty if nothing does).
 
     For an FMI 3 FMU: what ``fmpy validate`` finds in its modelDescription, and
-    the features orchestrate does not run yet (clocks; Model Exchange and
-    Scheduled Execution FMUs are refused when the file is opened).
+    the features orchestrate does not run yet (clocks; an FMU with Scheduled Execution
+    only is refused when the file is opened).
     """
     lines = [f"modelDescription.xml: {problem}" for problem in fmu.description_problems()]
     clocked = [v.name for v in fmu.description.modelVariables

@@ -3,6 +3,9 @@
 ``c_fmu``
     factory ``c_fmu(name) -> Path`` of ``models/<name>.c`` built into an FMU
     (see ``cfmu/README.md``); each model is compiled once per session.
+``me_fmu``
+    factory ``me_fmu(name) -> Path`` of the FMI 2.0 Model Exchange model
+    ``cfmu_me/models/<name>.c`` built into an FMU, once per session.
 ``fmi3_fmu``
     factory ``fmi3_fmu(name) -> Path`` of the FMI 3.0 test FMU ``name`` (one of
     :data:`tests.helpers.fmi3_fmus.NAMES`, see ``cfmu3/README.md``), built once per session.
@@ -17,6 +20,7 @@ import pytest
 
 from .cfmu.build import build_c_fmu
 from .cfmu3.build import build_fmu
+from .cfmu_me.build import build_me_fmu
 
 
 def _built_once(build: Callable[[str, Path], Path], folder: Path) -> Callable[[str], Path]:
@@ -41,3 +45,9 @@ def c_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
 def fmi3_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
     """Factory ``fmi3_fmu(name) -> Path`` of the FMI 3.0 test FMU ``name``, built once per session."""
     return _built_once(build_fmu, tmp_path_factory.mktemp("fmi3_fmus"))
+
+
+@pytest.fixture(scope="session")
+def me_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
+    """Factory ``me_fmu(name) -> Path`` of ``cfmu_me/models/<name>.c`` built into a Model Exchange FMU."""
+    return _built_once(build_me_fmu, tmp_path_factory.mktemp("me_fmus"))

@@ -235,15 +235,19 @@ def _with_description(source, target, *replacements: tuple[bytes, bytes]):
     return target
 
 
-def test_validate_names_the_component_that_cannot_run_in_one_line(fmi3_fmu, tmp_path):
+def test_a_binary_that_refuses_its_declared_model_exchange_fails_naming_the_call(fmi3_fmu, tmp_path):
     source = fmi3_fmu("stop_at")
-    broken = _with_description(source, tmp_path / "me_only.fmu", (b"<CoSimulation", b"<ModelExchange"),
-                               (b"</CoSimulation", b"</ModelExchange"),
-                               (b'canHandleVariableCommunicationStepSize="true"', b""),
-                               (b'mightReturnEarlyFromDoStep="true"', b""))
-    problems = System().add("me", broken).add("ok", source).validate()
-    assert [p.where for p in problems] == ["me"]
-    assert "Model Exchange only" in problems[0].message and "\n" not in problems[0].message
+    relabelled = _with_description(source, tmp_path / "me_only.fmu", (b"<CoSimulation", b"<ModelExchange"),
+                                   (b"</CoSimulation", b"</ModelExchange"),
+                                   (b'canHandleVariableCommunicationStepSize="true"', b""),
+                                   (b'mightReturnEarlyFromDoStep="true"', b""))
+    system = System().add("me", relabelled).add("ok", source)
+    assert system.validate() == []  # it declares Model Exchange and exports its functions
+    with pytest.raises(FMUError) as raised:
+        simulate(system, stop_time=0.1, step_size=0.05)
+    first_line = str(raised.value).splitlines()[0]
+    assert first_line.startswith("me: fmi3InstantiateModelExchange returned failed")
+    assert "Co-Simulation only" in str(raised.value)
 
 
 # -- Event Mode across FMUs ---------------------------------------------------------------------

@@ -253,3 +253,42 @@ def fixed_body_response(times: np.ndarray, segments: list[tuple[float, float]], 
         if t_stop < math.inf:
             y_start, v_start = (float(a) for a in free(t_stop - t_begin, y_start, v_start, u))
     return y, v
+
+
+# -- a bouncing ball -----------------------------------------------------------------------------
+def bouncing_ball_impacts(h0: float, g: float, e: float, v_min: float) -> list[tuple[float, float]]:
+    """The impacts of a ball dropped from rest at height ``h0`` [m] under gravity ``g`` [m/s2] > 0.
+
+    At each impact the ball leaves with ``e`` times the speed it arrived with, and rests once that
+    is below ``v_min`` [m/s].  Returns (time [s], speed it leaves with [m/s]) of each impact, the
+    last one with speed 0 (it rests there).
+    """
+    time, speed = math.sqrt(2 * h0 / g), math.sqrt(2 * g * h0)
+    found = []
+    while True:
+        speed *= e
+        if speed < v_min:
+            return found + [(time, 0.0)]
+        found.append((time, speed))
+        time += 2 * speed / g
+
+
+def bouncing_ball_height(t: np.ndarray, h0: float, g: float, e: float, v_min: float) -> np.ndarray:
+    """The height [m] at times ``t`` [s] of the ball of :func:`bouncing_ball_impacts`."""
+    t = np.asarray(t, dtype=float)
+    height = h0 - g * t ** 2 / 2
+    for time, speed in bouncing_ball_impacts(h0, g, e, v_min):
+        after, flight = t >= time, t - time
+        height[after] = (speed * flight - g * flight ** 2 / 2)[after] if speed else 0.0
+    return height
+
+
+def van_der_pol(t: np.ndarray, mu: float, x0: tuple[float, float]) -> np.ndarray:
+    """x0' = x1, x1' = mu (1 - x0^2) x1 - x0 at times ``t`` (DOP853, rtol 1e-12): shape (2, len(t))."""
+    t = np.asarray(t, dtype=float)
+
+    def rhs(_, x):
+        return [x[1], mu * (1 - x[0] ** 2) * x[1] - x[0]]
+
+    solution = solve_ivp(rhs, (t[0], t[-1]), x0, method="DOP853", rtol=1e-12, atol=1e-14, t_eval=t)
+    return solution.y

@@ -3,7 +3,7 @@
 ``fmi1_cosimulation.fmu``
     A zip whose modelDescription.xml is FMI 1.0 (Co-Simulation stand-alone).
 ``model_exchange_only.fmu``
-    An FMI 2.0 model description with a ModelExchange element and no CoSimulation.
+    An FMI 2.0 model description with a ModelExchange element and no CoSimulation, and no binary.
 ``not_a_zip.fmu``
     A text file with the .fmu extension.
 

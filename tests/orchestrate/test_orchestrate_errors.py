@@ -66,8 +66,8 @@ CONNECTIONS = {
 BROKEN_FILES = {
     "ghost": (DATA / "does_not_exist.fmu", ["does_not_exist.fmu", "does not exist", "build_fmus.py"]),
     "old": (DATA / "fmi1_cosimulation.fmu", ["fmi1_cosimulation.fmu", "FMI 1.0", "FMI 2.0 and FMI 3.0 Co-Simulation"]),
-    "me": (DATA / "model_exchange_only.fmu", ["model_exchange_only.fmu", "Model Exchange",
-                                             "Co-Simulation"]),
+    "me": (DATA / "model_exchange_only.fmu", ["model_exchange_only.fmu", "no binary for this platform",
+                                             "holds no binaries"]),
     "text": (DATA / "not_a_zip.fmu", ["not_a_zip.fmu", "not an FMU", "zip"]),
 }
 

@@ -11,18 +11,20 @@ import os
 import shutil
 import subprocess
 import zipfile
+from collections.abc import Sequence
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 MODELS = HERE / "models"
 
 
-def model_names() -> list[str]:
-    """Names of every model in ``models/`` (each a ``.c`` with its ``.xml``)."""
-    return sorted(p.stem for p in MODELS.glob("*.c") if (MODELS / f"{p.stem}.xml").exists())
+def model_names(models: Path = MODELS) -> list[str]:
+    """Names of every model in ``models`` (each a ``.c`` with its ``.xml``)."""
+    return sorted(p.stem for p in models.glob("*.c") if (models / f"{p.stem}.xml").exists())
 
 
-def build_c_fmu(name: str, out_dir: str | Path) -> Path:
+def build_c_fmu(name: str, out_dir: str | Path, front_end: Path = HERE,
+                include: Sequence[Path] = ()) -> Path:
     """Build ``<out_dir>/<name>.fmu`` from ``models/<name>.c`` and ``models/<name>.xml``.
 
     Parameters
@@ -31,6 +33,11 @@ def build_c_fmu(name: str, out_dir: str | Path) -> Path:
         Model name; also the FMU's modelIdentifier (the XML must say so).
     out_dir : str or Path
         Folder for the FMU (created if missing).
+    front_end : Path
+        The folder of ``framework.c``, ``model.h`` and ``models/`` (default: this one,
+        FMI 2.0 Co-Simulation; ``../cfmu_me`` holds the Model Exchange front end).
+    include : sequence of Path
+        More folders of headers.
 
     Returns
     -------
@@ -44,12 +51,13 @@ def build_c_fmu(name: str, out_dir: str | Path) -> Path:
     RuntimeError
         If the C compiler fails (its output is in the message).
     """
-    source, description = MODELS / f"{name}.c", MODELS / f"{name}.xml"
+    models = front_end / "models"
+    source, description = models / f"{name}.c", models / f"{name}.xml"
     for path in (source, description):
         if not path.exists():
-            raise FileNotFoundError(f"{path} does not exist; models are {', '.join(model_names())}")
+            raise FileNotFoundError(f"{path} does not exist; models are {', '.join(model_names(models))}")
     if f'modelIdentifier="{name}"' not in description.read_text():
-        raise RuntimeError(f"{description}: the CoSimulation modelIdentifier must be {name!r}")
+        raise RuntimeError(f"{description}: the modelIdentifier must be {name!r}")
     out_dir = Path(out_dir)
     work = out_dir / f"{name}.build"
     shutil.rmtree(work, ignore_errors=True)
@@ -57,7 +65,8 @@ def build_c_fmu(name: str, out_dir: str | Path) -> Path:
     library = work / "binaries" / "linux64" / f"{name}.so"
     compiler = os.environ.get("CC", "cc")
     command = [compiler, "-shared", "-fPIC", "-O2", "-Wall", "-Werror", "-fvisibility=hidden",
-               "-I", str(HERE), str(HERE / "framework.c"), str(source), "-o", str(library), "-lm"]
+               "-I", str(front_end), *(f"-I{folder}" for folder in include),
+               str(front_end / "framework.c"), str(source), "-o", str(library), "-lm"]
     done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode != 0:
         raise RuntimeError(f"compiling {name} failed:\n{' '.join(command)}\n{done.stderr}")
