@@ -29,6 +29,7 @@ from ..experiment import Experiment
 from ..files import atomic_path
 from ..fmi_types import ssp_type
 from ..fmu import FMUFile
+from ..interfaces import CO_SIMULATION, MODEL_EXCHANGE
 from ..parameter_sets import resolve_parameters
 from ..structure import Connection, InstanceSpec, System
 from ..values import to_fmi
@@ -42,6 +43,8 @@ PARAMETER_SET_NAME = "default"
 #: ssc:Annotation type of orchestrate's experiment annotation.
 ANNOTATION_TYPE = "org.fmu-course.orchestrate"
 OSP_ANNOTATION_TYPE = "com.opensimulationplatform"
+#: The ``implementation`` of an SSD component that runs through each interface.
+IMPLEMENTATION = {CO_SIMULATION: "CoSimulation", MODEL_EXCHANGE: "ModelExchange"}
 _ZIP_DATE = (2020, 1, 1, 0, 0, 0)
 
 for _prefix, _uri in NAMESPACES.items():
@@ -239,7 +242,7 @@ class _SystemStructureWriter:
         self.package[source] = Path(spec.path)
         component = SubElement(elements, q("ssd", "Component"), name=spec.name, source=source,
                                type="application/x-fmu-sharedlibrary",
-                               implementation="CoSimulation")
+                               implementation=IMPLEMENTATION[fmu.interface])
         definitions = fmu_units(fmu.description)
         self._connectors(SubElement(component, q("ssd", "Connectors")), fmu, definitions)
         values = resolve_parameters(fmu, spec.parameter_set, spec.parameters)

@@ -24,7 +24,7 @@ How conversions are applied
 What is refused (UnsupportedSSPError naming the element)
     signal dictionaries, parameter mappings, mapping transformations
     (Boolean/Integer/Enumeration), components that are not FMUs (nested SSPs
-    or SSDs, Model Exchange), binary values, connections into parameters, and
+    or SSDs) or ask for Scheduled Execution, binary values, connections into parameters, and
     annotations whose meaning orchestrate cannot honour (an Ecos scenario).
     Other annotations are ignored with an :class:`SSPWarning` (``strict=True``
     turns that into an error).
@@ -52,7 +52,7 @@ from ..values import to_fmi
 from .archive import SSD_NAME, extract_package, resolve_reference
 from .errors import SSPError, SSPWarning, UnsupportedSSPError
 from .experiment import DefaultExperimentInfo
-from .exporter import ANNOTATION_TYPE, OSP_ANNOTATION_TYPE
+from .exporter import ANNOTATION_TYPE, IMPLEMENTATION, OSP_ANNOTATION_TYPE
 from .units import Unit, conversion, fmu_units, read_ssc_units
 from .xmlutil import boolean, child, children, parse_xml, pretty, q, real
 
@@ -60,6 +60,8 @@ from .xmlutil import boolean, child, children, parse_xml, pretty, q, real
 MAX_SYSTEM_DEPTH = 100
 #: Annotation types that change what a simulation does and that orchestrate cannot honour.
 UNHONOURED_ANNOTATIONS = {"com.github.ecos-platform.scenario": "an Ecos scenario (timed actions)"}
+#: The SSD components' ``implementation`` attribute: the interface each asks for (None: the FMU's own).
+IMPLEMENTATIONS = {"any": None, **{name: interface for interface, name in IMPLEMENTATION.items()}}
 _TYPES = ("Real", "Integer", "Boolean", "String", "Enumeration", "Binary")
 #: Data-flow role of a connector kind seen from outside its element (SSP 1.0, ssd:Connection) ...
 _OUTSIDE_ROLE = {"output": "source", "calculatedParameter": "source", "input": "sink", "parameter": "sink"}
@@ -333,15 +335,16 @@ class _DocumentReader:
         if kind != "application/x-fmu-sharedlibrary":
             self.report.unsupported(element, owner, f"type {kind!r}: only FMUs "
                                     "(application/x-fmu-sharedlibrary) can be components")
-        if element.get("implementation", "any") == "ModelExchange":
-            self.report.unsupported(element, owner, "implementation='ModelExchange': orchestrate "
-                                    "runs Co-Simulation FMUs")
+        implementation = element.get("implementation", "any")
+        if implementation not in IMPLEMENTATIONS:
+            self.report.unsupported(element, owner, f"implementation={implementation!r}: orchestrate "
+                                    "runs Co-Simulation and Model Exchange FMUs")
         source = element.get("source")
         if not source:
             raise SSPError(f"{where}: {owner} has no source")
         fmu_path = self.package.resolve(source, f"{where}: {owner}")
         try:
-            fmu = FMUFile.open(fmu_path)
+            fmu = FMUFile.open(fmu_path, IMPLEMENTATIONS.get(implementation))
         except FMULoadError as error:
             raise SSPError(f"{where}: {owner}: {error}") from None
         node = _Node(name, path, self.read_connectors(element, owner), fmu=fmu)
@@ -521,7 +524,8 @@ class _SystemBuilder:
         system = System()
         for component in components:
             name = SEPARATOR.join(component.path)
-            system.add(name, component.fmu.path, self.start_values.get(name, {}))
+            system.add(name, component.fmu.path, self.start_values.get(name, {}),
+                       interface=component.fmu.interface)
         for component in components:
             for connector in component.connectors.values():
                 self._connect_input(system, graph, component, connector)

@@ -176,3 +176,16 @@ def test_an_integration_that_fails_is_one_error_naming_cvode(me_fmu, monkeypatch
     assert message.startswith("d: CVode returned error -1") and "mxstep" in message and "\n" not in message
     assert raised.value.result.status == "failed"
     assert capfd.readouterr().err == ""  # neither CVode's messages nor a traceback printed
+
+
+def test_an_ssp_keeps_which_interface_each_component_runs_through(both_interfaces, tmp_path):
+    from orchestrate.ssp.exporter import export_ssp
+    from orchestrate.ssp.importer import load_ssp
+
+    system = System().add("cs", both_interfaces).add("me", both_interfaces, interface=MODEL_EXCHANGE)
+    path = export_ssp(system, tmp_path / "both.ssp", stop_time=1.0, step_size=0.1)
+    loaded, _ = load_ssp(path)
+    assert {name: spec.interface for name, spec in loaded.instances.items()} == \
+        {"cs": CO_SIMULATION, "me": MODEL_EXCHANGE}
+    result = simulate(loaded, stop_time=1.0, step_size=0.1)
+    assert result.info["interfaces"] == {"cs": CO_SIMULATION, "me": MODEL_EXCHANGE}

@@ -300,9 +300,15 @@ def test_unsupported_elements_are_named(fmu_paths, tmp_path, fragment, where, me
         load_ssp(path)
 
 
-def test_model_exchange_component_is_refused(fmu_paths, tmp_path):
+def test_model_exchange_asked_of_a_co_simulation_fmu_is_refused(fmu_paths, tmp_path):
     fish = FISH.replace("<ssd:Component ", "<ssd:Component implementation='ModelExchange' ")
-    with pytest.raises(UnsupportedSSPError, match="ModelExchange"):
+    with pytest.raises(SSPError, match="has no Model Exchange interface \\(Co-Simulation only\\)"):
+        load_ssp(_package(tmp_path / "x.ssp", {"SystemStructure.ssd": _ssd(fish)}, BOTH))
+
+
+def test_a_scheduled_execution_component_is_refused(fmu_paths, tmp_path):
+    fish = FISH.replace("<ssd:Component ", "<ssd:Component implementation='ScheduledExecution' ")
+    with pytest.raises(UnsupportedSSPError, match="ScheduledExecution"):
         load_ssp(_package(tmp_path / "x.ssp", {"SystemStructure.ssd": _ssd(fish)}, BOTH))
 
 
