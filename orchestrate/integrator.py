@@ -15,12 +15,11 @@ points:
   while CVode goes on; CVode's own messages are kept, not printed.
 
 The tolerance bounds the error of the run, not of one step: CVode controls the error of
-each step, and leaves a global error up to some twenty times that (measured on
-``dx/dt = -2 x`` over 5 s, tolerances 1e-4 to 1e-10), so it is asked for
+each step, and the error of a run accumulates beyond it, so CVode is asked for
 ``rtol = tolerance * LOCAL_ERROR_FRACTION`` and ``atol = rtol * nominal`` per state (the
-FMU's ``getNominalsOfContinuousStates``, as fmpy sets them); the global error then stays
-below ``tolerance`` (at most 0.27 times it in the same measurement,
-``tests/conformance/test_model_exchange.py``).
+FMU's ``getNominalsOfContinuousStates``, as fmpy sets them); the error of a run on
+``dx/dt = -2 x`` over 5 s then stays below 0.3 times ``tolerance`` from 1e-4 to 1e-10
+(``python scripts/model_exchange_accuracy.py``).
 """
 
 from __future__ import annotations

@@ -7,7 +7,8 @@
 Builds ``ball_me``, ``decay_me`` and ``first_order_lag`` into a temporary folder and prints
 what ``tests/conformance/test_model_exchange.py`` asserts, measured: the bouncing ball's
 impact times against the analytic ones (tolerance 1e-10, its DefaultExperiment's), the
-decay's integration error (tolerance 1e-8), and the coupling error of a Model Exchange
+decay's integration error (tolerance 1e-8), the decay's error relative to the tolerance from
+1e-4 to 1e-10 (its DefaultExperiment tolerance rewritten), and the coupling error of a Model Exchange
 decay fed by, or feeding, a Co-Simulation lag as the step halves, with its ratios.
 """
 
@@ -15,6 +16,7 @@ from __future__ import annotations
 
 import sys
 import tempfile
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -30,6 +32,18 @@ from tests.conformance.cfmu_me.build import build_me_fmu  # noqa: E402
 from tests.helpers.analytic import bouncing_ball_height  # noqa: E402
 
 STEPS = (0.1, 0.05, 0.025, 0.0125)
+
+
+def with_tolerance(fmu: Path, tolerance: float, folder: Path) -> Path:
+    """A copy of ``fmu`` whose DefaultExperiment asks for ``tolerance``."""
+    target = folder / f"{fmu.stem}_{tolerance:g}.fmu"
+    with zipfile.ZipFile(fmu) as source, zipfile.ZipFile(target, "w") as copy:
+        for item in source.infolist():
+            data = source.read(item)
+            if item.filename == "modelDescription.xml":
+                data = data.replace(b'tolerance="1e-8"', f'tolerance="{tolerance:g}"'.encode())
+            copy.writestr(item, data)
+    return target
 
 
 def main() -> int:
@@ -48,6 +62,14 @@ def main() -> int:
                          step_size=step_size).to_pandas()
         error = np.max(np.abs(frame["d.y"].to_numpy() - np.exp(-2.0 * frame.index.to_numpy())))
         print(f"decay_me alone, step {step_size:g}: largest error {error:.3g} (tolerance 1e-8)")
+    for tolerance in (1e-4, 1e-6, 1e-8, 1e-10):
+        ratios = []
+        for step_size in (0.1, 0.01, 0.001):
+            system = System().add("d", with_tolerance(me_fmu("decay_me"), tolerance, folder), parameters={"k": 2.0})
+            frame = simulate(system, stop_time=5.0, step_size=step_size).to_pandas()
+            error = np.max(np.abs(frame["d.y"].to_numpy() - np.exp(-2.0 * frame.index.to_numpy())))
+            ratios.append(f"{error / tolerance:.3f}")
+        print(f"decay_me at tolerance {tolerance:g}, steps 0.1 0.01 0.001: error / tolerance {' '.join(ratios)}")
     for label, coupled in (("Co-Simulation lag -> Model Exchange decay", cases._lag_into_decay),
                            ("Model Exchange decay -> Co-Simulation lag", cases._decay_into_lag)):
         for algorithm in ("jacobi", "gauss_seidel"):
