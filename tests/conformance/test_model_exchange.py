@@ -1,7 +1,7 @@
 """Model Exchange FMUs as instances of a co-simulation, on C test FMUs with analytic solutions.
 
 The FMUs (``cfmu_me/models``): ``decay_me`` (dx/dt = -k (x - u)), ``ball_me`` (a bouncing
-ball: state events), ``stair_me`` (time events, event iteration, a discrete input, the
+ball: state events; ``ball_me3`` the same model as FMI 3.0), ``stair_me`` (time events, event iteration, a discrete input, the
 end of the run); ``decay_cs`` is the Co-Simulation twin of ``decay_me``.  The integrator's
 tolerance is each FMU's DefaultExperiment tolerance (``decay_me`` 1e-8, ``ball_me`` 1e-10).
 """
@@ -31,8 +31,9 @@ def impacts() -> list[tuple[float, float]]:
     return bouncing_ball_impacts(H0, G, E, V_MIN)
 
 
-def test_the_ball_bounces_at_its_analytic_impact_times(me_fmu):
-    result = simulate(System().add("ball", me_fmu("ball_me")), stop_time=3.0, step_size=0.01)
+@pytest.mark.parametrize("fmu", ["ball_me", "ball_me3"])  # FMI 2.0 and FMI 3.0
+def test_the_ball_bounces_at_its_analytic_impact_times(me_fmu, fmu):
+    result = simulate(System().add("ball", me_fmu(fmu)), stop_time=3.0, step_size=0.01)
     assert result.status == "completed" and result.info["interfaces"] == {"ball": MODEL_EXCHANGE}
     frame = result.to_pandas()
     located = np.unique(frame["ball.t_impact"].to_numpy())[1:]  # the time of each impact, as the FMU saw it

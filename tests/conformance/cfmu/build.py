@@ -24,7 +24,8 @@ def model_names(models: Path = MODELS) -> list[str]:
 
 
 def build_c_fmu(name: str, out_dir: str | Path, front_end: Path = HERE,
-                include: Sequence[Path] = ()) -> Path:
+                include: Sequence[Path] = (), source: str | None = None,
+                framework: str = "framework.c", platform: str = "linux64") -> Path:
     """Build ``<out_dir>/<name>.fmu`` from ``models/<name>.c`` and ``models/<name>.xml``.
 
     Parameters
@@ -38,6 +39,12 @@ def build_c_fmu(name: str, out_dir: str | Path, front_end: Path = HERE,
         FMI 2.0 Co-Simulation; ``../cfmu_me`` holds the Model Exchange front end).
     include : sequence of Path
         More folders of headers.
+    source : str, optional
+        The model, ``models/<source>.c`` (default: ``name``; the XML is ``models/<name>.xml``).
+    framework : str
+        The front end's file in ``front_end``.
+    platform : str
+        The folder of ``binaries/`` (``x86_64-linux`` for FMI 3.0).
 
     Returns
     -------
@@ -52,7 +59,7 @@ def build_c_fmu(name: str, out_dir: str | Path, front_end: Path = HERE,
         If the C compiler fails (its output is in the message).
     """
     models = front_end / "models"
-    source, description = models / f"{name}.c", models / f"{name}.xml"
+    source, description = models / f"{source or name}.c", models / f"{name}.xml"
     for path in (source, description):
         if not path.exists():
             raise FileNotFoundError(f"{path} does not exist; models are {', '.join(model_names(models))}")
@@ -61,12 +68,12 @@ def build_c_fmu(name: str, out_dir: str | Path, front_end: Path = HERE,
     out_dir = Path(out_dir)
     work = out_dir / f"{name}.build"
     shutil.rmtree(work, ignore_errors=True)
-    (work / "binaries" / "linux64").mkdir(parents=True)
-    library = work / "binaries" / "linux64" / f"{name}.so"
+    (work / "binaries" / platform).mkdir(parents=True)
+    library = work / "binaries" / platform / f"{name}.so"
     compiler = os.environ.get("CC", "cc")
     command = [compiler, "-shared", "-fPIC", "-O2", "-Wall", "-Werror", "-fvisibility=hidden",
                "-I", str(front_end), *(f"-I{folder}" for folder in include),
-               str(front_end / "framework.c"), str(source), "-o", str(library), "-lm"]
+               str(front_end / framework), str(source), "-o", str(library), "-lm"]
     done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode != 0:
         raise RuntimeError(f"compiling {name} failed:\n{' '.join(command)}\n{done.stderr}")
@@ -74,7 +81,7 @@ def build_c_fmu(name: str, out_dir: str | Path, front_end: Path = HERE,
     partial = out_dir / f"{name}.fmu.partial"
     with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as archive:
         archive.write(description, "modelDescription.xml")
-        archive.write(library, f"binaries/linux64/{name}.so")
+        archive.write(library, f"binaries/{platform}/{name}.so")
     partial.replace(fmu)
     shutil.rmtree(work, ignore_errors=True)
     return fmu

@@ -1,5 +1,5 @@
-/* What a Model Exchange test model provides to the generic FMI 2.0 ME front end
- * (framework.c).  Variables live in three value arrays indexed by value reference:
+/* What a Model Exchange test model provides to the generic ME front ends, FMI 2.0
+ * (framework.c) and FMI 3.0 (framework3.c).  Variables live in three value arrays indexed by value reference:
  * r (Real), i (Integer), b (Boolean).  The continuous states are r[state[k]], their
  * derivatives r[derivative[k]]; the FMU state is a copy of the arrays. */
 #ifndef CFMU_ME_MODEL_H
@@ -9,7 +9,7 @@
 
 typedef struct Instance Instance;
 
-/* The FMI 2.0 ME modes of an instance (Instance.mode). */
+/* The ME modes of an instance (Instance.mode). */
 enum Mode { INSTANTIATED, INITIALIZATION, EVENT, CONTINUOUS_TIME, TERMINATED };
 
 /* What a pass of event iteration tells the master (fmi2EventInfo, set by the model's event). */
@@ -46,13 +46,14 @@ struct Instance {
     double next_event_time;
     int passes;                /* event-iteration passes at the current event */
     fmi2String name;
-    const fmi2CallbackFunctions *callbacks;
+    const void *host;          /* FMI 2: the callback functions; FMI 3: the instance environment */
+    void *logger;              /* FMI 3: the log message callback */
 };
 
 /* The model of this FMU, defined in models/<name>.c. */
 extern const Model MODEL;
 
-/* Send a message to the host's logger. */
+/* Send a message to the host's logger (defined by each front end). */
 void cfmu_log(Instance *m, fmi2Status status, const char *category, const char *message);
 
 #endif
