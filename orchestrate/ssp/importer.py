@@ -33,7 +33,7 @@ How conversions are applied
 What is refused (UnsupportedSSPError naming the element)
     signal dictionaries, mapping transformations (Boolean/Integer/Enumeration) on
     connections between FMUs, components that are not FMUs or SSDs of the package
-    (nested SSPs, Model Exchange, Scheduled Execution), clocks, binary values,
+    (nested SSPs, Scheduled Execution), clocks, binary values,
     parameters fed by an FMU's output, components without ``source`` (read by
     :func:`read_outline`, refused for running), and
     annotations whose meaning orchestrate cannot honour (an Ecos scenario).
@@ -63,7 +63,7 @@ from .report import ImportReport
 from .bindings import BindingReader, BoundValue
 from .errors import SSPError, SSPWarning, UnsupportedSSPError
 from .experiment import DefaultExperimentInfo
-from .exporter import ANNOTATION_TYPE, OSP_ANNOTATION_TYPE
+from .exporter import ANNOTATION_TYPE, IMPLEMENTATION, OSP_ANNOTATION_TYPE
 from .metadata import read_metadata
 from .transformations import LinearTransformation, read_transformation
 from .units import Unit, conversion, fmu_units, read_ssc_units
@@ -72,6 +72,8 @@ from .xmlutil import boolean, child, children, parse_xml, pretty, q, real
 
 #: Deepest nesting of ssd:System elements read (the top-level system is depth 0).
 MAX_SYSTEM_DEPTH = 100
+#: The SSD components' ``implementation`` attribute: the interface each asks for (None: the FMU's own).
+IMPLEMENTATIONS = {"any": None, **{name: interface for interface, name in IMPLEMENTATION.items()}}
 #: The ssc connector types of SSP 1.0 and 2.0 (ssc:GTypeChoice; Clock is refused).
 _TYPES = ("Real", "Float64", "Float32", "Integer", "Int8", "UInt8", "Int16", "UInt16", "Int32",
           "UInt32", "Int64", "UInt64", "Boolean", "String", "Enumeration", "Binary", "Clock")
@@ -312,9 +314,9 @@ class _DocumentReader:
             self.report.unsupported(element, owner, f"type {kind!r}: only FMUs ({_FMU_TYPE}) and SSDs "
                                     f"of the package ({_SSD_TYPE}) can be components")
         implementation = element.get("implementation", "any")
-        if implementation in ("ModelExchange", "ScheduledExecution"):
+        if implementation not in IMPLEMENTATIONS:
             self.report.unsupported(element, owner, f"implementation={implementation!r}: orchestrate "
-                                    "runs Co-Simulation FMUs")
+                                    "runs Co-Simulation and Model Exchange FMUs")
         source = element.get("source")
         if not source:  # SSP 2.0: a component still to be supplied
             node = _Node(name, path, self.read_connectors(element, owner), placeholder=True)
@@ -322,7 +324,7 @@ class _DocumentReader:
             return node
         fmu_path = self.package.resolve(source, f"{where}: {owner}", self.base)
         try:
-            fmu = FMUFile.open(fmu_path)
+            fmu = FMUFile.open(fmu_path, IMPLEMENTATIONS.get(implementation))
         except FMULoadError as error:
             raise SSPError(f"{where}: {owner}: {error}") from None
         node = _Node(name, path, self.read_connectors(element, owner), fmu=fmu)
@@ -469,7 +471,8 @@ class _SystemBuilder:
         system = System()
         for component in components:
             name = SEPARATOR.join(component.path)
-            system.add(name, component.fmu.path, self.start_values.get(name, {}))
+            system.add(name, component.fmu.path, self.start_values.get(name, {}),
+                       interface=component.fmu.interface)
         for component in components:
             for connector in component.connectors.values():
                 for key in [key for key in graph.incoming
