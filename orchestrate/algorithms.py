@@ -47,9 +47,11 @@ h (initialization solves the loop by fixed-point iteration instead).
 ``gauss_seidel`` breaks a loop the same way, at the instance that steps first.
 
 An FMU that ends the run (fmi2Discard with fmi2Terminated) raises
-:class:`Terminated` at its last successful time, with every output read there
-(the instances that stepped before it in this step are at the step's end, the
-others at its start: the step is not completed).
+:class:`Terminated` at its last successful time, with the values exchanged
+there (:meth:`~orchestrate.exchange.Exchange.at_end`: every output read, then
+every other instance's inputs set in feedthrough order; the instances that
+stepped before it in this step are at the step's end, the others at its start:
+the step is not completed).
 """
 
 from __future__ import annotations
@@ -135,7 +137,7 @@ class MasterAlgorithm:
        chooses the step itself (``adaptive``), keeping items 5 and 6.
     6. **Ending the run.**  An FMU that ends the simulation (fmi2Discard with
        fmi2Terminated) makes :meth:`advance` raise :class:`Terminated` at the
-       FMU's last successful time, with every output read there: the execution
+       FMU's last successful time, with the values exchanged there: the execution
        keeps that point as the run's last and returns a result with status
        ``terminated``.  Any other failure of an FMU raises
        :class:`~orchestrate.errors.FMUError`, which ends the run as failed.
@@ -215,6 +217,9 @@ class MasterAlgorithm:
         #: What each port hands on to the next instance within a sequential step, checked
         #: finite (see :func:`~orchestrate.exchange.finite_checks`): (inputs, outputs) checks.
         self._sequential_checks = [finite_checks(p, self.clock) for p in ports]
+        #: Inputs fed from a table: a sequential step ends with the exchange's pass, so the
+        #: point it reaches holds the table's values (:mod:`orchestrate.inputs`).
+        self._sets_files = any(p.file_inputs for p in ports)
         #: The events of the Event-Mode instances (false when there are none).
         self.events = EventHandler(ports, self.exchange)
         self._landing = self.events.active
@@ -330,9 +335,9 @@ class MasterAlgorithm:
         """Handle a non-OK fmi2DoStep(t, h) of ``port`` (or an fmi3DoStep whose status or
         out-arguments need it, read as an FMI 2 status): warnings pass, discard may end the run.
 
-        An FMU that ends the run (fmi2Discard with fmi2Terminated) has its
-        outputs, and every other instance's as they are, read at its last
-        successful time, which :class:`Terminated` carries.
+        An FMU that ends the run (fmi2Discard with fmi2Terminated) has the values
+        exchanged at its last successful time (its outputs, and every other instance's
+        as they are, read; the others' inputs set), which :class:`Terminated` carries.
         """
         step_status = getattr(port.slave, "step_status", None)
         if step_status is not None:  # FMI 3: its status and out-arguments as an FMI 2 status
@@ -345,8 +350,7 @@ class MasterAlgorithm:
                 end = port.slave.last_successful_time()
                 if end is not None and t < end <= t + h:  # else the FMU cannot tell
                     self.clock.time = end
-                    for each in self.ports:
-                        each.read()
+                    self.exchange.at_end(port.name)
                 else:
                     end = t
                 raise Terminated(port.name, end, port.slave.messages[-5:])
@@ -399,7 +403,8 @@ class MasterAlgorithm:
 
     def gauss_seidel_step(self, t: float, h: float) -> None:
         """Instances step one after another: each sets its inputs from its sources' newest
-        outputs, steps, and reads its outputs."""
+        outputs, steps, and reads its outputs; with inputs from a table, every input is then
+        set at t + h in the exchange's pass (:meth:`~orchestrate.exchange.Exchange.set_inputs`)."""
         for k, ((do_step, component, arguments, flags, port), (inputs, outputs)) in enumerate(
                 zip(self._steppers, self._sequential_checks)):
             port.pull()
@@ -414,6 +419,8 @@ class MasterAlgorithm:
             if outputs is not None:  # before the next instance takes them
                 outputs()
         self.fmu_steps += len(self._steppers)
+        if self._sets_files:
+            self.exchange.set_inputs()
 
     #: The coupling step of :meth:`advance`, ``step(t, h)``: Jacobi unless a subclass names another.
     step = jacobi_step

@@ -71,7 +71,7 @@ def _overrides(args: argparse.Namespace):
     from .experiment import ExperimentOverrides
 
     return ExperimentOverrides(stop_time=args.stop, step_size=args.step, algorithm=args.algorithm,
-                               output_interval=args.output_interval)
+                               output_interval=args.output_interval, tolerance=args.tolerance)
 
 
 def _check_outputs(folder: Path, stems: list[str]) -> None:
@@ -98,6 +98,8 @@ def _run_ssp(args: argparse.Namespace) -> int:
 
     _check_outputs(Path(args.output), [Path(args.target).stem])
     case = load_case(args.target)
+    for spec in case.system.instances.values() if args.compile else ():
+        spec.compile = True
     for reference, value in args.set:
         case.system.set(reference, value)
     # what the SSP states; the command line wins
@@ -254,10 +256,17 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     run.add_argument("--stop", type=float, help="stop time")
     run.add_argument("--output-interval", type=float, metavar="INTERVAL",
                      help="record every INTERVAL (default: every communication point)")
+    run.add_argument("--tolerance", type=float, metavar="RTOL",
+                     help="relative tolerance of the FMUs' own solvers (default: each FMU's "
+                          "DefaultExperiment tolerance)")
+    run.add_argument("--compile", action="store_true",
+                     help="compile the sources of an SSP's FMUs that have no binary for this "
+                          "platform (needs CMake and a C compiler; cached by the FMU's SHA-256)")
     run.add_argument("--no-figures", action="store_true", help="write CSV files only")
     run.add_argument("--input-file", metavar="FILE.csv",
                      help="inputs from a CSV file: a time column, then instance.variable columns "
-                          "(Real linear between rows, or held with NAME:hold; others held)")
+                          "(Real linear between rows, held for a discrete-variability Real "
+                          "or with NAME:hold; others held)")
     run.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                      help="progress bar (default: only on a terminal)")
     run.set_defaults(func=_run)
@@ -299,7 +308,8 @@ def _dispatch(args: argparse.Namespace) -> int:
         return _fail(args.command, str(error))
     except FMUError as error:  # refused parameters are bad input; failures later are not
         bad_input = error.call in ("fmi2ExitInitializationMode", "fmi2Instantiate",
-                                   "fmi3ExitInitializationMode", "fmi3InstantiateCoSimulation")
+                                   "fmi3ExitInitializationMode", "fmi3InstantiateCoSimulation",
+                                   "fmiInitializeSlave", "fmiInstantiateSlave")
         return _fail(args.command, str(error), status=2 if bad_input else 1)
     except (OrchestrateError, KeyError, ValueError) as error:
         message = error.args[0] if isinstance(error, KeyError) and error.args else str(error)

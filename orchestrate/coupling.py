@@ -53,8 +53,12 @@ class Port:
         self.feeds: list[tuple] = []
         #: Transformed feeds (sink, i, source, j, factor, offset): sink = factor * source + offset.
         self.scaled_feeds: list[tuple] = []
-        #: Checked feeds (sink, i, source, j, fits, connection, target): copied if ``fits(value)``.
+        #: Checked feeds (sink, i, source, j, fits, connection, rule): copied if ``fits(value)``,
+        #: else refused as ``rule`` says (:meth:`orchestrate.fmi_types.Rule.misfit`).
         self.checked_feeds: list[tuple] = []
+        #: Inputs fed from a table, which :meth:`pull` also sets (see
+        #: :meth:`orchestrate.inputs.FileInputs.attach`).
+        self.file_inputs: tuple[str, ...] = ()
         self.breakpoint_index: int | None = None
         real = self.outputs.get("Real")
         if real is not None and BREAKPOINT_VARIABLE in real.names:
@@ -90,12 +94,10 @@ class Port:
         ValueRangeError
             A value does not fit its sink's type (naming the connection, the value and the time).
         """
-        for sink, i, source, j, fits, connection, target in self.checked_feeds:
+        for sink, i, source, j, fits, connection, conversion in self.checked_feeds:
             value = source[j]
             if not fits(value):
-                raise ValueRangeError(f"{connection}: the value {value!r} does not fit the sink's "
-                                      f"type {target} at t = {self.slave.time:g}: it is never "
-                                      "wrapped around; connect a sink of a wider type")
+                raise ValueRangeError(f"{connection}: {conversion.misfit(value, self.slave.time)}")
             sink[i] = value
         Port.pull(self)
 
@@ -213,10 +215,10 @@ def build_ports(slaves: dict[str, Slave], connections: list[tuple[str, str, str,
         sink, i = ports[dst].locate(dst_var, "set")
         ports[dst].sources.append((src, src_var, dst_var))
         a, b = slaves[src].fmu.variables[src_var], slaves[dst].fmu.variables[dst_var]
-        conversion = rule((a.type, a.fmi_version), (b.type, b.fmi_version))
+        conversion = rule((a.type, a.fmi_version), (b.type, b.fmi_version), b.enumeration)
         if conversion is not None and not conversion.copies:
             ports[dst].checked_feeds.append((sink.values, i, source.values, j, conversion.check,
-                                             f"{src}.{src_var} -> {dst}.{dst_var}", conversion.target))
+                                             f"{src}.{src_var} -> {dst}.{dst_var}", conversion))
         elif factor == 1.0 and offset == 0.0:
             ports[dst].feeds.append((sink.values, i, source.values, j))
         else:  # only transformed connections pay for the arithmetic

@@ -3,7 +3,8 @@
 After every instance has stepped from t to t + h:
 
 1. every output is read (:meth:`Port.read`);
-2. every input is set from its source (:meth:`Port.pull`), instance after
+2. every input is set from its source (:meth:`Port.pull`; an input fed from a
+   table takes the table's value, :mod:`orchestrate.inputs`), instance after
    instance in *feedthrough order*: an instance whose outputs depend directly
    on its inputs (ModelStructure dependencies; an output that lists none may
    depend on every input) reads them again right after its inputs are set,
@@ -107,8 +108,8 @@ def loop_note(loop: str) -> str:
 
 
 def _direct_outputs(port: Port) -> set[str]:
-    """Outputs of ``port`` that depend directly on one of its connected inputs."""
-    fed = [name for channel in port.inputs.values() for name in channel.names]
+    """Outputs of ``port`` that depend directly on one of its inputs fed by a connection or a table."""
+    fed = [name for channel in port.inputs.values() for name in channel.names] + list(port.file_inputs)
     variables = port.slave.fmu.variables
     return {name for channel in port.outputs.values() for name in channel.names
             if direct_inputs(variables[name], fed)}
@@ -149,17 +150,21 @@ class Exchange:
         edges = [(src, p.name) for p in ports for src, src_var, _ in p.sources if src_var in direct[src]]
         by_name = {p.name: p for p in ports}
         then: list = []
+        setting: list = []  # the instance whose inputs each call of `then` sets (None: it reads)
         set_at: dict[str, int] = {}  # where in `then` each instance's inputs are set ...
         read_again_at: dict[str, int] = {}  # ... and its outputs read again
         for name in instance_order(names, edges):
             port = by_name[name]
-            if port.inputs:
+            if port.inputs or port.file_inputs:
                 set_at[name] = len(then)
                 then.append(port.pull)
+                setting.append(name)
                 if direct[name]:
                     read_again_at[name] = len(then)
                     then.append(port.read)
+                    setting.append(None)
         self._then = tuple(then)
+        self._setting = tuple(setting)
         # The first read is needed unless the outputs are read again before any instance takes them.
         first_use: dict[str, int] = {}
         for p in ports:
@@ -184,9 +189,20 @@ class Exchange:
         """
         for read in self._first:
             read()
-        self._pass()
+        self.set_inputs()
         if self.clock is not None:
             self.check(self.clock.time)
+
+    def at_end(self, ended: str) -> None:
+        """Exchange at the time instance ``ended`` ended the run: read every output, then set
+        the inputs in feedthrough order, except those of ``ended`` (an FMU that returned
+        fmi2Discard takes no more values), so the last point recorded holds what each
+        input's source had there."""
+        for port in self.ports:
+            port.read()
+        for call, setting in zip(self._then, self._setting):
+            if setting != ended:
+                call()
 
     def check(self, time: float) -> None:
         """Raise NonFiniteValueError naming the first NaN or infinite value exchanged (at ``time``)."""
@@ -213,7 +229,7 @@ class Exchange:
         """
         for port in self.ports:
             port.read()
-        self._pass()
+        self.set_inputs()
         # the numbers decide convergence: a String takes its source's text in every pass
         inputs = [c.array for p in self.ports for c in p.inputs.values() if c.type not in ("String", "Binary")]
         if not self.loops or not inputs:
@@ -221,7 +237,7 @@ class Exchange:
         change = np.inf
         for _ in range(LOOP_ITERATIONS):
             before = np.concatenate(inputs)
-            self._pass()
+            self.set_inputs()
             change = float(np.max(np.abs(np.concatenate(inputs) - before) / (1.0 + np.abs(before))))
             if change <= LOOP_TOLERANCE:  # NaN never is
                 return
@@ -233,7 +249,7 @@ class Exchange:
             "a loop gain below 1 in magnitude: change the gains, or break the loop with an "
             "instance whose outputs do not depend directly on its inputs")
 
-    def _pass(self) -> None:
+    def set_inputs(self) -> None:
         """Set the inputs in feedthrough order, reading again the outputs that depend on them."""
         for call in self._then:
             call()

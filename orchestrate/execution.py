@@ -2,13 +2,9 @@
 
     limit = algorithm.step_limit(stop, recorder.next_sample_time, inputs.next_row_time)
     while t is before stop:
-        t_new = algorithm.advance(t, limit(t));  hooks.communication_point(t_new);
-        observers.step_complete(t_new)
+        t_new = algorithm.advance(t, limit(t));  observers.step_complete(t_new)
 
 (the algorithms' contract: :class:`orchestrate.algorithms.MasterAlgorithm`).
-
-Hooks (:class:`CommunicationHook`, e.g. the file inputs) act on the simulation
-at each accepted communication point, before the observers, which only read it.
 
 Initialization sets parameters, enters initialization mode, exchanges the
 initial values (:meth:`orchestrate.exchange.Exchange.initialize`: every output
@@ -24,10 +20,9 @@ import time as wallclock
 import warnings
 from pathlib import Path
 from collections.abc import Sequence
-from typing import Protocol
 
 from .algorithms import Terminated, make_algorithm
-from .coupling import Ports, build_ports
+from .coupling import build_ports
 from .experiment import Experiment
 from .errors import (AlgebraicLoopWarning, FMUError, NonFiniteValueError, OrchestrateError,
                      OrchestrateWarning, ValidationError, Problem)
@@ -91,20 +86,6 @@ def _recorded_variables(system: System, fmus: dict[str, FMUFile],
     if problems:
         raise ValidationError(problems)
     return recorded
-
-
-class CommunicationHook(Protocol):
-    """What acts on the simulation at every accepted communication point (file inputs).
-
-    Unlike an :class:`~orchestrate.observers.Observer` a hook may set values; it
-    is called before the observers, so they see what it set.
-    """
-
-    def prepare(self, ports: Ports, start: float) -> None:
-        """The FMUs left initialization mode at ``start`` [the models' time unit]."""
-
-    def communication_point(self, t: float) -> None:
-        """The algorithm accepted the communication point ``t`` [the models' time unit]."""
 
 
 class Execution:
@@ -180,14 +161,15 @@ class Execution:
                                  sum(len(names) for names in self.recorded.values()))
         self.inputs = None if inputs is None else FileInputs(
             bind_inputs(inputs, self.system, self.fmus), self.step_size)
-        #: Called at each accepted communication point before the observers, so that
-        #: recorded outputs see the inputs of their time.
-        self.hooks: list[CommunicationHook] = [] if self.inputs is None else [self.inputs]
         # the finite check comes before the recorder: a NaN stops the run before it is recorded
         self.finite_check = FiniteCheck()
         self.observers = [self.finite_check, self.recorder, ProgressBar(progress), *observers]
         self._started: list[Observer] = []  # the observers told of the initialization
         self.slaves: dict[str, Slave] = {}
+        #: The relative tolerance [1] each instance is given (None: none defined), see
+        #: :meth:`~orchestrate.experiment.Experiment.tolerance_for`.
+        self.tolerances = {name: self.experiment.tolerance_for(self.fmus[name])
+                           for name in self.system.instances}
         #: The algebraic loops of the system (known after initialization).
         self.algebraic_loops: list[str] = []
 
@@ -209,7 +191,7 @@ class Execution:
             else:
                 slave = new_instance(fmu, name, **options)
             self.slaves[name] = slave
-            slave.setup_experiment(self.start_time, self.stop_time)
+            slave.setup_experiment(self.start_time, self.stop_time, self.tolerances[name])
             slave.set(self.checked.start_values[name])
             slave.enter_initialization_mode()
             if self.inputs is not None:
@@ -220,6 +202,8 @@ class Execution:
         self._instantiate()
         connections = [(*c.split(), c.factor, c.offset) for c in self.checked.connections]
         self.ports = build_ports(self.slaves, connections, self.recorded)
+        if self.inputs is not None:  # before the exchange is prepared: it sets them
+            self.inputs.attach(self.ports)
         self.algorithm.setup(self.ports, self.start_time)
         # the algorithm's exchange checks every step's values before an instance steps on them
         self.finite_check.every_step = not self.algorithm.checks_finite
@@ -231,8 +215,6 @@ class Execution:
         for port in self.ports:
             port.slave.exit_initialization_mode()
         exchange.initialize(self.start_time)
-        for hook in self.hooks:
-            hook.prepare(self.ports, self.start_time)
         for observer in self.observers:
             self._started.append(observer)
             observer.simulation_initialized(self.ports, self.start_time, self.stop_time, self.step_size)
@@ -251,7 +233,7 @@ class Execution:
         status, message, t = "completed", "", self.start_time
         try:
             self.initialize()
-            stop, recorder, hooks, observers = self.stop_time, self.recorder, self.hooks, self.observers
+            stop, recorder, observers = self.stop_time, self.recorder, self.observers
             algorithm = self.algorithm
             events = algorithm.events if algorithm.events.active else None
             # the algorithm says which of the stop time, the sample times and the rows bound a step
@@ -260,8 +242,6 @@ class Execution:
             end = stop - tolerance(self.step_size)  # timegrid.before(t, stop) is t < end
             while t < end:
                 t = algorithm.advance(t, stop if limit is None else limit(t))
-                for hook in hooks:
-                    hook.communication_point(t)
                 for observer in observers:
                     observer.step_complete(t)
                 if events is not None and events.pending(t):  # the values before it are recorded: handle it
@@ -309,6 +289,7 @@ class Execution:
             "events": self.algorithm.events.count if hasattr(self.algorithm, "events") else 0,
             "early_returns": getattr(self.algorithm, "early_returns", 0),
             "algebraic_loops": self.algebraic_loops,
+            "tolerances": dict(self.tolerances),
             "wall_time_s": wallclock.perf_counter() - began,
             "instances": {n: str(Path(s.path)) for n, s in self.system.instances.items()},
         }
@@ -353,7 +334,7 @@ def simulate(system: System, experiment: Experiment | None = None, *,
         Settings of the experiment (the fields of :class:`~orchestrate.experiment.Experiment`:
         ``start_time``, ``stop_time``, ``step_size`` in the models' time unit,
         ``algorithm`` (``jacobi``, ``gauss_seidel``, ``breakpoints``, ``adaptive``),
-        ``algorithm_options``, ``output_interval``, ``time_unit``); they replace
+        ``algorithm_options``, ``output_interval``, ``time_unit``, ``tolerance``); they replace
         those of ``experiment``.
 
     Raises

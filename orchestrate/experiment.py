@@ -147,6 +147,11 @@ class Experiment:
     time_unit : str or None
         Unit of every time above; None: the unit the FMUs declare for their
         independent variable (``s`` if none does).
+    tolerance : float or None
+        Relative tolerance [1] given to every FMU (fmi2SetupExperiment,
+        fmi3EnterInitializationMode) for its own solver; None: each FMU's
+        DefaultExperiment tolerance, and none at all to an FMU that states none
+        (see :meth:`tolerance_for`).
     """
 
     start_time: float | None = None
@@ -156,6 +161,7 @@ class Experiment:
     algorithm_options: Mapping[str, object] = field(default_factory=dict)
     output_interval: float | None = None
     time_unit: str | None = None
+    tolerance: float | None = None
 
     def __post_init__(self) -> None:
         # a copy: the caller's dict changing later does not change this experiment
@@ -197,6 +203,11 @@ class Experiment:
         return replace(resolved, start_time=float(start), stop_time=float(stop),
                        step_size=float(step))
 
+    def tolerance_for(self, fmu: FMUFile) -> float | None:
+        """The relative tolerance [1] an instance of ``fmu`` is given: this experiment's, else the
+        FMU's DefaultExperiment tolerance, else None (the FMU is told no tolerance is defined)."""
+        return self.tolerance if self.tolerance is not None else fmu.default_tolerance
+
     def validate(self, fmus: Mapping[str, FMUFile] | None = None) -> None:
         """Check the values that are set (unset ones are checked once filled in).
 
@@ -209,8 +220,8 @@ class Experiment:
         ------
         OrchestrateError
             The stop time is not a number greater than the start time, the
-            start time is not a finite number, the step size or output
-            interval is not a positive number, or the time unit is not a time.
+            start time is not a finite number, the step size, output
+            interval or tolerance is not a positive number, or the time unit is not a time.
         """
         check_time_unit(self.time_unit, fmus)
         start = 0.0 if self.start_time is None else self.start_time
@@ -220,7 +231,8 @@ class Experiment:
                                    f"the start time {self.start_time!r}")
         if not _is_finite(start):
             raise OrchestrateError(f"start time {self.start_time!r} must be a finite number")
-        for label, value in (("step size", self.step_size), ("output interval", self.output_interval)):
+        for label, value in (("step size", self.step_size), ("output interval", self.output_interval),
+                             ("tolerance", self.tolerance)):
             if value is not None and not (_is_finite(value) and value > 0):
                 raise OrchestrateError(f"{label} {value!r} must be a positive number")
 
@@ -239,12 +251,15 @@ class ExperimentOverrides:
         [time unit]; None keeps the experiment's own.
     algorithm : str or None
         Master algorithm; None keeps the experiment's own.
+    tolerance : float or None
+        Relative tolerance [1] of the FMUs' solvers; None keeps the experiment's own.
     """
 
     stop_time: float | None = None
     step_size: float | None = None
     algorithm: str | None = None
     output_interval: float | None = None
+    tolerance: float | None = None
 
     def apply(self, experiment: Experiment) -> Experiment:
         """``experiment`` with every setting given here (not None) replaced."""

@@ -21,6 +21,8 @@ integer -> integer               Int8 .. UInt64, FMI 2 Integer (= Int32):
                                  otherwise checked at every exchange, a value
                                  outside the sink's range is an error
 Enumeration -> Enumeration       as integer -> integer (FMI 2 Int32, FMI 3 Int64)
+integer -> Enumeration           checked at every exchange: a value that is not
+                                 one of the enumeration's items is an error
 Boolean -> Boolean               copied (FMI 2 int, FMI 3 bool)
 String -> String                 copied (the text)
 Binary -> Binary                 copied (the bytes)
@@ -106,15 +108,28 @@ def _kind(type_name: str, store: str) -> str:
 @dataclass(frozen=True)
 class Rule:
     """How one connection converts: ``check`` is None for a plain copy, else ``check(value) -> bool``
-    says whether the sink can hold ``value``; ``target`` names the sink's storage in messages."""
+    says whether the sink can hold ``value``; ``target`` names the sink's storage in messages.
+
+    ``items`` is the sink's enumeration (declared type name, item values) when the check is
+    that the value is one of its items."""
 
     target: str
     check: object = None
+    items: tuple[str, tuple[int, ...]] | None = None
 
     @property
     def copies(self) -> bool:
         """True if every source value is copied unchecked."""
         return self.check is None
+
+    def misfit(self, value: object, time: float) -> str:
+        """Why the sink cannot take ``value`` at ``time`` [the models' time unit], and the fix."""
+        if self.items is not None:
+            name, values = self.items
+            return (f"the value {value!r} is not an item of the sink's enumeration {name} "
+                    f"({', '.join(map(str, values))}) at t = {time:g}: feed it one of the items' values")
+        return (f"the value {value!r} does not fit the sink's type {self.target} at t = {time:g}: "
+                "it is never wrapped around; connect a sink of a wider type")
 
 
 def _fits_float32(value: float) -> bool:
@@ -128,13 +143,17 @@ def _range_check(low: int, high: int):
     return fits
 
 
-def rule(source: tuple[str, int], sink: tuple[str, int]) -> Rule | None:
+def rule(source: tuple[str, int], sink: tuple[str, int],
+         items: tuple[str, tuple[int, ...]] | None = None) -> Rule | None:
     """The rule of a connection from a variable of ``source`` to one of ``sink`` (see the table).
 
     Parameters
     ----------
     source, sink : (str, int)
         (FMI type, FMI version) of each end.
+    items : (str, tuple of int), optional
+        The sink's enumeration, when it is an Enumeration: its declared type's name and the
+        values of its items (see :attr:`orchestrate.variables.VariableInfo.enumeration`).
 
     Returns
     -------
@@ -143,6 +162,11 @@ def rule(source: tuple[str, int], sink: tuple[str, int]) -> Rule | None:
     """
     a, b = storage(*source), storage(*sink)
     kind_a, kind_b = _kind(source[0], a), _kind(sink[0], b)
+    if (kind_a, kind_b) == ("integer", "enumeration"):
+        if items is None:  # a type without items: its storage's range
+            low, high = _RANGES[b]
+            return Rule(b, _range_check(low, high))
+        return Rule(b, frozenset(items[1]).__contains__, items)
     if kind_a != kind_b:
         return None
     if a == b:
@@ -170,6 +194,6 @@ def ssp_type(type_name: str) -> str:
 
 def describe_refusal(source: tuple[str, int], sink: tuple[str, int]) -> str:
     """Why :func:`rule` refuses a connection from ``source`` to ``sink`` (the end of a sentence)."""
-    return (f"orchestrate connects floats to floats, integers to integers, enumerations to "
-            f"enumerations and Boolean, String, Binary to their own type only "
+    return (f"orchestrate connects floats to floats, integers to integers or enumerations, "
+            f"enumerations to enumerations and Boolean, String, Binary to their own type only "
             f"(see orchestrate.fmi_types), not FMI {source[1]} {source[0]} to FMI {sink[1]} {sink[0]}")

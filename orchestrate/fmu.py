@@ -1,8 +1,8 @@
-"""Access to FMI 2.0 and 3.0 Co-Simulation FMUs: files, instances and fast variable transfer.
+"""Access to FMI 1.0, 2.0 and 3.0 Co-Simulation FMUs: files, instances and fast variable transfer.
 
 Two layers, as in fmpy itself: :class:`FMUFile` reads and checks an FMU once
 (model description, extraction); :class:`Slave` is one instance of it (of an
-FMI 3 FMU: :class:`orchestrate.fmi3.Slave3`, made by :func:`orchestrate.instances.new_instance`), with
+FMI 3 FMU: :class:`orchestrate.fmi3.Slave3`, of an FMI 1 one :class:`orchestrate.fmi1.Slave1`, made by :func:`orchestrate.instances.new_instance`), with
 Pythonic set/get by name for set-up and prepared :class:`Channel` objects
 (value-reference and value arrays built once) for the stepping loop, which call
 the FMI functions of the shared library directly.
@@ -45,7 +45,7 @@ from .strings import StringValues, copying_get
 from .units import Unit, fmu_units
 from .unpacking import oversized
 from .values import BadValueError, to_fmi
-from .variables import VariableInfo, array_shape, with_elements
+from .variables import VariableInfo, array_shape, enumeration_items, with_elements
 
 STATUS_NAMES = ("ok", "warning", "discard", "error", "fatal", "pending")
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)
@@ -55,22 +55,6 @@ _C_TYPES = {"Real": fmi2Real, "Integer": fmi2Integer, "Boolean": fmi2Boolean, "S
 def call_type(type_name: str) -> str:
     """The FMI 2 type whose get/set calls serve variables of ``type_name`` (an Enumeration is an Integer)."""
     return "Integer" if type_name == "Enumeration" else type_name
-
-
-def _to_c(fmi_type: str, value: float | int | bool | str):
-    """``value``, already of FMI 2 type ``fmi_type`` (see :func:`~orchestrate.values.to_fmi`), as a C value."""
-    if fmi_type == "String":
-        return fmi2String(value.encode("utf-8"))
-    return _C_TYPES[fmi_type](value)
-
-
-def _from_c(fmi_type: str, c_value) -> object:
-    """The Python value of a C value of FMI 2 type ``fmi_type``."""
-    if fmi_type == "Boolean":
-        return bool(c_value.value)
-    if fmi_type == "String":
-        return (c_value.value or b"").decode("utf-8")
-    return c_value.value
 
 
 class FMUFile:
@@ -84,7 +68,7 @@ class FMUFile:
     Raises
     ------
     FMULoadError
-        If the file is missing, is not an FMU, is neither FMI 2.0 nor 3.0, or has no
+        If the file is missing, is not an FMU, is not FMI 1.0, 2.0 or 3.0, or has no
         Co-Simulation interface.
     """
 
@@ -108,9 +92,9 @@ class FMUFile:
         if problem:
             raise FMULoadError(f"{path}: refused: {problem}: a genuine FMU is not this large unpacked; "
                                "rebuild it without that file")
-        if description.fmiVersion not in ("2.0", "3.0"):
+        if description.fmiVersion not in ("1.0", "2.0", "3.0"):
             raise FMULoadError(f"{path} is an FMI {description.fmiVersion} FMU: orchestrate "
-                               f"runs FMI 2.0 and FMI 3.0 Co-Simulation FMUs only")
+                               f"runs FMI 1.0, 2.0 and 3.0 Co-Simulation FMUs only")
         if description.coSimulation is None:
             kinds = [kind for kind, interface in (
                 ("Model Exchange", description.modelExchange),
@@ -119,7 +103,7 @@ class FMUFile:
                                f"only): orchestrate runs Co-Simulation FMUs; export it as an FMI "
                                f"{description.fmiVersion} Co-Simulation FMU")
         self.description = description
-        #: The FMI version: 2 or 3.
+        #: The FMI version: 1, 2 or 3.
         self.fmi_version = int(description.fmiVersion[0])
         self.model_name = description.modelName
         cs = description.coSimulation
@@ -140,7 +124,7 @@ class FMUFile:
                 v.name, v.valueReference, v.type, v.causality, v.variability,
                 v.unit or (v.declaredType.unit if v.declaredType is not None else None),
                 v.start, v.description or "", dependencies, self.fmi_version,
-                array_shape(v, starts),
+                array_shape(v, starts), enumeration=enumeration_items(v),
             )
         if self.fmi_version >= 3:
             self.variables = with_elements(self.variables)
@@ -148,6 +132,9 @@ class FMUFile:
         self.default_start = float(experiment.startTime) if experiment and experiment.startTime else 0.0
         self.default_stop = float(experiment.stopTime) if experiment and experiment.stopTime else None
         self.default_step = float(experiment.stepSize) if experiment and experiment.stepSize else None
+        #: The DefaultExperiment's relative tolerance [1], or None if it states none.
+        self.default_tolerance = (float(experiment.tolerance) if experiment and experiment.tolerance
+                                  else None)
         self._unzip_dir: str | None = None
         self._binary_problem: str | None | bool = False  # False: not checked yet
         self._description_problems: list[str] | None = None
@@ -201,6 +188,12 @@ class FMUFile:
             self._set_values[name] = parameter_sets.read_set(self, name)
         return dict(self._set_values[name])
 
+    @property
+    def has_sources(self) -> bool:
+        """Whether the FMU ships source code (``sources/``) to compile a binary from."""
+        with zipfile.ZipFile(self.path) as archive:
+            return any(n.startswith("sources/") and not n.endswith("/") for n in archive.namelist())
+
     def binary_problem(self) -> str | None:
         """Why this FMU cannot run here, or None if its binary for this platform loads.
 
@@ -239,12 +232,17 @@ class FMUFile:
         if library not in names:
             platforms = sorted({n.split("/")[1] for n in names
                                 if n.startswith("binaries/") and n.count("/") >= 2 and n.split("/")[2]})
-            has = (f"it has binaries for {', '.join(platforms)} only" if platforms else
-                   "it holds source code only" if any(n.startswith("sources/") for n in names) else
-                   "it holds no binaries at all")
             here = self.library_platform
-            return (f"{self.path.name} has no binary for this platform ({library} is missing; {has}): "
-                    f"export the FMU for {here}, or compile its sources for {here}")
+            if self.has_sources:
+                has = f"it has binaries for {', '.join(platforms)} only" if platforms else \
+                    "it holds source code only"
+                fix = ("compile its sources: System.add(..., compile=True) or orchestrate run "
+                       f"--compile; or export the FMU for {here}")
+            else:
+                has = (f"it has binaries for {', '.join(platforms)} only and no sources" if platforms
+                       else "it holds neither binaries nor sources")
+                fix = f"export the FMU for {here}, or with its source code"
+            return f"{self.path.name} has no binary for this platform ({library} is missing; {has}): {fix}"
         try:
             ctypes.CDLL(str(Path(self.unzip_dir) / library))
         except OSError as error:
@@ -514,9 +512,12 @@ class Slave:
         parameter) is treated as having returned fmi2Error, whatever status it
         returned: some exporters cannot return fmi2Error from this call.
         """
+        self._initialization_call(f"{self.PREFIX}ExitInitializationMode")
+
+    def _initialization_call(self, call: str, *arguments: object) -> None:
+        """:meth:`_call` of a call that ends initialization, failed also by an error-status log message."""
         before = len(self.errors_logged())
-        call = f"{self.PREFIX}ExitInitializationMode"
-        status = self._call(call, check=False)
+        status = self._call(call, *arguments, check=False)
         if status <= WARNING and len(self.errors_logged()) > before:
             status = ERROR
         self._check(call, status)
@@ -556,13 +557,12 @@ class Slave:
             If the FMU refuses a value (status error or fatal).
         """
         for name, value in values.items():
-            fmi_type, vr = self._reference(name)
+            info = self.fmu.variable(name)
             try:
-                typed = to_fmi(self.fmu.variables[name].type, value)
+                typed = to_fmi(info.type, value)
             except BadValueError as error:
                 raise BadValueError(f"{self.name}.{name}: {error}") from None
-            c_value = _to_c(fmi_type, typed)
-            self._call(f"fmi2Set{fmi_type}", ctypes.byref(vr), 1, ctypes.byref(c_value))
+            self._transfer_one(info, "set", typed.encode("utf-8") if isinstance(typed, str) else typed)
 
     def get(self, names: list[str]) -> dict[str, object]:
         """Get variables by name, as Python values.
@@ -574,17 +574,20 @@ class Slave:
         """
         result = {}
         for name in names:
-            fmi_type, vr = self._reference(name)
-            c_value = _C_TYPES[fmi_type]()
-            self._call(f"fmi2Get{fmi_type}", ctypes.byref(vr), 1, ctypes.byref(c_value))
-            result[name] = _from_c(fmi_type, c_value)
+            info = self.fmu.variable(name)
+            value = self._transfer_one(info, "get")
+            result[name] = (bool(value) if info.type == "Boolean" else
+                            (value or b"").decode("utf-8") if info.type == "String" else value)
         return result
 
-    def _reference(self, name: str) -> tuple[str, fmi2ValueReference]:
-        """The FMI 2 type (Enumeration read as Integer) and value reference of variable ``name``."""
-        info = self.fmu.variable(name)
-        fmi_type = call_type(info.type)
-        return fmi_type, fmi2ValueReference(info.value_reference)
+    def _transfer_one(self, info: VariableInfo, direction: str, value: object = None) -> object:
+        """Get (and return) or set ``value`` of the one variable ``info`` with the calls of :meth:`transfer`."""
+        call, function, new_values = self.transfer(info.type, direction, 1, [info.name])
+        values = new_values()
+        if direction == "set":
+            values[0] = value
+        self._check(call, function(self.component, (fmi2ValueReference * 1)(info.value_reference), 1, values))
+        return values[0]
 
     def transfer(self, type_name: str, direction: str, n: int,
                  names: list[str] | None = None) -> tuple[str, object, object]:

@@ -17,14 +17,16 @@ inputs are held.  A time written on two rows is a step: before it the earlier
 row's segment applies, at and after it the later row.  Before the first row the
 first value holds, after the last row the last value.
 
-Values are set before each ``fmi2DoStep(t, h)`` at time ``t`` (and in
-initialization mode at the start time); at a time that is the same as a row's
-(within the master's tolerance, :mod:`orchestrate.timegrid`) the row's own
-value is set, exactly.  The fixed-step algorithms (``jacobi``,
-``gauss_seidel``) keep their grid; ``breakpoints`` and ``adaptive`` also place
+Values are set with the other inputs of their instance: in initialization
+mode at the start time, and at every communication point in the exchange's
+feedthrough-ordered pass (:mod:`orchestrate.exchange`; under ``gauss_seidel``
+right before the instance steps), so an output that depends directly on a file
+input is read again before another instance takes it or it is recorded.  At a
+time that is the same as a row's (within the master's tolerance,
+:mod:`orchestrate.timegrid`) the row's own value is set, exactly.  The
+fixed-step algorithms (``jacobi``, ``gauss_seidel``) keep their grid; ``breakpoints`` and ``adaptive`` also place
 communication points on the rows' times, so a step or a kink of the table is
-never stepped over.  A set value reaches the outputs that
-depend on it before they are recorded or passed on.
+never stepped over.
 """
 
 from __future__ import annotations
@@ -333,8 +335,9 @@ def _resolve(name: str, system: System, fmus: dict[str, FMUFile]) -> tuple[str, 
 
 
 class FileInputs:
-    """Sets the table's inputs at every accepted communication point (a hook of an Execution,
-    see :class:`~orchestrate.execution.CommunicationHook`).
+    """Sets the table's inputs with the other inputs of each instance: in the exchange's
+    feedthrough-ordered pass (:mod:`orchestrate.exchange`) and before each instance steps
+    under ``gauss_seidel``.
 
     Parameters
     ----------
@@ -359,41 +362,39 @@ class FileInputs:
         """The values of ``instance``'s file inputs at the start time ``t`` (set in initialization)."""
         return {s.variable: s.value_at(t, self._tolerance) for s in self.signals if s.instance == instance}
 
-    def prepare(self, ports: list[Port], start: float) -> None:
-        """Prepare a set-channel per instance and type (values propagate from the first fed port
-        on); set the values of the start time [the models' time unit]."""
-        self._writes = []
-        order = [p.name for p in ports]
-        by_name = {p.name: p for p in ports}
-        fed = {s.instance for s in self.signals}
-        self._propagate = ports[min(order.index(n) for n in fed):] if fed else []
-        for instance in fed:
-            slave = by_name[instance].slave
-            keys = {s.variable: _channel_key(slave, s.type) for s in self.signals if s.instance == instance}
-            for type_name in dict.fromkeys(keys.values()):
-                chosen = [s for s in self.signals if s.instance == instance and keys[s.variable] == type_name]
-                if type_name in ("String", "Binary"):
-                    self._writes.append((None, chosen, slave))
-                else:
-                    self._writes.append((slave.channel([s.variable for s in chosen], type_name, "set"),
-                                         chosen, slave))
-        self.communication_point(start)
+    def attach(self, ports: list[Port]) -> None:
+        """Make each fed port's :meth:`~orchestrate.coupling.Port.pull` set its file inputs first,
+        at the time of its instance's clock (the time of the values being exchanged), and name
+        them in its ``file_inputs``.  Called before the exchange is prepared."""
+        for port in ports:
+            chosen = [s for s in self.signals if s.instance == port.name]
+            if chosen:
+                port.file_inputs = tuple(s.variable for s in chosen)
+                port.pull = self._pull_with_files(port, chosen)
 
-    def communication_point(self, t: float) -> None:
-        """Set every file input at ``t`` [the models' time unit]; outputs depending on them are
-        read again and passed on."""
-        if not self.signals:
-            return
-        for channel, chosen, slave in self._writes:
-            if channel is None:
-                slave.set({s.variable: s.value_at(t, self._tolerance) for s in chosen})
-                continue
-            for k, signal in enumerate(chosen):
-                channel.values[k] = signal.value_at(t, self._tolerance)
-            function, arguments, _ = channel.call
-            status = function(*arguments)
-            if status > WARNING:
-                channel.failed(status)
-        for port in self._propagate:
-            port.pull()
-            port.read()
+    def _pull_with_files(self, port: Port, chosen: list[InputSignal]):
+        """``port.pull`` preceded by setting the signals ``chosen`` (one set-channel per type)."""
+        slave = port.slave
+        keys = {s.variable: _channel_key(slave, s.type) for s in chosen}
+        writes = []
+        for type_name in dict.fromkeys(keys.values()):
+            signals = [s for s in chosen if keys[s.variable] == type_name]
+            channel = None if type_name in ("String", "Binary") else \
+                slave.channel([s.variable for s in signals], type_name, "set")
+            writes.append((channel, signals))
+        pull, tolerance = port.pull, self._tolerance
+
+        def pull_with_files() -> None:
+            t = slave.clock.time
+            for channel, signals in writes:
+                if channel is None:
+                    slave.set({s.variable: s.value_at(t, tolerance) for s in signals})
+                    continue
+                for k, signal in enumerate(signals):
+                    channel.values[k] = signal.value_at(t, tolerance)
+                function, arguments, _ = channel.call
+                status = function(*arguments)
+                if status > WARNING:
+                    channel.failed(status)
+            pull()
+        return pull_with_files

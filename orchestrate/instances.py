@@ -6,16 +6,18 @@
 
 from __future__ import annotations
 
+from .fmi1 import Slave1
 from .fmi3 import Slave3
 from .fmu import FMUFile, Slave
 
 #: The instance class of each FMI version the master runs.
-SLAVE_CLASSES: dict[int, type[Slave]] = {Slave.FMI_VERSION: Slave, Slave3.FMI_VERSION: Slave3}
+SLAVE_CLASSES: dict[int, type[Slave]] = {cls.FMI_VERSION: cls for cls in (Slave1, Slave, Slave3)}
 
 
 def new_instance(fmu: FMUFile, name: str, **options: bool) -> Slave:
     """Instantiate ``fmu`` as ``name``: a :class:`~orchestrate.fmu.Slave` of an FMI 2.0 FMU, a
-    :class:`~orchestrate.fmi3.Slave3` of an FMI 3.0 one.
+    :class:`~orchestrate.fmi3.Slave3` of an FMI 3.0 one, a :class:`~orchestrate.fmi1.Slave1`
+    of an FMI 1.0 one.
 
     Parameters
     ----------
@@ -25,14 +27,14 @@ def new_instance(fmu: FMUFile, name: str, **options: bool) -> Slave:
         Instance name (in messages and results).
     **options : bool
         Of an FMI 3 instance: ``event_mode``, ``early_return`` (see :mod:`orchestrate.events`);
-        an FMI 2 instance takes none.
+        an FMI 1 or 2 instance takes none.
 
     Raises
     ------
     FMULoadError
         The FMU's FMI version is one the master does not run.
     FMUError
-        fmi2Instantiate / fmi3InstantiateCoSimulation failed (the FMU's messages).
+        fmiInstantiateSlave / fmi2Instantiate / fmi3InstantiateCoSimulation failed (the FMU's messages).
     """
     try:
         cls = SLAVE_CLASSES[fmu.fmi_version]
@@ -40,5 +42,5 @@ def new_instance(fmu: FMUFile, name: str, **options: bool) -> Slave:
         from .errors import FMULoadError
 
         raise FMULoadError(f"{fmu.path.name} is an FMI {fmu.fmi_version} FMU: orchestrate runs "
-                           "FMI 2.0 and 3.0 Co-Simulation FMUs") from None
+                           "FMI 1.0, 2.0 and 3.0 Co-Simulation FMUs") from None
     return cls(fmu, name, **options)

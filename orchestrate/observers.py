@@ -31,8 +31,8 @@ class Observer:
     Subclass it and pass instances as ``Execution(..., observers=[...])`` or
     ``simulate(..., observers=[...])``: they are told after the built-in ones
     (finite check, recorder, progress bar), so they see the values those have
-    checked and recorded, and after the execution's hooks have set the file
-    inputs of the point (:class:`~orchestrate.execution.CommunicationHook`).
+    checked and recorded, and after the exchange has set every input of the point
+    (file inputs too, :mod:`orchestrate.inputs`).
     An observer reads values (``port.outputs``, ``port.inputs``,
     ``port.slave.get``); it never sets them.
     """

@@ -40,12 +40,32 @@ class InstanceSpec:
     parameter_set : str, optional
         A named parameter set of the unit (see :func:`orchestrate.parameter_sets.lookup`),
         applied before ``parameters``.
+    compile : bool
+        Compile the FMU's sources when it has no binary for this platform (see
+        :mod:`orchestrate.compiling`).
     """
 
     name: str
     path: Path
     parameters: dict[str, object] = field(default_factory=dict)
     parameter_set: str | None = None
+    compile: bool = False
+
+    def open(self) -> FMUFile:
+        """The instance's FMU, with a binary compiled from its sources if :attr:`compile` asks
+        for one and it has none for this platform.
+
+        Raises
+        ------
+        FMULoadError
+            The file cannot be used as an FMU, or its sources do not compile.
+        """
+        fmu = FMUFile.open(self.path)
+        if self.compile and fmu.binary_problem() and fmu.has_sources:
+            from .compiling import compiled_fmu
+
+            fmu = FMUFile.open(compiled_fmu(fmu.path))
+        return fmu
 
 
 @dataclass(frozen=True)
@@ -101,8 +121,11 @@ class System:
         self.connections: list[Connection] = []
 
     def add(self, name: str, path: str | Path, parameters: dict[str, object] | None = None,
-            parameter_set: str | None = None) -> "System":
+            parameter_set: str | None = None, compile: bool = False) -> "System":
         """Add an FMU instance (returns the system, so calls can be chained).
+
+        With ``compile=True`` an FMU that ships source code but no binary for this
+        platform is compiled (once per FMU content, :mod:`orchestrate.compiling`).
 
         Raises
         ------
@@ -117,7 +140,8 @@ class System:
         if name in self.instances:
             raise ValidationError([Problem(name, "an instance of this name exists already: "
                                                  "choose a unique instance name")])
-        self.instances[name] = InstanceSpec(name, Path(path), dict(parameters or {}), parameter_set)
+        self.instances[name] = InstanceSpec(name, Path(path), dict(parameters or {}), parameter_set,
+                                            bool(compile))
         return self
 
     def connect(self, source: str, sink: str, factor: float = 1.0, offset: float = 0.0,
@@ -173,7 +197,7 @@ class System:
                 problems.append(Problem(repr(spec.name), problem))
                 continue
             try:
-                fmus[spec.name] = FMUFile.open(spec.path)
+                fmus[spec.name] = spec.open()
             except FMULoadError as error:
                 problems.append(Problem(spec.name, str(error)))
         if problems:
@@ -207,7 +231,7 @@ class System:
                 problems.append(Problem(repr(spec.name), problem))
                 continue
             try:
-                fmus[spec.name] = FMUFile.open(spec.path)
+                fmus[spec.name] = spec.open()
             except FMULoadError as error:
                 problems.append(Problem(spec.name, str(error)))
                 continue
@@ -471,7 +495,7 @@ def _check_connection(connection: Connection, fmus: dict[str, FMUFile],
                                        "connect arrays of one shape, or single elements ('x[2,1]')"))
     elif len(ends) == 2:
         (_, a, _), (_, b, _) = ends
-        if rule((a.type, a.fmi_version), (b.type, b.fmi_version)) is None:
+        if rule((a.type, a.fmi_version), (b.type, b.fmi_version), b.enumeration) is None:
             problems.append(Problem(where, f"type mismatch: {connection.source} is {a.type}, "
                                            f"{connection.sink} is {b.type}: connect variables "
                                            f"of the same type, or of types that convert: "

@@ -39,6 +39,18 @@ class VariableInfo:
     #: index in its values (row-major, from 0); None for a variable of its own.
     array: str | None = None
     element: int | None = None
+    #: Of an Enumeration: its declared type's name and the values of its items (None: not
+    #: an Enumeration, or one whose type states no items).
+    enumeration: tuple[str, tuple[int, ...]] | None = None
+
+
+def enumeration_items(variable) -> tuple[str, tuple[int, ...]] | None:
+    """(declared type name, item values) of an fmpy model variable of an Enumeration type, else None."""
+    declared = getattr(variable, "declaredType", None)
+    items = getattr(declared, "items", None) if variable.type == "Enumeration" else None
+    if not items:
+        return None
+    return declared.name, tuple(int(item.value) for item in items)
 
 
 def array_shape(variable, starts: dict[int, object]) -> tuple[int, ...]:

@@ -5,10 +5,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # System packages: the Ecos engine (ecospy, used by the tests as a non-Python
-# FMI host) needs Intel TBB; libcosim (libcosimpy) needs libatomic.
+# FMI host) needs Intel TBB; libcosim (libcosimpy) needs libatomic; compiling a
+# source-code FMU (System.add(..., compile=True), tested) needs CMake.
 missing=""
 ldconfig -p | grep -q 'libtbb\.so\.12' || missing="$missing libtbb12"
 ldconfig -p | grep -q 'libatomic\.so\.1' || missing="$missing libatomic1"
+command -v cmake >/dev/null || missing="$missing cmake"
 if [ -n "$missing" ]; then
   if [ "$(id -u)" = 0 ]; then
     apt-get update -qq

@@ -27,6 +27,9 @@ class DefaultExperimentInfo:
         Master algorithm named by orchestrate's annotation (others tools' SSPs: None).
     output_interval : float or None
         Recording interval named by orchestrate's annotation.
+    tolerance : float or None
+        Relative tolerance [1] of the FMUs' solvers, named by orchestrate's annotation
+        (``orc:Experiment tolerance``).
     parameter_set : str or None
         Name of the ssv:ParameterSet of the bindings (tools such as Ecos select by it).
     ignored : list of str
@@ -41,9 +44,10 @@ class DefaultExperimentInfo:
     output_interval: float | None = None
     parameter_set: str | None = None
     ignored: tuple[str, ...] = field(default_factory=tuple)
+    tolerance: float | None = None
 
     @property
     def experiment(self) -> Experiment:
         """The experiment the SSP states (unstated values None, the algorithm jacobi if unnamed)."""
         return Experiment(self.start_time, self.stop_time, self.step_size, self.algorithm,
-                          output_interval=self.output_interval)
+                          output_interval=self.output_interval, tolerance=self.tolerance)

@@ -232,17 +232,18 @@ class _DocumentReader:
         where = f"{self.report.where}: ssd:DefaultExperiment"
         start = real(element, "startTime", where)
         stop = real(element, "stopTime", where)
-        step, algorithm, interval = self._experiment_annotations(element, where)
+        step, algorithm, interval, rtol = self._experiment_annotations(element, where)
         try:
-            Experiment(start, stop, step, output_interval=interval).validate()
+            Experiment(start, stop, step, output_interval=interval, tolerance=rtol).validate()
         except OrchestrateError as error:
             raise SSPError(f"{where}: {error}") from None
-        return DefaultExperimentInfo(name, start, stop, step, algorithm, interval, parameter_set)
+        return DefaultExperimentInfo(name, start, stop, step, algorithm, interval, parameter_set,
+                                     tolerance=rtol)
 
-    def _experiment_annotations(self, element: Element,
-                                where: str) -> tuple[float | None, str | None, float | None]:
-        """(step size, algorithm, output interval) of orchestrate's and OSP's annotations."""
-        step = algorithm = interval = None
+    def _experiment_annotations(self, element: Element, where: str
+                                ) -> tuple[float | None, str | None, float | None, float | None]:
+        """(step size, algorithm, output interval, tolerance) of orchestrate's and OSP's annotations."""
+        step = algorithm = interval = rtol = None
         annotations = child(element, "ssd", "Annotations")
         for annotation in children(annotations, "ssc", "Annotation") if annotations is not None else []:
             kind = annotation.get("type", "")
@@ -252,6 +253,7 @@ class _DocumentReader:
                     step = real(settings, "stepSize", where, step)
                     algorithm = settings.get("algorithm") or algorithm
                     interval = real(settings, "outputInterval", where)
+                    rtol = real(settings, "tolerance", where)
             elif kind == OSP_ANNOTATION_TYPE:
                 fixed = annotation.find(f"{q('osp', 'Algorithm')}/{q('osp', 'FixedStepAlgorithm')}")
                 if fixed is not None and step is None:
@@ -261,7 +263,7 @@ class _DocumentReader:
                                        "osp:FixedStepAlgorithm was ignored")
             else:
                 self.report.unknown_annotation(annotation, "ssd:DefaultExperiment")
-        return step, algorithm, interval
+        return step, algorithm, interval, rtol
 
     def read_connectors(self, element: Element, owner: str) -> dict[str, _Connector]:
         """The ``ssd:Connector`` elements of a component or system, by name."""

@@ -83,6 +83,7 @@ def describe_case(case: Case) -> dict:
             "step_size": experiment.step_size, "algorithm": str(experiment.algorithm),
             "output_interval": experiment.output_interval,
             "algorithm_options": dict(experiment.algorithm_options),
+            **({} if experiment.tolerance is None else {"tolerance": experiment.tolerance}),
             **({} if case.inputs is None else {"inputs": read_table(case.inputs).fingerprint()})}
 
 

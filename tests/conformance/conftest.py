@@ -3,6 +3,9 @@
 ``c_fmu``
     factory ``c_fmu(name) -> Path`` of ``models/<name>.c`` built into an FMU
     (see ``cfmu/README.md``); each model is compiled once per session.
+``fmi1_fmu``
+    factory ``fmi1_fmu(name) -> Path`` of the FMI 1.0 test FMU ``cfmu1/models/<name>``
+    (see ``cfmu1/README.md``), built once per session.
 ``fmi3_fmu``
     factory ``fmi3_fmu(name) -> Path`` of the FMI 3.0 test FMU ``name`` (one of
     :data:`tests.helpers.fmi3_fmus.NAMES`, see ``cfmu3/README.md``), built once per session.
@@ -16,6 +19,7 @@ from pathlib import Path
 import pytest
 
 from .cfmu.build import build_c_fmu
+from .cfmu1.build import build_fmi1_fmu
 from .cfmu3.build import build_fmu
 
 
@@ -41,3 +45,9 @@ def c_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
 def fmi3_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
     """Factory ``fmi3_fmu(name) -> Path`` of the FMI 3.0 test FMU ``name``, built once per session."""
     return _built_once(build_fmu, tmp_path_factory.mktemp("fmi3_fmus"))
+
+
+@pytest.fixture(scope="session")
+def fmi1_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
+    """Factory ``fmi1_fmu(name) -> Path`` of the FMI 1.0 test FMU ``name``, built once per session."""
+    return _built_once(build_fmi1_fmu, tmp_path_factory.mktemp("fmi1_fmus"))

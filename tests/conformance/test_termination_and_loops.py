@@ -1,7 +1,8 @@
 """C FMUs that end the run, close an algebraic loop, or produce non-finite values.
 
 - ``counter`` ends the run at t_end (fmi2Discard with fmi2Terminated): orchestrate
-  keeps the point at its last successful time, as ``fmpy.simulate_fmu`` does.
+  keeps the point at its last successful time, as ``fmpy.simulate_fmu`` does, with the
+  values exchanged there (an instance it feeds holds its last outputs on that row too).
 - two ``gain`` FMUs (y = k u + b, direct feedthrough) wired into each other form an
   algebraic loop: it is named, and initialization reaches the analytic fixed point.
 - values that overflow stop the run with an error naming instance, variable and time.
@@ -35,6 +36,24 @@ def test_the_point_where_an_fmu_ends_the_run_is_kept_as_fmpy_keeps_it(c_fmu, out
     if output_interval is None:  # every communication point, as fmpy records them
         assert np.array_equal(result.time, reference["time"])
         assert np.array_equal(result.values[:, result.columns.index("counter.y")], reference["y"])
+
+
+@pytest.mark.parametrize("algorithm", ["jacobi", "gauss_seidel"])
+def test_the_values_are_exchanged_where_an_fmu_ends_the_run(c_fmu, algorithm):
+    # counter ends the run at t_end = 1.0, inside the step from 0.9 to 1.2; the echo passes
+    # its inputs straight through, so on every row, the last one too, it holds counter's outputs
+    path = c_fmu("counter")
+    reference = simulate_fmu(str(path), stop_time=2.0, step_size=0.3,
+                             start_values={"rate": 2.0, "t_end": 1.0})
+    system = System().add("counter", path, parameters={"rate": 2.0, "t_end": 1.0})
+    system.add("echo", c_fmu("typed_echo"))
+    system.connect("counter.y", "echo.r_in").connect("counter.n", "echo.i_in")
+    result = simulate(system, stop_time=2.0, step_size=0.3, algorithm=algorithm, progress=False)
+    assert result.status == "terminated" and result.time[-1] == 1.0
+    assert result["echo.r_out"][-1] == result["counter.y"][-1] == reference["y"][-1] == 2.0
+    assert result["echo.i_out"][-1] == result["counter.n"][-1] == reference["n"][-1]
+    if algorithm == "jacobi":  # the exchange makes every row's echo its source's value
+        assert np.array_equal(result["echo.r_out"], result["counter.y"])
 
 
 def test_a_non_finite_value_at_the_termination_point_stops_the_run_keeping_the_points_before(c_fmu):

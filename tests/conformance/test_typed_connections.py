@@ -16,6 +16,7 @@ import pytest
 
 from orchestrate import System, simulate
 from orchestrate.errors import ValidationError
+from orchestrate.fmi_types import ValueRangeError
 
 STOP, STEP = 1.0, 0.125
 #: the sender's text: held from each row time on
@@ -79,3 +80,28 @@ def test_enumeration_connections_pass_the_value(c_fmu):
     assert np.array_equal(result["box.cycle"], steps % 3 + 1)  # low, mid, high, low ...
     assert np.array_equal(result["cyclic.mode_out"], result["box.cycle"])
     assert np.all(result["held.mode_out"] == 3)
+
+
+def _integer_into_enumeration(c_fmu, tmp_path, values: list[int]):
+    """typed_echo's Integer ``i_out`` (its ``i_in``, from a table) into the selector's Enumeration
+    ``demand`` (items low 1, mid 2, high 3)."""
+    table = tmp_path / "demand.csv"
+    table.write_text("time,echo.i_in\n" + "".join(f"{0.1 * k:.1f},{v}\n" for k, v in enumerate(values)))
+    system = (System().add("echo", c_fmu("typed_echo"), {"i_in": values[0]})
+              .add("box", c_fmu("gear_selector")).connect("echo.i_out", "box.demand"))
+    return simulate(system, stop_time=0.1 * (len(values) - 1), step_size=0.1, inputs=table,
+                    progress=False, variables=["echo.i_out", "box.gear", "box.ratio"])
+
+
+def test_an_integer_feeds_an_enumeration_with_the_items_values(c_fmu, tmp_path):
+    result = _integer_into_enumeration(c_fmu, tmp_path, [1, 3, 2, 2, 1])
+    assert np.array_equal(result["echo.i_out"], [1, 3, 2, 2, 1])
+    assert np.array_equal(result["box.gear"], result["echo.i_out"])
+    assert np.array_equal(result["box.ratio"], 3.0 / result["echo.i_out"])
+
+
+def test_an_integer_that_is_no_item_of_the_enumeration_is_an_error_naming_it(c_fmu, tmp_path):
+    with pytest.raises(ValueRangeError) as caught:
+        _integer_into_enumeration(c_fmu, tmp_path, [1, 2, 4])
+    assert str(caught.value) == ("echo.i_out -> box.demand: the value 4 is not an item of the sink's "
+                                 "enumeration Gear (1, 2, 3) at t = 0.2: feed it one of the items' values")

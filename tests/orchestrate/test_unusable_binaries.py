@@ -69,7 +69,16 @@ def test_fmu_with_source_code_only(fmu_paths, tmp_path):
     path = rewrite_fmu(tmp_path / "sources_only.fmu", drop="binaries/",
                        add={"sources/fishing_input.c": b"/* the model */\n"})
     (problem,) = _problems(path)
-    assert "holds source code only" in problem and "compile its sources for linux64" in problem
+    assert "holds source code only" in problem
+    assert problem.endswith("compile its sources: System.add(..., compile=True) or orchestrate run "
+                            "--compile; or export the FMU for linux64")
+
+
+def test_fmu_with_neither_binaries_nor_sources_is_not_told_to_compile(fmu_paths, tmp_path):
+    (problem,) = _problems(rewrite_fmu(tmp_path / "empty.fmu", drop="binaries/"))
+    assert "it holds neither binaries nor sources" in problem
+    assert "compile" not in problem and problem.endswith("export the FMU for linux64, or with its "
+                                                         "source code")
 
 
 def test_fmu_whose_binary_needs_a_missing_library(missing_dependency_fmu):

@@ -8,6 +8,7 @@ Co-Simulation front end (``framework.c``).
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 import zipfile
@@ -50,6 +51,34 @@ def build_c_fmu(name: str, out_dir: str | Path) -> Path:
             raise FileNotFoundError(f"{path} does not exist; models are {', '.join(model_names())}")
     if f'modelIdentifier="{name}"' not in description.read_text():
         raise RuntimeError(f"{description}: the CoSimulation modelIdentifier must be {name!r}")
+    return compile_fmu(name, [HERE / "framework.c", source], description, [HERE], out_dir)
+
+
+def compile_fmu(name: str, sources: list[Path], description: Path, includes: list[Path],
+                out_dir: str | Path, defines: tuple[str, ...] = ()) -> Path:
+    """Compile ``sources`` into ``binaries/linux64/<name>.so`` and zip it with ``description``
+    as ``<out_dir>/<name>.fmu`` (written whole or not at all).
+
+    Parameters
+    ----------
+    name : str
+        The FMU's modelIdentifier and file stem.
+    sources : list of Path
+        The C files of the library.
+    description : Path
+        Its modelDescription.xml.
+    includes : list of Path
+        Folders of the headers (``-I``).
+    out_dir : str or Path
+        Folder for the FMU (created if missing).
+    defines : tuple of str
+        Preprocessor definitions (``-D``), as ``NAME=VALUE``.
+
+    Raises
+    ------
+    RuntimeError
+        If the C compiler fails (its output is in the message).
+    """
     out_dir = Path(out_dir)
     work = out_dir / f"{name}.build"
     shutil.rmtree(work, ignore_errors=True)
@@ -57,7 +86,8 @@ def build_c_fmu(name: str, out_dir: str | Path) -> Path:
     library = work / "binaries" / "linux64" / f"{name}.so"
     compiler = os.environ.get("CC", "cc")
     command = [compiler, "-shared", "-fPIC", "-O2", "-Wall", "-Werror", "-fvisibility=hidden",
-               "-I", str(HERE), str(HERE / "framework.c"), str(source), "-o", str(library), "-lm"]
+               *(f"-I{folder}" for folder in includes), *(f"-D{d}" for d in defines),
+               *map(str, sources), "-o", str(library), "-lm"]
     done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode != 0:
         raise RuntimeError(f"compiling {name} failed:\n{' '.join(command)}\n{done.stderr}")
@@ -68,4 +98,33 @@ def build_c_fmu(name: str, out_dir: str | Path) -> Path:
         archive.write(library, f"binaries/linux64/{name}.so")
     partial.replace(fmu)
     shutil.rmtree(work, ignore_errors=True)
+    return fmu
+
+
+def build_source_fmu(name: str, out_dir: str | Path, stem: str | None = None,
+                     broken: bool = False) -> Path:
+    """Build ``<out_dir>/<stem>.fmu``: model ``name`` as a source-code FMU, with no binary.
+
+    It holds ``sources/`` (``framework.c``, the headers, ``models/<name>.c``) and a
+    modelDescription whose CoSimulation element lists them as ``<SourceFiles>``, as an
+    FMI 2.0 exporter writes a source-code FMU.  ``broken`` adds a source file that does
+    not compile.
+    """
+    description = (MODELS / f"{name}.xml").read_text()
+    files = ["framework.c", f"models/{name}.c"] + (["models/broken.c"] if broken else [])
+    listed = "".join(f'<File name="{f}"/>' for f in files)
+    description, count = re.subn(r"(<CoSimulation\b[^>]*?)\s*/>", rf"\1><SourceFiles>{listed}</SourceFiles></CoSimulation>",
+                                 description, count=1)
+    if count != 1:
+        raise RuntimeError(f"{name}.xml: no <CoSimulation .../> element to list the sources in")
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    fmu = out_dir / f"{stem or name}.fmu"
+    with zipfile.ZipFile(fmu, "w", zipfile.ZIP_DEFLATED) as archive:
+        archive.writestr("modelDescription.xml", description)
+        for header in ("fmi2_api.h", "model.h", "framework.c"):
+            archive.write(HERE / header, f"sources/{header}")
+        archive.write(MODELS / f"{name}.c", f"sources/models/{name}.c")
+        if broken:
+            archive.writestr("sources/models/broken.c", "int this is not C;\n")
     return fmu

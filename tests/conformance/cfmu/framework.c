@@ -47,6 +47,8 @@ static void start_values(Instance *m) {
     m->start_time = 0.0;
     m->terminated = 0;
     m->last_successful_time = 0.0;
+    m->tolerance_defined = 0;
+    m->tolerance = 0.0;
     MODEL.start(m);
 }
 
@@ -87,8 +89,10 @@ FMI2_EXPORT void fmi2FreeInstance(fmi2Component c) {
 FMI2_EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tolerance_defined, fmi2Real tolerance,
                                            fmi2Real start, fmi2Boolean stop_defined, fmi2Real stop) {
     Instance *m = c;
-    (void)tolerance_defined; (void)tolerance; (void)stop_defined; (void)stop;
+    (void)stop_defined; (void)stop;
     if (m->mode != INSTANTIATED) return refuse(m, "fmi2SetupExperiment", "only allowed after fmi2Instantiate");
+    m->tolerance_defined = tolerance_defined;
+    m->tolerance = tolerance;
     m->time = m->start_time = m->last_successful_time = start;
     return fmi2OK;
 }

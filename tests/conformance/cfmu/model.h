@@ -39,6 +39,8 @@ struct Instance {
     int mode;                     /* enum Mode */
     int terminated;
     double last_successful_time;
+    int tolerance_defined;        /* as fmi2SetupExperiment gave them */
+    double tolerance;
     char *name;
     const fmi2CallbackFunctions *callbacks;
 };
