@@ -44,6 +44,9 @@ class InstanceSpec:
     interface : str, optional
         ``"co_simulation"`` or ``"model_exchange"`` (see :mod:`orchestrate.interfaces`);
         None: Co-Simulation where the FMU has it, else Model Exchange.
+    compile : bool
+        Compile the FMU's sources when it has no binary for this platform (see
+        :mod:`orchestrate.compiling`).
     """
 
     name: str
@@ -51,6 +54,23 @@ class InstanceSpec:
     parameters: dict[str, object] = field(default_factory=dict)
     parameter_set: str | None = None
     interface: str | None = None
+    compile: bool = False
+
+    def open(self) -> FMUFile:
+        """The instance's FMU, with a binary compiled from its sources if :attr:`compile` asks
+        for one and it has none for this platform.
+
+        Raises
+        ------
+        FMULoadError
+            The file cannot be used as an FMU, or its sources do not compile.
+        """
+        fmu = FMUFile.open(self.path, self.interface)
+        if self.compile and fmu.binary_problem() and fmu.has_sources:
+            from .compiling import compiled_fmu
+
+            fmu = FMUFile.open(compiled_fmu(fmu.path), self.interface)
+        return fmu
 
 
 @dataclass(frozen=True)
@@ -106,12 +126,15 @@ class System:
         self.connections: list[Connection] = []
 
     def add(self, name: str, path: str | Path, parameters: dict[str, object] | None = None,
-            parameter_set: str | None = None, interface: str | None = None) -> "System":
+            parameter_set: str | None = None, interface: str | None = None,
+            compile: bool = False) -> "System":
         """Add an FMU instance (returns the system, so calls can be chained).
 
         ``interface="model_exchange"`` runs an FMU that has both interfaces through Model
         Exchange, integrated by orchestrate (:mod:`orchestrate.model_exchange`); by default an
         instance runs through Co-Simulation where its FMU has it, else through Model Exchange.
+        With ``compile=True`` an FMU that ships source code but no binary for this
+        platform is compiled (once per FMU content, :mod:`orchestrate.compiling`).
 
         Raises
         ------
@@ -130,7 +153,8 @@ class System:
         problem = unknown_interface(interface)
         if problem is not None:
             raise ValidationError([Problem(name, problem)])
-        self.instances[name] = InstanceSpec(name, Path(path), dict(parameters or {}), parameter_set, interface)
+        self.instances[name] = InstanceSpec(name, Path(path), dict(parameters or {}), parameter_set, interface,
+                                            bool(compile))
         return self
 
     def connect(self, source: str, sink: str, factor: float = 1.0, offset: float = 0.0,
@@ -186,7 +210,7 @@ class System:
                 problems.append(Problem(repr(spec.name), problem))
                 continue
             try:
-                fmus[spec.name] = FMUFile.open(spec.path, spec.interface)
+                fmus[spec.name] = spec.open()
             except FMULoadError as error:
                 problems.append(Problem(spec.name, str(error)))
         if problems:
@@ -220,7 +244,7 @@ class System:
                 problems.append(Problem(repr(spec.name), problem))
                 continue
             try:
-                fmus[spec.name] = FMUFile.open(spec.path, spec.interface)
+                fmus[spec.name] = spec.open()
             except FMULoadError as error:
                 problems.append(Problem(spec.name, str(error)))
                 continue
@@ -488,7 +512,7 @@ def _check_connection(connection: Connection, fmus: dict[str, FMUFile],
                                        "connect arrays of one shape, or single elements ('x[2,1]')"))
     elif len(ends) == 2:
         (_, a, _), (_, b, _) = ends
-        if rule((a.type, a.fmi_version), (b.type, b.fmi_version)) is None:
+        if rule((a.type, a.fmi_version), (b.type, b.fmi_version), b.enumeration) is None:
             problems.append(Problem(where, f"type mismatch: {connection.source} is {a.type}, "
                                            f"{connection.sink} is {b.type}: connect variables "
                                            f"of the same type, or of types that convert: "

@@ -6,6 +6,9 @@
 ``me_fmu``
     factory ``me_fmu(name) -> Path`` of the FMI 2.0 Model Exchange model
     ``cfmu_me/models/<name>.c`` built into an FMU, once per session.
+``fmi1_fmu``
+    factory ``fmi1_fmu(name) -> Path`` of the FMI 1.0 test FMU ``cfmu1/models/<name>``
+    (see ``cfmu1/README.md``), built once per session.
 ``fmi3_fmu``
     factory ``fmi3_fmu(name) -> Path`` of the FMI 3.0 test FMU ``name`` (one of
     :data:`tests.helpers.fmi3_fmus.NAMES`, see ``cfmu3/README.md``), built once per session.
@@ -19,6 +22,7 @@ from pathlib import Path
 import pytest
 
 from .cfmu.build import build_c_fmu
+from .cfmu1.build import build_fmi1_fmu
 from .cfmu3.build import build_fmu
 from .cfmu_me.build import build_me_fmu
 
@@ -51,3 +55,9 @@ def fmi3_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
 def me_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
     """Factory ``me_fmu(name) -> Path`` of ``cfmu_me/models/<name>.c`` built into a Model Exchange FMU."""
     return _built_once(build_me_fmu, tmp_path_factory.mktemp("me_fmus"))
+
+
+@pytest.fixture(scope="session")
+def fmi1_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
+    """Factory ``fmi1_fmu(name) -> Path`` of the FMI 1.0 test FMU ``name``, built once per session."""
+    return _built_once(build_fmi1_fmu, tmp_path_factory.mktemp("fmi1_fmus"))
