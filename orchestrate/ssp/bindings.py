@@ -125,6 +125,9 @@ class BindingReader:
     def _mapped(self, values: list[BoundValue], prefix: str, mapping: ParameterMapping) -> list[BoundValue]:
         """``values`` named and transformed by ``mapping``; mapping entries that match nothing warn."""
         mapped, unmatched = mapping.apply(values, prefix)
+        if mapping.empty_sources:
+            self.ignore(f"{mapping.label}: {mapping.empty_sources} mapping entries have an empty source "
+                        "and map nothing; they were ignored")
         for entry in unmatched:
             self.ignore(f"{entry.describe(mapping.label)}: the parameter set has no parameter "
                         f"{entry.source!r}; the entry was ignored")

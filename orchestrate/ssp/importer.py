@@ -123,6 +123,11 @@ class _Node:
     def label(self) -> str:
         return ".".join(self.path) or self.name
 
+    def connector(self, end: str) -> _Connector:
+        """The connector of a connection end: the connector of that name (an FMI 2 scalar may
+        be named ``x[1]``), else the array connector of an element end ``x[2,1]``."""
+        return self.connectors.get(end) or self.connectors[_array_name(end)]
+
     def walk(self) -> Iterator["_Node"]:
         """This node, then every node inside it, depth first in document order."""
         yield self
@@ -131,7 +136,7 @@ class _Node:
 
     def unit_of(self, connector: str) -> str | None:
         """The connector's declared unit; for a component, else its FMU variable's unit."""
-        declared = self.connectors[_array_name(connector)].unit
+        declared = self.connector(connector).unit
         if declared or self.fmu is None:
             return declared
         return self.fmu.variables[connector].unit
@@ -473,7 +478,7 @@ class _SystemBuilder:
         for component in components:
             for connector in component.connectors.values():
                 for key in [key for key in graph.incoming
-                            if key[0] == component.path and _array_name(key[1]) == connector.name]:
+                            if key[0] == component.path and component.connector(key[1]) is connector]:
                     self._connect_input(system, graph, component, connector, key)
         _drop_start_values_of_connected_inputs(system)
         return system
@@ -700,7 +705,8 @@ def _enumeration_value(fmu: FMUFile, name: str, value: object) -> int:
     ValueError
         ``value`` names no item of the enumeration (the message lists them).
     """
-    variable = next(v for v in fmu.description.modelVariables if v.name == _array_name(name))
+    variable = next((v for v in fmu.description.modelVariables if v.name == name), None) or \
+        next(v for v in fmu.description.modelVariables if v.name == _array_name(name))
     items = getattr(variable.declaredType, "items", None) or []
     for item in items:
         if item.name == value:
@@ -717,7 +723,7 @@ def _role(system: _Node, node: _Node, connector: str) -> str | None:
     ``system`` itself is seen from inside (its inputs are sources), one of a
     subsystem from outside (its outputs are sources).
     """
-    kind = node.connectors[_array_name(connector)].kind
+    kind = node.connector(connector).kind
     if not node.is_system and kind not in _OUTSIDE_ROLE:
         kind = node.fmu.variables[connector].causality
     if node is system:

@@ -47,6 +47,8 @@ class ParameterMapping:
 
     label: str
     entries: tuple[MappingEntry, ...]
+    #: Entries with an empty ``source`` (templates some tools write): they map nothing.
+    empty_sources: int = 0
 
     def apply(self, values: list["BoundValue"], prefix: str) -> tuple[list["BoundValue"], list[MappingEntry]]:
         """(the values as they apply to the element, the entries that matched no value).
@@ -104,13 +106,16 @@ def read_mapping(element: Element, resolve: Callable, label: Callable, where: st
     if document.tag != q("ssm", "ParameterMapping"):
         raise SSPError(f"{file_label}: the root element is {pretty(document.tag)}, not ssm:ParameterMapping")
     check_version(document, file_label)
-    entries = []
+    entries, empty = [], 0
     for entry in children(document, "ssm", "MappingEntry"):
         entry_source, target = entry.get("source"), entry.get("target")
+        if entry_source == "" and target:
+            empty += 1
+            continue
         if not entry_source or not target:
             raise SSPError(f"{file_label}: an ssm:MappingEntry needs a source and a target "
                            f"(source={entry_source!r}, target={target!r})")
         entry_where = f"{file_label}: mapping entry {entry_source!r} -> {target!r}"
         entries.append(MappingEntry(entry_source, target, read_transformation(entry, entry_where),
                                     boolean(entry.get("suppressUnitConversion"))))
-    return ParameterMapping(file_label, tuple(entries))
+    return ParameterMapping(file_label, tuple(entries), empty)

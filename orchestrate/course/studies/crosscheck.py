@@ -4,6 +4,7 @@
 
     python -m orchestrate.course.studies.crosscheck            # full experiments (8 s, 12 months)
     python -m orchestrate.course.studies.crosscheck --stop 1   # shorter
+    python -m orchestrate.course.studies.crosscheck --ssp-version 2.0   # the same as SSP 2.0
 
 For each system the SSP is exported, imported again and run by orchestrate's
 ``jacobi`` master (Ecos is a fixed-step Jacobi master too), then by each tool
@@ -85,8 +86,10 @@ def run_fmpy_ssp(ssp: Path, case: Case, variables: list[str], stop_time: float) 
 
 
 def crosscheck(case: Case, directory: Path, stop_time: float | None = None,
-               tools: tuple[str, ...] = ("roundtrip", "ecospy", "ecos", "libcosim", "fmpy")) -> list[Comparison]:
-    """Export ``case``, run it in every tool, return the differences against orchestrate's jacobi."""
+               tools: tuple[str, ...] = ("roundtrip", "ecospy", "ecos", "libcosim", "fmpy"),
+               version: str | None = None) -> list[Comparison]:
+    """Export ``case`` (as SSP ``version``, default as :func:`export_ssp` chooses), run it in
+    every tool, return the differences against orchestrate's jacobi."""
     from ...ssp.ecos import run_ecos, run_ecos_cli
     from ...ssp.libcosim import run_libcosim
 
@@ -94,7 +97,7 @@ def crosscheck(case: Case, directory: Path, stop_time: float | None = None,
     stop = experiment.stop_time if stop_time is None else stop_time
     start, step = experiment.start_time, experiment.step_size
     variables = VARIABLES.get(case.name, [])
-    ssp = export_ssp(case.system, directory / f"{case.name}.ssp", experiment=experiment)
+    ssp = export_ssp(case.system, directory / f"{case.name}.ssp", experiment=experiment, version=version)
     direct = simulate(case.system, experiment, stop_time=stop, variables=variables, progress=False)
     comparisons = []
     for tool in tools:
@@ -135,6 +138,8 @@ def main(argv: list[str] | None = None) -> int:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--stop", type=float, help="stop time (default: each experiment's)")
     parser.add_argument("--tools", default="roundtrip,ecospy,ecos,libcosim,fmpy")
+    parser.add_argument("--ssp-version", choices=("1.0", "2.0"), help="SSP version to export (default: "
+                        "the one export_ssp chooses: 1.0 for these FMI 2 systems)")
     args = parser.parse_args(argv)
     with tempfile.TemporaryDirectory(prefix="ssp_crosscheck_") as temp:
         for case in reference_cases().values():
@@ -142,7 +147,7 @@ def main(argv: list[str] | None = None) -> int:
             stop = experiment.stop_time if args.stop is None else args.stop
             print(f"\n{case.name}: step {experiment.step_size:g}, {experiment.start_time:g} to {stop:g}, "
                   "against orchestrate jacobi")
-            for c in crosscheck(case, Path(temp), args.stop, tuple(args.tools.split(","))):
+            for c in crosscheck(case, Path(temp), args.stop, tuple(args.tools.split(",")), args.ssp_version):
                 print(f"  {c.tool:32s} largest |difference| {c.largest:.3g}  {c.note}")
                 for variable, value in c.differences.items():
                     print(f"      {variable:28s} {value:.3g}")

@@ -192,3 +192,14 @@ def test_a_malformed_mapping_is_named(fmu_paths, tmp_path):
     assert validate_ssp(path, schema_dir())  # the schema refuses it too
     with pytest.raises(SSPError, match=r"resources/p.ssm: mapping entry 'a' -> 'seed'.*'x'"):
         load_ssp(path)
+
+
+def test_entries_with_an_empty_source_map_nothing(fmu_paths, tmp_path):
+    """Some tools write a template entry per target with ``source=""`` (OMSimulator's embrace)."""
+    path = _road_mapped(tmp_path / "template.ssp",
+                        ssv_text("<ssv:Parameter name='amp'><ssv:Real value='0.2'/></ssv:Parameter>"),
+                        "<ssm:MappingEntry source='' target='seed'/><ssm:MappingEntry source='' target='kind'/>"
+                        "<ssm:MappingEntry source='amp' target='amplitude'/>")
+    system, _, ignored = _load(_checked(path))
+    assert system.instances["road"].parameters == {"amplitude": 0.2}
+    assert any("2 mapping entries have an empty source" in m for m in ignored)
