@@ -174,15 +174,20 @@ def test_a_linear_transformation_of_a_string_is_refused(fmu_paths, tmp_path):
     assert "SSV entry 'shape'" in message and "road.kind" in message and "not a number" in message
 
 
-def test_a_mapping_entry_that_matches_nothing_warns(fmu_paths, tmp_path):
+@pytest.mark.parametrize("entries, warning", [
+    ("<ssm:MappingEntry source='gone' target='seed'/>",
+     "mapping entry 'gone' -> 'seed' of resources/p.ssm: the parameter set has no parameter 'gone'"),
+    # some tools write a template entry per target with source="" (OMSimulator's embrace)
+    ("<ssm:MappingEntry source='' target='seed'/><ssm:MappingEntry source='' target='kind'/>",
+     "resources/p.ssm: 2 mapping entries have an empty source and map nothing"),
+])
+def test_mapping_entries_that_map_nothing_warn(fmu_paths, tmp_path, entries, warning):
     path = _road_mapped(tmp_path / "warn.ssp",
                         ssv_text("<ssv:Parameter name='amp'><ssv:Real value='0.2'/></ssv:Parameter>"),
-                        "<ssm:MappingEntry source='amp' target='amplitude'/>"
-                        "<ssm:MappingEntry source='gone' target='seed'/>")
+                        "<ssm:MappingEntry source='amp' target='amplitude'/>" + entries)
     system, _, ignored = _load(_checked(path))
-    assert system.instances["road"].parameters["amplitude"] == 0.2
-    assert any("mapping entry 'gone' -> 'seed' of resources/p.ssm" in m and "no parameter 'gone'" in m
-               for m in ignored)
+    assert system.instances["road"].parameters == {"amplitude": 0.2}
+    assert any(warning in m for m in ignored)
 
 
 def test_a_malformed_mapping_is_named(fmu_paths, tmp_path):
@@ -192,14 +197,3 @@ def test_a_malformed_mapping_is_named(fmu_paths, tmp_path):
     assert validate_ssp(path, schema_dir())  # the schema refuses it too
     with pytest.raises(SSPError, match=r"resources/p.ssm: mapping entry 'a' -> 'seed'.*'x'"):
         load_ssp(path)
-
-
-def test_entries_with_an_empty_source_map_nothing(fmu_paths, tmp_path):
-    """Some tools write a template entry per target with ``source=""`` (OMSimulator's embrace)."""
-    path = _road_mapped(tmp_path / "template.ssp",
-                        ssv_text("<ssv:Parameter name='amp'><ssv:Real value='0.2'/></ssv:Parameter>"),
-                        "<ssm:MappingEntry source='' target='seed'/><ssm:MappingEntry source='' target='kind'/>"
-                        "<ssm:MappingEntry source='amp' target='amplitude'/>")
-    system, _, ignored = _load(_checked(path))
-    assert system.instances["road"].parameters == {"amplitude": 0.2}
-    assert any("2 mapping entries have an empty source" in m for m in ignored)
