@@ -1,6 +1,7 @@
 """Model Exchange FMUs as instances of a co-simulation, on C test FMUs with analytic solutions.
 
-The FMUs (``cfmu_me/models``): ``decay_me`` (dx/dt = -k (x - u)), ``ball_me`` (a bouncing
+The FMUs (``cfmu_me/models``): ``decay_me`` (dx/dt = -k (x - u), a step event below
+``x_low``), ``ball_me`` (a bouncing
 ball: state events; ``ball_me3`` the same model as FMI 3.0), ``stair_me`` (time events, event iteration, a discrete input, the
 end of the run); ``decay_cs`` is the Co-Simulation twin of ``decay_me``.  The integrator's
 tolerance is each FMU's DefaultExperiment tolerance (``decay_me`` 1e-8, ``ball_me`` 1e-10).
@@ -8,6 +9,7 @@ tolerance is each FMU's DefaultExperiment tolerance (``decay_me`` 1e-8, ``ball_m
 
 from __future__ import annotations
 
+import math
 import shutil
 import zipfile
 
@@ -49,6 +51,16 @@ def test_decay_is_integrated_within_its_tolerance(me_fmu, step_size):
     frame = simulate(system, stop_time=5.0, step_size=step_size).to_pandas()
     error = np.abs(frame["d.y"].to_numpy() - np.exp(-2.0 * frame.index.to_numpy()))
     assert 0 < np.max(error) < DECAY_TOLERANCE
+
+
+@pytest.mark.parametrize("step_size", [0.1, 0.03])
+def test_a_step_event_is_handled_after_the_step_it_was_asked_in(me_fmu, step_size):
+    system = System().add("d", me_fmu("decay_me"), parameters={"k": 2.0, "x_low": 0.5})
+    frame = simulate(system, stop_time=1.0, step_size=step_size).to_pandas()
+    crossing = math.log(2.0) / 2.0  # x = exp(-2 t) reaches x_low = 0.5
+    after = frame.index[frame["d.low"] == 1]
+    assert after[0] == frame.index[frame.index > crossing][0]  # the first communication point after it
+    assert list(frame["d.low"]) == [int(t > crossing) for t in frame.index]
 
 
 @pytest.mark.parametrize("period", [1.0, 0.3])  # time events at communication points, and between them

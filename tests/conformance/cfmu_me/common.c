@@ -141,8 +141,10 @@ static fmi2Status enter_continuous_time_mode(Instance *m, const char *call) {
     return fmi2OK;
 }
 
-static fmi2Status completed_integrator_step(Instance *m, const char *call) {
-    return m->mode == CONTINUOUS_TIME ? fmi2OK : refuse(m, call, "only allowed in continuous-time mode");
+static fmi2Status completed_integrator_step(Instance *m, const char *call, int *enter_event_mode) {
+    if (m->mode != CONTINUOUS_TIME) return refuse(m, call, "only allowed in continuous-time mode");
+    *enter_event_mode = MODEL.step_event ? MODEL.step_event(m) : 0;
+    return fmi2OK;
 }
 
 static fmi2Status set_time(Instance *m, const char *call, double time) {

@@ -164,9 +164,11 @@ fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c) {
 fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean no_set_prior, fmi2Boolean *enter_event_mode,
                                        fmi2Boolean *terminate) {
     (void)no_set_prior;
-    *enter_event_mode = fmi2False;
+    int enter = 0;
+    fmi2Status status = completed_integrator_step(c, "fmi2CompletedIntegratorStep", &enter);
+    *enter_event_mode = enter ? fmi2True : fmi2False;
     *terminate = fmi2False;
-    return completed_integrator_step(c, "fmi2CompletedIntegratorStep");
+    return status;
 }
 
 fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time) { return set_time(c, "fmi2SetTime", time); }

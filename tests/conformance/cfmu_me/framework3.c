@@ -151,9 +151,11 @@ fmi3Status fmi3EnterContinuousTimeMode(fmi3Instance c) {
 fmi3Status fmi3CompletedIntegratorStep(fmi3Instance c, fmi3Boolean no_set_prior, fmi3Boolean *enter_event_mode,
                                        fmi3Boolean *terminate) {
     (void)no_set_prior;
-    *enter_event_mode = fmi3False;
+    int enter = 0;
+    fmi2Status status = completed_integrator_step(c, "fmi3CompletedIntegratorStep", &enter);
+    *enter_event_mode = enter != 0;
     *terminate = fmi3False;
-    return (fmi3Status)completed_integrator_step(c, "fmi3CompletedIntegratorStep");
+    return (fmi3Status)status;
 }
 
 fmi3Status fmi3SetTime(fmi3Instance c, fmi3Float64 time) { return (fmi3Status)set_time(c, "fmi3SetTime", time); }

@@ -34,6 +34,8 @@ typedef struct {
     /* One pass of event iteration at m->time: discrete updates, m->next_event_time (or
      * m->time_event_defined = 0), and the flags of the pass. */
     void (*event)(Instance *m, Update *update);
+    /* After a completed integrator step: nonzero to ask for Event Mode (may be NULL). */
+    int (*step_event)(Instance *m);
 } Model;
 
 struct Instance {

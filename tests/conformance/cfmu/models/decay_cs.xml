@@ -14,9 +14,14 @@
     <ScalarVariable name="y" valueReference="3" causality="output" variability="continuous" initial="calculated"><Real/></ScalarVariable>
     <ScalarVariable name="k" valueReference="4" causality="parameter" variability="fixed" initial="exact"><Real unit="1/s" start="1"/></ScalarVariable>
     <ScalarVariable name="x0" valueReference="5" causality="parameter" variability="fixed" initial="exact"><Real start="1"/></ScalarVariable>
+    <ScalarVariable name="x_low" valueReference="6" causality="parameter" variability="fixed" initial="exact"><Real start="-1"/></ScalarVariable>
+    <ScalarVariable name="low" valueReference="0" causality="output" variability="discrete" initial="exact"><Integer start="0"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
-    <Outputs><Unknown index="4" dependencies="2"/></Outputs>
+    <Outputs>
+      <Unknown index="4" dependencies="2"/>
+      <Unknown index="8" dependencies=""/>
+    </Outputs>
     <Derivatives><Unknown index="3" dependencies="1 2"/></Derivatives>
     <InitialUnknowns>
       <Unknown index="2" dependencies="6"/>
