@@ -24,7 +24,7 @@ from ..instances import new_instance
 
 
 class SlavePool:
-    """Idle FMU instances, by FMU file and instance name.
+    """Idle FMU instances, by FMU file, interface and instance name.
 
     An instance that returned fmi2Fatal, or whose fmi2Reset fails, is dropped
     (never freed: see :meth:`orchestrate.fmu.Slave.free`); the next run gets a new one.
@@ -46,7 +46,7 @@ class SlavePool:
         and ``early_return``): an idle instance is reused only by a run that asks for
         the same ones.
         """
-        key = (str(fmu.path), fmu.description.guid, name, tuple(sorted(options.items())))
+        key = (str(fmu.path), fmu.description.guid, fmu.interface, name, tuple(sorted(options.items())))
         with self._lock:
             idle = self._idle.get(key)
             slave = idle.pop() if idle else None

@@ -202,3 +202,21 @@ def test_an_ssp_keeps_which_interface_each_component_runs_through(both_interface
         {"cs": CO_SIMULATION, "me": MODEL_EXCHANGE}
     result = simulate(loaded, stop_time=1.0, step_size=0.1)
     assert result.info["interfaces"] == {"cs": CO_SIMULATION, "me": MODEL_EXCHANGE}
+
+
+def test_pooled_instances_of_a_sweep_run_each_interface_as_a_single_run_does(both_interfaces, me_fmu):
+    from orchestrate.execution import Execution
+    from orchestrate.experiment import Experiment
+    from orchestrate.sweep.pool import SlavePool
+
+    experiment = Experiment(stop_time=3.0, step_size=0.01)
+    pool = SlavePool()
+    for system in (System().add("ball", me_fmu("ball_me")),
+                   System().add("d", both_interfaces), System().add("d", both_interfaces, interface=MODEL_EXCHANGE)):
+        single = simulate(system, experiment, progress=False)
+        for _ in range(2):  # the second run reuses the instance after fmi2Reset
+            pooled = Execution(system.check(), experiment, slave_pool=pool, progress=False).run()
+            assert pooled.info["interfaces"] == single.info["interfaces"]
+            np.testing.assert_array_equal(pooled.values, single.values)
+    assert pool.instantiated == 3 and pool.reused == 3  # one instance per file and interface
+    pool.close()
