@@ -315,12 +315,20 @@ class ModelExchangeStepping:
         if self._pending and self._settle():
             return self._end(t)
         self._continuous_from(t)
-        integrator, time = self._integrator, t
+        integrator, time, stalled = self._integrator, t, 0
         while not _same_time(time, end):
             due = self.next_event_time
             timed = due is not None and (due < end or _same_time(due, end))
             target = end if not timed or _same_time(due, end) else max(due, time)
-            reached, state_event = integrator.advance(target) if not _same_time(target, time) else (time, False)
+            if _same_time(target, time):  # a time event now: handled without integrating
+                stalled += 1
+                if stalled > MAX_PASSES:
+                    raise FMUError(self.name, self.UPDATE_DISCRETE_STATES, time, "never moves its "
+                                   f"time event past t = {time:g}", self.messages[-20:])
+                reached, state_event = time, False
+            else:
+                stalled = 0
+                reached, state_event = integrator.advance(target)
             self._set_time(reached)
             step_event = False
             if self._needs_completed_step:
