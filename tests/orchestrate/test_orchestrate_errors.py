@@ -65,7 +65,8 @@ CONNECTIONS = {
 #: instance -> (FMU file, words of its problem)
 BROKEN_FILES = {
     "ghost": (DATA / "does_not_exist.fmu", ["does_not_exist.fmu", "does not exist", "build_fmus.py"]),
-    "old": (DATA / "fmi1_cosimulation.fmu", ["fmi1_cosimulation.fmu", "FMI 1.0", "FMI 2.0 and FMI 3.0 Co-Simulation"]),
+    "old": (DATA / "fmi1_cosimulation.fmu", ["fmi1_cosimulation.fmu", "no binary for this platform",
+                                             "neither binaries nor sources", "export the FMU"]),
     "me": (DATA / "model_exchange_only.fmu", ["model_exchange_only.fmu", "Model Exchange",
                                              "Co-Simulation"]),
     "text": (DATA / "not_a_zip.fmu", ["not_a_zip.fmu", "not an FMU", "zip"]),
