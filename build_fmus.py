@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Build the project's FMUs into fmus/<name>.fmu.
+"""Build the project's FMUs into fmus/<name>.fmu (FMI 2.0) and fmus/fmi3/<name>.fmu (FMI 3.0).
 
 Usage: python build_fmus.py [UNIT ...] [--force] [--out DIR]
 
@@ -34,7 +34,8 @@ def main(argv: list[str] | None = None) -> int:
 
     if sys.platform.startswith("linux") and not frontend.available():
         print("build_fmus: note: no C compiler (cc or gcc): the FMUs keep pythonfmu's own Linux "
-              "binary, without the front end of fmus/frontend (see README)", file=sys.stderr)
+              "binary, without the front end of fmus/frontend, and there are no FMI 3.0 builds "
+              "(see README)", file=sys.stderr)
     failed = False
     for name in args.units or UNITS:
         start = time.perf_counter()
@@ -46,6 +47,8 @@ def main(argv: list[str] | None = None) -> int:
             continue
         state = "built" if result.rebuilt else "up to date"
         print(f"{result.path}: {state} ({time.perf_counter() - start:.2f} s)")
+        if result.path3 is not None:
+            print(f"{result.path3}: {state} (FMI 3.0)")
     return 1 if failed else 0
 
 

@@ -1,4 +1,7 @@
-"""Build the units into FMI 2.0 Co-Simulation FMUs with pythonfmu.
+"""Build the units into FMI 2.0 Co-Simulation FMUs with pythonfmu, and each also as FMI 3.0.
+
+The FMI 3.0 build of a unit (``fmi3/<name>.fmu``, :mod:`fmus.fmi3`) is made from
+its FMI 2.0 build where the Linux front end is built.
 
 Each FMU embeds a copy of :mod:`fmus.runtime` under a package name made of the
 unit name and a hash of the sources (``quarter_car_rt_<hash>``) and a script of a
@@ -32,7 +35,7 @@ import ssp_values
 from ssp_values import parameter_values_file
 
 from . import FMU_DIR, UNITS
-from . import frontend
+from . import fmi3, frontend
 from .runtime.fmi_slave import build_guid
 
 RUNTIME_DIR = Path(__file__).resolve().parent / "runtime"
@@ -55,6 +58,8 @@ class BuildResult:
     name: str
     path: Path
     rebuilt: bool
+    #: The FMI 3.0 build (None where the front end is not built: no FMI 3 build).
+    path3: Path | None = None
 
 
 def source_hash(name: str, runtime_dir: Path = RUNTIME_DIR) -> str:
@@ -78,13 +83,14 @@ def package_name(name: str, digest: str) -> str:
 
 
 def fmu_guid(path: Path) -> str | None:
-    """GUID of an existing FMU, or None if the file is missing or unreadable."""
+    """GUID (FMI 2) or instantiation token (FMI 3) of an existing FMU, or None if the file is
+    missing or unreadable."""
     try:
         with zipfile.ZipFile(path) as archive:
             root = ElementTree.fromstring(archive.read("modelDescription.xml"))
     except (OSError, KeyError, zipfile.BadZipFile, ElementTree.ParseError):
         return None
-    return root.get("guid")
+    return root.get("guid") or root.get("instantiationToken")
 
 
 def check_sources(runtime_dir: Path = RUNTIME_DIR) -> None:
@@ -220,8 +226,10 @@ def build_unit(name: str, out_dir: Path = FMU_DIR, force: bool = False,
         try:
             module = importlib.import_module(f"{package}.{name}")
             expected_guid = build_guid(package)
-            if not force and fmu_guid(target) == expected_guid:
-                return BuildResult(name, target, rebuilt=False)
+            target3 = fmi3.target(out_dir, name)
+            if not force and fmu_guid(target) == expected_guid and (
+                    not frontend.available() or fmu_guid(target3) == expected_guid):
+                return BuildResult(name, target, False, target3 if frontend.available() else None)
             docs = temp_dir / "documentation"
             docs.mkdir()
             (docs / "index.html").write_text(_documentation(name, module), encoding="utf-8")
@@ -232,6 +240,9 @@ def build_unit(name: str, out_dir: Path = FMU_DIR, force: bool = False,
                                  documentation_folder=docs)
             if frontend.available():
                 frontend.install_front_end(partial, name)
+                partial3 = target3.with_name(f".{name}.partial.fmu")
+                fmi3.build_fmi3(partial, partial3, module.SPEC, package)
+                os.replace(partial3, target3)
             os.replace(partial, target)
         except BuildError:
             raise
@@ -246,5 +257,5 @@ def build_unit(name: str, out_dir: Path = FMU_DIR, force: bool = False,
             for key in [k for k in sys.modules if k == package or k.startswith(package + ".")]:
                 del sys.modules[key]
             sys.modules.pop(script.stem, None)
-    return BuildResult(name, target, rebuilt=True)
+    return BuildResult(name, target, True, target3 if frontend.available() else None)
 

@@ -56,6 +56,19 @@ def _start(v) -> str:
     return str(v.start)
 
 
+def _fmi3_events(spec) -> str:
+    """What the unit's FMI 3.0 build does with events, in one sentence."""
+    if spec.event_time:
+        return (f"`hasEventMode`; in Event Mode the next breakpoint (`{spec.event_time}`) is "
+                "announced as `nextEventTime` and a step that reaches it says `eventHandlingNeeded`.")
+    if spec.returns_early:
+        return ("`hasEventMode`, `mightReturnEarlyFromDoStep`; with `earlyReturnAllowed` a step "
+                "ends at the extinction it locates (`earlyReturn`, `lastSuccessfulTime` the "
+                "extinction time); past `max_population` a step ends the run with "
+                "`terminateSimulation`.")
+    return "none (`hasEventMode` is false): every step reaches its end."
+
+
 def render(name: str) -> str:
     """The Markdown page of unit ``name``."""
     from fmus import unit_module
@@ -70,8 +83,11 @@ def render(name: str) -> str:
         "",
         spec.description + ".",
         "",
-        f"FMU: `fmus/{name}.fmu` (FMI 2.0 Co-Simulation, built by `python build_fmus.py`). "
+        f"FMUs: `fmus/{name}.fmu` (FMI 2.0 Co-Simulation) and `fmus/fmi3/{name}.fmu` (FMI 3.0 "
+        f"Co-Simulation, Linux x86-64), both built by `python build_fmus.py`. "
         f"Time unit: {spec.time_unit}.",
+        "",
+        f"FMI 3.0 events: {_fmi3_events(spec)}",
         "",
         "## Model",
         "",

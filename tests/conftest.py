@@ -9,6 +9,8 @@ can reuse:
     dict unit name -> Path of the built ``fmus/<name>.fmu``.
 ``fmu_dirs``
     dict unit name -> Path of the FMU unzipped once per session.
+``fmu3_paths``
+    dict unit name -> Path of the FMI 3.0 build ``fmus/fmi3/<name>.fmu``.
 ``open_unit``
     factory ``open_unit(name, instance_name=None, fmu=None) -> UnitInstance``: an
     instantiated FMI 2.0 Co-Simulation slave (fmpy ``FMU2Slave``) with logging on
@@ -246,3 +248,12 @@ def communication_grid(stop: float, h: float, start: float = 0.0) -> list[float]
 def grid() -> Callable[..., list[float]]:
     """The function :func:`communication_grid` (``grid(stop, h, start=0.0)``)."""
     return communication_grid
+
+
+@pytest.fixture(scope="session")
+def fmu3_paths(fmu_paths: dict[str, Path]) -> dict[str, Path]:
+    """dict unit name -> Path of the FMI 3.0 build ``fmus/fmi3/<name>.fmu`` (built with ``fmu_paths``)."""
+    paths = {name: fmu_path(name, 3) for name in UNITS}
+    missing = [str(p) for p in paths.values() if not p.is_file()]
+    assert not missing, f"no FMI 3 build {missing}: build_fmus.py needs a C compiler for them"
+    return paths

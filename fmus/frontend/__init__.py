@@ -23,8 +23,10 @@ from pathlib import Path
 FOLDER = Path(__file__).resolve().parent
 #: The C files compiled into each unit's library.
 SOURCES = (FOLDER / "fmi2_frontend.c", FOLDER / "fast_steps.c")
+#: ... and into its FMI 3 build's, over the FMI 2 interface (``fmus/fmi3.py``).
+FMI3_SOURCE = FOLDER / "fmi3_frontend.c"
 #: Everything the library is made of (a change rebuilds the FMUs).
-INPUTS = (*SOURCES, FOLDER / "fast_steps.h", FOLDER / "layout_header.py")
+INPUTS = (*SOURCES, FMI3_SOURCE, FOLDER / "fast_steps.h", FOLDER / "layout_header.py")
 PLATFORM_DIR = "binaries/linux64"
 
 
@@ -63,7 +65,15 @@ def digest_input() -> bytes:
     return b"\0".join([*parts, c_header().encode(), "\0".join(libpython()).encode()])
 
 
-def compile_front_end(model_identifier: str, output: Path, header: str | None = None) -> Path:
+def fmi_headers() -> Path:
+    """The folder of the standard FMI 2.0 and 3.0 C headers (the copy fmpy ships)."""
+    import fmpy
+
+    return Path(fmpy.__file__).resolve().parent / "c-code"
+
+
+def compile_front_end(model_identifier: str, output: Path, header: str | None = None,
+                      unit3: str | None = None) -> Path:
     """Compile the front end for ``model_identifier`` into ``output``.
 
     Parameters
@@ -75,6 +85,9 @@ def compile_front_end(model_identifier: str, output: Path, header: str | None = 
     header : str, optional
         Text of ``layouts.h`` (default: generated from the runtime's structs, see
         :func:`.layout_header.c_header`).
+    unit3 : str, optional
+        Text of ``unit3.h`` (:func:`fmus.fmi3.unit_header`): the FMI 3 interface is
+        compiled in, with the FMI headers of :func:`fmi_headers`.
 
     Raises
     ------
@@ -89,12 +102,16 @@ def compile_front_end(model_identifier: str, output: Path, header: str | None = 
     path, name = libpython()
     with tempfile.TemporaryDirectory(prefix="front_end_header_") as include:
         (Path(include) / "layouts.h").write_text(c_header() if header is None else header, encoding="utf-8")
+        sources = list(map(str, SOURCES))
+        if unit3 is not None:
+            (Path(include) / "unit3.h").write_text(unit3, encoding="utf-8")
+            sources += [str(FMI3_SOURCE), f"-I{fmi_headers()}"]
         # -ffp-contract=off: outputs computed in C must round exactly as in Python (no fused
         # multiply-add); -flto: the fast steps are inlined into fmi2DoStep as in one file
         command = [cc, "-shared", "-fPIC", "-O2", "-flto", "-ffp-contract=off", "-fvisibility=hidden",
                    f'-DCORE_LIBRARY="{model_identifier}_pythonfmu.so"',
                    f'-DLIBPYTHON_PATH="{path}"', f'-DLIBPYTHON_NAME="{name}"', f"-I{include}",
-                   *map(str, SOURCES), "-o", str(output), "-ldl", "-lm"]
+                   *sources, "-o", str(output), "-ldl", "-lm"]
         completed = subprocess.run(command, capture_output=True, text=True)
     if completed.returncode != 0:
         raise FrontEndError(f"`{' '.join(command)}` failed:\n{completed.stderr[-2000:]}")

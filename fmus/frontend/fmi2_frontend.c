@@ -394,6 +394,14 @@ EXPORT unsigned long fmu_course_python_entries(fmi2Component c)
     return c ? ((Wrapper *)c)->python_entries : 0;
 }
 
+/* The buffer instance ``c`` shares with its Python object (NULL: none); for the FMI 3
+ * interface compiled into the same library (fmi3_frontend.c). */
+Shared *front_end_shared(fmi2Component c)
+{
+    Wrapper *w = (Wrapper *)c;
+    return w && is_live(w) ? w->shared : NULL;
+}
+
 /* How many fmi2DoStep calls of this instance called the unit's step directly so far. */
 EXPORT unsigned long fmu_course_direct_steps(fmi2Component c)
 {

@@ -36,6 +36,9 @@ _TYPE_CODES = {REAL: layout.TYPE_REAL, INTEGER: layout.TYPE_INTEGER, BOOLEAN: la
 _STEPPED = ("output", "independent")
 
 
+#: Where an FMU keeps the front end: ``binaries/<folder>/<id>.so`` of FMI 2.0 and of FMI 3.0.
+PLATFORM_FOLDERS = ("linux64", "x86_64-linux")
+
 #: ``Shared *fmu_course_attach(int32_t size)`` of the front end.
 _ATTACH = ctypes.CFUNCTYPE(ctypes.POINTER(layout.Shared), ctypes.c_int32)
 #: ``void fmu_course_log(void *owner, int status, const char *category, const char *message)``.
@@ -71,11 +74,13 @@ def _front_end(resources: str | None, model_identifier: str) -> int | None:
 
     if not resources or not sys.platform.startswith("linux"):
         return None
-    path = Path(resources).parent / "binaries" / "linux64" / f"{model_identifier}.so"
-    try:  # RTLD_NOLOAD: only the copy the host loaded, never a second one
-        return _ctypes.dlopen(str(path), os.RTLD_NOLOAD | os.RTLD_LOCAL)
-    except OSError:
-        return None
+    for platform in PLATFORM_FOLDERS:
+        path = Path(resources).parent / "binaries" / platform / f"{model_identifier}.so"
+        try:  # RTLD_NOLOAD: only the copy the host loaded, never a second one
+            return _ctypes.dlopen(str(path), os.RTLD_NOLOAD | os.RTLD_LOCAL)
+        except OSError:
+            continue
+    return None
 
 
 def _getter(names: list[str]) -> Callable[[object], tuple]:
@@ -242,6 +247,12 @@ class SharedValues:
     def stop_inputs(self) -> None:
         """Inputs go to Python again (the unit refuses to step on)."""
         self._shared.accepting = 0
+
+    @property
+    def return_early(self) -> bool:
+        """True if the step may stop at an event it locates (set by the FMI 3 interface when
+        the host allows early return)."""
+        return bool(self._shared.return_early)
 
     @property
     def serving(self) -> bool:

@@ -44,6 +44,7 @@ SPEC = UnitSpec(
     start_time=0.0,
     stop_time=600.0,
     step_size=0.1,
+    event_time="t_next",
 )
 
 

@@ -50,7 +50,8 @@ def build_guid(build_id: str) -> str:
     return "{%s}" % uuid.uuid5(uuid.NAMESPACE_URL, f"fmu-course/{build_id}")
 
 
-def _format(value: object, type_name: str) -> str:
+def format_value(value: object, type_name: str) -> str:
+    """``value`` of a variable of ``type_name`` as a model description writes it."""
     if type_name == REAL:
         return repr(float(value))
     if type_name == BOOLEAN:
@@ -84,22 +85,9 @@ def model_description(spec: UnitSpec, build_id: str, log_categories: dict[str, s
         "canSerializeFMUstate": "true",
         "providesDirectionalDerivative": "false",
     })
-    used_units = sorted({v.unit for v in spec.variables if v.unit})
-    units = SubElement(root, "UnitDefinitions")
-    for name in used_units:
-        factor, exponents = UNIT_DEFINITIONS[name]
-        unit = SubElement(units, "Unit", {"name": name})
-        base = {k: str(e) for k, e in exponents.items()}
-        if factor != 1.0:
-            base["factor"] = repr(factor)
-        SubElement(unit, "BaseUnit", base)
-    categories = SubElement(root, "LogCategories")
-    for name, text in log_categories.items():
-        SubElement(categories, "Category", {"name": name, "description": text})
-    SubElement(root, "DefaultExperiment", {
-        "startTime": repr(spec.start_time), "stopTime": repr(spec.stop_time),
-        "stepSize": repr(spec.step_size),
-    })
+    add_unit_definitions(root, spec)
+    add_log_categories(root, log_categories)
+    add_default_experiment(root, spec)
     variables = SubElement(root, "ModelVariables")
     for vr, v in enumerate(spec.variables):
         variables.append(_scalar_variable(v, vr))
@@ -121,6 +109,33 @@ def model_description(spec: UnitSpec, build_id: str, log_categories: dict[str, s
     return root
 
 
+def add_unit_definitions(root: Element, spec: UnitSpec) -> None:
+    """Append the ``UnitDefinitions`` of every unit ``spec`` uses (the same in FMI 2.0 and 3.0)."""
+    units = SubElement(root, "UnitDefinitions")
+    for name in sorted({v.unit for v in spec.variables if v.unit}):
+        factor, exponents = UNIT_DEFINITIONS[name]
+        unit = SubElement(units, "Unit", {"name": name})
+        base = {k: str(e) for k, e in exponents.items()}
+        if factor != 1.0:
+            base["factor"] = repr(factor)
+        SubElement(unit, "BaseUnit", base)
+
+
+def add_log_categories(root: Element, log_categories: dict[str, str]) -> None:
+    """Append ``LogCategories``: name -> description."""
+    categories = SubElement(root, "LogCategories")
+    for name, text in log_categories.items():
+        SubElement(categories, "Category", {"name": name, "description": text})
+
+
+def add_default_experiment(root: Element, spec: UnitSpec) -> None:
+    """Append the ``DefaultExperiment`` of ``spec`` [its time unit]."""
+    SubElement(root, "DefaultExperiment", {
+        "startTime": repr(spec.start_time), "stopTime": repr(spec.stop_time),
+        "stepSize": repr(spec.step_size),
+    })
+
+
 def _scalar_variable(v: Variable, vr: int) -> Element:
     attributes = {"name": v.name, "valueReference": str(vr), "description": v.description,
                   "causality": v.causality, "variability": v.fmi_variability}
@@ -134,11 +149,11 @@ def _scalar_variable(v: Variable, vr: int) -> Element:
         typed["unit"] = v.unit
     if v.type in (REAL, INTEGER):
         if v.minimum is not None and not v.exclusive_minimum:
-            typed["min"] = _format(v.minimum, v.type)
+            typed["min"] = format_value(v.minimum, v.type)
         if v.maximum is not None:
-            typed["max"] = _format(v.maximum, v.type)
+            typed["max"] = format_value(v.maximum, v.type)
     if v.settable:
-        typed["start"] = _format(v.start, v.type)
+        typed["start"] = format_value(v.start, v.type)
     SubElement(node, v.type, typed)
     return node
 
@@ -241,6 +256,7 @@ class UnitSlave(Fmi2Slave):
             for problem in problems:
                 self.log(problem, Fmi2Status.error)
         elif self._shared is not None:
+            self.model.return_early = self._shared.return_early
             self._shared.publish()
             self._shared.open()
 
@@ -292,7 +308,8 @@ class UnitSlave(Fmi2Slave):
         if not ok:
             self.log(self.model.message, Fmi2Status.discard)
         else:
-            self.model.time = current_time + step_size
+            stopped = self.model.stopped_at
+            self.model.time = current_time + step_size if stopped is None else stopped
             self.lifecycle.stepped(self.model.time)
         return ok
 

@@ -145,6 +145,8 @@ class Shared(ctypes.Structure):
         ("step", ctypes.c_void_p),
         ("linear", Linear),
         ("signal", Signal),
+        # set by the FMI 3 interface (earlyReturnAllowed): the step may stop at an event it locates
+        ("return_early", ctypes.c_int32),
     ]
 
 

@@ -46,6 +46,10 @@ class UnitModel:
     start_time = 0.0
     #: The time the unit has reached [the spec's time unit]: its independent variable.
     time = 0.0
+    #: Set by the host (FMI 3 early return): :meth:`step` may stop at an event it locates.
+    return_early = False
+    #: Where the last :meth:`step` stopped at such an event [time unit], None if it reached t + h.
+    stopped_at: float | None = None
 
     def __init__(self) -> None:
         for v in self.SPEC.variables:
@@ -96,7 +100,11 @@ class UnitModel:
         raise NotImplementedError
 
     def step(self, t: float, h: float) -> bool:
-        """Advance from t to t + h; return False and set ``message`` to end the run."""
+        """Advance from t to t + h; return False and set ``message`` to end the run.
+
+        With :attr:`return_early` a model that locates events may stop at the first
+        one inside the step and set :attr:`stopped_at` to its time.
+        """
         raise NotImplementedError
 
     def snapshot(self) -> dict[str, object]:

@@ -6,7 +6,8 @@ Equations (time in months, populations in thousands)::
     x2' = b2 x1 x2 - c2 x2 - v2 u                            only when K > 0)
 
 Zero is absorbing: a species that reaches zero stays extinct and is no longer
-harvested.  The crossing is located inside the step and its time is an output.
+harvested.  The crossing is located inside the step and its time is an output
+(with FMI 3 early return the step ends there).
 For u = 0 and no carrying capacity the first integral
 
     V = b2 x1 - c2 ln x1 + b1 x2 - (a1 - c1) ln x2
@@ -82,6 +83,7 @@ SPEC = UnitSpec(
     start_time=0.0,
     stop_time=12.0,
     step_size=0.01,
+    returns_early=True,
 )
 
 
@@ -214,6 +216,7 @@ class PredatorPreyModel(UnitModel):
         # start is kept by reference (no copies in a step).
         start = (self.x, self.alive, self.t_extinct, self.h_next)
         t_end = t + h
+        self.stopped_at = None
         advance, extinction = self._solver.advance, self._extinction
         try:
             for _ in range(len(self.x) + 1):  # each pass ends the step or one species' life
@@ -224,6 +227,9 @@ class PredatorPreyModel(UnitModel):
                 self.x = [0.0 if i == index else v for i, v in enumerate(self.x)]
                 self.alive = [False if i == index else a for i, a in enumerate(self.alive)]
                 self.t_extinct = [t if i == index else v for i, v in enumerate(self.t_extinct)]
+                if self.return_early:  # the step ends at the extinction it located
+                    self.stopped_at = t
+                    break
             else:
                 raise StepFailure(f"more extinctions than species before t = {t_end:.17g}")
         except TooManySteps as failure:

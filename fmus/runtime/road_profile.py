@@ -110,6 +110,7 @@ SPEC = UnitSpec(
     start_time=0.0,
     stop_time=8.0,
     step_size=0.001,
+    event_time="t_next",
 )
 
 

@@ -175,6 +175,12 @@ class UnitSpec:
         default and equals the variables' start values.
     start_time, stop_time, step_size : float
         DefaultExperiment of the FMU [:attr:`time_unit`].
+    event_time : str, optional
+        The output that holds the unit's next time event (a generator's breakpoint
+        [:attr:`time_unit`]): FMI 3 announces it as ``nextEventTime`` in Event Mode.
+    returns_early : bool
+        The step locates events inside it and may stop at the first (FMI 3
+        ``mightReturnEarlyFromDoStep``; :attr:`.model.UnitModel.return_early`).
     """
 
     name: str
@@ -184,6 +190,13 @@ class UnitSpec:
     start_time: float
     stop_time: float
     step_size: float
+    event_time: str | None = None
+    returns_early: bool = False
+
+    @property
+    def has_events(self) -> bool:
+        """True if the unit has events for an FMI 3 Event Mode (time events or located ones)."""
+        return self.event_time is not None or self.returns_early
 
     @property
     def time_unit(self) -> str:

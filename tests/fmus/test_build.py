@@ -27,12 +27,21 @@ def test_builds_every_unit_then_is_up_to_date(tmp_path):
     first = build_cli("--out", str(out))
     assert first.returncode == 0, first.stderr
     files = {name: out / f"{name}.fmu" for name in UNITS}
+    files3 = {name: out / "fmi3" / f"{name}.fmu" for name in UNITS}
     for name, path in files.items():
         assert f"{path}: built" in first.stdout
         with zipfile.ZipFile(path) as archive:
             names = archive.namelist()
         assert "modelDescription.xml" in names
         assert f"binaries/linux64/{name}.so" in names
+    for name, path in files3.items():
+        assert f"{path}: built" in first.stdout
+        with zipfile.ZipFile(path) as archive:
+            names = archive.namelist()
+        assert b'fmiVersion="3.0"' in archive_bytes(path, "modelDescription.xml")
+        assert {f"binaries/x86_64-linux/{name}.so", f"binaries/x86_64-linux/{name}_pythonfmu.so"} <= set(names)
+        assert not any(n.startswith("binaries/linux64/") for n in names)
+    files.update({f"{name} (FMI 3)": path for name, path in files3.items()})
     before = {name: (p.read_bytes(), p.stat().st_mtime_ns) for name, p in files.items()}
 
     second = build_cli("--out", str(out))
@@ -40,13 +49,20 @@ def test_builds_every_unit_then_is_up_to_date(tmp_path):
     for name, path in files.items():
         assert f"{path}: up to date" in second.stdout
         assert (path.read_bytes(), path.stat().st_mtime_ns) == before[name]
-    assert sorted(p.name for p in out.iterdir()) == sorted(f"{n}.fmu" for n in UNITS)
+    assert sorted(p.name for p in out.iterdir()) == sorted([*(f"{n}.fmu" for n in UNITS), "fmi3"])
+    assert sorted(p.name for p in (out / "fmi3").iterdir()) == sorted(f"{n}.fmu" for n in UNITS)
+
+
+def archive_bytes(fmu: Path, member: str) -> bytes:
+    with zipfile.ZipFile(fmu) as archive:
+        return archive.read(member)
 
 
 def test_one_unit_by_name(tmp_path):
     run = build_cli("fishing_input", "--out", str(tmp_path))
     assert run.returncode == 0, run.stderr
-    assert [p.name for p in tmp_path.iterdir()] == ["fishing_input.fmu"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fishing_input.fmu", "fmi3"]
+    assert [p.name for p in (tmp_path / "fmi3").iterdir()] == ["fishing_input.fmu"]
 
 
 def test_force_rebuilds(tmp_path):
