@@ -208,8 +208,10 @@ class MasterAlgorithm:
         self._breakpoint_ports = [p for p in ports if p.breakpoint_index is not None]
         # The declaration read once, as an instance attribute: advance reads it at every step.
         self._lands = bool(self.lands_on_breakpoints)
-        #: Warn (once) when a step passes over a published breakpoint it does not land on.
-        self._watch_breakpoints = bool(self._breakpoint_ports) and not self._lands
+        #: Warn (once) when a step passes over a published breakpoint it does not land on (an
+        #: instance in Event Mode announces its breakpoints as events, which every step lands on).
+        self._unlanded_ports = [p for p in self._breakpoint_ports if not getattr(p.slave, "event_mode", False)]
+        self._watch_breakpoints = bool(self._unlanded_ports) and not self._lands
         # The raw step of each port, prepared once for the stepping loop (see _stepper).
         self._steppers = [_stepper(p) for p in ports]
         #: What each port hands on to the next instance within a sequential step, checked
@@ -315,7 +317,7 @@ class MasterAlgorithm:
 
     def warn_of_skipped_breakpoint(self, t: float, t_new: float) -> None:
         """Warn once if a breakpoint published at t lies strictly inside the step (t, t_new)."""
-        for port in self._breakpoint_ports:
+        for port in self._unlanded_ports:
             b = port.next_breakpoint()
             if t < b and before(b, t_new, self.tolerance):
                 self._watch_breakpoints = False

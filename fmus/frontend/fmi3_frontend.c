@@ -404,13 +404,14 @@ fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentCommunicationPoi
     }
     if (status > fmi2Warning) return status3(status);
     *lastSuccessfulTime = end;
-    if (RETURNS_EARLY && inst->early_return_allowed) {
+    Shared *shared = RETURNS_EARLY && inst->early_return_allowed ? front_end_shared(inst->inner) : NULL;
+    if (shared && shared->located) { /* the unit's step ended at an event it located */
         double reached = real_value(inst, TIME_VR);
-        if (reached < end) { /* the unit stopped at an event it located */
+        if (reached < end) {
             *lastSuccessfulTime = reached;
             *earlyReturn = fmi3True;
-            *eventHandlingNeeded = inst->event_mode_used;
         }
+        *eventHandlingNeeded = inst->event_mode_used;
     }
     if (isfinite(breakpoint) && breakpoint < DBL_MAX
         && end >= breakpoint - 1e-12 * fmax(1.0, fabs(breakpoint)))

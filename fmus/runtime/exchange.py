@@ -254,6 +254,11 @@ class SharedValues:
         the host allows early return)."""
         return bool(self._shared.return_early)
 
+    def report_event(self, located: bool) -> None:
+        """Tell the FMI 3 interface whether the step just made located an event (the step ended
+        there, or the event was at its start)."""
+        self._shared.located = located
+
     @property
     def serving(self) -> bool:
         """True while the front end answers gets of outputs from the buffer."""

@@ -311,6 +311,8 @@ class UnitSlave(Fmi2Slave):
             stopped = self.model.stopped_at
             self.model.time = current_time + step_size if stopped is None else stopped
             self.lifecycle.stepped(self.model.time)
+            if self.model.return_early:
+                self._shared.report_event(self.model.located)
         return ok
 
     def terminate(self) -> None:

@@ -147,6 +147,8 @@ class Shared(ctypes.Structure):
         ("signal", Signal),
         # set by the FMI 3 interface (earlyReturnAllowed): the step may stop at an event it locates
         ("return_early", ctypes.c_int32),
+        # set by Python after each such step: 1 if it located an event (where it ended, or at its start)
+        ("located", ctypes.c_int32),
     ]
 
 

@@ -50,6 +50,8 @@ class UnitModel:
     return_early = False
     #: Where the last :meth:`step` stopped at such an event [time unit], None if it reached t + h.
     stopped_at: float | None = None
+    #: True if the last :meth:`step` located an event (where it stopped, or at its start).
+    located = False
 
     def __init__(self) -> None:
         for v in self.SPEC.variables:

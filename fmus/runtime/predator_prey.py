@@ -215,8 +215,8 @@ class PredatorPreyModel(UnitModel):
         # The state lists are replaced, never changed in place, so the state at the
         # start is kept by reference (no copies in a step).
         start = (self.x, self.alive, self.t_extinct, self.h_next)
-        t_end = t + h
-        self.stopped_at = None
+        t_start, t_end = t, t + h
+        self.stopped_at, self.located = None, False
         advance, extinction = self._solver.advance, self._extinction
         try:
             for _ in range(len(self.x) + 1):  # each pass ends the step or one species' life
@@ -227,7 +227,8 @@ class PredatorPreyModel(UnitModel):
                 self.x = [0.0 if i == index else v for i, v in enumerate(self.x)]
                 self.alive = [False if i == index else a for i, a in enumerate(self.alive)]
                 self.t_extinct = [t if i == index else v for i, v in enumerate(self.t_extinct)]
-                if self.return_early:  # the step ends at the extinction it located
+                self.located = True
+                if self.return_early and t > t_start:  # the step ends at the extinction it located
                     self.stopped_at = t
                     break
             else:
