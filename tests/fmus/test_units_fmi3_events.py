@@ -7,6 +7,7 @@ import ctypes
 
 import numpy as np
 import pytest
+from fmpy.fmi1 import FMICallException
 from fmpy.fmi3 import fmi3Boolean, fmi3Float64
 
 from fmus import FMI_VERSION_VARIABLE, fmu_path
@@ -24,9 +25,13 @@ class Step:
         self.last = fmi3Float64()
 
     def __call__(self, t: float, h: float) -> int:
+        """The status of fmi3DoStep(t, h)."""
         fmu = self.unit.fmu
-        return fmu.fmi3DoStep(fmu.component, t, h, fmi3Boolean(False), ctypes.byref(self.event),
-                              ctypes.byref(self.terminate), ctypes.byref(self.early), ctypes.byref(self.last))
+        try:
+            return fmu.fmi3DoStep(fmu.component, t, h, fmi3Boolean(False), ctypes.byref(self.event),
+                                  ctypes.byref(self.terminate), ctypes.byref(self.early), ctypes.byref(self.last))
+        except FMICallException as error:  # fmpy raises on a status worse than warning
+            return error.status
 
 
 def _next_event(unit: Unit3) -> float | None:
