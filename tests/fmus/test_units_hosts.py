@@ -11,7 +11,6 @@ from __future__ import annotations
 import csv
 import os
 import shutil
-import stat
 import subprocess
 import sys
 import sysconfig
@@ -27,22 +26,6 @@ from tests.helpers.analytic import REPORT_CAR, fixed_body_response
 
 #: ecos writes "%f": six decimals, so values are exact to 5e-7 at best.
 CSV_RESOLUTION = 5e-7
-
-
-@pytest.fixture(scope="session")
-def ecos(tmp_path_factory) -> Path:
-    """The ecos executable of the installed ecospy package (made executable in a copy if needed)."""
-    import ecospy
-
-    binary = Path(ecospy.__file__).parent / "binaries" / "ecos"
-    assert binary.exists(), f"ecospy ships no ecos binary at {binary}"
-    if os.access(binary, os.X_OK):
-        return binary
-    # pip installs it without the executable bit (scripts/setup.sh fixes that); use a copy.
-    copy = tmp_path_factory.mktemp("ecos") / "ecos"
-    shutil.copy2(binary, copy)
-    copy.chmod(copy.stat().st_mode | stat.S_IXUSR)
-    return copy
 
 
 def read_ecos_csv(path: Path) -> dict[str, np.ndarray]:
