@@ -145,6 +145,10 @@ class Shared(ctypes.Structure):
         ("step", ctypes.c_void_p),
         ("linear", Linear),
         ("signal", Signal),
+        # set by the FMI 3 interface (earlyReturnAllowed): the step may stop at an event it locates
+        ("return_early", ctypes.c_int32),
+        # set by Python after each such step: 1 if it located an event (where it ended, or at its start)
+        ("located", ctypes.c_int32),
     ]
 
 
