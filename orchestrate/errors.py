@@ -6,7 +6,17 @@ from dataclasses import dataclass
 
 
 class OrchestrateError(Exception):
-    """Base class of every error orchestrate reports to a user."""
+    """Base class of every error orchestrate reports to a user.
+
+    In IPython and Jupyter it shows as its message (for a
+    :class:`ValidationError`, one line per problem), not as a traceback.
+    """
+
+    def _render_traceback_(self) -> list[str]:
+        """The lines IPython shows instead of a traceback: the class name and the message."""
+        text = self.args[0] if len(self.args) == 1 and isinstance(self.args[0], str) else str(self)
+        first, *rest = text.splitlines() or [""]
+        return [f"{type(self).__name__}: {first}", *rest]
 
 
 @dataclass(frozen=True)

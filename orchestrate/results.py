@@ -8,6 +8,7 @@ go to a JSON file beside the CSV (``result.csv`` -> ``result.json``).
 
 from __future__ import annotations
 
+import html
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,6 +18,9 @@ import numpy as np
 
 from .extras import require_extra
 from .files import atomic_path
+
+#: How many rows of the data the notebook view shows at each end of the run.
+HTML_PREVIEW_ROWS = 3
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -105,6 +109,10 @@ class Result:
         return cls(table[:, 0], columns[1:], table[:, 1:], units, meta.get("status", "completed"),
                    meta.get("message", ""), meta.get("info", {}))
 
+    def _repr_html_(self) -> str:
+        """The result in a notebook: status, time range, each variable with its unit and range, the first and last rows."""
+        return result_html(self)
+
     def label(self, name: str) -> str:
         """Axis label of a column: ``name [unit]``."""
         unit = self.units.get(name)
@@ -135,3 +143,55 @@ class Result:
         ax.grid(True, alpha=0.3)
         ax.legend()
         return fig
+
+
+def _number(value: float) -> str:
+    return f"{value:.6g}"
+
+
+def _table(header: list[str], rows: list[list[str]]) -> str:
+    head = "".join(f"<th>{html.escape(cell)}</th>" for cell in header)
+    body = "".join("<tr>" + "".join(f"<td>{html.escape(cell)}</td>" for cell in row) + "</tr>"
+                   for row in rows)
+    return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+
+def result_html(result: Result) -> str:
+    """HTML of a result for a notebook: what :meth:`Result._repr_html_` shows.
+
+    A heading line (status, why an FMU ended the run, time range [time unit],
+    number of samples, algorithm), one row per variable (unit, first, last,
+    minimum and maximum value) and the first and last
+    :data:`HTML_PREVIEW_ROWS` rows of the data.
+    """
+    time_unit = str(result.info.get("time_unit", "s"))
+    if len(result.time):
+        span = f"t = {_number(result.time[0])} … {_number(result.time[-1])} {time_unit}"
+    else:
+        span = "no samples"
+    heading = f"Result: {result.status}, {span}, {len(result.time)} samples"
+    if result.info.get("algorithm"):
+        heading += f", {result.info['algorithm']}"
+    parts = [f"<p><strong>{html.escape(heading)}</strong></p>"]
+    if result.message:
+        parts.append(f"<p>{html.escape(result.message)}</p>")
+    variables = []
+    for index, name in enumerate(result.columns):
+        column = result.values[:, index] if len(result.time) else np.array([])
+        numbers = ([_number(column[0]), _number(column[-1]), _number(np.nanmin(column)),
+                    _number(np.nanmax(column))] if column.size else ["", "", "", ""])
+        variables.append([name, result.units.get(name, ""), *numbers])
+    parts.append(_table(["variable", "unit", "first", "last", "min", "max"], variables))
+    if len(result.time):
+        n = len(result.time)
+        shown = (list(range(n)) if n <= 2 * HTML_PREVIEW_ROWS
+                 else [*range(HTML_PREVIEW_ROWS), *range(n - HTML_PREVIEW_ROWS, n)])
+        rows = []
+        for position, row in enumerate(shown):
+            if position == HTML_PREVIEW_ROWS and len(shown) < n:
+                rows.append(["…"] * (len(result.columns) + 1))
+            rows.append([_number(result.time[row]),
+                         *(_number(v) for v in result.values[row])])
+        header = [f"time [{time_unit}]", *(result.label(name) for name in result.columns)]
+        parts.append(_table(header, rows))
+    return "<div class=\"orchestrate-result\">" + "".join(parts) + "</div>"

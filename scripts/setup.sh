@@ -5,10 +5,15 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # System packages: the Ecos engine (ecospy, used by the tests as a non-Python
-# FMI host) needs Intel TBB; libcosim (libcosimpy) needs libatomic.
+# FMI host) needs Intel TBB; libcosim (libcosimpy) needs libatomic.  The
+# notebooks' browser test drives Debian's chromium through its chromedriver;
+# the explorer window's benchmark runs under Xvfb.
 missing=""
 ldconfig -p | grep -q 'libtbb\.so\.12' || missing="$missing libtbb12"
 ldconfig -p | grep -q 'libatomic\.so\.1' || missing="$missing libatomic1"
+[ -x /usr/bin/chromium ] || missing="$missing chromium"
+[ -x /usr/bin/chromedriver ] || missing="$missing chromium-driver"
+command -v Xvfb >/dev/null || missing="$missing xvfb"
 if [ -n "$missing" ]; then
   if [ "$(id -u)" = 0 ]; then
     apt-get update -qq
@@ -19,7 +24,7 @@ if [ -n "$missing" ]; then
 fi
 
 python -m pip install -q --upgrade pip
-python -m pip install -q -e ".[all,test,bench]"
+python -m pip install -q -e ".[all,test,bench,notebook]"
 # ecospy ships its command-line tools without the executable bit: set it.
 python - <<'PY'
 import pathlib, stat, ecospy
