@@ -20,6 +20,7 @@ EXTRA_MODULES: dict[str, tuple[str, ...]] = {
     "analysis": ("control", "matplotlib"),
     "ssp": ("xmlschema", "defusedxml"),
     "plot": ("matplotlib", "pandas"),
+    "notebook": ("ipykernel", "ipywidgets", "ipympl", "nbclient", "nbformat", "voila"),
 }
 
 

@@ -24,7 +24,7 @@ if [ -n "$missing" ]; then
 fi
 
 python -m pip install -q --upgrade pip
-python -m pip install -q -e ".[all,test,bench,notebook]"
+python -m pip install -q -e ".[all,test,bench]"
 # ecospy ships its command-line tools without the executable bit: set it.
 python - <<'PY'
 import pathlib, stat, ecospy

@@ -19,7 +19,8 @@ from orchestrate.extras import EXTRA_MODULES
 ROOT = Path(__file__).resolve().parents[2]
 OPTIONAL = sorted({module for modules in EXTRA_MODULES.values() for module in modules})
 PARTS = {"sweep": "orchestrate.sweep", "explore": "orchestrate.course.explore",
-         "analysis": "orchestrate.course.analysis", "ssp": "orchestrate.ssp", "plot": "orchestrate.plotting"}
+         "analysis": "orchestrate.course.analysis", "ssp": "orchestrate.ssp", "plot": "orchestrate.plotting",
+         "notebook": "orchestrate.course.explore.widgets"}
 
 
 def _python(blocked: list[str], code: str) -> subprocess.CompletedProcess:

@@ -21,6 +21,7 @@ from matplotlib.animation import FuncAnimation
 from matplotlib.widgets import Button, CheckButtons, RadioButtons, Slider
 
 from .model import Control, ExplorerModel
+from .readout import refused_text, status_text
 from .scene import Scene
 
 #: Playback length of one pass of the animated drawing [s of wall time].
@@ -239,7 +240,7 @@ class ExplorerView:
         except ValueError as error:
             if revert is not None:
                 self._set_quietly(revert)
-            self.status.set_text(f"not applied: {error}")
+            self.status.set_text(refused_text(error))
             self.status.set_color("tab:red")
             self.figure.canvas.draw_idle()
             return False
@@ -250,12 +251,8 @@ class ExplorerView:
         return True
 
     def _say_timing(self) -> None:
-        m = self.model
-        ended = "" if m.result.status == "completed" else f"; {m.result.message}"
         self.status.set_color("black")
-        self.status.set_text(
-            f"re-simulated through the FMUs in {1000 * m.update_seconds:.0f} ms "
-            f"({m.experiment_in_words()}, {m.experiment.algorithm}){ended}"[:160])
+        self.status.set_text(status_text(self.model))
 
     # -- time ---------------------------------------------------------------------------
     def show_time(self, t: float) -> None:
