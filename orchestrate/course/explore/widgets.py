@@ -8,7 +8,8 @@ moves the drawing through time, and the same drawing and live plots
 FMUs when it comes to rest (``continuous_update=False``); a value the model
 refuses puts the slider back and says why.  Under the plots, a table gives the
 range of every plotted signal, also as ``data-`` attributes for a program
-reading the page.
+reading the page (with the number of simulations, the last one's wall time and
+every parameter value as JSON).
 
 >>> from orchestrate.course.explore import ExplorerModel          # doctest: +SKIP
 >>> from orchestrate.course.explore.widgets import ExplorerWidget  # doctest: +SKIP
@@ -18,6 +19,7 @@ reading the page.
 from __future__ import annotations
 
 import html
+import json
 import math
 import time
 from collections.abc import Callable
@@ -234,8 +236,11 @@ class ExplorerWidget:
             f"<td>{r.minimum:.4g}</td><td>{r.maximum:.4g}</td><td>{r.final:.4g}</td>"
             f"<td>{html.escape(r.unit)}</td></tr>"
             for r in signal_ranges(model))
+        values = {f"{instance}.{name}": value for instance, named in model.values.items()
+                  for name, value in named.items()}
         self.readout.value = (
             f'<table class="explorer-readout" data-simulations="{model.simulations}" '
-            f'data-simulate-ms="{1000 * model.update_seconds:.1f}">'
+            f'data-simulate-ms="{1000 * model.update_seconds:.1f}" '
+            f'data-values="{html.escape(json.dumps(values))}">'
             "<thead><tr><th>signal</th><th>min</th><th>max</th><th>final</th><th>unit</th></tr>"
             f"</thead><tbody>{rows}</tbody></table>")
