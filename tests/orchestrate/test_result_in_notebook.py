@@ -11,16 +11,11 @@ import pytest
 
 from fmus import fmu_path
 from orchestrate import Result, System, ValidationError, simulate
+from tests.helpers.systems import car_system, step_road
 
 
 def test_a_run_shows_its_status_time_range_units_and_rows(fmu_paths):
-    system = System()
-    system.add("road_profile", fmu_path("road_profile"),
-               parameters={"kind": "step", "amplitude": 0.1, "t_start": 1.0, "t_end": 4.0})
-    system.add("quarter_car", fmu_path("quarter_car"), parameter_set="report")
-    system.connect("road_profile.y_S", "quarter_car.y_S")
-    system.connect("road_profile.dy_S", "quarter_car.dy_S")
-    result = simulate(system, stop_time=2.0, step_size=0.01,
+    result = simulate(car_system(step_road(1.0, 4.0)), stop_time=2.0, step_size=0.01,
                       variables=["road_profile.y_S", "quarter_car.y_R"])
     page = result._repr_html_()
     assert "Result: completed, t = 0 … 2 s, 201 samples" in page
