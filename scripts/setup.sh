@@ -6,11 +6,16 @@ cd "$(dirname "$0")/.."
 
 # System packages: the Ecos engine (ecospy, used by the tests as a non-Python
 # FMI host) needs Intel TBB; libcosim (libcosimpy) needs libatomic; compiling a
-# source-code FMU (System.add(..., compile=True), tested) needs CMake.
+# source-code FMU (System.add(..., compile=True), tested) needs CMake.  The
+# notebooks' browser test drives Debian's chromium through its chromedriver;
+# the explorer window's benchmark runs under Xvfb.
 missing=""
 ldconfig -p | grep -q 'libtbb\.so\.12' || missing="$missing libtbb12"
 ldconfig -p | grep -q 'libatomic\.so\.1' || missing="$missing libatomic1"
 command -v cmake >/dev/null || missing="$missing cmake"
+[ -x /usr/bin/chromium ] || missing="$missing chromium"
+[ -x /usr/bin/chromedriver ] || missing="$missing chromium-driver"
+command -v Xvfb >/dev/null || missing="$missing xvfb"
 if [ -n "$missing" ]; then
   if [ "$(id -u)" = 0 ]; then
     apt-get update -qq
