@@ -188,6 +188,15 @@ class Exchange:
         if self.clock is not None:
             self.check(self.clock.time)
 
+    def sequence(self) -> list[tuple[str, Port]]:
+        """The exchange after a step as data: ``(call, port)`` in the order :meth:`__call__` makes
+        them, ``call`` the name of the port's method (``read``, ``pull`` or ``pull_checked``)."""
+        return [(call.__name__, call.__self__) for call in (*self._first, *self._then)]
+
+    def checked_arrays(self) -> list[np.ndarray]:
+        """The arrays of Real values :meth:`check` checks, in its order."""
+        return [array for array, _, _ in self._checked]
+
     def check(self, time: float) -> None:
         """Raise NonFiniteValueError naming the first NaN or infinite value exchanged (at ``time``)."""
         for array, zeros, names in self._checked:

@@ -39,6 +39,7 @@ from .instances import new_instance
 from .inputs import FileInputs, InputSource, bind_inputs
 from .interrupts import defer_interrupts
 from .observers import FiniteCheck, Observer, ProgressBar, Recorder
+from .plan import compiled_run, executor_choice
 from .results import Result
 from .references import UnknownReferenceError, lookup, split_reference
 from .structure import CheckedSystem, System
@@ -133,12 +134,15 @@ class Execution:
         ``acquire(fmu, name) -> Slave`` (an instance fresh from fmi2Instantiate or
         fmi2Reset) and ``release(slave)`` (called once per acquired instance when the
         run ends). None (default): instantiate every FMU and free it after the run.
+    executor : str, optional
+        ``auto``, ``python`` or ``compiled``: who takes the steps (see :mod:`orchestrate.plan`;
+        None: ``$ORCHESTRATE_EXECUTOR``, else ``auto``).  The results are the same bit for bit.
     """
 
     def __init__(self, checked: CheckedSystem, experiment: Experiment, *,
                  inputs: InputSource | None = None, variables: list[str] | None = None,
                  observers: Sequence[Observer] = (), progress: bool | None = None,
-                 slave_pool=None) -> None:
+                 slave_pool=None, executor: str | None = None) -> None:
         if not isinstance(checked, CheckedSystem):
             raise OrchestrateError("Execution takes a checked system: Execution(system.check(), "
                                    "experiment), or use simulate(system, ...)")
@@ -148,6 +152,9 @@ class Execution:
         self.checked = checked
         self.system = checked.system
         self.slave_pool = slave_pool
+        self.executor = executor_choice(executor)
+        #: Whether the compiled executor took the steps it covers (known once the run began).
+        self.compiled = False
         self.fmus = checked.fmus
         #: The experiment with every default filled in from the FMUs.
         self.experiment = experiment.with_defaults(self.fmus)
@@ -168,6 +175,8 @@ class Execution:
                                        f"state, which {', '.join(lacking)} cannot do: choose "
                                        "jacobi, gauss_seidel or breakpoints")
         check_grid(self.start_time, self.stop_time, self.step_size)
+        #: The run ends at the first communication point not before this time.
+        self.end_time = self.stop_time - tolerance(self.step_size)  # timegrid.before(t, stop)
         self.recorded = _recorded_variables(self.system, self.fmus, variables)
         self.requested = _with_elements(variables, self.fmus) if variables else None
         if self.step_size > self.stop_time - self.start_time:
@@ -257,9 +266,18 @@ class Execution:
             # the algorithm says which of the stop time, the sample times and the rows bound a step
             limit = algorithm.step_limit(stop, recorder.next_sample_time,
                                          None if self.inputs is None else self.inputs.next_row_time)
-            end = stop - tolerance(self.step_size)  # timegrid.before(t, stop) is t < end
+            end = self.end_time
+            fast = compiled_run(self, self.executor)  # the steps it covers, in compiled code
+            self.compiled = fast is not None
             while t < end:
-                t = algorithm.advance(t, stop if limit is None else limit(t))
+                if fast is not None:  # up to where Python must take the step, or complete the point
+                    t = fast.run(t)
+                    fast.raise_failure()  # the step from t failed: as the Python executor says
+                    self._interrupts.check()
+                    if not (fast.python_step or fast.python_point):
+                        continue
+                if fast is None or fast.python_step:
+                    t = algorithm.advance(t, stop if limit is None else limit(t))
                 for hook in hooks:
                     hook.communication_point(t)
                 for observer in observers:
@@ -330,7 +348,7 @@ class Execution:
 def simulate(system: System, experiment: Experiment | None = None, *,
              inputs: InputSource | None = None, variables: list[str] | None = None,
              observers: Sequence[Observer] = (), progress: bool | None = None,
-             **experiment_keywords: object) -> Result:
+             executor: str | None = None, **experiment_keywords: object) -> Result:
     """Simulate a system and return its :class:`~orchestrate.results.Result`.
 
     Parameters
@@ -349,6 +367,9 @@ def simulate(system: System, experiment: Experiment | None = None, *,
         More observers of the run, told after the built-in ones (see :mod:`orchestrate.observers`).
     progress : bool, optional
         Progress bar; None shows one only on a terminal.
+    executor : str, optional
+        ``auto``, ``python`` or ``compiled`` (see :mod:`orchestrate.plan`); the results are
+        the same bit for bit.
     **experiment_keywords
         Settings of the experiment (the fields of :class:`~orchestrate.experiment.Experiment`:
         ``start_time``, ``stop_time``, ``step_size`` in the models' time unit,
@@ -374,7 +395,7 @@ def simulate(system: System, experiment: Experiment | None = None, *,
     """
     return Execution(system.check(), _experiment_of(experiment, experiment_keywords),
                      inputs=inputs, variables=variables, observers=observers,
-                     progress=progress).run()
+                     progress=progress, executor=executor).run()
 
 
 def _experiment_of(experiment: Experiment | None, keywords: dict[str, object]) -> Experiment:

@@ -139,15 +139,19 @@ class Recorder(Observer):
 
     def record(self, t: float) -> None:
         """Take a sample at time t."""
-        if self._count == len(self._buffer):  # full: keep it, continue in a new chunk
-            self._chunks.append(self._buffer)
-            self._buffer = np.empty((self._chunk_rows, self._buffer.shape[1]))
-            self._count = 0
+        self.make_room()
         row = self._buffer[self._count]
         row[0] = self._last_recorded = t
         for array, first, count in self._copies:
             row[first:first + count] = array[:count]
         self._count += 1
+
+    def make_room(self) -> None:
+        """Make room for the next sample: a full chunk is kept, and a new one begun."""
+        if self._count == len(self._buffer):
+            self._chunks.append(self._buffer)
+            self._buffer = np.empty((self._chunk_rows, self._buffer.shape[1]))
+            self._count = 0
 
     def step_complete(self, t: float) -> None:
         """Called after every communication step; samples when a record time is reached."""

@@ -246,3 +246,12 @@ def communication_grid(stop: float, h: float, start: float = 0.0) -> list[float]
 def grid() -> Callable[..., list[float]]:
     """The function :func:`communication_grid` (``grid(stop, h, start=0.0)``)."""
     return communication_grid
+
+
+@pytest.fixture
+def both_executors(monkeypatch: pytest.MonkeyPatch):
+    """Every run of the test made by the compiled executor is made again by the Python one and
+    must agree bit for bit (:mod:`tests.helpers.executors`); yields the compiled runs."""
+    from tests.helpers.executors import twin_runs
+
+    yield from twin_runs(monkeypatch)

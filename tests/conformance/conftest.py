@@ -41,3 +41,9 @@ def c_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
 def fmi3_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
     """Factory ``fmi3_fmu(name) -> Path`` of the FMI 3.0 test FMU ``name``, built once per session."""
     return _built_once(build_fmu, tmp_path_factory.mktemp("fmi3_fmus"))
+
+
+@pytest.fixture(autouse=True)
+def _both_executors(both_executors):
+    """Every conformance run is made by both executors and compared bit for bit."""
+    return both_executors

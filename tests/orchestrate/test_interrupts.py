@@ -24,7 +24,7 @@ from orchestrate.interrupts import defer_interrupts
 
 ORCHESTRATE = str(Path(sys.executable).with_name("orchestrate"))
 ENV = {**os.environ, "MPLBACKEND": "Agg"}
-RUNS = 40  # about 3 s of sweep on an idle machine: still running when the signal comes
+RUNS = 160  # about 3 s of sweep on an idle machine: still running when the signal comes
 SWEEP = ["sweep", "quarter_car_step", "--param", f"quarter_car.d=1000:3000:{RUNS}",
          "--metric", "max:quarter_car.y_R", "--stop-time", "3", "--serial", "--progress"]
 
@@ -49,8 +49,8 @@ def _trials(argv_for, count: int, delays: tuple[float, float]) -> list:
 
 
 def test_interrupted_run_exits_130_not_as_an_fmu_failure(tmp_path):
-    argv = lambda k: ["run", "quarter_car_step", "--stop", "100", "--no-figures", "--progress",  # noqa: E731
-                      "-o", str(tmp_path / f"out{k}")]
+    argv = lambda k: ["run", "quarter_car_step", "--stop", "1000", "--output-interval", "0.01",  # noqa: E731
+                      "--no-figures", "--progress", "-o", str(tmp_path / f"out{k}")]
     for trial in _trials(argv, 15, (0.05, 1.0)):
         assert trial.returncode == 130, trial.stderr[-2000:]
         assert "orchestrate run: error: interrupted" in trial.stderr

@@ -1,0 +1,297 @@
+/* The compiled executor of orchestrate: runs a prepared plan of FMI calls for many
+ * communication points in one call (see orchestrate/plan.py, which builds the plan and
+ * is the only caller).
+ *
+ * Plain C over the FMUs' own function pointers; no Python API.  Every number is
+ * computed by the same double operations, in the same order, as the Python executor
+ * (orchestrate.algorithms, orchestrate.exchange, orchestrate.observers.Recorder,
+ * orchestrate.timegrid.next_grid_time), so both give the same bits; the file is
+ * compiled without floating-point contraction (no fused multiply-add).
+ */
+#include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+typedef int (*do_step_function)(void *component, double t, double h, int no_prior_state);
+typedef int (*transfer_function)(void *component, const void *vrs, size_t n, void *values);
+typedef int (*do_step3_function)(void *component, double t, double h, bool no_prior_state,
+                                 void *event_needed, void *terminate, void *early_return,
+                                 void *last_successful_time);
+typedef int (*transfer3_function)(void *component, const void *vrs, size_t n, void *values,
+                                  size_t n_values);
+
+/* What an operation of the plan does. */
+enum {
+    OP_STEP = 0,       /* status = function(component, t, h, 1) */
+    OP_TRANSFER = 1,   /* status = function(component, vrs, n, values): a get or a set */
+    OP_COPY = 2,       /* the n bytes of a value at source to target (a feed of the same type) */
+    OP_SCALE = 4,      /* *(double *)target = factor * *(double *)source + offset */
+    OP_CHECK = 5,      /* every one of the n doubles at target is finite */
+    OP_STEP3 = 6,      /* status = function(component, t, h, n, arguments[0..3]): fmi3DoStep */
+    OP_TRANSFER3 = 7,  /* status = function(component, vrs, n, values, n): an FMI 3 get or set */
+};
+
+typedef struct {
+    int32_t kind;
+    int32_t unused;
+    void *function;
+    void *component;
+    const void *vrs;
+    size_t n;
+    void *target;
+    const void *source;
+    double factor, offset;
+    void *arguments[4];   /* OP_STEP3: its out-arguments */
+    const void *flags;    /* OP_STEP3: flag_size bytes that, when not all zero, hand the step back */
+    int64_t flag_size;
+} operation;
+
+/* The communication grid and where it lands (orchestrate.timegrid, MasterAlgorithm.advance). */
+typedef struct {
+    double start, step, tolerance, stop, end;
+    int32_t lands;   /* land on the published breakpoints (algorithm breakpoints) */
+    int32_t watch;   /* hand back a step that passes over a published breakpoint */
+    const double *const *breakpoints;
+    int64_t n_breakpoints;
+    /* FMI 3 Event Mode (orchestrate.events): each instance's nextEventTime (NaN: none) and
+     * its eventHandlingNeeded byte */
+    const double *next_event_times;
+    const uint8_t *const *event_needed;
+    int64_t n_events;
+} grid;
+
+/* The C types of recorded values (numpy's conversion to double is C's). */
+enum { VALUE_DOUBLE = 0, VALUE_FLOAT, VALUE_INT8, VALUE_UINT8, VALUE_INT16, VALUE_UINT16,
+       VALUE_INT32, VALUE_UINT32, VALUE_INT64, VALUE_UINT64, VALUE_BOOL };
+
+/* One recorded block of columns: count values of type kind from source into the row at first. */
+typedef struct {
+    const void *source;
+    int64_t first, count;
+    int32_t kind;
+    int32_t unused;
+} column_copy;
+
+/* The recorder's sampling rule and its current chunk (orchestrate.observers.Recorder). */
+typedef struct {
+    double interval;  /* 0: every communication point */
+    double start, tolerance;
+    int64_t k;
+    double next;
+    double *buffer;
+    int64_t capacity, count, width;
+    double last;
+    const column_copy *copies;
+    int64_t n_copies;
+} recorder;
+
+/* Why a call returned. */
+enum {
+    DONE = 0,         /* the points asked for were taken */
+    END = 1,          /* the end of the run was reached */
+    PYTHON_STEP = 2,  /* the next step is one the Python executor takes */
+    BUFFER_FULL = 3,  /* the next point records into a full chunk */
+    FAILED = 4,       /* operation op returned status (> warning) */
+    NOT_FINITE = 5,   /* the check of operation op found a NaN or an infinity */
+    EVENT = 6,        /* the point reached is an event: Python records it and handles the event */
+};
+
+typedef struct {
+    double t;         /* in: the time reached; out: the time reached */
+    int64_t points;   /* communication points completed by the call */
+    int32_t reason, op, status, unused;
+    double t_step, h; /* the last step begun */
+} outcome;
+
+/* The layout of the structures above; orchestrate.compiled.ABI_VERSION must be the same. */
+int orchestrate_abi_version(void)
+{
+    return 2;
+}
+
+/* orchestrate.timegrid.next_grid_time, operation for operation. */
+static double next_grid_time(double t, double limit, double start, double step)
+{
+    double tol = 1e-9 * step;
+    double reach = t + tol;
+    int64_t n = (int64_t)((t - start) / step) + 1;
+    while (n > 1 && start + (double)(n - 1) * step > reach)
+        n -= 1;
+    double t_next = start + (double)n * step;
+    while (t_next <= reach) {
+        n += 1;
+        t_next = start + (double)n * step;
+    }
+    return t_next >= limit - tol ? limit : t_next;
+}
+
+static int finite_all(const double *values, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(values[i]))
+            return 0;
+    return 1;
+}
+
+static int all_zero(const void *bytes, int64_t n)
+{
+    static const uint8_t zeros[8];
+    return n <= 0 || memcmp(bytes, zeros, (size_t)n) == 0;
+}
+
+/* EventHandler.pending: an instance asked for an event, or t is its nextEventTime. */
+static int event_pending(const grid *g, double t)
+{
+    double tolerance = 1e-12 * fmax(1.0, fabs(t));
+    for (int64_t i = 0; i < g->n_events; i++)
+        if (*g->event_needed[i] || fabs(g->next_event_times[i] - t) <= tolerance)
+            return 1;
+    return 0;
+}
+
+static void record(recorder *r, double t)
+{
+    double *row = r->buffer + r->count * r->width;
+    row[0] = r->last = t;
+    for (int64_t c = 0; c < r->n_copies; c++) {
+        const column_copy *copy = &r->copies[c];
+        double *target = row + copy->first;
+        switch (copy->kind) {
+#define COPY_AS(KIND, TYPE) case KIND: \
+            for (int64_t i = 0; i < copy->count; i++) target[i] = (double)((const TYPE *)copy->source)[i]; \
+            break;
+        COPY_AS(VALUE_DOUBLE, double)
+        COPY_AS(VALUE_FLOAT, float)
+        COPY_AS(VALUE_INT8, int8_t)
+        COPY_AS(VALUE_UINT8, uint8_t)
+        COPY_AS(VALUE_INT16, int16_t)
+        COPY_AS(VALUE_UINT16, uint16_t)
+        COPY_AS(VALUE_INT32, int32_t)
+        COPY_AS(VALUE_UINT32, uint32_t)
+        COPY_AS(VALUE_INT64, int64_t)
+        COPY_AS(VALUE_UINT64, uint64_t)
+        COPY_AS(VALUE_BOOL, bool)
+#undef COPY_AS
+        }
+    }
+    r->count += 1;
+}
+
+/* Take up to max_points communication points from out->t; say why it stopped in out. */
+int orchestrate_run(const operation *ops, int64_t n_ops, const grid *g, recorder *r,
+                    int64_t max_points, outcome *out)
+{
+    double t = out->t;
+    out->points = 0;
+    out->op = -1;
+    out->status = 0;
+    for (int64_t point = 0; point < max_points; point++) {
+        double t_new = next_grid_time(t, g->stop, g->start, g->step);
+        if (g->lands) {
+            double best = INFINITY;
+            for (int64_t i = 0; i < g->n_breakpoints; i++) {
+                double b = *g->breakpoints[i];
+                if (t < b && b < best)
+                    best = b;
+            }
+            if (best < t_new - g->tolerance)
+                t_new = best;
+        } else if (g->watch) {
+            for (int64_t i = 0; i < g->n_breakpoints; i++) {
+                double b = *g->breakpoints[i];
+                if (t < b && b < t_new - g->tolerance) {
+                    out->t = t;
+                    out->reason = PYTHON_STEP;
+                    return PYTHON_STEP;
+                }
+            }
+        }
+        if (g->n_events) {  /* EventHandler.land: min(t_new, the earliest event after t) */
+            double best = INFINITY;
+            for (int64_t i = 0; i < g->n_events; i++) {
+                double e = g->next_event_times[i];
+                if (t < e && e < best)
+                    best = e;
+            }
+            if (best < t_new)
+                t_new = best;
+        }
+        int records = r->interval == 0.0 || !(t_new < r->next - r->tolerance);
+        if (records && r->count == r->capacity) {
+            out->t = t;
+            out->reason = BUFFER_FULL;
+            return BUFFER_FULL;
+        }
+        double h = t_new - t;
+        out->t_step = t;
+        out->h = h;
+        for (int64_t j = 0; j < n_ops; j++) {
+            const operation *op = &ops[j];
+            int status = 0, flagged = 0;
+            switch (op->kind) {
+            case OP_STEP:
+                status = ((do_step_function)op->function)(op->component, t, h, 1);
+                break;
+            case OP_TRANSFER:
+                status = ((transfer_function)op->function)(op->component, op->vrs, op->n, op->target);
+                break;
+            case OP_COPY:
+                memcpy(op->target, op->source, op->n);
+                break;
+            case OP_SCALE:
+                *(double *)op->target = op->factor * *(const double *)op->source + op->offset;
+                break;
+            case OP_STEP3:
+                status = ((do_step3_function)op->function)(op->component, t, h, op->n != 0,
+                                                           op->arguments[0], op->arguments[1],
+                                                           op->arguments[2], op->arguments[3]);
+                flagged = !all_zero(op->flags, op->flag_size);  /* the Python executor reads them */
+                break;
+            case OP_TRANSFER3:
+                status = ((transfer3_function)op->function)(op->component, op->vrs, op->n,
+                                                            op->target, op->n);
+                break;
+            case OP_CHECK:
+                if (!finite_all((const double *)op->target, op->n)) {
+                    out->t = t;
+                    out->op = (int32_t)j;
+                    out->reason = NOT_FINITE;
+                    return NOT_FINITE;
+                }
+                break;
+            }
+            if (status > 1 || flagged) {  /* worse than a warning, or a flag raised */
+                out->t = t;
+                out->op = (int32_t)j;
+                out->status = status;
+                out->reason = FAILED;
+                return FAILED;
+            }
+        }
+        t = t_new;
+        out->points += 1;
+        if (event_pending(g, t)) {
+            out->t = t;
+            out->reason = EVENT;
+            return EVENT;
+        }
+        if (records) {
+            record(r, t);
+            if (r->interval != 0.0)
+                while (!(r->next > t + r->tolerance)) {
+                    r->k += 1;
+                    r->next = r->start + (double)r->k * r->interval;
+                }
+        }
+        if (!(t < g->end)) {
+            out->t = t;
+            out->reason = END;
+            return END;
+        }
+    }
+    out->t = t;
+    out->reason = DONE;
+    return DONE;
+}
