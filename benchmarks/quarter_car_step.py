@@ -10,8 +10,13 @@ Every run through FMI is made twice: with the FMUs' front end serving get and
 set in C (``C``) and with every call going through pythonfmu's Python
 (``pure``: FMU_COURSE_PURE_PYTHONFMU=1).  Peers run in their fastest mode and in
 a like-for-like mode: ecospy without and with its CSV writer against
-orchestrate without and with writing its CSV.  Prints the time per step, the
-ratio to orchestrate, C against pure for each run, the machine and its load.
+orchestrate without and with writing its CSV.  orchestrate runs with its compiled
+executor (the default) and with its Python one; the floor is the same FMI calls
+in a loop written in C (benchmarks/floor_loop.c).  ecospy and libcosim are also
+timed stepping only (their set-up apart: loading, instantiating, initializing),
+and so is orchestrate (its run less a run of one step).  Prints the time per
+step, the ratio to orchestrate, C against pure for each run, the ratios of the
+targets, the machine and its load.
 
 Run:  python benchmarks/quarter_car_step.py [--repeat 5]
 """
@@ -39,8 +44,10 @@ from fmus.runtime import quarter_car as qc  # noqa: E402
 from fmus.runtime.slaves import QuarterCar, RoadProfile  # noqa: E402
 from orchestrate import simulate  # noqa: E402
 from orchestrate.fmu import FMUFile, Slave  # noqa: E402
+from orchestrate.observers import Observer  # noqa: E402
 from orchestrate.course.scenarios import get_scenario  # noqa: E402
 from tests.helpers.front_end import PURE  # noqa: E402
+from benchmarks.c_loop import floor_run  # noqa: E402
 
 STEP = 1e-3
 STOP = 8.0
@@ -97,10 +104,49 @@ def set_start_values(setters, references: dict[str, int], values: dict[str, obje
             set_real([references[key]], [float(value)])
 
 
+class Stepped:
+    """A run's value and the CPU time its stepping alone took [s] (its set-up apart)."""
+
+    def __init__(self, value, seconds: float) -> None:
+        self.value, self.seconds = value, seconds
+
+
 # -- the runs ------------------------------------------------------------------------
 def run_orchestrate():
     case = get_scenario("quarter_car_step").cases()[0]
     return simulate(case.system, stop_time=STOP, step_size=STEP, algorithm="jacobi", progress=False)
+
+
+class StepClock(Observer):
+    """The CPU time from the end of the initialization to the end of the run [s]: stepping alone."""
+
+    def simulation_initialized(self, ports, start, stop, step_size) -> None:
+        self.began = cpu_seconds()
+
+    def simulation_finished(self, t) -> None:
+        self.seconds = cpu_seconds() - self.began
+
+
+def run_orchestrate_stepping(executor: str = "compiled"):
+    """orchestrate's run, and its stepping alone (told by an observer of the start and the end)."""
+    clock = StepClock()
+    case = get_scenario("quarter_car_step").cases()[0]
+    result = simulate(case.system, stop_time=STOP, step_size=STEP, algorithm="jacobi", progress=False,
+                      executor=executor, observers=[clock])
+    return Stepped(result, clock.seconds)
+
+
+def run_c_floor():
+    """The FMI calls of the raw ctypes loop in a loop written in C (benchmarks/floor_loop.c)."""
+    pair = RawPair()
+    try:
+        began = cpu_seconds()
+        rows = floor_run([(pair.road, ROAD_OUTPUTS, []),
+                          (pair.car, CAR_OUTPUTS, [("y_S", pair.road, "y_S"), ("dy_S", pair.road, "dy_S")])],
+                         STEPS, STEP)
+        return Stepped(rows, cpu_seconds() - began)
+    finally:
+        pair.close()
 
 
 class RawPair:
@@ -282,10 +328,12 @@ def run_ecospy(directory: Path, writer: bool):
     if writer:
         sim.add_csv_writer(str(result))
     sim.init(parameter_set="initial")
+    began = cpu_seconds()
     sim.step_until(STOP)
+    stepping = cpu_seconds() - began
     sim.terminate()
     sim.free()
-    return result
+    return Stepped(result, stepping)
 
 
 def export_case_ssp(directory: Path) -> Path:
@@ -303,9 +351,10 @@ def run_libcosim(ssp: Path) -> int:
 
     log_output_level(CosimLogLevel.WARNING)
     execution = CosimExecution.from_ssp_file(str(ssp), step_size=round(STEP * 1e9))
+    began = cpu_seconds()
     if not execution.simulate_until(round(STOP * 1e9)):
         raise RuntimeError("libcosim did not reach the stop time")
-    return execution.status().current_time
+    return Stepped(execution.status().current_time, cpu_seconds() - began)
 
 
 def run_fmpy_ssp(ssp: Path):
@@ -353,9 +402,11 @@ def main(argv: list[str] | None = None) -> int:
         directory = Path(tmp)
         ssp = export_case_ssp(directory)
         through_fmi = {
-            "orchestrate (jacobi)": run_orchestrate,
+            "orchestrate (jacobi)": run_orchestrate_stepping,
+            "orchestrate, Python executor": lambda: run_orchestrate_stepping("python"),
             "orchestrate + its CSV": lambda: run_orchestrate_csv(directory),
             "raw ctypes FMI calls, no master": run_raw_ctypes,
+            "floor: the same FMI calls in a C loop": run_c_floor,
             "plain fmpy loop (FMU2Slave)": run_fmpy_loop,
             "fmpy.ssp.simulate_ssp": lambda: run_fmpy_ssp(ssp),
             "ecospy step_until, no writer": lambda: run_ecospy(directory, writer=False),
@@ -368,6 +419,7 @@ def main(argv: list[str] | None = None) -> int:
         peers["scipy solve_ivp, monolithic"] = run_solve_ivp
         times = {name: [] for name in peers}
         walls = {name: [] for name in peers}
+        stepping: dict[str, list[float]] = {}
         values: dict[str, object] = {}
         failures: dict[str, str] = {}
         for _ in range(args.repeat):  # rounds interleave the peers: load changes hit all alike
@@ -382,6 +434,9 @@ def main(argv: list[str] | None = None) -> int:
                     continue
                 times[name].append(cpu_seconds() - began)
                 walls[name].append(time.perf_counter() - wall)
+                if isinstance(values[name], Stepped):
+                    stepping.setdefault(name, []).append(values[name].seconds)
+                    values[name] = values[name].value
     best_time = {name: min(t) if t else math.nan for name, t in times.items()}
     best_wall = {name: min(t) if t else math.nan for name, t in walls.items()}
     t_ivp_grid, y_ivp = values["scipy solve_ivp, monolithic"]
@@ -415,6 +470,20 @@ def main(argv: list[str] | None = None) -> int:
         fast, pure = best_time[f"{name} [C]"], best_time[f"{name} [pure]"]
         goal = f"  (goal <= {goals[name]})" if name in goals else ""
         print(f"  {name:44s} {fast / pure:5.2f}{goal}")
+    print("\nstepping alone (set-up apart), CPU us/step:")
+    best_stepping = {name: min(t) for name, t in stepping.items()}
+    for name, seconds in best_stepping.items():
+        print(f"  {name:46s} {seconds * per:8.2f}")
+    floor = best_stepping["floor: the same FMI calls in a C loop [C]"]
+    ecos = best_stepping.get("ecospy step_until, no writer [C]", math.nan)
+    cosim = best_stepping.get("libcosim (libcosimpy) from our SSP [C]", math.nan)
+    orch = best_stepping["orchestrate (jacobi) [C]"]
+    print("\ntargets, [C] path, stepping alone, in this run:")
+    print(f"  orchestrate / ecospy step_until      {orch / ecos:5.2f}  (target <= 1.0)")
+    print(f"  orchestrate / floor (C loop)         {orch / floor:5.2f}  (target <= 1.5)")
+    print(f"  orchestrate / libcosim               {orch / cosim:5.2f}")
+    print(f"  orchestrate / its Python executor    "
+          f"{orch / best_stepping['orchestrate, Python executor [C]']:5.2f}")
     t_raw = best_time["raw ctypes FMI calls, no master [C]"]
     print("\nPython entries per step in the raw loop, from the front end's counters (same run):")
     for mode in MODES:
@@ -423,8 +492,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  [{mode}] " + ", ".join(f"{name} {value:.3f}" for name, value in counts.items()))
     print("\nwhere a step's time goes, C path (none of the 5 FMI calls a step enters Python: the"
           " road profile and the quarter car step in C):")
-    print(f"  crossing FMI, both steps in C (raw calls)         {t_raw * per:6.2f} us")
-    print(f"  orchestrate: propagation, grid, recorder          {(t_orch - t_raw) * per:6.2f} us")
+    print(f"  the FMI calls from a C loop (the floor)                  {floor * per:6.2f} us")
+    print(f"  the same calls from a Python loop (raw ctypes)           {t_raw * per:6.2f} us")
+    print(f"  orchestrate's stepping (compiled executor)               {orch * per:6.2f} us")
     return 0
 
 

@@ -22,12 +22,21 @@ Python takes control back where it must:
   :class:`~orchestrate.errors.NonFiniteValueError`);
 * a step of ``jacobi`` that passes over a published breakpoint: the Python executor
   takes that step (and warns of it, once);
+* an FMI 3 event at the point reached (``eventHandlingNeeded``, or the point is an
+  instance's ``nextEventTime``): the execution records the point and handles the event
+  (:mod:`orchestrate.events`); the landing on ``nextEventTime`` is made in compiled code;
 * a full chunk of the recording; and after every call, Ctrl-C and the progress bar.
 
+An observer of the caller's that is told only of the start and the end of the run (it
+has no ``step_complete`` or ``event_handled`` of its own) leaves the steps to the
+compiled executor; one that watches every step makes the whole run Python's.
+
 What the plan does not cover runs in Python from the start (:func:`unsupported` says
-why): the ``gauss_seidel`` and ``adaptive`` algorithms, FMI 3 instances, file inputs,
-observers of the caller's own, and connections that are not Real, Integer or Boolean
-copies of the same type (String, Binary, checked conversions).
+why): the ``gauss_seidel`` and ``adaptive`` algorithms, early return, file inputs,
+observers of the caller's that watch every step, instances that are not FMI 2 or FMI 3
+instances of orchestrate's own (test doubles), array elements, and connections that are
+not copies of a number to a number of the same C type or a transformed Real (String,
+Binary, type conversions).
 
 ``executor`` (of :func:`~orchestrate.execution.simulate` and
 :class:`~orchestrate.execution.Execution`, default: the environment variable
@@ -51,7 +60,7 @@ from .exchange import Exchange
 from .errors import OrchestrateError
 from .fmi3 import Slave3
 from .fmu import Slave
-from .observers import ProgressBar, Recorder
+from .observers import Observer, ProgressBar, Recorder
 
 #: The executors :func:`executor_choice` accepts.
 EXECUTORS = ("auto", "python", "compiled")
@@ -88,6 +97,13 @@ def _replaced(algorithm: MasterAlgorithm, recorder: Recorder) -> str | None:
         if getattr(method, "__func__", method) is not function:
             return what
     return None
+
+
+def watches_steps(observer: Observer) -> bool:
+    """True if ``observer`` is told of every communication point or event (it has its own
+    ``step_complete`` or ``event_handled``); one told only of the start and the end is not."""
+    return any(getattr(type(observer), name) is not getattr(Observer, name)
+               for name in ("step_complete", "event_handled"))
 
 
 class Unsupported(Exception):
@@ -228,7 +244,7 @@ class CompiledRun:
             raise Unsupported("file inputs are set in Python")
         self.progress = [o for o in execution.observers if isinstance(o, ProgressBar)]
         if any(o is not execution.recorder and o is not execution.finite_check
-               and o not in self.progress for o in execution.observers):
+               and o not in self.progress and watches_steps(o) for o in execution.observers):
             raise Unsupported("an observer of the caller's watches every step")
         if execution.finite_check.every_step:
             raise Unsupported(f"algorithm {algorithm.name!r} does not check its values")

@@ -109,3 +109,18 @@ def test_auto_runs_in_python_what_the_plan_does_not_cover_with_the_same_results(
                           Experiment(stop_time=0.1, step_size=0.01), observers=[watched])
     result = execution.run()
     assert not execution.compiled and watched.times == list(result.time[1:])
+
+
+def test_an_observer_told_only_of_the_start_and_the_end_leaves_the_steps_compiled(fmu_paths, both_executors):
+    from orchestrate.observers import Observer
+
+    class Span(Observer):
+        def simulation_initialized(self, ports, start, stop, step_size):
+            self.start = start
+
+        def simulation_finished(self, t):
+            self.end = t
+
+    span = Span()
+    simulate(car_system(step_road(0.1, 0.6)), stop_time=0.5, step_size=0.01, observers=[span], progress=False)
+    assert (span.start, span.end) == (0.0, 0.5) and len(both_executors) == 1
