@@ -257,3 +257,12 @@ def fmu3_paths(fmu_paths: dict[str, Path]) -> dict[str, Path]:
     missing = [str(p) for p in paths.values() if not p.is_file()]
     assert not missing, f"no FMI 3 build {missing}: build_fmus.py needs a C compiler for them"
     return paths
+
+
+@pytest.fixture
+def both_executors(monkeypatch: pytest.MonkeyPatch):
+    """Every run of the test made by the compiled executor is made again by the Python one and
+    must agree bit for bit (:mod:`tests.helpers.executors`); yields the compiled runs."""
+    from tests.helpers.executors import twin_runs
+
+    yield from twin_runs(monkeypatch)

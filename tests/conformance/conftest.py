@@ -61,3 +61,9 @@ def me_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
 def fmi1_fmu(tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], Path]:
     """Factory ``fmi1_fmu(name) -> Path`` of the FMI 1.0 test FMU ``name``, built once per session."""
     return _built_once(build_fmi1_fmu, tmp_path_factory.mktemp("fmi1_fmus"))
+
+
+@pytest.fixture(autouse=True)
+def _both_executors(both_executors):
+    """Every conformance run is made by both executors and compared bit for bit."""
+    return both_executors
