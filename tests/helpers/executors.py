@@ -1,8 +1,8 @@
 """Every run made twice: by the compiled executor and by the Python one, compared bit for bit.
 
 :func:`twin_runs` patches :class:`orchestrate.execution.Execution` so that a run the
-compiled executor took (``execution.compiled``) is made again, from the same arguments,
-by the Python executor (the reference), and the two must agree exactly: the same
+compiled executor took (``execution.compiled``) is made again, from the same arguments
+but with instances of its own (no ``slave_pool``), by the Python executor (the reference), and the two must agree exactly: the same
 exception (type and message) or none, and the same result (times, values, columns,
 units, status, message and run information but the wall time), compared as bytes, and
 the same warnings (those of the compiled run reach the test, the reference's do not).
@@ -58,7 +58,9 @@ def twin_runs(monkeypatch) -> Iterator[list[Execution]]:
             reference = Execution.__new__(Execution)
             with warnings.catch_warnings():  # those of the set-up: told by the compiled run's
                 warnings.simplefilter("ignore")
-                original_init(reference, *args, **{**kwargs, "executor": "python"})
+                # fresh instances: a pooled run must equal one of its own (and the pool's counts
+                # stay those of the test's runs)
+                original_init(reference, *args, **{**kwargs, "executor": "python", "slave_pool": None})
             expected, expected_error, expected_told = _outcome_of(reference)
             assert type(error) is type(expected_error), (error, expected_error)
             assert str(error) == str(expected_error)
