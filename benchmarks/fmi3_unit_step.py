@@ -8,11 +8,13 @@ defaults and stepped with the DefaultExperiment step size; one step is the step 
 get of all Float64 (Real) outputs.  Two loops per build, in the same process, interleaved:
 
 ``calls``
-    fmpy's raw functions with prepared arguments (``fmi2DoStep`` + ``fmi2GetReal`` against
-    ``fmi3DoStep`` with its four out-arguments + ``fmi3GetFloat64``): what the FMU costs;
+    the FMU's functions called with prepared arguments, pointers passed as addresses
+    (``fmi2DoStep`` + ``fmi2GetReal`` against ``fmi3DoStep`` with its four out-arguments +
+    ``fmi3GetFloat64``), as orchestrate calls them: what the FMU costs;
 ``methods``
     fmpy's methods (``FMU2Slave.doStep`` + ``getReal`` against ``FMU3Slave.doStep`` +
-    ``getFloat64``), which also make new ctypes objects every call.
+    ``getFloat64``): fmpy makes four ctypes objects for every ``fmi3DoStep`` and ctypes
+    converts each of its pointer arguments through ``from_param``, which the FMI 2 call has not.
 
 Printed: the best of R runs in CPU microseconds per step, the FMI 3 / FMI 2 ratio (target at
 most 1.1) and the front end's count of calls that entered Python per step of each build.
@@ -82,20 +84,32 @@ def _loop(slave, version: int, outputs: list[int], h: float, steps: int, methods
     refs = (ctypes.c_uint32 * n)(*outputs)
     values = (ctypes.c_double * n)()
     component = slave.component
-    start = time.process_time()
+    pointer, address = ctypes.c_void_p, ctypes.addressof
+    refs_at, values_at = address(refs), address(values)
     if version == 2:
-        do_step, get_real = slave.fmi2DoStep, slave.fmi2GetReal
+        do_step = _raw(slave, "fmi2DoStep", pointer, ctypes.c_double, ctypes.c_double, ctypes.c_int)
+        get = _raw(slave, "fmi2GetReal", pointer, pointer, ctypes.c_size_t, pointer)
+        start = time.process_time()
         for k in range(steps):
             do_step(component, k * h, h, 1)
-            get_real(component, refs, n, values)
-    else:
-        do_step, get_float = slave.fmi3DoStep, slave.fmi3GetFloat64
-        flags = [ctypes.byref(x) for x in (fmi3Boolean(), fmi3Boolean(), fmi3Boolean(), fmi3Float64())]
-        no_set = fmi3Boolean(True)
-        for k in range(steps):
-            do_step(component, k * h, h, no_set, *flags)
-            get_float(component, refs, n, values, n)
+            get(component, refs_at, n, values_at)
+        return time.process_time() - start
+    do_step = _raw(slave, "fmi3DoStep", pointer, ctypes.c_double, ctypes.c_double, ctypes.c_bool,
+                   pointer, pointer, pointer, pointer)
+    get = _raw(slave, "fmi3GetFloat64", pointer, pointer, ctypes.c_size_t, pointer, ctypes.c_size_t)
+    out = [address(x) for x in (fmi3Boolean(), fmi3Boolean(), fmi3Boolean(), fmi3Float64())]
+    start = time.process_time()
+    for k in range(steps):
+        do_step(component, k * h, h, True, *out)
+        get(component, refs_at, n, values_at, n)
     return time.process_time() - start
+
+
+def _raw(slave, name: str, *argtypes):
+    """The FMU's function ``name`` with plain argument types (pointers as addresses), so that the
+    host's argument conversion is the same for both versions (as orchestrate's own step does)."""
+    address = ctypes.cast(getattr(slave.dll, name), ctypes.c_void_p).value
+    return ctypes.CFUNCTYPE(ctypes.c_int, *argtypes)(address)
 
 
 def measure(name: str, fmus: dict[int, Path], steps: int, repeat: int, methods: bool

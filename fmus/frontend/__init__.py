@@ -8,7 +8,8 @@ once, as ctypes Structures in :mod:`fmus.runtime.frontend_layout`; the build
 generates their C header ``layouts.h`` from them (:mod:`.layout_header`).
 :func:`install_front_end` replaces ``binaries/linux64/<id>.so`` of a built FMU by
 the compiled front end and keeps the pythonfmu binary beside it as
-``<id>_pythonfmu.so``.
+``<id>_pythonfmu.so``.  The FMI 3.0 build of a unit (:mod:`fmus.fmi3`) compiles
+``fmi3_frontend.c`` into the same library, with the unit's table ``unit3.h``.
 """
 
 from __future__ import annotations

@@ -144,3 +144,17 @@ def test_fmu_path_refuses_an_unknown_version_by_its_variable(monkeypatch):
     with pytest.raises(ValueError, match="FMU_COURSE_FMI_VERSION='4': set it to 2 or 3"):
         fmu_path("quarter_car")
     assert fmu_path("quarter_car", 3).parts[-2:] == ("fmi3", "quarter_car.fmu")
+
+
+def test_both_builds_of_one_unit_run_side_by_side_in_one_process(fmu3_paths):
+    """The two builds embed the same runtime package: each instance still finds its own library."""
+    system = System()
+    system.add("road", fmu_path("road_profile", 3), parameters={"kind": "sine", "frequency": 1.5})
+    for version in (2, 3):
+        system.add(f"car{version}", fmu_path("quarter_car", version), parameter_set="passenger_car")
+        for v in ("y_S", "dy_S"):
+            system.connect(f"road.{v}", f"car{version}.{v}")
+    result = simulate(system, stop_time=2.0, step_size=1e-3).to_pandas()
+    assert result["car3.y_A"].abs().max() > 0.1
+    assert np.array_equal(result["car2.y_A"].to_numpy(), result["car3.y_A"].to_numpy())
+    assert np.array_equal(result["car2.F_tyre"].to_numpy(), result["car3.F_tyre"].to_numpy())
