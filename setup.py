@@ -19,5 +19,6 @@ setup(ext_modules=[Extension(
     "orchestrate.compiled." + build.NAME,
     sources=["orchestrate/compiled/executor.c"],
     extra_compile_args=build.FLAGS,
+    extra_link_args=build.LINK,
     optional=True,
 )])

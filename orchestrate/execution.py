@@ -39,7 +39,7 @@ from .instances import new_instance
 from .inputs import FileInputs, InputSource, bind_inputs
 from .interrupts import defer_interrupts
 from .observers import FiniteCheck, Observer, ProgressBar, Recorder
-from .plan import compiled_run, executor_choice
+from .plan import compiled_run, executor_choice, thread_count
 from .results import Result
 from .references import UnknownReferenceError, lookup, split_reference
 from .structure import CheckedSystem, System
@@ -137,12 +137,15 @@ class Execution:
     executor : str, optional
         ``auto``, ``python`` or ``compiled``: who takes the steps (see :mod:`orchestrate.plan`;
         None: ``$ORCHESTRATE_EXECUTOR``, else ``auto``).  The results are the same bit for bit.
+    threads : int
+        Threads the compiled executor makes the steps of one communication point on
+        (default 1; see :mod:`orchestrate.plan`).
     """
 
     def __init__(self, checked: CheckedSystem, experiment: Experiment, *,
                  inputs: InputSource | None = None, variables: list[str] | None = None,
                  observers: Sequence[Observer] = (), progress: bool | None = None,
-                 slave_pool=None, executor: str | None = None) -> None:
+                 slave_pool=None, executor: str | None = None, threads: int = 1) -> None:
         if not isinstance(checked, CheckedSystem):
             raise OrchestrateError("Execution takes a checked system: Execution(system.check(), "
                                    "experiment), or use simulate(system, ...)")
@@ -153,6 +156,7 @@ class Execution:
         self.system = checked.system
         self.slave_pool = slave_pool
         self.executor = executor_choice(executor)
+        self.threads = thread_count(threads)
         #: Whether the compiled executor took the steps it covers (known once the run began).
         self.compiled = False
         self.fmus = checked.fmus
@@ -348,7 +352,7 @@ class Execution:
 def simulate(system: System, experiment: Experiment | None = None, *,
              inputs: InputSource | None = None, variables: list[str] | None = None,
              observers: Sequence[Observer] = (), progress: bool | None = None,
-             executor: str | None = None, **experiment_keywords: object) -> Result:
+             executor: str | None = None, threads: int = 1, **experiment_keywords: object) -> Result:
     """Simulate a system and return its :class:`~orchestrate.results.Result`.
 
     Parameters
@@ -370,6 +374,9 @@ def simulate(system: System, experiment: Experiment | None = None, *,
     executor : str, optional
         ``auto``, ``python`` or ``compiled`` (see :mod:`orchestrate.plan`); the results are
         the same bit for bit.
+    threads : int
+        Threads the compiled executor makes the steps of one communication point on (default
+        1): C FMUs step in parallel, pythonfmu units one after another (see :mod:`orchestrate.plan`).
     **experiment_keywords
         Settings of the experiment (the fields of :class:`~orchestrate.experiment.Experiment`:
         ``start_time``, ``stop_time``, ``step_size`` in the models' time unit,
@@ -395,7 +402,7 @@ def simulate(system: System, experiment: Experiment | None = None, *,
     """
     return Execution(system.check(), _experiment_of(experiment, experiment_keywords),
                      inputs=inputs, variables=variables, observers=observers,
-                     progress=progress, executor=executor).run()
+                     progress=progress, executor=executor, threads=threads).run()
 
 
 def _experiment_of(experiment: Experiment | None, keywords: dict[str, object]) -> Experiment:

@@ -38,6 +38,15 @@ instances of orchestrate's own (test doubles), array elements, and connections t
 not copies of a number to a number of the same C type or a transformed Real (String,
 Binary, type conversions).
 
+With ``threads=N`` (of :func:`~orchestrate.execution.simulate` and
+:class:`~orchestrate.execution.Execution`, default 1) the compiled executor makes the steps
+of one communication point on up to N threads (the caller's and N - 1 more); the exchange
+stays on the caller's.  ctypes releases the interpreter lock for the call, so the steps of C
+FMUs run in parallel; pythonfmu units take the lock in every step, and so step one after
+another (a sweep gives them process parallelism).  The results are the same bit for bit;
+only a failing step differs: the other instances of its point may have stepped too.  The
+Python executor steps one instance after another.
+
 ``executor`` (of :func:`~orchestrate.execution.simulate` and
 :class:`~orchestrate.execution.Execution`, default: the environment variable
 ``ORCHESTRATE_EXECUTOR``, else ``auto``) chooses: ``auto`` the compiled executor where
@@ -49,6 +58,7 @@ from __future__ import annotations
 
 import ctypes
 import os
+import weakref
 
 import numpy as np
 
@@ -123,6 +133,19 @@ def executor_choice(executor: str | None) -> str:
         where = f"${ENVIRONMENT}" if executor is None else "executor"
         raise OrchestrateError(f"{where} is {choice!r}: choose {', '.join(EXECUTORS)}")
     return choice
+
+
+def thread_count(threads: object) -> int:
+    """``threads`` checked: a whole number >= 1.
+
+    Raises
+    ------
+    OrchestrateError
+        Anything else (the message names the value).
+    """
+    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1:
+        raise OrchestrateError(f"threads must be a whole number of at least 1, not {threads!r}")
+    return int(threads)
 
 
 def compiled_run(execution, executor: str) -> CompiledRun | None:
@@ -272,6 +295,14 @@ class CompiledRun:
             self.actions.append((compiled.CHECK, None, None))
         self.operations = (Operation * len(operations))(*operations)
         self.grid = self._grid(execution)
+        self.grid.n_steps = self.steps
+        threads = min(execution.threads, self.steps)
+        if library is not None and threads > 1:  # the steps of a point on a pool of threads
+            self.grid.pool = library.orchestrate_pool_new(threads, self.steps)
+            if not self.grid.pool:
+                raise OrchestrateError(f"cannot start {threads - 1} more threads for the steps: "
+                                       "run with threads=1")
+            weakref.finalize(self, library.orchestrate_pool_free, self.grid.pool)
         self.recorder_state, self._copies = self._recorder_state(execution.recorder)
         self.outcome = Outcome()
         #: True when the Python executor takes the next step (:meth:`run` returned for it).

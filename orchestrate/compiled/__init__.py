@@ -41,7 +41,7 @@ class Grid(ctypes.Structure):
                 ("lands", ctypes.c_int32), ("watch", ctypes.c_int32),
                 ("breakpoints", ctypes.POINTER(ctypes.c_void_p)), ("n_breakpoints", ctypes.c_int64),
                 ("next_event_times", ctypes.c_void_p), ("event_needed", ctypes.POINTER(ctypes.c_void_p)),
-                ("n_events", ctypes.c_int64)]
+                ("n_events", ctypes.c_int64), ("n_steps", ctypes.c_int64), ("pool", ctypes.c_void_p)]
 
 
 class ColumnCopy(ctypes.Structure):
@@ -77,7 +77,7 @@ class Outcome(ctypes.Structure):
 
 #: The layout of the structures above, as the library says it (``orchestrate_abi_version``):
 #: a library built from another version of executor.c is not used.
-ABI_VERSION = 2
+ABI_VERSION = 3
 
 #: Why :func:`run` returned (``DONE`` ... in executor.c).
 DONE, END, PYTHON_STEP, BUFFER_FULL, FAILED, NOT_FINITE, EVENT = range(7)
@@ -104,6 +104,10 @@ def _load(path: Path) -> tuple[ctypes.CDLL | None, str]:
     run.restype = ctypes.c_int
     run.argtypes = [ctypes.POINTER(Operation), ctypes.c_int64, ctypes.POINTER(Grid),
                     ctypes.POINTER(RecorderState), ctypes.c_int64, ctypes.POINTER(Outcome)]
+    dll.orchestrate_pool_new.restype = ctypes.c_void_p
+    dll.orchestrate_pool_new.argtypes = [ctypes.c_int, ctypes.c_int64]
+    dll.orchestrate_pool_free.restype = None
+    dll.orchestrate_pool_free.argtypes = [ctypes.c_void_p]
     return dll, ""
 
 

@@ -20,7 +20,9 @@ SOURCE = Path(__file__).with_name("executor.c")
 #: The library's name: ``_executor`` with the interpreter's extension suffix.
 NAME = "_executor"
 #: The same bits as the Python executor: no fused multiply-add, IEEE comparisons.
-FLAGS = ["-O2", "-ffp-contract=off", "-fno-fast-math"]
+FLAGS = ["-O2", "-ffp-contract=off", "-fno-fast-math", "-pthread"]
+#: What it is linked with: the maths library and POSIX threads (the step pool).
+LINK = ["-lm", "-pthread"]
 
 
 def library_path() -> Path:
@@ -39,7 +41,7 @@ def build_in_place() -> Path:
     compiler = shlex.split(sysconfig.get_config_var("CC") or "cc")
     target = library_path()
     built = target.with_name(f".{target.name}.{os.getpid()}")
-    subprocess.run([*compiler, *FLAGS, "-shared", "-fPIC", str(SOURCE), "-o", str(built), "-lm"],
+    subprocess.run([*compiler, *FLAGS, "-shared", "-fPIC", str(SOURCE), "-o", str(built), *LINK],
                    check=True)
     os.replace(built, target)  # a process that has the old one loaded keeps it
     return target

@@ -9,7 +9,9 @@
  * compiled without floating-point contraction (no fused multiply-add).
  */
 #include <math.h>
+#include <pthread.h>
 #include <stdbool.h>
+#include <stdlib.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <string.h>
@@ -60,6 +62,9 @@ typedef struct {
     const double *next_event_times;
     const uint8_t *const *event_needed;
     int64_t n_events;
+    /* the first n_steps operations are the steps; with a pool they are made on its threads */
+    int64_t n_steps;
+    struct step_pool *pool;
 } grid;
 
 /* The C types of recorded values (numpy's conversion to double is C's). */
@@ -108,7 +113,7 @@ typedef struct {
 /* The layout of the structures above; orchestrate.compiled.ABI_VERSION must be the same. */
 int orchestrate_abi_version(void)
 {
-    return 2;
+    return 3;
 }
 
 /* orchestrate.timegrid.next_grid_time, operation for operation. */
@@ -179,6 +184,141 @@ static void record(recorder *r, double t)
     r->count += 1;
 }
 
+/* Make the step operation op from t over h; *flagged: a flag of fmi3DoStep was raised. */
+static int step(const operation *op, double t, double h, int *flagged)
+{
+    *flagged = 0;
+    if (op->kind == OP_STEP)
+        return ((do_step_function)op->function)(op->component, t, h, 1);
+    int status = ((do_step3_function)op->function)(op->component, t, h, op->n != 0,
+                                                    op->arguments[0], op->arguments[1],
+                                                    op->arguments[2], op->arguments[3]);
+    *flagged = !all_zero(op->flags, op->flag_size);  /* the Python executor reads them */
+    return status;
+}
+
+/* Threads that make the steps of one communication point: thread k (the caller is 0) makes
+ * steps k, k + threads, ...; the caller waits for all of them. */
+typedef struct step_pool {
+    pthread_mutex_t lock;
+    pthread_cond_t start, done;
+    int threads, pending, stop;
+    int64_t generation;
+    const operation *ops;
+    int64_t n_steps;
+    double t, h;
+    int *statuses, *flagged;
+    pthread_t *workers;
+} step_pool;
+
+typedef struct {
+    step_pool *pool;
+    int index;
+} worker_argument;
+
+static void steps_of(step_pool *p, int index)
+{
+    for (int64_t k = index; k < p->n_steps; k += p->threads)
+        p->statuses[k] = step(&p->ops[k], p->t, p->h, &p->flagged[k]);
+}
+
+static void *worker(void *argument)
+{
+    worker_argument *w = argument;
+    step_pool *p = w->pool;
+    int64_t seen = 0;
+    pthread_mutex_lock(&p->lock);
+    for (;;) {
+        while (p->generation == seen && !p->stop)
+            pthread_cond_wait(&p->start, &p->lock);
+        if (p->stop)
+            break;
+        seen = p->generation;
+        pthread_mutex_unlock(&p->lock);
+        steps_of(p, w->index);
+        pthread_mutex_lock(&p->lock);
+        if (--p->pending == 0)
+            pthread_cond_signal(&p->done);
+    }
+    pthread_mutex_unlock(&p->lock);
+    free(w);
+    return NULL;
+}
+
+static void pool_step(step_pool *p, const operation *ops, double t, double h)
+{
+    pthread_mutex_lock(&p->lock);
+    p->ops = ops;
+    p->t = t;
+    p->h = h;
+    p->pending = p->threads - 1;
+    p->generation += 1;
+    pthread_cond_broadcast(&p->start);
+    pthread_mutex_unlock(&p->lock);
+    steps_of(p, 0);
+    pthread_mutex_lock(&p->lock);
+    while (p->pending)
+        pthread_cond_wait(&p->done, &p->lock);
+    pthread_mutex_unlock(&p->lock);
+}
+
+void orchestrate_pool_free(step_pool *p);
+
+/* A pool of `threads` threads (the caller and threads - 1 more) for n_steps steps; NULL if
+ * the system cannot start them. */
+step_pool *orchestrate_pool_new(int threads, int64_t n_steps)
+{
+    step_pool *p = calloc(1, sizeof *p);
+    if (!p)
+        return NULL;
+    p->threads = threads;
+    p->n_steps = n_steps;
+    p->statuses = calloc((size_t)n_steps, sizeof(int));
+    p->flagged = calloc((size_t)n_steps, sizeof(int));
+    p->workers = calloc((size_t)threads, sizeof(pthread_t));
+    pthread_mutex_init(&p->lock, NULL);
+    pthread_cond_init(&p->start, NULL);
+    pthread_cond_init(&p->done, NULL);
+    int started = 0;
+    if (p->statuses && p->flagged && p->workers)
+        for (; started < threads - 1; started++) {
+            worker_argument *w = malloc(sizeof *w);
+            if (!w)
+                break;
+            w->pool = p;
+            w->index = started + 1;
+            if (pthread_create(&p->workers[started], NULL, worker, w) != 0) {
+                free(w);
+                break;
+            }
+        }
+    if (started < threads - 1) {  /* stop those that started */
+        p->threads = started + 1;
+        orchestrate_pool_free(p);
+        return NULL;
+    }
+    return p;
+}
+
+void orchestrate_pool_free(step_pool *p)
+{
+    if (!p)
+        return;
+    pthread_mutex_lock(&p->lock);
+    p->stop = 1;
+    pthread_cond_broadcast(&p->start);
+    pthread_mutex_unlock(&p->lock);
+    for (int k = 0; k < p->threads - 1; k++)
+        pthread_join(p->workers[k], NULL);
+    pthread_mutex_destroy(&p->lock);
+    pthread_cond_destroy(&p->start);
+    pthread_cond_destroy(&p->done);
+    free(p->statuses);
+    free(p->flagged);
+    free(p->workers);
+    free(p);
+}
+
 /* Take up to max_points communication points from out->t; say why it stopped in out. */
 int orchestrate_run(const operation *ops, int64_t n_ops, const grid *g, recorder *r,
                     int64_t max_points, outcome *out)
@@ -232,7 +372,22 @@ int orchestrate_run(const operation *ops, int64_t n_ops, const grid *g, recorder
             int status = 0, flagged = 0;
             switch (op->kind) {
             case OP_STEP:
-                status = ((do_step_function)op->function)(op->component, t, h, 1);
+            case OP_STEP3:
+                if (g->pool) {  /* every step of the point, on the pool's threads */
+                    if (j == 0) {
+                        pool_step(g->pool, ops, t, h);
+                        for (int64_t k = 0; k < g->n_steps; k++)
+                            if (g->pool->statuses[k] > 1 || g->pool->flagged[k]) {
+                                out->t = t;
+                                out->op = (int32_t)k;
+                                out->status = g->pool->statuses[k];
+                                out->reason = FAILED;
+                                return FAILED;
+                            }
+                    }
+                    break;
+                }
+                status = step(op, t, h, &flagged);
                 break;
             case OP_TRANSFER:
                 status = ((transfer_function)op->function)(op->component, op->vrs, op->n, op->target);
@@ -242,12 +397,6 @@ int orchestrate_run(const operation *ops, int64_t n_ops, const grid *g, recorder
                 break;
             case OP_SCALE:
                 *(double *)op->target = op->factor * *(const double *)op->source + op->offset;
-                break;
-            case OP_STEP3:
-                status = ((do_step3_function)op->function)(op->component, t, h, op->n != 0,
-                                                           op->arguments[0], op->arguments[1],
-                                                           op->arguments[2], op->arguments[3]);
-                flagged = !all_zero(op->flags, op->flag_size);  /* the Python executor reads them */
                 break;
             case OP_TRANSFER3:
                 status = ((transfer3_function)op->function)(op->component, op->vrs, op->n,

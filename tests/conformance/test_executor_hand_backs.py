@@ -68,3 +68,32 @@ def test_fmi3_instances_without_event_mode_step_in_compiled_code(fmi3_fmu, both_
                       algorithm_options={"event_mode": False})
     assert result.info["events"] == 0 and len(both_executors) == 1
     assert len(result.time) == 101
+
+
+def _busy_chain(c_fmu, count: int, iterations: float) -> System:
+    """``count`` busy units, each following the one before (the first follows u = 1)."""
+    system = System()
+    for k in range(count):
+        system.add(f"unit_{k}", c_fmu("busy"), parameters={"iterations": iterations, **({} if k else {"u": 1.0})})
+    for k in range(1, count):
+        system.connect(f"unit_{k - 1}.y", f"unit_{k}.u")
+    return system
+
+
+@pytest.mark.parametrize("threads", [2, 3, 16])
+def test_steps_on_several_threads_give_the_bits_of_one_thread(c_fmu, both_executors, threads):
+    system = _busy_chain(c_fmu, 16, 50.0)
+    one = simulate(system, stop_time=0.5, step_size=0.01, progress=False)
+    many = simulate(system, stop_time=0.5, step_size=0.01, progress=False, threads=threads)
+    assert many.values.tobytes() == one.values.tobytes() and len(both_executors) == 2
+    # the first unit relaxes towards its own input 1: 50 passes of a step take 1 - 1/50 of the gap
+    y = many["unit_0.y"]
+    np.testing.assert_allclose(y, 1.0 - (1.0 - 1.0 / 50.0) ** (50 * np.arange(len(y))), rtol=1e-12)
+
+
+@pytest.mark.parametrize("threads", [0, -1, 1.5, True, "2"])
+def test_a_thread_count_that_is_not_a_whole_number_of_at_least_one_is_refused(c_fmu, threads):
+    from orchestrate.errors import OrchestrateError
+
+    with pytest.raises(OrchestrateError, match=r"^threads must be a whole number of at least 1, not "):
+        simulate(_busy_chain(c_fmu, 2, 5.0), stop_time=0.1, step_size=0.01, threads=threads)
