@@ -31,8 +31,8 @@ An observer of the caller's that is told only of the start and the end of the ru
 has no ``step_complete`` or ``event_handled`` of its own) leaves the steps to the
 compiled executor; one that watches every step makes the whole run Python's.
 
-What the plan does not cover runs in Python from the start (:func:`unsupported` says
-why): the ``gauss_seidel`` and ``adaptive`` algorithms, early return, file inputs,
+What the plan does not cover runs in Python from the start (``executor="compiled"``
+says why): the ``gauss_seidel`` and ``adaptive`` algorithms, early return, file inputs,
 observers of the caller's that watch every step, instances that are not FMI 2 or FMI 3
 instances of orchestrate's own (test doubles), array elements, and connections that are
 not copies of a number to a number of the same C type or a transformed Real (String,
@@ -177,15 +177,6 @@ def compiled_run(execution, executor: str) -> CompiledRun | None:
         return None
 
 
-def unsupported(execution) -> str | None:
-    """Why the plan does not cover an initialized ``execution``, or None if it does."""
-    try:
-        CompiledRun(execution, None)
-    except Unsupported as reason:
-        return str(reason)
-    return None
-
-
 def _address(value) -> int:
     """The address of a ctypes object, or the pointer a ctypes pointer or an int holds."""
     if isinstance(value, ctypes.c_void_p):
@@ -244,9 +235,8 @@ class CompiledRun:
     ----------
     execution : Execution
         Initialized: its ports, exchange and recorder are prepared.
-    library : ctypes.CDLL or None
-        The compiled executor (:func:`orchestrate.compiled.library`); None only builds
-        the plan (to ask whether it covers the run).
+    library : ctypes.CDLL
+        The compiled executor (:func:`orchestrate.compiled.library`).
 
     Raises
     ------
@@ -254,7 +244,7 @@ class CompiledRun:
         The plan does not cover the run (the message says what it lacks).
     """
 
-    def __init__(self, execution, library: ctypes.CDLL | None) -> None:
+    def __init__(self, execution, library: ctypes.CDLL) -> None:
         algorithm = self.algorithm = execution.algorithm
         if type(algorithm) not in (Jacobi, Breakpoints):
             raise Unsupported(f"algorithm {algorithm.name!r} runs in Python")
@@ -297,7 +287,7 @@ class CompiledRun:
         self.grid = self._grid(execution)
         self.grid.n_steps = self.steps
         threads = min(execution.threads, self.steps)
-        if library is not None and threads > 1:  # the steps of a point on a pool of threads
+        if threads > 1:  # the steps of a point on a pool of threads
             self.grid.pool = library.orchestrate_pool_new(threads, self.steps)
             if not self.grid.pool:
                 raise OrchestrateError(f"cannot start {threads - 1} more threads for the steps: "
