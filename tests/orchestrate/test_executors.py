@@ -124,3 +124,25 @@ def test_an_observer_told_only_of_the_start_and_the_end_leaves_the_steps_compile
     span = Span()
     simulate(car_system(step_road(0.1, 0.6)), stop_time=0.5, step_size=0.01, observers=[span], progress=False)
     assert (span.start, span.end) == (0.0, 0.5) and len(both_executors) == 1
+
+
+def test_without_its_library_orchestrate_says_so_once_and_steps_in_python(fmu_paths, monkeypatch):
+    import warnings
+
+    import orchestrate.compiled as compiled
+
+    monkeypatch.setattr(compiled, "_installed_library", lambda: None)
+    compiled.library.cache_clear()
+    try:
+        system = car_system(step_road(0.1, 0.6))
+        with pytest.warns(OrchestrateWarning, match=r"^orchestrate's compiled executor is not available: "
+                                                    r"it was not built .*python orchestrate/compiled/build.py$"):
+            first = simulate(system, stop_time=0.2, step_size=0.01, progress=False)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", OrchestrateWarning)  # said once
+            again = simulate(system, stop_time=0.2, step_size=0.01, progress=False)
+        with pytest.raises(OrchestrateError, match="its library is not built"):
+            simulate(system, stop_time=0.2, step_size=0.01, executor="compiled")
+    finally:
+        compiled.library.cache_clear()
+    assert_same_result(again, first)
