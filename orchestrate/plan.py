@@ -31,12 +31,21 @@ An observer of the caller's that is told only of the start and the end of the ru
 has no ``step_complete`` or ``event_handled`` of its own) leaves the steps to the
 compiled executor; one that watches every step makes the whole run Python's.
 
-What the plan does not cover runs in Python from the start (:func:`unsupported` says
-why): the ``gauss_seidel`` and ``adaptive`` algorithms, early return, file inputs,
+What the plan does not cover runs in Python from the start (``executor="compiled"``
+says why): the ``gauss_seidel`` and ``adaptive`` algorithms, early return, file inputs,
 observers of the caller's that watch every step, instances that are not FMI 2 or FMI 3
 instances of orchestrate's own (test doubles), array elements, and connections that are
 not copies of a number to a number of the same C type or a transformed Real (String,
 Binary, type conversions).
+
+With ``threads=N`` (of :func:`~orchestrate.execution.simulate` and
+:class:`~orchestrate.execution.Execution`, default 1) the compiled executor makes the steps
+of one communication point on up to N threads (the caller's and N - 1 more); the exchange
+stays on the caller's.  ctypes releases the interpreter lock for the call, so the steps of C
+FMUs run in parallel; pythonfmu units take the lock in every step, and so step one after
+another (a sweep gives them process parallelism).  The results are the same bit for bit;
+only a failing step differs: the other instances of its point may have stepped too.  The
+Python executor steps one instance after another.
 
 ``executor`` (of :func:`~orchestrate.execution.simulate` and
 :class:`~orchestrate.execution.Execution`, default: the environment variable
@@ -49,6 +58,7 @@ from __future__ import annotations
 
 import ctypes
 import os
+import weakref
 
 import numpy as np
 
@@ -125,6 +135,19 @@ def executor_choice(executor: str | None) -> str:
     return choice
 
 
+def thread_count(threads: object) -> int:
+    """``threads`` checked: a whole number >= 1.
+
+    Raises
+    ------
+    OrchestrateError
+        Anything else (the message names the value).
+    """
+    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1:
+        raise OrchestrateError(f"threads must be a whole number of at least 1, not {threads!r}")
+    return int(threads)
+
+
 def compiled_run(execution, executor: str) -> CompiledRun | None:
     """The compiled run of an initialized ``execution``, or None where Python takes every step.
 
@@ -152,15 +175,6 @@ def compiled_run(execution, executor: str) -> CompiledRun | None:
             raise OrchestrateError(f"the compiled executor cannot run this system: {reason}; "
                                    "run it with executor='auto' or 'python'") from None
         return None
-
-
-def unsupported(execution) -> str | None:
-    """Why the plan does not cover an initialized ``execution``, or None if it does."""
-    try:
-        CompiledRun(execution, None)
-    except Unsupported as reason:
-        return str(reason)
-    return None
 
 
 def _address(value) -> int:
@@ -221,9 +235,8 @@ class CompiledRun:
     ----------
     execution : Execution
         Initialized: its ports, exchange and recorder are prepared.
-    library : ctypes.CDLL or None
-        The compiled executor (:func:`orchestrate.compiled.library`); None only builds
-        the plan (to ask whether it covers the run).
+    library : ctypes.CDLL
+        The compiled executor (:func:`orchestrate.compiled.library`).
 
     Raises
     ------
@@ -231,7 +244,7 @@ class CompiledRun:
         The plan does not cover the run (the message says what it lacks).
     """
 
-    def __init__(self, execution, library: ctypes.CDLL | None) -> None:
+    def __init__(self, execution, library: ctypes.CDLL) -> None:
         algorithm = self.algorithm = execution.algorithm
         if type(algorithm) not in (Jacobi, Breakpoints):
             raise Unsupported(f"algorithm {algorithm.name!r} runs in Python")
@@ -272,6 +285,14 @@ class CompiledRun:
             self.actions.append((compiled.CHECK, None, None))
         self.operations = (Operation * len(operations))(*operations)
         self.grid = self._grid(execution)
+        self.grid.n_steps = self.steps
+        threads = min(execution.threads, self.steps)
+        if threads > 1:  # the steps of a point on a pool of threads
+            self.grid.pool = library.orchestrate_pool_new(threads, self.steps)
+            if not self.grid.pool:
+                raise OrchestrateError(f"cannot start {threads - 1} more threads for the steps: "
+                                       "run with threads=1")
+            weakref.finalize(self, library.orchestrate_pool_free, self.grid.pool)
         self.recorder_state, self._copies = self._recorder_state(execution.recorder)
         self.outcome = Outcome()
         #: True when the Python executor takes the next step (:meth:`run` returned for it).
