@@ -64,13 +64,18 @@ def ecs_tolerance(args) -> str:
             f"{result['ecs.consumerFeed.hn'][-1]:.6g} (fmpy.simulate_fmu {theirs['consumerFeed.hn'][-1]:.6g})")
 
 
+def _stair_into(args, sink: str):
+    """Stair's counter into the Feedthrough input ``sink``, run 0 to 10 s with h = 0.2."""
+    fmus = Path(args.reference_fmus)
+    system = System().add("stair", fmus / "Stair.fmu").add("feed", fmus / "Feedthrough.fmu")
+    system.connect("stair.counter", f"feed.{sink}")
+    return simulate(system, stop_time=10.0, step_size=0.2, progress=False)
+
+
 @case("Reference-FMUs Stair -> Feedthrough (FMI 2 build)")
 def stair_into_feedthrough(args) -> str:
     """Stair's counter into Feedthrough's Int32_input; Stair ends the run at 9 s."""
-    fmus = Path(args.reference_fmus)
-    system = System().add("stair", fmus / "Stair.fmu").add("feed", fmus / "Feedthrough.fmu")
-    system.connect("stair.counter", "feed.Int32_input")
-    result = simulate(system, stop_time=10.0, step_size=0.2, progress=False)
+    result = _stair_into(args, "Int32_input")
     return (f"{result.status} at t = {result.time[-1]:g}; last row: counter {result['stair.counter'][-1]:g}, "
             f"Int32_output {result['feed.Int32_output'][-1]:g}; rows where they differ: "
             f"{int(np.sum(result['stair.counter'] != result['feed.Int32_output']))}")
@@ -79,11 +84,8 @@ def stair_into_feedthrough(args) -> str:
 @case("Reference-FMUs Stair -> Feedthrough Enumeration_input")
 def stair_into_enumeration(args) -> str:
     """Stair's Integer counter into Feedthrough's Enumeration Option (items 1, 2)."""
-    fmus = Path(args.reference_fmus)
-    system = System().add("stair", fmus / "Stair.fmu").add("feed", fmus / "Feedthrough.fmu")
-    system.connect("stair.counter", "feed.Enumeration_input")
     try:
-        simulate(system, stop_time=10.0, step_size=0.2, progress=False)
+        _stair_into(args, "Enumeration_input")
     except ValueRangeError as error:
         return f"accepted; refused when counter leaves the items: `{error}`"
     return "accepted, never refused"

@@ -2,7 +2,8 @@
 
 The tolerance probe (C, ``cfmu/models/tolerance_probe``) outputs the relative
 tolerance fmi2SetupExperiment gave it and whether one was defined; its
-DefaultExperiment states ``tolerance="1e-07"``.  fmpy's ``simulate_fmu`` passes
+DefaultExperiment states ``tolerance="1e-07"``.  ``tolerance_probe3`` (``cfmu3``) is
+its FMI 3.0 twin, told the tolerance by fmi3EnterInitializationMode.  fmpy's ``simulate_fmu`` passes
 that tolerance on, and so must orchestrate, unless the experiment names its own.
 """
 
@@ -95,3 +96,10 @@ def test_a_bad_command_line_tolerance_is_one_line_and_status_2(c_fmu, tmp_path):
     assert done.returncode == 2
     assert done.stderr.strip().splitlines() == ["orchestrate run: error: tolerance -1.0 must be a "
                                                 "positive number"]
+
+
+def test_an_fmi3_fmu_is_given_the_tolerance_in_fmi3_enter_initialization_mode(fmi3_fmu):
+    system = System().add("probe3", fmi3_fmu("tolerance_probe3"))
+    assert np.all(simulate(system, stop_time=1.0, step_size=0.5, progress=False)["probe3.tolerance"] == 1e-7)
+    given = simulate(system, stop_time=1.0, step_size=0.5, tolerance=1e-3, progress=False)
+    assert np.all(given["probe3.tolerance"] == 1e-3) and given.info["tolerances"] == {"probe3": 1e-3}

@@ -51,6 +51,10 @@ Model Exchange, Scheduled Execution, clocks, derivatives or state serialization
     -1.25) and fmi3UpdateDiscreteStates bounces; otherwise doStep bounces
     itself, also inside a step when early return is not allowed.
 
+``tolerance_probe3``
+    Output ``tolerance`` (vr 1): the relative tolerance fmi3EnterInitializationMode
+    gave it, 0 if none was defined; its DefaultExperiment states ``tolerance="1e-07"``.
+
 ``stop_at``
     Termination from doStep.  Output ``x`` (vr 1) = ``r (t - t_start)``;
     parameters ``r = 2`` (2), ``t_stop = 0.75`` s (3).  The doStep that reaches

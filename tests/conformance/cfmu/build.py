@@ -18,9 +18,19 @@ HERE = Path(__file__).resolve().parent
 MODELS = HERE / "models"
 
 
-def model_names() -> list[str]:
-    """Names of every model in ``models/`` (each a ``.c`` with its ``.xml``)."""
-    return sorted(p.stem for p in MODELS.glob("*.c") if (MODELS / f"{p.stem}.xml").exists())
+def model_names(models: Path = MODELS) -> list[str]:
+    """Names of every model in ``models`` (each a ``.c`` with its ``.xml``)."""
+    return sorted(p.stem for p in models.glob("*.c") if (models / f"{p.stem}.xml").exists())
+
+
+def model_files(models: Path, name: str) -> tuple[Path, Path]:
+    """``models/<name>.c`` and ``models/<name>.xml``; FileNotFoundError naming the models there if
+    one is missing."""
+    source, description = models / f"{name}.c", models / f"{name}.xml"
+    for path in (source, description):
+        if not path.exists():
+            raise FileNotFoundError(f"{path} does not exist; models are {', '.join(model_names(models))}")
+    return source, description
 
 
 def build_c_fmu(name: str, out_dir: str | Path) -> Path:
@@ -45,10 +55,7 @@ def build_c_fmu(name: str, out_dir: str | Path) -> Path:
     RuntimeError
         If the C compiler fails (its output is in the message).
     """
-    source, description = MODELS / f"{name}.c", MODELS / f"{name}.xml"
-    for path in (source, description):
-        if not path.exists():
-            raise FileNotFoundError(f"{path} does not exist; models are {', '.join(model_names())}")
+    source, description = model_files(MODELS, name)
     if f'modelIdentifier="{name}"' not in description.read_text():
         raise RuntimeError(f"{description}: the CoSimulation modelIdentifier must be {name!r}")
     return compile_fmu(name, [HERE / "framework.c", source], description, [HERE], out_dir)

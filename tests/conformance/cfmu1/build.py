@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..cfmu.build import compile_fmu
+from ..cfmu.build import compile_fmu, model_files
 
 HERE = Path(__file__).resolve().parent
 MODELS = HERE / "models"
@@ -25,8 +25,5 @@ def build_fmi1_fmu(name: str, out_dir: str | Path) -> Path:
     RuntimeError
         If the C compiler fails (its output is in the message).
     """
-    source, description = MODELS / f"{name}.c", MODELS / f"{name}.xml"
-    for path in (source, description):
-        if not path.exists():
-            raise FileNotFoundError(f"{path} does not exist")
+    source, description = model_files(MODELS, name)
     return compile_fmu(name, [source], description, [HERE], out_dir, (f"MODEL_IDENTIFIER={name}",))

@@ -53,6 +53,7 @@ RECIPES: dict[str, Recipe] = {
     "time_events": Recipe("time_events", "time_events"),
     "bouncing_ball": Recipe("bouncing_ball", "bouncing_ball"),
     "stop_at": Recipe("stop_at", "stop_at"),
+    "tolerance_probe3": Recipe("tolerance_probe3", "tolerance_probe3"),
     "all_types": Recipe("all_types", "all_types"),
     "partial_api": Recipe("partial_api", "partial_api"),
     "partial_api_no_get_float32": Recipe("partial_api", "partial_api", omit=("fmi3GetFloat32",)),

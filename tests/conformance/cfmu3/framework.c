@@ -204,8 +204,10 @@ FMI3_Export fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Bo
                                                    fmi3Float64 tolerance, fmi3Float64 start,
                                                    fmi3Boolean stop_defined, fmi3Float64 stop) {
     Instance *m = instance;
-    (void)tolerance_defined; (void)tolerance; (void)stop_defined; (void)stop;
+    (void)stop_defined; (void)stop;
     if (m->mode != INSTANTIATED) return wrong_mode(m, "fmi3EnterInitializationMode", "Instantiated");
+    m->tolerance_defined = tolerance_defined;
+    m->tolerance = tolerance;
     m->time = m->start_time = start;
     m->mode = INITIALIZATION;
     return fmi3OK;

@@ -91,6 +91,8 @@ struct Instance {
     bool event_mode_used;
     bool early_return_allowed;
     bool terminated;
+    bool tolerance_defined;      /* as fmi3EnterInitializationMode gave them */
+    double tolerance;
     char *name;
     fmi3InstanceEnvironment environment;
     fmi3LogMessageCallback logger;

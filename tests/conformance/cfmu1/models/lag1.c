@@ -91,39 +91,35 @@ FMI1_EXPORT void FMI1_FUNCTION(fmiFreeSlaveInstance)(fmiComponent c) {
     if (m) { free(m->name); free(m); }
 }
 
-#define CHECK_VR(count)                                                        \
-    for (size_t k = 0; k < n; k++)                                             \
-        if (vr[k] >= (count)) return refuse(c, __func__, "unknown value reference");
+/* fmiGet<Type> and fmiSet<Type> of the values array `array` of `count` elements. */
+#define ACCESSORS(Type, CType, array, count)                                                       \
+    FMI1_EXPORT fmiStatus FMI1_FUNCTION(fmiGet##Type)(fmiComponent c, const fmiValueReference vr[], \
+                                                      size_t n, CType v[]) {                        \
+        for (size_t k = 0; k < n; k++)                                                             \
+            if (vr[k] >= (count)) return refuse(c, "fmiGet" #Type, "unknown value reference");    \
+        for (size_t k = 0; k < n; k++) v[k] = ((Lag *)c)->array[vr[k]];                          \
+        return fmiOK;                                                                              \
+    }                                                                                              \
+    FMI1_EXPORT fmiStatus FMI1_FUNCTION(fmiSet##Type)(fmiComponent c, const fmiValueReference vr[], \
+                                                      size_t n, const CType v[]) {                  \
+        for (size_t k = 0; k < n; k++)                                                             \
+            if (vr[k] >= (count)) return refuse(c, "fmiSet" #Type, "unknown value reference");    \
+        for (size_t k = 0; k < n; k++) ((Lag *)c)->array[vr[k]] = v[k];                          \
+        return fmiOK;                                                                              \
+    }
 
-FMI1_EXPORT fmiStatus FMI1_FUNCTION(fmiGetReal)(fmiComponent c, const fmiValueReference vr[], size_t n, fmiReal v[]) {
-    CHECK_VR(N_REAL) for (size_t k = 0; k < n; k++) v[k] = ((Lag *)c)->r[vr[k]];
-    return fmiOK;
-}
-FMI1_EXPORT fmiStatus FMI1_FUNCTION(fmiSetReal)(fmiComponent c, const fmiValueReference vr[], size_t n, const fmiReal v[]) {
-    CHECK_VR(N_REAL) for (size_t k = 0; k < n; k++) ((Lag *)c)->r[vr[k]] = v[k];
-    return fmiOK;
-}
-FMI1_EXPORT fmiStatus FMI1_FUNCTION(fmiGetInteger)(fmiComponent c, const fmiValueReference vr[], size_t n, fmiInteger v[]) {
-    CHECK_VR(N_INTEGER) for (size_t k = 0; k < n; k++) v[k] = ((Lag *)c)->i[vr[k]];
-    return fmiOK;
-}
-FMI1_EXPORT fmiStatus FMI1_FUNCTION(fmiSetInteger)(fmiComponent c, const fmiValueReference vr[], size_t n, const fmiInteger v[]) {
-    CHECK_VR(N_INTEGER) for (size_t k = 0; k < n; k++) ((Lag *)c)->i[vr[k]] = v[k];
-    return fmiOK;
-}
-FMI1_EXPORT fmiStatus FMI1_FUNCTION(fmiGetBoolean)(fmiComponent c, const fmiValueReference vr[], size_t n, fmiBoolean v[]) {
-    CHECK_VR(N_BOOLEAN) for (size_t k = 0; k < n; k++) v[k] = ((Lag *)c)->b[vr[k]];
-    return fmiOK;
-}
-FMI1_EXPORT fmiStatus FMI1_FUNCTION(fmiSetBoolean)(fmiComponent c, const fmiValueReference vr[], size_t n, const fmiBoolean v[]) {
-    CHECK_VR(N_BOOLEAN) for (size_t k = 0; k < n; k++) ((Lag *)c)->b[vr[k]] = v[k];
-    return fmiOK;
-}
+ACCESSORS(Real, fmiReal, r, N_REAL)
+ACCESSORS(Integer, fmiInteger, i, N_INTEGER)
+ACCESSORS(Boolean, fmiBoolean, b, N_BOOLEAN)
+
+/* lag1 has no String variables: every value reference is unknown. */
 FMI1_EXPORT fmiStatus FMI1_FUNCTION(fmiGetString)(fmiComponent c, const fmiValueReference vr[], size_t n, fmiString v[]) {
-    (void)v; CHECK_VR(0) return fmiOK;
+    (void)vr; (void)v;
+    return n ? refuse(c, "fmiGetString", "unknown value reference") : fmiOK;
 }
 FMI1_EXPORT fmiStatus FMI1_FUNCTION(fmiSetString)(fmiComponent c, const fmiValueReference vr[], size_t n, const fmiString v[]) {
-    (void)v; CHECK_VR(0) return fmiOK;
+    (void)vr; (void)v;
+    return n ? refuse(c, "fmiSetString", "unknown value reference") : fmiOK;
 }
 
 FMI1_EXPORT fmiStatus FMI1_FUNCTION(fmiSetRealInputDerivatives)(fmiComponent c, const fmiValueReference vr[], size_t n,
