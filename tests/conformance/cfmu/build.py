@@ -24,6 +24,16 @@ def model_names(models: Path = MODELS) -> list[str]:
     return sorted(p.stem for p in models.glob("*.c") if (models / f"{p.stem}.xml").exists())
 
 
+def model_files(models: Path, name: str, source: str | None = None) -> tuple[Path, Path]:
+    """``models/<source>.c`` (default ``source``: ``name``) and ``models/<name>.xml``;
+    FileNotFoundError naming the models there if one is missing."""
+    source_file, description = models / f"{source or name}.c", models / f"{name}.xml"
+    for path in (source_file, description):
+        if not path.exists():
+            raise FileNotFoundError(f"{path} does not exist; models are {', '.join(model_names(models))}")
+    return source_file, description
+
+
 def build_c_fmu(name: str, out_dir: str | Path, front_end: Path = HERE,
                 include: Sequence[Path] = (), source: str | None = None,
                 framework: str = "framework.c", platform: str = "linux64") -> Path:
@@ -59,11 +69,7 @@ def build_c_fmu(name: str, out_dir: str | Path, front_end: Path = HERE,
     RuntimeError
         If the C compiler fails (its output is in the message).
     """
-    models = front_end / "models"
-    source, description = models / f"{source or name}.c", models / f"{name}.xml"
-    for path in (source, description):
-        if not path.exists():
-            raise FileNotFoundError(f"{path} does not exist; models are {', '.join(model_names(models))}")
+    source, description = model_files(front_end / "models", name, source)
     if f'modelIdentifier="{name}"' not in description.read_text():
         raise RuntimeError(f"{description}: the modelIdentifier must be {name!r}")
     return compile_fmu(name, [front_end / framework, source], description, [front_end, *include],
