@@ -117,9 +117,13 @@ def check_model(path: Path) -> Row:
         return row
     row.status = result.status + (f" at t = {result.info['end_time']:g}" if result.status == "terminated" else "")
     row.reference = _errors(reference_fmus3.compare(reference, times, columns), row, "vs reference")
-    fmpy_times, fmpy_columns = run_fmpy(path, run, list(columns))
-    row.fmpy = _errors(reference_fmus3.compare(reference_fmus3.as_reference(fmpy_times, fmpy_columns),
-                                               times, columns), row, "vs fmpy")
+    try:
+        fmpy_times, fmpy_columns = run_fmpy(path, run, list(columns))
+    except Exception as error:  # fmpy's failure is noted; orchestrate's comparisons stand
+        row.notes.append(f"fmpy failed: {str(error).splitlines()[0]}")
+    else:
+        row.fmpy = _errors(reference_fmus3.compare(reference_fmus3.as_reference(fmpy_times, fmpy_columns),
+                                                   times, columns), row, "vs fmpy")
     exact = exact_solution(path.stem, description)
     if exact is not None:
         variable, solution = exact
