@@ -180,3 +180,20 @@ def test_a_component_without_source_is_read_but_not_run(fmi3_fmu, tmp_path):
     assert outline.versions == ("2.0",) and len(outline.metadata) == 2
     with pytest.raises(UnsupportedSSPError, match="component 'a' has no source"):
         load_ssp(path)
+
+
+def test_a_connector_named_like_an_element_is_that_variable(fmi3_fmu, tmp_path):
+    """A connector ``x[2]`` (FMI 2 tools name scalars so) is looked up by its own name first."""
+    connectors = ("<ssd:Connectors><ssd:Connector name='fixed_output[2]' kind='output'><ssc:Float64/>"
+                  "</ssd:Connector></ssd:Connectors>")
+    system = ("<ssd:System name='s'><ssd:Elements>"
+              f"<ssd:Component name='a' source='resources/all_types.fmu'>{connectors}</ssd:Component>"
+              "<ssd:Component name='b' source='resources/all_types.fmu'><ssd:Connectors><ssd:Connector "
+              "name='Float64_input' kind='input'><ssc:Float64/></ssd:Connector></ssd:Connectors></ssd:Component>"
+              "</ssd:Elements><ssd:Connections><ssd:Connection startElement='a' startConnector='fixed_output[2]' "
+              "endElement='b' endConnector='Float64_input'/></ssd:Connections></ssd:System>")
+    path = pack(tmp_path / "named.ssp", {"SystemStructure.ssd": ssd_text(system, version="2.0")},
+                {"resources/all_types.fmu": fmi3_fmu("all_types")})
+    assert validate_ssp(path) == []
+    loaded, _ = load_ssp(path)
+    assert [(c.source, c.sink) for c in loaded.connections] == [("a.fixed_output[2]", "b.Float64_input")]
