@@ -13,7 +13,7 @@ reference's row spacing, the integrator's default tolerance) and in
 ``fmpy.simulate_fmu(fmi_type="ModelExchange")`` with CVode at the same relative tolerance
 per step (:data:`orchestrate.integrator.LOCAL_ERROR_FRACTION` of it).  The table gives,
 per model and FMI version, the largest absolute difference per variable from the
-reference result, from fmpy, and from the exact solution (``tests/helpers/analytic.py``:
+reference result, from fmpy, and (orchestrate's and fmpy's) from the exact solution (``tests/helpers/analytic.py``:
 Dahlquist x' = -k x in closed form, BouncingBall's analytic flights between its analytic
 impacts, VanDerPol by SciPy's DOP853 at rtol 1e-12), with the reference's own difference
 from it.
@@ -61,6 +61,7 @@ class Row:
     reference: dict[str, float] | None = None
     fmpy: dict[str, float] | None = None
     exact: float | None = None
+    fmpy_exact: float | None = None
     reference_exact: float | None = None
     notes: list[str] = field(default_factory=list)
 
@@ -117,6 +118,7 @@ def check_model(path: Path) -> Row:
         return row
     row.status = result.status + (f" at t = {result.info['end_time']:g}" if result.status == "terminated" else "")
     row.reference = _errors(reference_fmus3.compare(reference, times, columns), row, "vs reference")
+    fmpy_times, fmpy_columns = None, {}
     try:
         fmpy_times, fmpy_columns = run_fmpy(path, run, list(columns))
     except Exception as error:  # fmpy's failure is noted; orchestrate's comparisons stand
@@ -128,6 +130,8 @@ def check_model(path: Path) -> Row:
     if exact is not None:
         variable, solution = exact
         row.exact = float(np.max(np.abs(np.asarray(columns[variable]) - solution(times))))
+        if variable in fmpy_columns:
+            row.fmpy_exact = float(np.max(np.abs(np.asarray(fmpy_columns[variable]) - solution(fmpy_times))))
         ref_times = np.array([float(t) for t in reference["time"]])
         ref_values = np.array([float(x) for x in reference[variable]])
         row.reference_exact = float(np.max(np.abs(ref_values - solution(ref_times))))
@@ -166,11 +170,12 @@ def _number(value: float | None) -> str:
 def table(rows: list[Row]) -> str:
     """The Markdown table of ``rows``."""
     lines = ["| model | FMI | experiment | orchestrate status | vs reference result | vs fmpy (CVode) "
-             "| vs exact solution | reference vs exact | notes |", "|---|---|---|---|---|---|---|---|---|"]
+             "| vs exact solution | fmpy vs exact | reference vs exact | notes |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r.model} | {r.fmi} | {r.experiment} | {r.status} | {_summary(r.reference)} "
-                     f"| {_summary(r.fmpy)} | {_number(r.exact)} | {_number(r.reference_exact)} "
-                     f"| {'; '.join(r.notes)} |")
+                     f"| {_summary(r.fmpy)} | {_number(r.exact)} | {_number(r.fmpy_exact)} "
+                     f"| {_number(r.reference_exact)} | {'; '.join(r.notes)} |")
     return "\n".join(lines)
 
 
