@@ -220,3 +220,19 @@ def test_pooled_instances_of_a_sweep_run_each_interface_as_a_single_run_does(bot
             np.testing.assert_array_equal(pooled.values, single.values)
     assert pool.instantiated == 3 and pool.reused == 3  # one instance per file and interface
     pool.close()
+
+
+def test_a_binary_without_the_model_exchange_functions_is_refused_in_one_line(c_fmu, tmp_path):
+    source, target = c_fmu("first_order_lag"), tmp_path / "relabelled.fmu"
+    with zipfile.ZipFile(source) as original, zipfile.ZipFile(target, "w") as copy:
+        for item in original.infolist():
+            data = original.read(item)
+            if item.filename == "modelDescription.xml":  # its Co-Simulation binary, declared Model Exchange
+                data = data.replace(b"<CoSimulation", b"<ModelExchange").replace(
+                    b' canHandleVariableCommunicationStepSize="true"', b"")
+            copy.writestr(item, data)
+    problems = System().add("x", target).validate()
+    assert len(problems) == 1 and "\n" not in problems[0].message
+    assert problems[0].message == ("relabelled.fmu declares Model Exchange but its binary lacks "
+                                   "fmi2EnterEventMode, fmi2NewDiscreteStates, fmi2EnterContinuousTimeMode, ...: "
+                                   "export the FMU with its Model Exchange functions")
