@@ -236,3 +236,36 @@ def test_a_binary_without_the_model_exchange_functions_is_refused_in_one_line(c_
     assert problems[0].message == ("relabelled.fmu declares Model Exchange but its binary lacks "
                                    "fmi2EnterEventMode, fmi2NewDiscreteStates, fmi2EnterContinuousTimeMode, ...: "
                                    "export the FMU with its Model Exchange functions")
+
+
+def test_an_fmu_call_failing_inside_cvode_is_raised_as_that_error(capfd):
+    from orchestrate.errors import FMUError
+
+    state = {"x": 1.0, "t": 0.0}
+
+    def get_x(pointer, n):
+        pointer[0] = state["x"]
+
+    def set_x(pointer, n):
+        state["x"] = pointer[0]
+
+    def get_dx(pointer, n):  # dx/dt = -x, refused from t = 0.5 on
+        if state["t"] >= 0.5:
+            state["error"] = FMUError("d", "fmi2GetDerivatives", state["t"], "error", [])
+            raise state["error"]
+        pointer[0] = -state["x"]
+
+    def nominals(pointer, n):
+        pointer[0] = 1.0
+
+    def set_time(t):
+        state["t"] = t
+
+    solver = integrator.Integrator("d", 1, 0, get_x, set_x, get_dx, lambda p, n: None, nominals, set_time,
+                                   start=0.0, tolerance=1e-8)
+    reached, event = solver.advance(0.25)
+    assert (reached, event) == (0.25, False) and state["x"] == pytest.approx(math.exp(-0.25), abs=1e-8)
+    with pytest.raises(FMUError) as raised:
+        solver.advance(1.0)
+    assert raised.value is state["error"] and str(raised.value).startswith("d: fmi2GetDerivatives returned error")
+    assert capfd.readouterr().err == ""  # neither CVode's message nor a traceback from the callback
