@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Per-step cost of each unit's FMI 3.0 build against its FMI 2.0 build, through fmpy.
 
-Usage: python benchmarks/fmi3_unit_step.py [--steps N] [--repeat R] [--instructions]
+Usage: python benchmarks/fmi3_unit_step.py [--steps N] [--repeat R] [--instructions | --c]
 
 For each unit both builds in fmus/ (built first if out of date) are instantiated with their
 defaults and stepped with the DefaultExperiment step size; one step is the step call and one
@@ -19,7 +19,8 @@ get of all Float64 (Real) outputs.  Two loops per build, in the same process, in
 Printed: the best of R runs in CPU microseconds per step, the FMI 3 / FMI 2 ratio (target at
 most 1.1) and the front end's count of calls that entered Python per step of each build.
 ``--instructions`` counts the instructions of a ``calls`` step with valgrind's callgrind
-instead (a loaded machine does not blur them).  This is a measurement, not a test: the
+instead (a loaded machine does not blur them); ``--c`` calls both builds from a C program
+(``benchmarks/unit_step_c.c``) in one process, without a Python host's argument conversion.  This is a measurement, not a test: the
 numbers depend on the machine.
 """
 
@@ -157,6 +158,24 @@ def instructions_per_step(name: str, version: int, steps: int) -> float:
     return (counts[1] - counts[0]) / steps
 
 
+def c_cost(name: str, steps: int, repeat: int, binary: Path) -> str:
+    """``unit_step_c``'s line for unit ``name``: ns per step of FMI 2, of FMI 3, and their ratio."""
+    import subprocess
+
+    from fmpy import extract, read_model_description
+
+    from fmus import fmu_path
+
+    folders = {v: Path(extract(str(fmu_path(name, v)), tempfile.mkdtemp(prefix=f"bench3c_{name}_")))
+               for v in (2, 3)}
+    md = read_model_description(str(fmu_path(name, 3)))
+    outputs = [str(v.valueReference) for v in md.modelVariables if v.causality == "output" and v.type == "Float64"]
+    command = [str(binary), str(folders[2] / "binaries" / "linux64" / f"{name}.so"), str(folders[2] / "resources"),
+               str(folders[3] / "binaries" / "x86_64-linux" / f"{name}.so"), str(folders[3] / "resources") + "/",
+               md.guid, md.defaultExperiment.stepSize, str(steps), str(repeat), *outputs]
+    return subprocess.run(command, capture_output=True, text=True, check=True, timeout=600).stdout.strip()
+
+
 def main(argv: list[str] | None = None) -> int:
     sys.path.insert(0, str(ROOT))
     from fmus import UNITS, fmu_path
@@ -167,6 +186,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--repeat", type=int, default=5, help="runs per build and loop; best is kept")
     parser.add_argument("--instructions", action="store_true",
                         help="count instructions per step of the calls loop with valgrind instead of timing")
+    parser.add_argument("--c", action="store_true",
+                        help="call both builds from C (benchmarks/unit_step_c.c) instead of from Python")
     parser.add_argument("--child", nargs=3, metavar=("UNIT", "VERSION", "STEPS"), help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.child:
@@ -174,6 +195,22 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     for name in UNITS:
         build_unit(name)
+    if args.c:
+        import subprocess
+
+        from fmus import frontend
+
+        with tempfile.TemporaryDirectory(prefix="bench3c_") as folder:
+            binary = Path(folder) / "unit_step_c"
+            subprocess.run([frontend.compiler(), "-O2", f"-I{frontend.fmi_headers()}",
+                            str(ROOT / "benchmarks" / "unit_step_c.c"), "-o", str(binary), "-ldl"], check=True)
+            print(f"ns/step called from C, best of {args.repeat} x {args.steps} steps; load average "
+                  f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+            print(f"{'unit':<15} {'FMI 2':>9} {'FMI 3':>9} {'3 / 2':>6}")
+            for name in UNITS:
+                two, three, ratio = c_cost(name, args.steps, args.repeat, binary).split()
+                print(f"{name:<15} {two:>9} {three:>9} {ratio:>6}")
+        return 0
     if args.instructions:
         print(f"instructions/step of the calls loop (callgrind, {args.steps} and {2 * args.steps} steps)")
         print(f"{'unit':<15} {'FMI 2':>10} {'FMI 3':>10} {'3 / 2':>6}")

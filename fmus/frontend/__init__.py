@@ -26,8 +26,9 @@ FOLDER = Path(__file__).resolve().parent
 SOURCES = (FOLDER / "fmi2_frontend.c", FOLDER / "fast_steps.c")
 #: ... and into its FMI 3 build's, over the FMI 2 interface (``fmus/fmi3.py``).
 FMI3_SOURCE = FOLDER / "fmi3_frontend.c"
-#: Everything the library is made of (a change rebuilds the FMUs).
-INPUTS = (*SOURCES, FMI3_SOURCE, FOLDER / "fast_steps.h", FOLDER / "layout_header.py")
+#: Everything the library is made of, its compile command (this file) included: a change
+#: rebuilds the FMUs.
+INPUTS = (*SOURCES, FMI3_SOURCE, FOLDER / "fast_steps.h", FOLDER / "layout_header.py", Path(__file__))
 PLATFORM_DIR = "binaries/linux64"
 
 
@@ -106,7 +107,10 @@ def compile_front_end(model_identifier: str, output: Path, header: str | None = 
         sources = list(map(str, SOURCES))
         if unit3 is not None:
             (Path(include) / "unit3.h").write_text(unit3, encoding="utf-8")
-            sources += [str(FMI3_SOURCE), f"-I{fmi_headers()}"]
+            # the FMI 3 functions call the FMI 2 ones of the same library directly, not through
+            # the PLT (no host replaces them), so that -flto may inline them
+            sources += [str(FMI3_SOURCE), f"-I{fmi_headers()}", "-fno-semantic-interposition",
+                        "-Wl,-Bsymbolic"]
         # -ffp-contract=off: outputs computed in C must round exactly as in Python (no fused
         # multiply-add); -flto: the fast steps are inlined into fmi2DoStep as in one file
         command = [cc, "-shared", "-fPIC", "-O2", "-flto", "-ffp-contract=off", "-fvisibility=hidden",
