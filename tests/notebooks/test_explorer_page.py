@@ -26,13 +26,14 @@ def assert_as_the_model_says(model: ExplorerModel, shown: dict) -> None:
         assert numbers["min"] == pytest.approx(float(values.min()), rel=1e-9, abs=1e-15), column
 
 
-def test_dragging_the_damper_re_simulates_in_the_page_as_the_model_says(fmu_paths, tmp_path):
+def test_dragging_the_damper_re_simulates_in_the_page_as_the_model_says(fmu_paths, tmp_path, capsys):
     screenshot = artefact_folder() / "explorer_page.png"
+    notes = []
     with voila_page(NOTEBOOKS / "explore_quarter_car.ipynb", tmp_path / "voila.log") as address, \
             chromium() as driver:
         try:
             page = ExplorerPage(driver, address)
-            print(f"the page showed its first simulation after {page.load_seconds:.1f} s")
+            notes.append(f"the page showed its first simulation after {page.load_seconds:.1f} s")
             first = page.readout()
             assert first["simulations"] == 1
             model = ExplorerModel("quarter_car")
@@ -54,9 +55,9 @@ def test_dragging_the_damper_re_simulates_in_the_page_as_the_model_says(fmu_path
             assert_as_the_model_says(model, stiff)
             peak = {name: shown["signals"]["quarter_car.y_R"]["max"]
                     for name, shown in (("soft", soft), ("stiff", stiff))}
-            print(f"d = {d_soft:g} N.s/m: tyre peak {peak['soft']:.5f} m, re-simulated and shown "
-                  f"{soft_ms:.0f} ms after the release; d = {d_stiff:g}: {peak['stiff']:.5f} m, "
-                  f"{stiff_ms:.0f} ms")
+            notes.append(f"d = {d_soft:g} N.s/m: tyre peak {peak['soft']:.5f} m, re-simulated and "
+                         f"shown {soft_ms:.0f} ms after the release; d = {d_stiff:g}: "
+                         f"{peak['stiff']:.5f} m, {stiff_ms:.0f} ms")
             assert peak["stiff"] < peak["soft"]
             text, refused = page.status()
             assert not refused and text.startswith("re-simulated through the FMUs in")
@@ -65,4 +66,5 @@ def test_dragging_the_damper_re_simulates_in_the_page_as_the_model_says(fmu_path
             assert page.play_changes_the_drawing(), "play did not move the drawing"
         finally:
             driver.save_screenshot(str(screenshot))
-            print(f"screenshot of the explorer page: {screenshot}")
+            with capsys.disabled():  # in the test run's output even when the test passes
+                print("", *notes, f"screenshot of the explorer page: {screenshot}", sep="\n")
