@@ -1,8 +1,11 @@
-"""Access to FMI 1.0, 2.0 and 3.0 Co-Simulation FMUs: files, instances and fast variable transfer.
+"""Access to FMUs (FMI 1.0, 2.0 and 3.0; Co-Simulation and Model Exchange): files, instances
+and fast variable transfer.
 
 Two layers, as in fmpy itself: :class:`FMUFile` reads and checks an FMU once
-(model description, extraction); :class:`Slave` is one instance of it (of an
-FMI 3 FMU: :class:`orchestrate.fmi3.Slave3`, of an FMI 1 one :class:`orchestrate.fmi1.Slave1`, made by :func:`orchestrate.instances.new_instance`), with
+(model description, extraction, the interface its instances run through);
+:class:`Slave` is one instance of it (of an FMI 3 FMU :class:`orchestrate.fmi3.Slave3`,
+of an FMI 1 one :class:`orchestrate.fmi1.Slave1`, through Model Exchange
+:mod:`orchestrate.model_exchange`; made by :func:`orchestrate.instances.new_instance`), with
 Pythonic set/get by name for set-up and prepared :class:`Channel` objects
 (value-reference and value arrays built once) for the stepping loop, which call
 the FMI functions of the shared library directly.
