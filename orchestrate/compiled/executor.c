@@ -222,6 +222,15 @@ static void steps_of(step_pool *p, int index)
         p->statuses[k] = step(&p->ops[k], p->t, p->h, &p->flagged[k]);
 }
 
+/* A waiting thread first spins this many times (a few tens of microseconds) before it sleeps:
+ * waking a sleeping thread costs more than a short step. */
+enum { SPINS = 2000 };
+#if defined(__x86_64__) || defined(__i386__)
+#define RELAX() __builtin_ia32_pause()
+#else
+#define RELAX() ((void)0)
+#endif
+
 static void *worker(void *argument)
 {
     worker_argument *w = argument;
@@ -229,6 +238,11 @@ static void *worker(void *argument)
     int64_t seen = 0;
     pthread_mutex_lock(&p->lock);
     for (;;) {
+        pthread_mutex_unlock(&p->lock);
+        for (int i = 0; i < SPINS && __atomic_load_n(&p->generation, __ATOMIC_ACQUIRE) == seen
+                        && !__atomic_load_n(&p->stop, __ATOMIC_ACQUIRE); i++)
+            RELAX();
+        pthread_mutex_lock(&p->lock);
         while (p->generation == seen && !p->stop)
             pthread_cond_wait(&p->start, &p->lock);
         if (p->stop)
@@ -237,7 +251,7 @@ static void *worker(void *argument)
         pthread_mutex_unlock(&p->lock);
         steps_of(p, w->index);
         pthread_mutex_lock(&p->lock);
-        if (--p->pending == 0)
+        if (__atomic_sub_fetch(&p->pending, 1, __ATOMIC_RELEASE) == 0)
             pthread_cond_signal(&p->done);
     }
     pthread_mutex_unlock(&p->lock);
@@ -251,11 +265,13 @@ static void pool_step(step_pool *p, const operation *ops, double t, double h)
     p->ops = ops;
     p->t = t;
     p->h = h;
-    p->pending = p->threads - 1;
-    p->generation += 1;
+    __atomic_store_n(&p->pending, p->threads - 1, __ATOMIC_RELAXED);
+    __atomic_store_n(&p->generation, p->generation + 1, __ATOMIC_RELEASE);
     pthread_cond_broadcast(&p->start);
     pthread_mutex_unlock(&p->lock);
     steps_of(p, 0);
+    for (int i = 0; i < SPINS && __atomic_load_n(&p->pending, __ATOMIC_ACQUIRE); i++)
+        RELAX();
     pthread_mutex_lock(&p->lock);
     while (p->pending)
         pthread_cond_wait(&p->done, &p->lock);
@@ -305,7 +321,7 @@ void orchestrate_pool_free(step_pool *p)
     if (!p)
         return;
     pthread_mutex_lock(&p->lock);
-    p->stop = 1;
+    __atomic_store_n(&p->stop, 1, __ATOMIC_RELEASE);
     pthread_cond_broadcast(&p->start);
     pthread_mutex_unlock(&p->lock);
     for (int k = 0; k < p->threads - 1; k++)
