@@ -133,7 +133,8 @@ def export_ssp(system: System, path: str | Path, start_time: float = 0.0,
     name : str, optional
         Name of the SSD and its system (default: the file's stem).
     experiment : Experiment, optional
-        The experiment in one value, instead of the five keywords above.
+        The experiment in one value, instead of the five keywords above; its ``tolerance``
+        is written in orchestrate's annotation too.
     version : {"1.0", "2.0"}, optional
         The SSP version (default: 2.0 if an FMU is FMI 3 or ``metadata`` is given, else
         1.0; an FMI 3 system written as 1.0 loses its FMI 3 types and array connectors).
@@ -156,7 +157,9 @@ def export_ssp(system: System, path: str | Path, start_time: float = 0.0,
     if version == "1.0" and metadata:
         raise SSPError("SSP 1.0 has no ssc:MetaData or ssc:Signature: export with version='2.0' "
                        "to keep the metadata")
+    tolerance = None
     if experiment is not None:
+        tolerance = experiment.tolerance
         start_time = 0.0 if experiment.start_time is None else experiment.start_time
         stop_time, step_size = experiment.stop_time, experiment.step_size
         algorithm, output_interval = str(experiment.algorithm), experiment.output_interval
@@ -164,7 +167,7 @@ def export_ssp(system: System, path: str | Path, start_time: float = 0.0,
     path = Path(path)
     if stop_time is None:
         stop_time = _latest_default_stop(fmus)
-    settings = _PackageExperiment(start_time, stop_time, step_size, algorithm, output_interval)
+    settings = _PackageExperiment(start_time, stop_time, step_size, algorithm, output_interval, tolerance)
     settings.validate()
     if version is None:
         version = "2.0" if metadata or any(f.fmi_version >= 3 for f in fmus.values()) else "1.0"
@@ -196,6 +199,8 @@ class _PackageExperiment:
         Master algorithm, written in orchestrate's annotation.
     output_interval : float or None
         Recording interval [time unit], written in orchestrate's annotation.
+    tolerance : float or None
+        Relative tolerance [1] of the FMUs' solvers, written in orchestrate's annotation.
     """
 
     start_time: float
@@ -203,12 +208,13 @@ class _PackageExperiment:
     step_size: float | None
     algorithm: str | None
     output_interval: float | None
+    tolerance: float | None = None
 
     def validate(self) -> None:
         """Raise SSPError if a time is not a number or the span or a step is not positive."""
         try:
             Experiment(self.start_time, self.stop_time, self.step_size,
-                       output_interval=self.output_interval).validate()
+                       output_interval=self.output_interval, tolerance=self.tolerance).validate()
         except OrchestrateError as error:
             raise SSPError(str(error)) from None
 
@@ -217,7 +223,8 @@ class _PackageExperiment:
         experiment = SubElement(root, q("ssd", "DefaultExperiment"), startTime=_number(self.start_time))
         if self.stop_time is not None:
             experiment.set("stopTime", _number(self.stop_time))
-        if self.step_size is None and not self.algorithm and self.output_interval is None:
+        if self.step_size is None and not self.algorithm and self.output_interval is None and \
+                self.tolerance is None:
             return
         annotations = SubElement(experiment, q("ssd", "Annotations"))
         if self.step_size is not None:
@@ -232,6 +239,8 @@ class _PackageExperiment:
             settings.set("algorithm", str(self.algorithm))
         if self.output_interval is not None:
             settings.set("outputInterval", _number(self.output_interval))
+        if self.tolerance is not None:
+            settings.set("tolerance", _number(self.tolerance))
 
 
 class _SystemStructureWriter:

@@ -123,6 +123,22 @@ def test_experiment_annotation_round_trips(exported):
     assert experiment.experiment == Experiment(0.0, 8.0, 0.001, "jacobi")
 
 
+def test_experiment_tolerance_round_trips_and_reaches_every_instance(fmu_paths, tmp_path):
+    from orchestrate.ssp import load_case
+
+    experiment = Experiment(0.0, 0.5, 0.01, "jacobi", tolerance=1e-7)
+    package = export_ssp(quarter_car_system(), tmp_path / "car.ssp", experiment=experiment)
+    assert validate_ssp(package) == []
+    _, info = load_ssp(package)
+    assert info.tolerance == 1e-7 and info.experiment == experiment
+    result = load_case(package).run()
+    assert result.info["tolerances"] == {"road_profile": 1e-7, "quarter_car": 1e-7}
+    untold = export_ssp(quarter_car_system(), tmp_path / "untold.ssp", experiment=Experiment(0.0, 0.5, 0.01))
+    with zipfile.ZipFile(untold) as archive:
+        assert b"tolerance" not in archive.read("SystemStructure.ssd")
+    assert load_ssp(untold)[1].tolerance is None
+
+
 def test_export_refuses_an_invalid_system_and_writes_nothing(fmu_paths, tmp_path):
     system = quarter_car_system()
     system.connect("road_profile.y_S", "quarter_car.nothing")
