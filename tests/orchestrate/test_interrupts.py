@@ -24,9 +24,9 @@ from orchestrate.interrupts import defer_interrupts
 
 ORCHESTRATE = str(Path(sys.executable).with_name("orchestrate"))
 ENV = {**os.environ, "MPLBACKEND": "Agg"}
-RUNS = 160  # about 3 s of sweep on an idle machine: still running when the signal comes
+RUNS = 160  # 30 s of model time each: the sweep still runs when the signal comes, whichever executor
 SWEEP = ["sweep", "quarter_car_step", "--param", f"quarter_car.d=1000:3000:{RUNS}",
-         "--metric", "max:quarter_car.y_R", "--stop-time", "3", "--serial", "--progress"]
+         "--metric", "max:quarter_car.y_R", "--stop-time", "30", "--serial", "--progress"]
 
 
 def _interrupt(argv: list[str], delay: float) -> subprocess.CompletedProcess:
@@ -49,7 +49,8 @@ def _trials(argv_for, count: int, delays: tuple[float, float]) -> list:
 
 
 def test_interrupted_run_exits_130_not_as_an_fmu_failure(tmp_path):
-    argv = lambda k: ["run", "quarter_car_step", "--stop", "1000", "--output-interval", "0.01",  # noqa: E731
+    # 2e7 steps of 1 ms: seconds of stepping even for the compiled executor, so the signal comes mid-run
+    argv = lambda k: ["run", "quarter_car_step", "--stop", "20000", "--output-interval", "10",  # noqa: E731
                       "--no-figures", "--progress", "-o", str(tmp_path / f"out{k}")]
     for trial in _trials(argv, 15, (0.05, 1.0)):
         assert trial.returncode == 130, trial.stderr[-2000:]
