@@ -30,7 +30,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from benchmarks.c_loop import floor_run  # noqa: E402
+from benchmarks.c_loop import floor_run, library as floor_library  # noqa: E402
 from benchmarks.quarter_car_step import Stepped, StepClock, cpu_seconds, machine  # noqa: E402
 from orchestrate import simulate  # noqa: E402
 from orchestrate.fmu import FMUFile, Slave  # noqa: E402
@@ -99,6 +99,7 @@ def run_raw_ctypes(fmu: Path) -> Stepped:
 def run_floor(fmu: Path) -> Stepped:
     """The same FMI calls in a loop written in C."""
     one, two = _pair(fmu)
+    floor_library()  # compiled before the clock starts
     began = cpu_seconds()
     rows = floor_run([(one, OUTPUTS, [("F_in", two, "F_out")]),
                       (two, OUTPUTS, [("x_in", one, "x"), ("v_in", one, "v")])], STEPS, STEP)

@@ -47,7 +47,7 @@ from orchestrate.fmu import FMUFile, Slave  # noqa: E402
 from orchestrate.observers import Observer  # noqa: E402
 from orchestrate.course.scenarios import get_scenario  # noqa: E402
 from tests.helpers.front_end import PURE  # noqa: E402
-from benchmarks.c_loop import floor_run  # noqa: E402
+from benchmarks.c_loop import floor_run, library as floor_library  # noqa: E402
 
 STEP = 1e-3
 STOP = 8.0
@@ -140,6 +140,7 @@ def run_c_floor():
     """The FMI calls of the raw ctypes loop in a loop written in C (benchmarks/floor_loop.c)."""
     pair = RawPair()
     try:
+        floor_library()  # compiled before the clock starts
         began = cpu_seconds()
         rows = floor_run([(pair.road, ROAD_OUTPUTS, []),
                           (pair.car, CAR_OUTPUTS, [("y_S", pair.road, "y_S"), ("dy_S", pair.road, "dy_S")])],
@@ -185,6 +186,8 @@ def run_raw_ctypes(counts: dict[str, float] | None = None):
     road_get = pair.road.channel(ROAD_OUTPUTS, "Real", "get")
     car_get = pair.car.channel(CAR_OUTPUTS, "Real", "get")
     car_set = pair.car.channel(["y_S", "dy_S"], "Real", "set")
+    # each FMU's own functions: the two libraries are separate copies of the front end
+    road_step, road_getr = pair.road.dll.fmi2DoStep, pair.road.dll.fmi2GetReal
     do_step, getr, setr = pair.car.dll.fmi2DoStep, pair.car.dll.fmi2GetReal, pair.car.dll.fmi2SetReal
     rc, cc = pair.road.component, pair.car.component
     rv, rn, rvals = road_get.vrs, road_get.size, road_get.values
@@ -192,7 +195,7 @@ def run_raw_ctypes(counts: dict[str, float] | None = None):
     sv, sn, svals = car_set.vrs, car_set.size, car_set.values
     out = np.empty((STEPS + 1, len(ROAD_OUTPUTS) + len(CAR_OUTPUTS) + 1))
     road_arr, car_arr = road_get.array, car_get.array
-    getr(rc, rv, rn, rvals)
+    road_getr(rc, rv, rn, rvals)
     svals[0], svals[1] = rvals[0], rvals[1]
     setr(cc, sv, sn, svals)
     getr(cc, cv, cn, cvals)
@@ -200,9 +203,9 @@ def run_raw_ctypes(counts: dict[str, float] | None = None):
     entries = {name: front_end_counter(slave, "python_entries") for name, slave in slaves.items()}
     for n in range(STEPS):
         t = n * STEP
-        do_step(rc, t, STEP, 1)
+        road_step(rc, t, STEP, 1)
         do_step(cc, t, STEP, 1)
-        getr(rc, rv, rn, rvals)
+        road_getr(rc, rv, rn, rvals)
         svals[0], svals[1] = rvals[0], rvals[1]
         setr(cc, sv, sn, svals)
         getr(cc, cv, cn, cvals)
