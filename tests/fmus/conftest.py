@@ -1,4 +1,4 @@
-"""Fixtures of the units' tests: the ecos executable of ecospy."""
+"""Fixtures of the units' tests: the ecos executable of ecospy, FMI 3 units opened raw."""
 
 from __future__ import annotations
 
@@ -8,6 +8,8 @@ import stat
 from pathlib import Path
 
 import pytest
+
+from tests.helpers.units3 import Unit3
 
 
 @pytest.fixture(scope="session")
@@ -24,3 +26,18 @@ def ecos(tmp_path_factory) -> Path:
     shutil.copy2(binary, copy)
     copy.chmod(copy.stat().st_mode | stat.S_IXUSR)
     return copy
+
+
+@pytest.fixture
+def unit3(fmu3_paths, tmp_path):
+    """Factory ``unit3(name, **options) -> Unit3``: the FMI 3 build of unit ``name`` instantiated
+    through fmpy (see :class:`tests.helpers.units3.Unit3`), freed after the test."""
+    units = []
+
+    def open_unit(name: str, **options: bool) -> Unit3:
+        units.append(Unit3(fmu3_paths[name], tmp_path / f"{name}_{len(units)}", **options))
+        return units[-1]
+
+    yield open_unit
+    for unit in units:
+        unit.free()

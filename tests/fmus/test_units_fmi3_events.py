@@ -42,19 +42,6 @@ def _next_event(unit: Unit3) -> float | None:
     return time if defined else None
 
 
-@pytest.fixture
-def unit3(fmu3_paths, tmp_path):
-    units = []
-
-    def open_unit(name: str, **options: bool) -> Unit3:
-        units.append(Unit3(fmu3_paths[name], tmp_path / f"{name}_{len(units)}", **options))
-        return units[-1]
-
-    yield open_unit
-    for unit in units:
-        unit.free()
-
-
 @pytest.mark.parametrize("name, parameters, breakpoints", [
     ("road_profile", {"kind": "step", "amplitude": 0.1, "t_start": 1.0, "t_end": 4.0}, [1.0, 4.0]),
     ("fishing_input", {"kind": "periodic", "t_start": 10.0, "period": 12.0, "duty": 0.25},

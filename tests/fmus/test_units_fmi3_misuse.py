@@ -29,19 +29,6 @@ NOT_NEEDED = (
 )
 
 
-@pytest.fixture
-def unit3(fmu3_paths, tmp_path):
-    units = []
-
-    def open_unit(name: str, **options: bool) -> Unit3:
-        units.append(Unit3(fmu3_paths[name], tmp_path / f"{name}_{len(units)}", **options))
-        return units[-1]
-
-    yield open_unit
-    for unit in units:
-        unit.free()
-
-
 def _refused(unit: Unit3, call, *args) -> str:
     """Make ``call``, expect fmi3Error; the one error message it logged."""
     before = len(unit.errors())
